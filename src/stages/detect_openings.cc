@@ -1,6 +1,7 @@
 #include "scan2bim/stages/detect_openings.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -18,8 +19,9 @@ void OpeningOptions::Check() const {
   if (!(window_mullion_max_m >= 0) || !(window_pane_tol_m >= 0))
     throw Error("openings", "", "window_mullion_max_m and window_pane_tol_m must be >= 0");
   if (!(opening_border_m >= 0) || !(opening_behind_min_m >= 0) || !(opening_merge_m >= 0) ||
-      !(opening_corner_reach_m >= 0) || !(opening_corner_contact_m >= 0) ||
-      !(door_floor_contact_m >= 0) || !positive(opening_occluder_min_m))
+      !(opening_face_tol_m >= 0) || !(opening_corner_reach_m >= 0) ||
+      !(opening_corner_contact_m >= 0) || !(door_floor_contact_m >= 0) ||
+      !positive(opening_occluder_min_m))
     throw Error("openings", "", "distance thresholds must be >= 0 (occluder > 0)");
   if (!(opening_max_incidence_deg > 0 && opening_max_incidence_deg <= 90) ||
       !(opening_parallel_tol_deg > 0 && opening_parallel_tol_deg < 45))
@@ -155,8 +157,11 @@ std::vector<char> MergedLeafPoints(const WorkingCloud& cloud, const Plane& w, co
     if (members.size() < min_cells)
       for (int i : members) off[i] = 0;
   }
+  // In a leaf cell the wall points beside the leaf (at the face) stay wall.
   std::vector<char> leaf(w.inliers.size(), 0);
-  for (size_t k = 0; k < w.inliers.size(); ++k) leaf[k] = cell_of[k] >= 0 && off[cell_of[k]];
+  for (size_t k = 0; k < w.inliers.size(); ++k)
+    leaf[k] = cell_of[k] >= 0 && off[cell_of[k]] &&
+              std::abs(w.Distance(D(cloud.points[w.inliers[k]]))) >= o.door_leaf_min_offset_m;
   return leaf;
 }
 
@@ -211,24 +216,34 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
   r.nu = std::max(1, static_cast<int>(std::ceil((u1 - r.u0) / r.cell)));
   r.nv = std::max(1, static_cast<int>(std::ceil((r.ceiling_z - r.floor_z) / r.cell)));
   const size_t cells = static_cast<size_t>(r.nu) * r.nv;
-  for (auto* v : {&r.wall, &r.through, &r.shadow, &r.leaf, &r.frame}) v->assign(cells, 0);
+  for (auto* v : {&r.wall, &r.edge, &r.through, &r.shadow, &r.leaf, &r.frame}) v->assign(cells, 0);
   r.gap.assign(cells, 0);
 
   const std::vector<char> merged_leaf = MergedLeafPoints(cloud, w, r, o);
+  // Window frames and reveals a few cm behind the face can be merged into the
+  // wall plane (coplanar merge): inliers off the face by more than the
+  // tolerance or 3 robust sigmas of the face's own spread are not wall.
+  std::vector<double> d;
+  for (size_t k = 0; k < w.inliers.size(); ++k)
+    if (!merged_leaf[k]) d.push_back(w.Distance(D(cloud.points[w.inliers[k]])));
+  double face = 0, tol = o.opening_face_tol_m;
+  if (!d.empty()) {
+    std::vector<double> a = d;
+    std::nth_element(a.begin(), a.begin() + a.size() / 2, a.end());
+    face = a[a.size() / 2];
+    for (double& x : a) x = std::abs(x - face);
+    std::nth_element(a.begin(), a.begin() + a.size() / 2, a.end());
+    tol = std::max(tol, 3 * 1.4826 * a[a.size() / 2]);
+  }
   for (size_t k = 0; k < w.inliers.size(); ++k) {
     if (merged_leaf[k]) continue;
     const Eigen::Vector3d p = D(cloud.points[w.inliers[k]]);
+    if (std::abs(w.Distance(p) - face) > tol) continue;
     const Eigen::Vector2d uv(r.t.dot(p.head<2>()), p.z());
     r.wall_uv.push_back(uv);
     int iu, iv;
     if (r.Cell(uv.x(), uv.y(), &iu, &iv)) ++r.wall[r.Index(iu, iv)];
   }
-  const double v_lo = r.floor_z + o.opening_border_m, v_hi = r.ceiling_z - o.opening_border_m;
-  const auto rings = internal::WallGapRings(
-      r.wall_uv, o.opening_alpha_radius_m, o.opening_alpha_radius_m * o.opening_alpha_radius_m,
-      Eigen::Vector2d(r.u0, v_lo), Eigen::Vector2d(r.U(r.nu), v_hi));
-  RasterizeGaps(rings, v_lo, v_hi, &r);
-
   const double noise = o.opening_range_noise_per_m2 >= 0 ? o.opening_range_noise_per_m2
                        : cloud.depth_camera              ? kDepthCameraNoisePerM2
                                                          : 0.0;
@@ -239,6 +254,12 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
         std::abs(planes[k].normal.dot(w.normal)) > std::cos(o.opening_parallel_tol_deg * kDeg) &&
         std::abs(w.Distance(planes[k].centroid)) <= o.opening_depth_max_m;
   const double cos_incidence = std::cos(o.opening_max_incidence_deg * kDeg);
+  // Points just behind the face (reveals, frames) and just in front of it
+  // (an open leaf's foot, furniture), in columns finer than the raster.
+  const double fine = r.cell / 5;
+  const int fine_nu = r.nu * 5;
+  std::vector<int32_t> behind_fine(static_cast<size_t>(fine_nu) * r.nv, 0),
+      front_fine(behind_fine.size(), 0);
   for (size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3d p = D(cloud.points[i]);
     const int32_t oi = cloud.origin_index.empty() ? -1 : cloud.origin_index[i];
@@ -256,15 +277,30 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
     if (r.Cell(uv.x(), uv.y(), &iu, &iv)) {
       const double a = std::abs(dp);
       if (a >= o.door_leaf_min_offset_m && a <= o.door_leaf_max_offset_m) ++r.leaf[r.Index(iu, iv)];
-      if (dp <= -o.opening_behind_min_m && dp >= -o.opening_depth_max_m) ++r.frame[r.Index(iu, iv)];
+      const size_t f = static_cast<size_t>(iv) * fine_nu +
+                       std::min(fine_nu - 1, static_cast<int>((uv.x() - r.u0) / fine));
+      if (dp <= -o.opening_behind_min_m && dp >= -o.opening_depth_max_m) {
+        ++r.frame[r.Index(iu, iv)];
+        ++behind_fine[f];
+      }
+      if (dp >= o.opening_behind_min_m && dp <= o.opening_depth_max_m) ++front_fine[f];
       if (a >= o.opening_behind_min_m && dp >= -o.opening_depth_max_m &&
           dp <= o.door_leaf_max_offset_m)
         band->push_back(
             {static_cast<int32_t>(i), static_cast<float>(uv.x()), static_cast<float>(uv.y())});
     }
+    const double range2 = oi < 0 ? 0.0 : (p - D(cloud.sensor_origins[oi])).squaredNorm();
+    // Unassigned points on the face mark edges too: next to an opening the
+    // normals tilt towards the reveal and region growing leaves the last
+    // centimetres out, which would widen every opening by that much. Only
+    // those on the face or behind it (the reveal): an open leaf standing on
+    // the face in front of it is no jamb.
+    const double face_band = o.opening_behind_min_m + noise * range2;
+    if (plane_of[i] < 0 && dp > -face_band && dp <= 0.25 * face_band &&
+        r.Cell(uv.x(), uv.y(), &iu, &iv))
+      r.edge_uv.push_back(uv);
     if (oi < 0) continue;
     const Eigen::Vector3d org = D(cloud.sensor_origins[oi]);
-    const double range2 = (p - org).squaredNorm();
     if (std::abs(w.normal.dot(p - org)) < cos_incidence * std::sqrt(range2)) continue;
     const bool behind = dp <= -o.opening_behind_min_m - noise * range2;
     const bool front =
@@ -274,7 +310,30 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
     const Eigen::Vector3d x = org + (d_o / (d_o - dp)) * (p - org);
     if (!r.Cell(r.t.dot(x.head<2>()), x.z(), &iu, &iv)) continue;
     ++(behind ? r.through : r.shadow)[r.Index(iu, iv)];
+    if (behind) r.through_uv.emplace_back(r.t.dot(x.head<2>()), x.z());
   }
+  // ... unless the surface there stands in front of the face (an open leaf
+  // hinged at the jamb): more points in front than behind at that column.
+  std::vector<Eigen::Vector2d> edge;
+  for (const Eigen::Vector2d& uv : r.edge_uv) {
+    int iu, iv;
+    r.Cell(uv.x(), uv.y(), &iu, &iv);
+    const int f = std::min(fine_nu - 1, static_cast<int>((uv.x() - r.u0) / fine));
+    int32_t front = 0, behind = 0;
+    for (int k = std::max(0, f - 1); k <= std::min(fine_nu - 1, f + 1); ++k) {
+      front += front_fine[static_cast<size_t>(iv) * fine_nu + k];
+      behind += behind_fine[static_cast<size_t>(iv) * fine_nu + k];
+    }
+    if (front > behind) continue;
+    edge.push_back(uv);
+    ++r.edge[r.Index(iu, iv)];
+  }
+  r.edge_uv.swap(edge);
+  const double v_lo = r.floor_z + o.opening_border_m, v_hi = r.ceiling_z - o.opening_border_m;
+  const auto rings = internal::WallGapRings(
+      r.wall_uv, o.opening_alpha_radius_m, o.opening_alpha_radius_m * o.opening_alpha_radius_m,
+      Eigen::Vector2d(r.u0, v_lo), Eigen::Vector2d(r.U(r.nu), v_hi));
+  RasterizeGaps(rings, v_lo, v_hi, &r);
   return r;
 }
 
@@ -282,7 +341,37 @@ struct Found {
   Opening opening;
   int64_t support;
   double u;
+  Eigen::Vector2d t;            // the host face's u direction
+  std::array<double, 4> sigma;  // edge uncertainty: left, right (along t), bottom, top
 };
+
+// Both faces of a wall see the same opening, often one much better (the other
+// at grazing incidence, or hidden by the open leaf): each edge is taken from
+// the face that saw it best.
+void MergeFaces(const Found& f, Found* g) {
+  Opening& a = g->opening;
+  const Opening& b = f.opening;
+  const bool flip = f.t.dot(g->t) < 0;
+  const double ua = g->t.dot(a.center.head<2>()), ub = g->t.dot(b.center.head<2>());
+  double lo = ua - 0.5 * a.width_m, hi = ua + 0.5 * a.width_m;
+  const double b_lo = ub - 0.5 * b.width_m, b_hi = ub + 0.5 * b.width_m;
+  const double s_lo = flip ? f.sigma[1] : f.sigma[0], s_hi = flip ? f.sigma[0] : f.sigma[1];
+  if (s_lo < g->sigma[0]) lo = b_lo, g->sigma[0] = s_lo;
+  if (s_hi < g->sigma[1]) hi = b_hi, g->sigma[1] = s_hi;
+  const double floor_z = a.center.z() - 0.5 * a.height_m - a.bottom_m;
+  double bot = a.center.z() - 0.5 * a.height_m, top = a.center.z() + 0.5 * a.height_m;
+  if (f.sigma[2] < g->sigma[2]) bot = b.center.z() - 0.5 * b.height_m, g->sigma[2] = f.sigma[2];
+  if (f.sigma[3] < g->sigma[3]) top = b.center.z() + 0.5 * b.height_m, g->sigma[3] = f.sigma[3];
+  if (!(hi > lo && top > bot)) return;
+  a.center.head<2>() += g->t * (0.5 * (lo + hi) - ua);
+  a.center.z() = 0.5 * (bot + top);
+  a.width_m = hi - lo;
+  a.height_m = top - bot;
+  a.bottom_m = bot - floor_z;
+  a.inliers.insert(a.inliers.end(), b.inliers.begin(), b.inliers.end());
+  std::sort(a.inliers.begin(), a.inliers.end());
+  a.inliers.erase(std::unique(a.inliers.begin(), a.inliers.end()), a.inliers.end());
+}
 
 // An open or ajar door's leaf stands in the room as its own small vertical
 // plane, hinged at a jamb: give its points to the door (class door in the
@@ -311,8 +400,8 @@ void AttachDoorLeaves(const std::vector<Plane>& planes, const OpeningOptions& o,
       const double width = (b - a).norm();
       if (width > o.door_max_width_m + 0.1 || width < 0.3) continue;
       bool hinged = false;
-      for (const Eigen::Vector2d& end : {a, b, Eigen::Vector2d(a.x(), b.y()),
-                                         Eigen::Vector2d(b.x(), a.y())}) {
+      for (const Eigen::Vector2d& end :
+           {a, b, Eigen::Vector2d(a.x(), b.y()), Eigen::Vector2d(b.x(), a.y())}) {
         const double du = std::abs(std::abs(t.dot(end) - uc) - 0.5 * door.width_m);
         const double dn = std::abs(n.dot(end) - n.dot(host->centroid.head<2>()));
         hinged |= du < o.door_leaf_hinge_m && dn < o.door_leaf_hinge_m + o.opening_depth_max_m;
@@ -342,13 +431,14 @@ std::vector<Opening> DetectOpenings(const WorkingCloud& cloud, const std::vector
     const WallRaster r = BuildRaster(cloud, w, planes, plane_of, options, &band);
     for (const CellRect& c : internal::Candidates(r, options)) {
       Opening op;
-      if (!internal::FitOpening(r, w, c, options, &op)) continue;
+      std::array<double, 4> sigma;
+      if (!internal::FitOpening(r, w, c, options, &op, &sigma)) continue;
       const double u = r.t.dot(op.center.head<2>());
       const double h0 = op.center.z() - 0.5 * op.height_m;
       for (const BandPoint& b : band)
         if (std::abs(b.u - u) <= 0.5 * op.width_m && b.v >= h0 && b.v <= h0 + op.height_m)
           op.inliers.push_back(b.index);
-      found.push_back({std::move(op), c.support, u});
+      found.push_back({std::move(op), c.support, u, r.t, sigma});
     }
   }
   // Duplicates (both faces of a wall, pieces of one opening): the best
@@ -357,14 +447,21 @@ std::vector<Opening> DetectOpenings(const WorkingCloud& cloud, const std::vector
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
                    [&](size_t a, size_t b) { return found[a].support > found[b].support; });
-  std::vector<const Found*> kept;
+  std::vector<Found*> kept;
+  const double cos_parallel = std::cos(options.opening_parallel_tol_deg * kDeg);
   for (size_t k : order) {
-    const Found& f = found[k];
-    bool dup = false;
-    for (const Found* g : kept)
-      dup |= g->opening.cls == f.opening.cls &&
-             (g->opening.center - f.opening.center).norm() < options.opening_merge_m;
-    if (!dup) kept.push_back(&f);
+    Found& f = found[k];
+    Found* dup = nullptr;
+    for (Found* g : kept)
+      if (!dup && g->opening.cls == f.opening.cls &&
+          (g->opening.center - f.opening.center).norm() < options.opening_merge_m)
+        dup = g;
+    if (!dup) {
+      kept.push_back(&f);
+    } else if (dup->opening.host_plane != f.opening.host_plane &&
+               std::abs(dup->t.dot(f.t)) > cos_parallel) {
+      MergeFaces(f, dup);
+    }
   }
   std::stable_sort(kept.begin(), kept.end(), [](const Found* a, const Found* b) {
     if (a->opening.host_plane != b->opening.host_plane)
@@ -376,8 +473,7 @@ std::vector<Opening> DetectOpenings(const WorkingCloud& cloud, const std::vector
     // A window divided by a mullion wider than the joining rule allows comes
     // as two panes side by side: same sill and height, a bar-wide gap.
     if (!out.empty() && f->opening.cls == PointClass::kWindow &&
-        out.back().cls == PointClass::kWindow &&
-        out.back().host_plane == f->opening.host_plane) {
+        out.back().cls == PointClass::kWindow && out.back().host_plane == f->opening.host_plane) {
       Opening& a = out.back();
       const Opening& b = f->opening;
       Eigen::Vector2d dir = (b.center - a.center).head<2>();

@@ -1,6 +1,7 @@
 // Candidate rectangles, their fitting and the doorway / window rules of
 // paper 000 §4.3-4.4.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -10,17 +11,22 @@ namespace scan2bim::internal {
 namespace {
 
 // Cells of a strip: column iu over rows [a, b], or row iv over columns [a, b].
+// wall counts the points on the face outside any plane (the reveal's first
+// centimetres) too: they close a growing opening at its jamb; open is the
+// cells without wall inliers.
 struct Strip {
   int cells = 0, wall = 0, open = 0, gap = 0, shadow = 0, shadow_only = 0;
+  int Known() const { return cells - shadow_only; }  // shadowed cells are unknown
 };
 
 void Count(const WallRaster& r, int i, Strip* s) {
+  const bool wall = r.wall[i] > 0 || r.edge[i] > 0;
   ++s->cells;
-  s->wall += r.wall[i] > 0;
+  s->wall += wall;
   s->open += r.wall[i] == 0;
   s->gap += r.gap[i] != 0;
   s->shadow += r.shadow[i] > 0;
-  s->shadow_only += r.shadow[i] > 0 && r.wall[i] == 0 && r.through[i] == 0;
+  s->shadow_only += r.shadow[i] > 0 && !wall && r.through[i] == 0;
 }
 
 Strip Column(const WallRaster& r, int iu, int a, int b) {
@@ -56,8 +62,11 @@ void GrowSide(const WallRaster& r, const OpeningOptions& o, int side, CellRect* 
   bool inside = true;
   for (int unseen = 0;;) {
     Strip s = strip(g, 1, &inside);
-    // Sparse but present wall (grazing view) is alpha-covered: not a gap.
-    if (!inside || s.open < s.cells || s.gap < o.opening_enclosed_ratio * s.cells) break;
+    // Sparse but present wall (grazing view) is alpha-covered: not a gap. A
+    // strip mostly of face points closes the opening (its jamb).
+    if (!inside || s.open < s.cells || s.gap < o.opening_enclosed_ratio * s.cells ||
+        (s.Known() > 0 && s.wall >= o.opening_enclosed_ratio * s.Known()))
+      break;
     unseen = s.shadow > 0 ? 0 : unseen + 1;
     if (unseen > max_unseen) {
       inside = false;  // an unexplained hole beside the opening: not enclosed
@@ -72,8 +81,7 @@ void GrowSide(const WallRaster& r, const OpeningOptions& o, int side, CellRect* 
   const Strip end = strip(g, 1, &inside);
   const bool ceiling = side == 3 && end.open == 0 && end.wall == 0;
   // Shadowed cells of the closing strip are unknown, neither wall nor opening.
-  const int known = end.cells - end.shadow_only;
-  if ((known > 0 && end.wall >= o.opening_enclosed_ratio * known) || ceiling) *c = g;
+  if ((end.Known() > 0 && end.wall >= o.opening_enclosed_ratio * end.Known()) || ceiling) *c = g;
 }
 
 // 8-connected components of the cells where cand is set; comp gets their ids.
@@ -106,6 +114,80 @@ int Components(const WallRaster& r, const std::vector<char>& cand, std::vector<i
     ++n;
   }
   return n;
+}
+
+// One edge of an opening from the samples next to it (the raster is
+// coarser). Per row (column) of the rectangle: the wall sample nearest the
+// opening and the first ray seen through beyond it bracket the edge, so their
+// midpoint is unbiased; without a ray, half the wall's own sample spacing
+// there is added. The median over the rows is the edge; sigma, the median
+// half-bracket, tells how well this face saw it (grazing views sample sparsely).
+struct SideFit {
+  double edge, sigma;
+};
+
+SideFit FitSide(const WallRaster& r, const double grid[4], int side) {
+  const double cell = r.cell;
+  // In q the opening lies towards +q: q = u (left), -u (right), v (bottom), -v (top).
+  const bool horizontal = side < 2;
+  const double sign = side % 2 == 0 ? 1 : -1;
+  const double ref = sign * grid[side];
+  const double centre = sign * 0.5 * (horizontal ? grid[0] + grid[1] : grid[2] + grid[3]);
+  const double lo_across = horizontal ? grid[2] : grid[0];
+  const int lines =
+      static_cast<int>(std::lround(((horizontal ? grid[3] - grid[2] : grid[1] - grid[0])) / cell));
+  constexpr double kInf = 1e300, kSameColumn = 0.005;
+  std::vector<double> last(lines, -kInf), next(lines, -kInf), seen(lines, kInf);
+  auto line_of = [&](const Eigen::Vector2d& p) {
+    const int k = static_cast<int>(std::floor(((horizontal ? p.y() : p.x()) - lo_across) / cell));
+    return k >= 0 && k < lines ? k : -1;
+  };
+  auto q_of = [&](const Eigen::Vector2d& p) { return sign * (horizontal ? p.x() : p.y()); };
+  const double q_lo = ref - 2 * cell, q_hi = std::min(ref + cell, centre);
+  for (const auto* samples : {&r.wall_uv, &r.edge_uv})
+    for (const Eigen::Vector2d& p : *samples) {
+      const int k = line_of(p);
+      const double q = q_of(p);
+      if (k >= 0 && q >= q_lo && q <= q_hi) last[k] = std::max(last[k], q);
+    }
+  for (const auto* samples : {&r.wall_uv, &r.edge_uv})
+    for (const Eigen::Vector2d& p : *samples) {
+      const int k = line_of(p);
+      const double q = q_of(p);
+      if (k >= 0 && q >= ref - 4 * cell && q < last[k] - kSameColumn)
+        next[k] = std::max(next[k], q);
+    }
+  for (const Eigen::Vector2d& p : r.through_uv) {
+    const int k = line_of(p);
+    const double q = q_of(p);
+    if (k >= 0 && q > last[k] && q < last[k] + 2 * cell) seen[k] = std::min(seen[k], q);
+  }
+  std::vector<double> est, sig;
+  for (int k = 0; k < lines; ++k) {
+    if (last[k] <= -kInf) {
+      sig.push_back(2 * cell);
+      continue;
+    }
+    if (seen[k] < kInf) {
+      est.push_back(0.5 * (last[k] + seen[k]));
+      sig.push_back(0.5 * (seen[k] - last[k]));
+    } else if (next[k] > -kInf) {
+      const double half = std::min(0.5 * (last[k] - next[k]), cell);
+      est.push_back(last[k] + half);
+      sig.push_back(half);
+    } else {
+      est.push_back(last[k]);
+      sig.push_back(cell);
+    }
+  }
+  auto median = [](std::vector<double>& v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  SideFit f{grid[side], 2 * cell};
+  if (!est.empty()) f.edge = sign * median(est);
+  if (!sig.empty()) f.sigma = median(sig);
+  return f;
 }
 
 }  // namespace
@@ -186,46 +268,25 @@ std::vector<CellRect> Candidates(const WallRaster& r, const OpeningOptions& o) {
 }
 
 bool FitOpening(const WallRaster& r, const Plane& wall, CellRect c, const OpeningOptions& o,
-                Opening* out) {
+                Opening* out, std::array<double, 4>* sigma_m) {
   // Twice: a side grown first may let another grow further.
   for (int pass = 0; pass < 2; ++pass)
     for (int side = 0; side < 4; ++side) GrowSide(r, o, side, &c);
   const double cell = r.cell;
-  double ul = r.U(c.iu0), ur = r.U(c.iu1 + 1), vb = r.V(c.iv0), vt = r.V(c.iv1 + 1);
-  // Edges from the wall points next to them (the raster is coarser): per row
-  // (column) the wall point nearest the opening, the median over the rows.
-  const double uc = 0.5 * (ul + ur), vc = 0.5 * (vb + vt);
-  const int rows = c.iv1 - c.iv0 + 1, cols = c.iu1 - c.iu0 + 1;
-  std::vector<double> lft(rows, -1e300), rgt(rows, 1e300), bot(cols, -1e300), tp(cols, 1e300);
-  for (const Eigen::Vector2d& p : r.wall_uv) {
-    const int iv = static_cast<int>(std::floor((p.y() - vb) / cell));
-    const int iu = static_cast<int>(std::floor((p.x() - ul) / cell));
-    if (iv >= 0 && iv < rows) {
-      if (p.x() >= ul - 2 * cell && p.x() <= std::min(ul + cell, uc))
-        lft[iv] = std::max(lft[iv], p.x());
-      if (p.x() <= ur + 2 * cell && p.x() >= std::max(ur - cell, uc))
-        rgt[iv] = std::min(rgt[iv], p.x());
-    }
-    if (iu >= 0 && iu < cols) {
-      if (p.y() >= vb - 2 * cell && p.y() <= std::min(vb + cell, vc))
-        bot[iu] = std::max(bot[iu], p.y());
-      if (p.y() <= vt + 2 * cell && p.y() >= std::max(vt - cell, vc))
-        tp[iu] = std::min(tp[iu], p.y());
-    }
+  const double grid[4] = {r.U(c.iu0), r.U(c.iu1 + 1), r.V(c.iv0), r.V(c.iv1 + 1)};
+  double edge[4];
+  if (sigma_m) sigma_m->fill(0);
+  for (int side = 0; side < 4; ++side) {
+    const SideFit f = FitSide(r, grid, side);
+    edge[side] = f.edge;
+    if (sigma_m) (*sigma_m)[side] = f.sigma;
   }
-  auto median = [](std::vector<double> v, double fallback) {
-    v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return std::abs(x) > 1e299; }),
-            v.end());
-    if (v.empty()) return fallback;
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  };
-  ul = median(lft, ul);
-  ur = median(rgt, ur);
-  vb = median(bot, vb);
-  vt = median(tp, vt);
+  double ul = edge[0], ur = edge[1], vb = edge[2], vt = edge[3];
   // The gap search stops above the floor strip: an opening reaching it reaches the floor.
-  if (r.V(c.iv0) <= r.floor_z + o.opening_border_m + cell) vb = r.floor_z;
+  if (r.V(c.iv0) <= r.floor_z + o.opening_border_m + cell) {
+    vb = r.floor_z;
+    if (sigma_m) (*sigma_m)[2] = 0;
+  }
   const double w = ur - ul, h = vt - vb, b = vb - r.floor_z;
   if (!(w > 0 && h > 0)) return false;
 

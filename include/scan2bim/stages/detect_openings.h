@@ -16,6 +16,7 @@ struct OpeningOptions {
   double opening_alpha_radius_m = 0.10;    // alpha-shape radius (a few voxels; fills sampling gaps)
   double opening_border_m = 0.10;          // strip along floor and ceiling ignored (paper: contact)
   double opening_behind_min_m = 0.01;      // a point this far behind the wall was seen through it
+  double opening_face_tol_m = 0.02;        // wall inliers farther off the face are frames, leaves
   double opening_range_noise_per_m2 = -1;  // behind threshold grows by this * range^2; <0 auto
   double opening_max_incidence_deg = 80;   // grazing rays locate the crossing too poorly
   double opening_occluder_min_m = 0.05;    // a point this far in front of the wall casts a shadow
@@ -52,6 +53,9 @@ struct OpeningOptions {
       "strip along the floor and ceiling ignored by the gap search (metres)");
     v("opening_behind_min_m", opening_behind_min_m,
       "a point this far behind a wall proves the ray passed through it (metres)");
+    v("opening_face_tol_m", opening_face_tol_m,
+      "wall-plane inliers farther than this (or 3 robust sigmas) from the face are recessed "
+      "frames or leaves merged into the plane, not wall (metres)");
     v("opening_range_noise_per_m2", opening_range_noise_per_m2,
       "the seen-through threshold grows by this times range^2 (m per m^2); <0 auto (0.003 "
       "for depth cameras, as planes, 0 for laser scans)");
