@@ -54,18 +54,23 @@ constexpr double kDepthCameraNoisePerM2 = 0.003;
 
 Eigen::Vector3d D(const Eigen::Vector3f& p) { return p.cast<double>(); }
 
+// Whether slab s reaches wall w in plan (the slab ends at the wall's face:
+// margin bridges the wall's depth).
+bool Beside(const Plane& s, const Plane& w, double margin) {
+  return s.max.x() >= w.min.x() - margin && s.min.x() <= w.max.x() + margin &&
+         s.max.y() >= w.min.y() - margin && s.min.y() <= w.max.y() + margin;
+}
+
 // Floor and ceiling under the wall: the nearest horizontal slabs whose extent
-// overlaps the wall's (as classify does), else the wall's own extent.
-void StoreyOf(const Plane& w, const std::vector<Plane>& planes, double* floor_z,
+// reaches the wall's (as classify does), else the wall's own extent.
+void StoreyOf(const Plane& w, const std::vector<Plane>& planes, double margin, double* floor_z,
               double* ceiling_z) {
   *floor_z = -1e300;
   *ceiling_z = 1e300;
   const double mid = 0.5 * (w.min.z() + w.max.z());
   for (const Plane& s : planes) {
     if (s.cls != PointClass::kFloor && s.cls != PointClass::kCeiling) continue;
-    if (s.max.x() < w.min.x() || s.min.x() > w.max.x() || s.max.y() < w.min.y() ||
-        s.min.y() > w.max.y())
-      continue;
+    if (!Beside(s, w, margin)) continue;
     const double z = s.centroid.z();
     if (s.cls == PointClass::kFloor && z < mid) *floor_z = std::max(*floor_z, z);
     if (s.cls == PointClass::kCeiling && z > mid) *ceiling_z = std::min(*ceiling_z, z);
@@ -204,7 +209,16 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
   r.n = Eigen::Vector2d(w.normal.x(), w.normal.y()).normalized();
   r.t = Eigen::Vector2d(-r.n.y(), r.n.x());
   r.offset_h = r.n.dot(w.centroid.head<2>());
-  StoreyOf(w, planes, &r.floor_z, &r.ceiling_z);
+  StoreyOf(w, planes, o.opening_depth_max_m, &r.floor_z, &r.ceiling_z);
+  // A wall through several storeys (an outer wall): every level it passes.
+  for (const Plane& s : planes) {
+    if (s.cls != PointClass::kFloor && s.cls != PointClass::kCeiling) continue;
+    const double z = s.centroid.z();
+    if (z <= r.floor_z || z >= r.ceiling_z || !Beside(s, w, o.opening_depth_max_m)) continue;
+    (s.cls == PointClass::kFloor ? r.floors : r.ceilings).push_back(z);
+  }
+  r.floors.push_back(r.floor_z);
+  r.ceilings.push_back(r.ceiling_z);
   double u1 = -1e300;
   r.u0 = 1e300;
   for (int32_t i : w.inliers) {
@@ -480,7 +494,8 @@ std::vector<Opening> DetectOpenings(const WorkingCloud& cloud, const std::vector
       const double dist = dir.norm();
       const double gap = dist - 0.5 * (a.width_m + b.width_m);
       if (dist > 0 && gap <= options.window_mullion_max_m &&
-          std::abs(a.bottom_m - b.bottom_m) <= options.window_pane_tol_m &&
+          std::abs((a.center.z() - 0.5 * a.height_m) - (b.center.z() - 0.5 * b.height_m)) <=
+              options.window_pane_tol_m &&
           std::abs(a.height_m - b.height_m) <= options.window_pane_tol_m) {
         dir /= dist;
         const double lo = -0.5 * a.width_m, hi = dist + 0.5 * b.width_m;

@@ -287,7 +287,11 @@ bool FitOpening(const WallRaster& r, const Plane& wall, CellRect c, const Openin
     vb = r.floor_z;
     if (sigma_m) (*sigma_m)[2] = 0;
   }
-  const double w = ur - ul, h = vt - vb, b = vb - r.floor_z;
+  double floor_z, ceiling_z;
+  r.StoreyAt(vb, vt, o.door_floor_contact_m, &floor_z, &ceiling_z);
+  // Reaching its storey's floor within contact: the opening stands on it.
+  if (vb <= floor_z + o.door_floor_contact_m) vb = floor_z;
+  const double w = ur - ul, h = vt - vb, b = vb - floor_z;
   if (!(w > 0 && h > 0)) return false;
 
   // Cells inside the fitted rectangle.
@@ -309,7 +313,7 @@ bool FitOpening(const WallRaster& r, const Plane& wall, CellRect c, const Openin
   const bool door = b <= o.door_floor_contact_m && h >= o.door_min_height_m &&
                     h <= o.door_max_height_m && w >= o.door_min_width_m && w <= o.door_max_width_m;
   const bool window = !door && b > o.door_floor_contact_m && w >= o.window_min_width_m &&
-                      h >= o.window_min_height_m && vt > 0.5 * (r.floor_z + r.ceiling_z);
+                      h >= o.window_min_height_m && vt > 0.5 * (floor_z + ceiling_z);
   if (!door && !window) return false;
   Opening op;
   op.cls = door ? PointClass::kDoor : PointClass::kWindow;

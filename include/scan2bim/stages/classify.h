@@ -15,11 +15,12 @@ struct ClassifyOptions {
   double min_slab_area_m2 = 1.0;     // smallest floor or ceiling
   double column_cell_m = 0.25;       // xy cell of the vertical-column test
   double min_room_height_m = 1.8;    // ceiling at least this far above its floor
-  double max_floor_step_m = 0.5;     // floor levels over one footprint differ by a step or a storey
+  double max_floor_step_m = 0.3;     // floor levels differ by steps (risers <= 0.2 m), not seats
   double contact_m = 0.10;           // wall reaches floor / ceiling within this (paper 000)
-  double min_wall_height_ratio = 0.6;  // a wall hidden at its foot spans this share of the storey ...
-  double min_wall_area_m2 = 1.0;       // ... and covers at least this area
-  double min_wall_length_m = 0.3;      // narrower vertical planes are clutter
+  double min_wall_height_ratio =
+      0.6;                         // a wall hidden at its foot spans this share of the storey ...
+  double min_wall_area_m2 = 1.0;   // ... and covers at least this area
+  double min_wall_length_m = 0.3;  // narrower vertical planes are clutter
   double wall_max_slab_distance_m = 1.5;  // walls lie within this of a floor or ceiling (xy)
   double missing_wall_min_area_m2 = 0.5;  // missing-wall rule: smallest plane promoted
   template <class V>

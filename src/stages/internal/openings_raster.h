@@ -17,7 +17,18 @@ struct WallRaster {
   // Frame: u = t . xy, the face at n . xy = offset_h (horizontal unit normal).
   Eigen::Vector2d n = Eigen::Vector2d::UnitX(), t = Eigen::Vector2d::UnitY();
   double offset_h = 0;
-  double floor_z = 0, ceiling_z = 0;
+  double floor_z = 0, ceiling_z = 0;     // the raster's extent in v
+  std::vector<double> floors, ceilings;  // levels within it (storeys), incl. the above
+  // The storey of an opening spanning [vb, vt]: the highest floor below its
+  // bottom (within contact_m) and the lowest ceiling above its top.
+  void StoreyAt(double vb, double vt, double contact_m, double* floor, double* ceiling) const {
+    *floor = floor_z;
+    *ceiling = ceiling_z;
+    for (double z : floors)
+      if (z <= vb + contact_m) *floor = std::max(*floor, z);
+    for (double z : ceilings)
+      if (z >= vt - contact_m && z > *floor) *ceiling = std::min(*ceiling, z);
+  }
   double u0 = 0, cell = 0.05;
   int nu = 0, nv = 0;
   // Per cell (index iv * nu + iu):
