@@ -267,11 +267,11 @@ std::vector<CellRect> Candidates(const WallRaster& r, const OpeningOptions& o) {
   return out;
 }
 
-bool FitOpening(const WallRaster& r, const Plane& wall, CellRect c, const OpeningOptions& o,
-                Opening* out, std::array<double, 4>* sigma_m) {
-  // Twice: a side grown first may let another grow further.
-  for (int pass = 0; pass < 2; ++pass)
-    for (int side = 0; side < 4; ++side) GrowSide(r, o, side, &c);
+namespace {
+
+// Fits the grown rectangle c and applies the rules.
+bool FitRect(const WallRaster& r, const Plane& wall, const CellRect& c, const OpeningOptions& o,
+             Opening* out, std::array<double, 4>* sigma_m) {
   const double cell = r.cell;
   const double grid[4] = {r.U(c.iu0), r.U(c.iu1 + 1), r.V(c.iv0), r.V(c.iv1 + 1)};
   double edge[4];
@@ -342,6 +342,17 @@ bool FitOpening(const WallRaster& r, const Plane& wall, CellRect c, const Openin
   }
   *out = op;
   return true;
+}
+
+}  // namespace
+
+bool FitOpening(const WallRaster& r, const Plane& wall, CellRect c, const OpeningOptions& o,
+                Opening* out, std::array<double, 4>* sigma_m) {
+  CellRect g = c;
+  // Twice: a side grown first may let another grow further.
+  for (int pass = 0; pass < 2; ++pass)
+    for (int side = 0; side < 4; ++side) GrowSide(r, o, side, &g);
+  return FitRect(r, wall, g, o, out, sigma_m);
 }
 
 }  // namespace scan2bim::internal

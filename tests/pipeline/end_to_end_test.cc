@@ -2,6 +2,7 @@
 // the evaluation's numbers are consistent with the labels written.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -53,11 +54,23 @@ TEST(EndToEndTest, SimulatedApartmentConvertedAndEvaluated) {
   // Door and window points (frames, reveals, leaves) are labelled as such.
   EXPECT_GT(pts["per_class"]["door"]["precision"].get<double>(), 0.8);
   EXPECT_GT(pts["per_class"]["window"]["f1"].get<double>(), 0.9);
+  EXPECT_GT(pts["per_class"]["door"]["recall"].get<double>(), 0.7);
+  // Every door (open, ajar, closed and recessed, the one hidden by its own
+  // leaf) and window, sized within 3 cm (median).
   const auto& openings = ev["openings"];
-  for (const char* cls : {"door", "window"})
-    EXPECT_GE(openings[cls]["precision"].get<double>(), 0.95) << cls;
-  EXPECT_GE(openings["window"]["recall"].get<double>(), 0.95);
-  EXPECT_GE(openings["door"]["recall"].get<double>(), 0.79);  // one door hidden by its own leaf
+  for (const char* cls : {"door", "window"}) {
+    const auto& o = openings[cls];
+    std::printf("%s: P %.3f R %.3f median |dw| %.3f |dh| %.3f; points P %.3f R %.3f\n", cls,
+                o["precision"].get<double>(), o["recall"].get<double>(),
+                o["median_abs_width_error_m"].get<double>(),
+                o["median_abs_height_error_m"].get<double>(),
+                pts["per_class"][cls]["precision"].get<double>(),
+                pts["per_class"][cls]["recall"].get<double>());
+    EXPECT_GE(o["precision"].get<double>(), 0.95) << cls;
+    EXPECT_GE(o["recall"].get<double>(), 0.95) << cls;
+    EXPECT_LT(o["median_abs_width_error_m"].get<double>(), 0.03) << cls;
+    EXPECT_LT(o["median_abs_height_error_m"].get<double>(), 0.03) << cls;
+  }
 
   // The model: walls within 2 cm (median) of the truth; every room found.
   const auto& walls = ev["walls"];

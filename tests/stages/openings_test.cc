@@ -46,10 +46,11 @@ bool Matches(const Truth& t, const Opening& o) {
          std::abs(t.center.z() - o.center.z()) < 0.3;
 }
 
-SceneRun Simulated(const sim::Scene& scene, const std::string& sensor) {
+SceneRun Simulated(const sim::Scene& scene, const std::string& sensor, double tls_step_deg = 0) {
   sim::SimulateOptions so;
   so.sensor = sensor;
   if (scene.simulate.contains("tls_step_deg")) so.tls_step_deg = scene.simulate["tls_step_deg"];
+  if (tls_step_deg > 0) so.tls_step_deg = tls_step_deg;
   if (scene.simulate.contains("kinect_pixel_stride"))
     so.kinect_pixel_stride = scene.simulate["kinect_pixel_stride"];
   sim::SimulateResult sr = sim::Simulate(scene, so);
@@ -122,12 +123,17 @@ const SceneRun& Cached(const std::string& name) {
   if (name == "room_tls") r = Simulated(sim::LoadScene(dir + "room.json"), "tls");
   if (name == "room_kinect") r = Simulated(sim::LoadScene(dir + "room.json"), "kinect");
   if (name == "apartment_tls") r = Simulated(sim::LoadScene(dir + "apartment.json"), "tls");
+  // Denser: frames and reveals then form planes of their own, merged into the walls.
+  if (name == "apartment_dense") r = Simulated(sim::LoadScene(dir + "apartment.json"), "tls", 0.3);
+  // Outer walls through both storeys; sills and door contact per storey.
+  if (name == "two_storey_tls") r = Simulated(sim::LoadScene(dir + "two_storey.json"), "tls");
   if (name == "hard_tls") r = Simulated(HardCases(), "tls");
   if (name == "hard_kinect") r = Simulated(HardCases(), "kinect");
   return runs.emplace(name, std::move(r)).first->second;
 }
 
-const char* kScenes[] = {"room_tls", "room_kinect", "apartment_tls", "hard_tls", "hard_kinect"};
+const char* kScenes[] = {"room_tls", "room_kinect", "apartment_tls", "apartment_dense",
+                         "hard_tls", "hard_kinect", "two_storey_tls"};
 
 const Opening* Found(const SceneRun& r, size_t truth_index) {
   return r.match[truth_index] < 0 ? nullptr : &r.found[r.match[truth_index]];
@@ -160,9 +166,9 @@ TEST(Openings, RoomOpenDoorAndMullionWindow) {
   }
 }
 
-// Known miss: the living-room door at (2.0, 3.0) opens towards the living
-// station, whose view of the doorway its leaf blocks entirely; the corridor
-// station sees it only at > 80 degrees incidence (no evidence by design).
+// Includes the living-room door at (2.0, 3.0): it opens towards the living
+// station, whose view of the doorway its leaf blocks; the corridor station
+// sees it at grazing incidence only, the leaf measures it.
 TEST(Openings, ApartmentDoorStatesAndWindows) {
   const SceneRun& r = Cached("apartment_tls");
   int missed = 0;
@@ -180,7 +186,7 @@ TEST(Openings, ApartmentDoorStatesAndWindows) {
       EXPECT_EQ(o->parts, r.truth[i].parts) << "window " << i;
     }
   }
-  EXPECT_LE(missed, 1);
+  EXPECT_EQ(missed, 0);
   EXPECT_EQ(r.extra, 0) << "no door where the cupboard stands against the wall";
 }
 
@@ -196,6 +202,51 @@ TEST(Openings, HiddenWindowCornerDoorAjarDoorNoCupboardDoor) {
     }
     EXPECT_EQ(r.extra, 0);
   }
+}
+
+// A cabinet as high as the sill stands in front of the whole window and hides
+// the wall down to the floor: a window seen above furniture, not a doorway.
+TEST(Openings, WindowAboveCabinetIsAWindow) {
+  sim::Scene s = testing::BoxRoom(5.0, 4.0, 2.6);
+  s.boxes.clear();
+  sim::SceneWindow win;
+  win.at = {2.5, 4.0};
+  win.width_m = 1.4, win.height_m = 1.1, win.sill_m = 0.9;
+  s.windows = {win};
+  sim::SceneBox cabinet;
+  cabinet.min = {1.5, 3.4, 0.0};
+  cabinet.max = {3.5, 3.98, 1.2};
+  s.boxes = {cabinet};
+  s.stations[0].position = {2.5, 1.5, 1.4};
+  const SceneRun r = Simulated(s, "tls");
+  ASSERT_EQ(r.truth.size(), 2u);
+  const Opening* o = Found(r, 1);
+  ASSERT_NE(o, nullptr);
+  EXPECT_EQ(o->cls, PointClass::kWindow);
+  EXPECT_NEAR(o->width_m, 1.4, 0.05);
+  const double top = o->center.z() + 0.5 * o->height_m;
+  EXPECT_NEAR(top, 2.0, 0.05);
+  EXPECT_GE(o->bottom_m, 0.85);  // the sill is hidden: at most its upper bound
+  EXPECT_LE(o->bottom_m, 1.3);
+  EXPECT_EQ(r.extra, 0);
+}
+
+// The outer walls run through both storeys: each opening gets the sill and
+// door contact of its own storey, panes stay apart across storeys.
+TEST(Openings, TwoStoreySillsPerStorey) {
+  const SceneRun& r = Cached("two_storey_tls");
+  for (size_t i = 0; i < r.truth.size(); ++i) {
+    const Opening* o = Found(r, i);
+    ASSERT_NE(o, nullptr) << "truth " << i << " at " << r.truth[i].center.transpose();
+    EXPECT_NEAR(o->bottom_m, r.truth[i].bottom, 0.03) << "truth " << i;
+    EXPECT_NEAR(o->width_m, r.truth[i].width, 0.05) << "truth " << i;
+    if (r.truth[i].cls == PointClass::kWindow) {
+      EXPECT_EQ(o->parts, r.truth[i].parts) << i;
+    } else {
+      EXPECT_EQ(o->state, r.truth[i].state == "closed" ? "closed" : "open") << i;
+    }
+  }
+  EXPECT_EQ(r.extra, 0);
 }
 
 TEST(Openings, PrecisionRecallAndSizeErrors) {
@@ -224,8 +275,10 @@ TEST(Openings, PrecisionRecallAndSizeErrors) {
       dh.back());
   EXPECT_GE(precision, 0.95);
   EXPECT_GE(recall, 0.95);
-  EXPECT_LT(dw[dw.size() / 2], 0.05);
-  EXPECT_LT(dh[dh.size() / 2], 0.05);
+  EXPECT_LT(dw[dw.size() / 2], 0.02);
+  EXPECT_LT(dh[dh.size() / 2], 0.02);
+  EXPECT_LT(dw.back(), 0.1);
+  EXPECT_LT(dh.back(), 0.1);
 }
 
 TEST(Openings, Deterministic) {

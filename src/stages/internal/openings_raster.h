@@ -57,6 +57,20 @@ struct WallRaster {
   }
 };
 
+// A point within the wall's depth (leaf, frame, reveal): the opening's inliers.
+struct BandPoint {
+  int32_t index;
+  float u, v;
+};
+
+// Builds the raster of wall w (a plane of class wall): gaps of its alpha
+// shape, rays seen through or stopped in front, leaf, frame and edge points.
+// plane_of maps each point to its plane index (-1: none); band gets the
+// points within the wall's depth.
+WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vector<Plane>& planes,
+                       const std::vector<int>& plane_of, const OpeningOptions& o,
+                       std::vector<BandPoint>* band);
+
 // A candidate rectangle in cells [iu0, iu1] x [iv0, iv1] (inclusive).
 struct CellRect {
   int iu0, iu1, iv0, iv1;

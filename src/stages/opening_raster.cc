@@ -1,0 +1,312 @@
+// The raster of one wall for the openings stage: alpha-shape gaps, ray
+// evidence through and in front of the face, leaf, frame and edge points.
+#include <algorithm>
+#include <cmath>
+
+#include "internal/openings_raster.h"
+#include "internal/openings_shapes.h"
+
+namespace scan2bim::internal {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+// Auto range noise of depth cameras, the planes stage's value (Kinect v1 disparity steps).
+constexpr double kDepthCameraNoisePerM2 = 0.003;
+
+Eigen::Vector3d D(const Eigen::Vector3f& p) { return p.cast<double>(); }
+
+// Whether slab s reaches wall w in plan (the slab ends at the wall's face:
+// margin bridges the wall's depth).
+bool Beside(const Plane& s, const Plane& w, double margin) {
+  return s.max.x() >= w.min.x() - margin && s.min.x() <= w.max.x() + margin &&
+         s.max.y() >= w.min.y() - margin && s.min.y() <= w.max.y() + margin;
+}
+
+// Floor and ceiling under the wall: the nearest horizontal slabs whose extent
+// reaches the wall's (as classify does), else the wall's own extent.
+void StoreyOf(const Plane& w, const std::vector<Plane>& planes, double margin, double* floor_z,
+              double* ceiling_z) {
+  *floor_z = -1e300;
+  *ceiling_z = 1e300;
+  const double mid = 0.5 * (w.min.z() + w.max.z());
+  for (const Plane& s : planes) {
+    if (s.cls != PointClass::kFloor && s.cls != PointClass::kCeiling) continue;
+    if (!Beside(s, w, margin)) continue;
+    const double z = s.centroid.z();
+    if (s.cls == PointClass::kFloor && z < mid) *floor_z = std::max(*floor_z, z);
+    if (s.cls == PointClass::kCeiling && z > mid) *ceiling_z = std::min(*ceiling_z, z);
+  }
+  // No slab over the wall (seen beside it only): the nearest levels of the
+  // whole scan below and above its middle, else the wall's own extent.
+  double f = -1e300, c = 1e300;
+  for (const Plane& s : planes) {
+    const double z = s.centroid.z();
+    if (s.cls == PointClass::kFloor && z < mid) f = std::max(f, z);
+    if (s.cls == PointClass::kCeiling && z > mid) c = std::min(c, z);
+  }
+  if (*floor_z < -1e299) *floor_z = f;
+  if (*ceiling_z > 1e299) *ceiling_z = c;
+  if (*floor_z < -1e299) *floor_z = w.min.z();
+  if (*ceiling_z > 1e299) *ceiling_z = w.max.z();
+}
+
+// Extends [u0, u1] to the corners with the walls that reach this wall's line
+// (paper 000 §4.1: doors on the border of a wall segment).
+void ExtendToCorners(const WorkingCloud& cloud, const Plane& w, const std::vector<Plane>& planes,
+                     const OpeningOptions& o, WallRaster* r, double* u1) {
+  for (const Plane& q : planes) {
+    if (q.cls != PointClass::kWall || q.id == w.id) continue;
+    Eigen::Vector2d nq(q.normal.x(), q.normal.y());
+    nq.normalize();
+    if (std::abs(nq.dot(r->n)) > std::cos(o.opening_parallel_tol_deg * kDeg)) continue;
+    // q must end at this wall's line from the room side (a corner), not cross it.
+    double lo = 1e300;
+    for (int32_t i : q.inliers) {
+      Eigen::Vector2d xy(cloud.points[i].x(), cloud.points[i].y());
+      lo = std::min(lo, r->n.dot(xy) - r->offset_h);
+    }
+    if (std::abs(lo) > o.opening_corner_contact_m) continue;
+    const double oq = nq.dot(Eigen::Vector2d(q.centroid.x(), q.centroid.y()));
+    const double uc = (oq - r->offset_h * nq.dot(r->n)) / nq.dot(r->t);
+    if (uc < r->u0 && r->u0 - uc <= o.opening_corner_reach_m) r->u0 = uc;
+    if (uc > *u1 && uc - *u1 <= o.opening_corner_reach_m) *u1 = uc;
+  }
+}
+
+// Leaves merged into the wall plane (a closed door recessed by a few cm is
+// within the coplanar-merge distance): cells whose median offset is a leaf
+// offset, in components large enough to be a leaf, are not wall.
+std::vector<char> MergedLeafPoints(const WorkingCloud& cloud, const Plane& w, const WallRaster& r,
+                                   const OpeningOptions& o) {
+  const double c = o.door_leaf_cell_m;
+  const int nu = static_cast<int>(std::ceil(r.nu * r.cell / c)) + 1;
+  const int nv = static_cast<int>(std::ceil(r.nv * r.cell / c)) + 1;
+  std::vector<std::vector<float>> dist(static_cast<size_t>(nu) * nv);
+  std::vector<int> cell_of(w.inliers.size(), -1);
+  for (size_t k = 0; k < w.inliers.size(); ++k) {
+    const Eigen::Vector3d p = D(cloud.points[w.inliers[k]]);
+    const int iu = static_cast<int>(std::floor((r.t.dot(p.head<2>()) - r.u0) / c));
+    const int iv = static_cast<int>(std::floor((p.z() - r.floor_z) / c));
+    if (iu < 0 || iu >= nu || iv < 0 || iv >= nv) continue;
+    cell_of[k] = iv * nu + iu;
+    dist[cell_of[k]].push_back(static_cast<float>(w.Distance(p)));
+  }
+  std::vector<char> off(dist.size(), 0);
+  for (size_t i = 0; i < dist.size(); ++i) {
+    auto& d = dist[i];
+    if (d.empty()) continue;
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    const double m = std::abs(d[d.size() / 2]);
+    off[i] = m >= o.door_leaf_min_offset_m && m <= o.door_leaf_max_offset_m;
+  }
+  // Keep components of at least a leaf's share of the smallest door.
+  const double min_cells =
+      o.door_closed_min_ratio * o.door_min_width_m * o.door_min_height_m / (c * c);
+  std::vector<int> comp(off.size(), -1), stack;
+  for (size_t s = 0; s < off.size(); ++s) {
+    if (!off[s] || comp[s] >= 0) continue;
+    std::vector<int> members;
+    stack = {static_cast<int>(s)};
+    comp[s] = static_cast<int>(s);
+    while (!stack.empty()) {
+      const int i = stack.back();
+      stack.pop_back();
+      members.push_back(i);
+      const int iu = i % nu, iv = i / nu;
+      const int nb[4][2] = {{iu - 1, iv}, {iu + 1, iv}, {iu, iv - 1}, {iu, iv + 1}};
+      for (const auto& b : nb) {
+        if (b[0] < 0 || b[0] >= nu || b[1] < 0 || b[1] >= nv) continue;
+        const int j = b[1] * nu + b[0];
+        if (off[j] && comp[j] < 0) comp[j] = static_cast<int>(s), stack.push_back(j);
+      }
+    }
+    if (members.size() < min_cells)
+      for (int i : members) off[i] = 0;
+  }
+  // In a leaf cell the wall points beside the leaf (at the face) stay wall.
+  std::vector<char> leaf(w.inliers.size(), 0);
+  for (size_t k = 0; k < w.inliers.size(); ++k)
+    leaf[k] = cell_of[k] >= 0 && off[cell_of[k]] &&
+              std::abs(w.Distance(D(cloud.points[w.inliers[k]]))) >= o.door_leaf_min_offset_m;
+  return leaf;
+}
+
+// Marks the raster cells inside the gap rings (even-odd rule, per row).
+void RasterizeGaps(const std::vector<Ring2>& rings, double v_lo, double v_hi, WallRaster* r) {
+  std::vector<double> xs;
+  for (int iv = 0; iv < r->nv; ++iv) {
+    const double v = r->V(iv) + 0.5 * r->cell;
+    if (v < v_lo || v > v_hi) continue;
+    xs.clear();
+    for (const auto& ring : rings)
+      for (size_t k = 0; k < ring.size(); ++k) {
+        const Eigen::Vector2d& a = ring[k];
+        const Eigen::Vector2d& b = ring[(k + 1) % ring.size()];
+        if ((a.y() > v) == (b.y() > v)) continue;
+        xs.push_back(a.x() + (v - a.y()) * (b.x() - a.x()) / (b.y() - a.y()));
+      }
+    std::sort(xs.begin(), xs.end());
+    for (size_t k = 0; k + 1 < xs.size(); k += 2)
+      for (int iu = 0; iu < r->nu; ++iu) {
+        const double u = r->U(iu) + 0.5 * r->cell;
+        if (u >= xs[k] && u <= xs[k + 1]) r->gap[r->Index(iu, iv)] = 1;
+      }
+  }
+}
+
+}  // namespace
+
+// Builds the raster of one wall: alpha-shape gaps, ray evidence, leaf and
+// frame points. `band` gets the points within the wall depth (for inliers).
+WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vector<Plane>& planes,
+                       const std::vector<int>& plane_of, const OpeningOptions& o,
+                       std::vector<BandPoint>* band) {
+  WallRaster r;
+  r.cell = o.opening_cell_m;
+  r.n = Eigen::Vector2d(w.normal.x(), w.normal.y()).normalized();
+  r.t = Eigen::Vector2d(-r.n.y(), r.n.x());
+  r.offset_h = r.n.dot(w.centroid.head<2>());
+  StoreyOf(w, planes, o.opening_depth_max_m, &r.floor_z, &r.ceiling_z);
+  // A wall through several storeys (an outer wall): every level it passes.
+  for (const Plane& s : planes) {
+    if (s.cls != PointClass::kFloor && s.cls != PointClass::kCeiling) continue;
+    const double z = s.centroid.z();
+    if (z <= r.floor_z || z >= r.ceiling_z || !Beside(s, w, o.opening_depth_max_m)) continue;
+    (s.cls == PointClass::kFloor ? r.floors : r.ceilings).push_back(z);
+  }
+  r.floors.push_back(r.floor_z);
+  r.ceilings.push_back(r.ceiling_z);
+  double u1 = -1e300;
+  r.u0 = 1e300;
+  for (int32_t i : w.inliers) {
+    const double u = r.t.dot(D(cloud.points[i]).head<2>());
+    r.u0 = std::min(r.u0, u);
+    u1 = std::max(u1, u);
+  }
+  ExtendToCorners(cloud, w, planes, o, &r, &u1);
+  r.nu = std::max(1, static_cast<int>(std::ceil((u1 - r.u0) / r.cell)));
+  r.nv = std::max(1, static_cast<int>(std::ceil((r.ceiling_z - r.floor_z) / r.cell)));
+  const size_t cells = static_cast<size_t>(r.nu) * r.nv;
+  for (auto* v : {&r.wall, &r.edge, &r.through, &r.shadow, &r.leaf, &r.frame}) v->assign(cells, 0);
+  r.gap.assign(cells, 0);
+
+  const std::vector<char> merged_leaf = MergedLeafPoints(cloud, w, r, o);
+  // Window frames and reveals a few cm behind the face can be merged into the
+  // wall plane (coplanar merge): inliers off the face by more than the
+  // tolerance or 3 robust sigmas of the face's own spread are not wall.
+  std::vector<double> d;
+  for (size_t k = 0; k < w.inliers.size(); ++k)
+    if (!merged_leaf[k]) d.push_back(w.Distance(D(cloud.points[w.inliers[k]])));
+  double face = 0, tol = o.opening_face_tol_m;
+  if (!d.empty()) {
+    std::vector<double> a = d;
+    std::nth_element(a.begin(), a.begin() + a.size() / 2, a.end());
+    face = a[a.size() / 2];
+    for (double& x : a) x = std::abs(x - face);
+    std::nth_element(a.begin(), a.begin() + a.size() / 2, a.end());
+    tol = std::max(tol, 3 * 1.4826 * a[a.size() / 2]);
+  }
+  for (size_t k = 0; k < w.inliers.size(); ++k) {
+    if (merged_leaf[k]) continue;
+    const Eigen::Vector3d p = D(cloud.points[w.inliers[k]]);
+    if (std::abs(w.Distance(p) - face) > tol) continue;
+    const Eigen::Vector2d uv(r.t.dot(p.head<2>()), p.z());
+    r.wall_uv.push_back(uv);
+    int iu, iv;
+    if (r.Cell(uv.x(), uv.y(), &iu, &iv)) ++r.wall[r.Index(iu, iv)];
+  }
+  const double noise = o.opening_range_noise_per_m2 >= 0 ? o.opening_range_noise_per_m2
+                       : cloud.depth_camera              ? kDepthCameraNoisePerM2
+                                                         : 0.0;
+  // The other face of this wall (seen from the next room) is no occluder.
+  std::vector<char> twin(planes.size(), 0);
+  for (size_t k = 0; k < planes.size(); ++k)
+    twin[k] =
+        std::abs(planes[k].normal.dot(w.normal)) > std::cos(o.opening_parallel_tol_deg * kDeg) &&
+        std::abs(w.Distance(planes[k].centroid)) <= o.opening_depth_max_m;
+  const double cos_incidence = std::cos(o.opening_max_incidence_deg * kDeg);
+  // Points just behind the face (reveals, frames) and just in front of it
+  // (an open leaf's foot, furniture), in columns finer than the raster.
+  const double fine = r.cell / 5;
+  const int fine_nu = r.nu * 5;
+  std::vector<int32_t> behind_fine(static_cast<size_t>(fine_nu) * r.nv, 0),
+      front_fine(behind_fine.size(), 0);
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3d p = D(cloud.points[i]);
+    const int32_t oi = cloud.origin_index.empty() ? -1 : cloud.origin_index[i];
+    double side = 1;  // the face's normal points to the sensor when no origin is known
+    double d_o = 0;
+    if (oi >= 0) {
+      d_o = w.Distance(D(cloud.sensor_origins[oi]));
+      if (std::abs(d_o) < o.opening_occluder_min_m) continue;
+      side = d_o > 0 ? 1 : -1;
+      d_o = std::abs(d_o);
+    }
+    const double dp = side * w.Distance(p);
+    int iu, iv;
+    const Eigen::Vector2d uv(r.t.dot(p.head<2>()), p.z());
+    if (r.Cell(uv.x(), uv.y(), &iu, &iv)) {
+      const double a = std::abs(dp);
+      if (a >= o.door_leaf_min_offset_m && a <= o.door_leaf_max_offset_m) ++r.leaf[r.Index(iu, iv)];
+      const size_t f = static_cast<size_t>(iv) * fine_nu +
+                       std::min(fine_nu - 1, static_cast<int>((uv.x() - r.u0) / fine));
+      if (dp <= -o.opening_behind_min_m && dp >= -o.opening_depth_max_m) {
+        ++r.frame[r.Index(iu, iv)];
+        ++behind_fine[f];
+      }
+      if (dp >= o.opening_behind_min_m && dp <= o.opening_depth_max_m) ++front_fine[f];
+      if (a >= o.opening_behind_min_m && dp >= -o.opening_depth_max_m &&
+          dp <= o.door_leaf_max_offset_m)
+        band->push_back(
+            {static_cast<int32_t>(i), static_cast<float>(uv.x()), static_cast<float>(uv.y())});
+    }
+    const double range2 = oi < 0 ? 0.0 : (p - D(cloud.sensor_origins[oi])).squaredNorm();
+    // Unassigned points on the face mark edges too: next to an opening the
+    // normals tilt towards the reveal and region growing leaves the last
+    // centimetres out, which would widen every opening by that much. Only
+    // those on the face or behind it (the reveal): an open leaf standing on
+    // the face in front of it is no jamb.
+    const double face_band = o.opening_behind_min_m + noise * range2;
+    if (plane_of[i] < 0 && dp > -face_band && dp <= 0.25 * face_band &&
+        r.Cell(uv.x(), uv.y(), &iu, &iv))
+      r.edge_uv.push_back(uv);
+    if (oi < 0) continue;
+    const Eigen::Vector3d org = D(cloud.sensor_origins[oi]);
+    if (std::abs(w.normal.dot(p - org)) < cos_incidence * std::sqrt(range2)) continue;
+    const bool behind = dp <= -o.opening_behind_min_m - noise * range2;
+    const bool front =
+        dp >= o.opening_occluder_min_m && dp < d_o && !(plane_of[i] >= 0 && twin[plane_of[i]]);
+    if (!behind && !front) continue;
+    // Where the ray from the origin through p meets the face.
+    const Eigen::Vector3d x = org + (d_o / (d_o - dp)) * (p - org);
+    if (!r.Cell(r.t.dot(x.head<2>()), x.z(), &iu, &iv)) continue;
+    ++(behind ? r.through : r.shadow)[r.Index(iu, iv)];
+    if (behind) r.through_uv.emplace_back(r.t.dot(x.head<2>()), x.z());
+  }
+  // ... unless the surface there stands in front of the face (an open leaf
+  // hinged at the jamb): more points in front than behind at that column.
+  std::vector<Eigen::Vector2d> edge;
+  for (const Eigen::Vector2d& uv : r.edge_uv) {
+    int iu, iv;
+    r.Cell(uv.x(), uv.y(), &iu, &iv);
+    const int f = std::min(fine_nu - 1, static_cast<int>((uv.x() - r.u0) / fine));
+    int32_t front = 0, behind = 0;
+    for (int k = std::max(0, f - 1); k <= std::min(fine_nu - 1, f + 1); ++k) {
+      front += front_fine[static_cast<size_t>(iv) * fine_nu + k];
+      behind += behind_fine[static_cast<size_t>(iv) * fine_nu + k];
+    }
+    if (front > behind) continue;
+    edge.push_back(uv);
+    ++r.edge[r.Index(iu, iv)];
+  }
+  r.edge_uv.swap(edge);
+  const double v_lo = r.floor_z + o.opening_border_m, v_hi = r.ceiling_z - o.opening_border_m;
+  const auto rings = WallGapRings(r.wall_uv, o.opening_alpha_radius_m,
+                                  o.opening_alpha_radius_m * o.opening_alpha_radius_m,
+                                  Eigen::Vector2d(r.u0, v_lo), Eigen::Vector2d(r.U(r.nu), v_hi));
+  RasterizeGaps(rings, v_lo, v_hi, &r);
+  return r;
+}
+
+}  // namespace scan2bim::internal
