@@ -189,6 +189,8 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
   r.nv = std::max(1, static_cast<int>(std::ceil((r.ceiling_z - r.floor_z) / r.cell)));
   const size_t cells = static_cast<size_t>(r.nu) * r.nv;
   for (auto* v : {&r.wall, &r.edge, &r.through, &r.shadow, &r.leaf, &r.frame}) v->assign(cells, 0);
+  r.through_by.assign(cells, 0);
+  r.shadow_by.assign(cells, 0);
   r.gap.assign(cells, 0);
 
   const std::vector<char> merged_leaf = MergedLeafPoints(cloud, w, r, o);
@@ -219,12 +221,15 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
   const double noise = o.opening_range_noise_per_m2 >= 0 ? o.opening_range_noise_per_m2
                        : cloud.depth_camera              ? kDepthCameraNoisePerM2
                                                          : 0.0;
-  // The other face of this wall (seen from the next room) is no occluder.
+  // Walls cast no shadow: the other face of this wall (seen from the next
+  // room) and the walls meeting it, behind which its part lies in another
+  // room. Shadows are furniture, clutter and leaves, which may hide openings.
   std::vector<char> twin(planes.size(), 0);
   for (size_t k = 0; k < planes.size(); ++k)
     twin[k] =
-        std::abs(planes[k].normal.dot(w.normal)) > std::cos(o.opening_parallel_tol_deg * kDeg) &&
-        std::abs(w.Distance(planes[k].centroid)) <= o.opening_depth_max_m;
+        planes[k].cls == PointClass::kWall ||
+        (std::abs(planes[k].normal.dot(w.normal)) > std::cos(o.opening_parallel_tol_deg * kDeg) &&
+         std::abs(w.Distance(planes[k].centroid)) <= o.opening_depth_max_m);
   const double cos_incidence = std::cos(o.opening_max_incidence_deg * kDeg);
   // Points just behind the face (reveals, frames) and just in front of it
   // (an open leaf's foot, furniture), in columns finer than the raster.
@@ -282,6 +287,7 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
     const Eigen::Vector3d x = org + (d_o / (d_o - dp)) * (p - org);
     if (!r.Cell(r.t.dot(x.head<2>()), x.z(), &iu, &iv)) continue;
     ++(behind ? r.through : r.shadow)[r.Index(iu, iv)];
+    (behind ? r.through_by : r.shadow_by)[r.Index(iu, iv)] |= 1u << (oi % 32);
     if (behind) r.through_uv.emplace_back(r.t.dot(x.head<2>()), x.z());
   }
   // ... unless the surface there stands in front of the face (an open leaf

@@ -19,32 +19,36 @@ struct Strip {
   int Known() const { return cells - shadow_only; }  // shadowed cells are unknown
 };
 
-void Count(const WallRaster& r, int i, Strip* s) {
+// Only shadows cast for the stations that saw through the opening (seen_by)
+// hide its continuation: another room's station sees another part of the wall.
+void Count(const WallRaster& r, int i, uint32_t seen_by, Strip* s) {
   const bool wall = r.wall[i] > 0 || r.edge[i] > 0;
+  const bool shadow = (r.shadow_by[i] & seen_by) != 0;
   ++s->cells;
   s->wall += wall;
   s->open += r.wall[i] == 0;
   s->gap += r.gap[i] != 0;
-  s->shadow += r.shadow[i] > 0;
-  s->shadow_only += r.shadow[i] > 0 && !wall && r.through[i] == 0;
+  s->shadow += shadow;
+  s->shadow_only += shadow && !wall && r.through[i] == 0;
 }
 
-Strip Column(const WallRaster& r, int iu, int a, int b) {
+Strip Column(const WallRaster& r, int iu, int a, int b, uint32_t seen_by) {
   Strip s;
-  for (int iv = a; iv <= b; ++iv) Count(r, r.Index(iu, iv), &s);
+  for (int iv = a; iv <= b; ++iv) Count(r, r.Index(iu, iv), seen_by, &s);
   return s;
 }
 
-Strip Row(const WallRaster& r, int iv, int a, int b) {
+Strip Row(const WallRaster& r, int iv, int a, int b, uint32_t seen_by) {
   Strip s;
-  for (int iu = a; iu <= b; ++iu) Count(r, r.Index(iu, iv), &s);
+  for (int iu = a; iu <= b; ++iu) Count(r, r.Index(iu, iv), seen_by, &s);
   return s;
 }
 
 // Grows one side of the rectangle over gap cells without wall points (shadowed
 // or unseen); keeps the growth only when it ends at a strip mostly of wall
 // points (or, at the top, at the ceiling strip).
-void GrowSide(const WallRaster& r, const OpeningOptions& o, int side, CellRect* c) {
+void GrowSide(const WallRaster& r, const OpeningOptions& o, int side, uint32_t seen_by,
+              CellRect* c) {
   CellRect g = *c;
   auto strip = [&](const CellRect& x, int k, bool* inside) {
     const bool col = side < 2;
@@ -54,7 +58,7 @@ void GrowSide(const WallRaster& r, const OpeningOptions& o, int side, CellRect* 
                                 : x.iv1 + k;
     *inside = idx >= 0 && idx < (col ? r.nu : r.nv);
     if (!*inside) return Strip{};
-    return col ? Column(r, idx, x.iv0, x.iv1) : Row(r, idx, x.iu0, x.iu1);
+    return col ? Column(r, idx, x.iv0, x.iv1, seen_by) : Row(r, idx, x.iu0, x.iu1, seen_by);
   };
   // Unseen strips are crossed only within the alpha radius (the boundary's
   // own inaccuracy next to the wall points); beyond, a shadow must explain them.
@@ -348,10 +352,13 @@ bool FitRect(const WallRaster& r, const Plane& wall, const CellRect& c, const Op
 
 bool FitOpening(const WallRaster& r, const Plane& wall, CellRect c, const OpeningOptions& o,
                 Opening* out, std::array<double, 4>* sigma_m) {
+  uint32_t seen_by = 0;
+  for (int iv = c.iv0; iv <= c.iv1; ++iv)
+    for (int iu = c.iu0; iu <= c.iu1; ++iu) seen_by |= r.through_by[r.Index(iu, iv)];
   CellRect g = c;
   // Twice: a side grown first may let another grow further.
   for (int pass = 0; pass < 2; ++pass)
-    for (int side = 0; side < 4; ++side) GrowSide(r, o, side, &g);
+    for (int side = 0; side < 4; ++side) GrowSide(r, o, side, seen_by, &g);
   return FitRect(r, wall, g, o, out, sigma_m);
 }
 

@@ -125,6 +125,9 @@ const SceneRun& Cached(const std::string& name) {
   if (name == "apartment_tls") r = Simulated(sim::LoadScene(dir + "apartment.json"), "tls");
   // Denser: frames and reveals then form planes of their own, merged into the walls.
   if (name == "apartment_dense") r = Simulated(sim::LoadScene(dir + "apartment.json"), "tls", 0.3);
+  // Coarse: the cupboard's shadow joins the corridor-end door's (wall faces of
+  // other rooms on the same plane); walls cast no shadow, so no opening there.
+  if (name == "apartment_coarse") r = Simulated(sim::LoadScene(dir + "apartment.json"), "tls", 0.8);
   // Outer walls through both storeys; sills and door contact per storey.
   if (name == "two_storey_tls") r = Simulated(sim::LoadScene(dir + "two_storey.json"), "tls");
   if (name == "hard_tls") r = Simulated(HardCases(), "tls");
@@ -229,6 +232,16 @@ TEST(Openings, WindowAboveCabinetIsAWindow) {
   EXPECT_GE(o->bottom_m, 0.85);  // the sill is hidden: at most its upper bound
   EXPECT_LE(o->bottom_m, 1.3);
   EXPECT_EQ(r.extra, 0);
+}
+
+// At 0.8 degrees the corridor-end door (clutter hides both jambs) and the
+// door hidden by its own leaf are missed; nothing is invented.
+TEST(Openings, ApartmentCoarseNoFalseOpening) {
+  const SceneRun& r = Cached("apartment_coarse");
+  int hits = 0;
+  for (size_t i = 0; i < r.truth.size(); ++i) hits += Found(r, i) != nullptr;
+  EXPECT_EQ(r.extra, 0);
+  EXPECT_GE(hits, static_cast<int>(r.truth.size()) - 2);
 }
 
 // The outer walls run through both storeys: each opening gets the sill and

@@ -32,16 +32,17 @@ struct WallRaster {
   double u0 = 0, cell = 0.05;
   int nu = 0, nv = 0;
   // Per cell (index iv * nu + iu):
-  std::vector<int32_t> wall;                // wall inliers
-  std::vector<int32_t> edge;                // unassigned points on the face (see edge_uv)
-  std::vector<int32_t> through;             // rays that crossed the face here (points behind it)
-  std::vector<int32_t> shadow;              // rays stopped by an occluder in front of the face
-  std::vector<int32_t> leaf;                // points a leaf offset from the face (closed door)
-  std::vector<int32_t> frame;               // points behind the face within the wall depth
-  std::vector<char> gap;                    // outside the wall's alpha shape
-  std::vector<Eigen::Vector2d> wall_uv;     // kept wall inliers in (u, v)
-  std::vector<Eigen::Vector2d> edge_uv;     // unassigned points on the face (edges of openings)
-  std::vector<Eigen::Vector2d> through_uv;  // where rays seen through crossed the face
+  std::vector<int32_t> wall;     // wall inliers
+  std::vector<int32_t> edge;     // unassigned points on the face (see edge_uv)
+  std::vector<int32_t> through;  // rays that crossed the face here (points behind it)
+  std::vector<int32_t> shadow;   // rays stopped by an occluder in front of the face
+  std::vector<uint32_t> through_by, shadow_by;  // ... from which stations (bit: index % 32)
+  std::vector<int32_t> leaf;                    // points a leaf offset from the face (closed door)
+  std::vector<int32_t> frame;                   // points behind the face within the wall depth
+  std::vector<char> gap;                        // outside the wall's alpha shape
+  std::vector<Eigen::Vector2d> wall_uv;         // kept wall inliers in (u, v)
+  std::vector<Eigen::Vector2d> edge_uv;         // unassigned points on the face (edges of openings)
+  std::vector<Eigen::Vector2d> through_uv;      // where rays seen through crossed the face
 
   int Index(int iu, int iv) const { return iv * nu + iu; }
   bool Cell(double u, double v, int* iu, int* iv) const {
