@@ -98,7 +98,15 @@ void AttachDoorLeaves(const std::vector<Plane>& planes, const OpeningOptions& o,
   const double poor = 0.5 * o.opening_cell_m;
   for (size_t d = 0; d < openings->size(); ++d) {
     Opening& door = (*openings)[d];
-    if (door.cls != PointClass::kDoor || door.state != "open" || door.host_plane < 0) continue;
+    const double floor_z = door.center.z() - 0.5 * door.height_m - door.bottom_m;
+    const double top = door.center.z() + 0.5 * door.height_m;
+    // A "window" whose lower edge nobody saw, as high as a door: the open
+    // leaf standing in front of it hid the doorway's lower part.
+    const bool hidden_door = door.cls == PointClass::kWindow && sigma[d][2] >= poor &&
+                             top - floor_z >= o.door_min_height_m &&
+                             top - floor_z <= o.door_max_height_m;
+    if (!(door.cls == PointClass::kDoor && door.state == "open") && !hidden_door) continue;
+    if (door.host_plane < 0) continue;
     const Plane* host = nullptr;
     for (const Plane& p : planes)
       if (p.id == door.host_plane) host = &p;
@@ -107,15 +115,22 @@ void AttachDoorLeaves(const std::vector<Plane>& planes, const OpeningOptions& o,
     const Eigen::Vector2d t(-n.y(), n.x());
     const double uc = t.dot(door.center.head<2>());
     const double jamb[2] = {uc - 0.5 * door.width_m, uc + 0.5 * door.width_m};
-    const double floor_z = door.center.z() - 0.5 * door.height_m;
     int best = -1, best_side = 0;
     double best_du = 1e300, best_u = 0, best_length = 0;
     for (size_t k = 0; k < planes.size(); ++k) {
       const Plane& p = planes[k];
       if (taken[k] || p.cls != PointClass::kOther || std::abs(p.normal.z()) > 0.2) continue;
       const double h = p.max.z() - p.min.z();
-      if (h < o.door_min_height_m - 0.3 || h > o.door_max_height_m + 0.1) continue;
-      if (p.min.z() > floor_z + o.door_floor_contact_m + 0.1) continue;
+      if (h > o.door_max_height_m + 0.1) continue;
+      if (hidden_door) {
+        // Seen above what hid the doorway: its top at the opening's top.
+        if (h < 0.5 * o.door_min_height_m ||
+            std::abs(p.max.z() - top) > o.door_floor_contact_m + 0.1)
+          continue;
+      } else if (h < o.door_min_height_m - 0.3 ||
+                 p.min.z() > floor_z + o.door_floor_contact_m + 0.1) {
+        continue;
+      }
       // The hinge: one end of the leaf's trace near a jamb of the doorway.
       const Eigen::Vector2d a(p.min.x(), p.min.y()), b(p.max.x(), p.max.y());
       const double length = (b - a).norm();
@@ -131,22 +146,36 @@ void AttachDoorLeaves(const std::vector<Plane>& planes, const OpeningOptions& o,
           const double du = std::abs(u - jamb[side]);
           if (du < reach && du < best_du)
             best = static_cast<int>(k), best_side = side, best_du = du, best_u = u,
-            best_length = length;
+            // A leaf seen whole (floor to its top) gives the doorway's width.
+                best_length = p.min.z() <= floor_z + o.door_floor_contact_m + 0.1 ? length : 0;
         }
       }
     }
     if (best < 0) continue;
+    // The doorway's extent: a poorly seen jamb at the hinge, the other one a
+    // whole leaf's length away when it was poorly seen too.
+    double lo = jamb[0], hi = jamb[1];
+    if (sigma[d][best_side] >= poor) {
+      (best_side == 0 ? lo : hi) = best_u;
+      if (sigma[d][1 - best_side] >= poor && best_length > 0)
+        (best_side == 0 ? hi : lo) = best_u + (best_side == 0 ? best_length : -best_length);
+    }
+    const bool valid = hi - lo >= o.door_min_width_m && hi - lo <= o.door_max_width_m;
+    if (hidden_door && !valid) continue;  // too narrow a glimpse for a doorway
     taken[best] = 1;
     const Plane& p = planes[best];
     door.inliers.insert(door.inliers.end(), p.inliers.begin(), p.inliers.end());
     std::sort(door.inliers.begin(), door.inliers.end());
     door.inliers.erase(std::unique(door.inliers.begin(), door.inliers.end()), door.inliers.end());
-    if (sigma[d][best_side] < poor) continue;
-    double lo = jamb[0], hi = jamb[1];
-    (best_side == 0 ? lo : hi) = best_u;
-    if (sigma[d][1 - best_side] >= poor)
-      (best_side == 0 ? hi : lo) = best_u + (best_side == 0 ? best_length : -best_length);
-    if (!(hi - lo >= o.door_min_width_m && hi - lo <= o.door_max_width_m)) continue;
+    if (hidden_door) {
+      door.cls = PointClass::kDoor;
+      door.state = "open";
+      door.parts = 1;
+      door.bottom_m = 0;
+      door.height_m = top - floor_z;
+      door.center.z() = floor_z + 0.5 * door.height_m;
+    }
+    if (!valid) continue;
     door.center.head<2>() += t * (0.5 * (lo + hi) - uc);
     door.width_m = hi - lo;
   }

@@ -85,5 +85,37 @@ TEST(EndToEndTest, SimulatedApartmentConvertedAndEvaluated) {
   fs::remove_all(dir);
 }
 
+// The same apartment from a Kinect v1 (tilt sweeps at each station, range^2
+// noise, y-down camera frames merged): the living-room door is seen only above
+// the foot of its open leaf, like a window; the leaf, hinged at its jamb and as
+// high, makes it a door. The corridor-end door, hidden by clutter on both
+// jambs, is missed; nothing is invented.
+TEST(EndToEndTest, KinectApartmentOpenings) {
+  std::string dir = testing::TempDir("e2e_kinect");
+  sim::Scene scene = sim::LoadScene(std::string(SCAN2BIM_SOURCE_DIR) + "/samples/apartment.json");
+  sim::SimulateOptions so;
+  so.sensor = "kinect";
+  so.kinect_pixel_stride = scene.simulate["kinect_pixel_stride"];  // as the CLI does
+  sim::SimulateResult scan = sim::Simulate(scene, so);
+  std::string scan_path = dir + "/scan.ply";
+  WritePointCloudPly(scan_path, scan.cloud);
+  std::ofstream(dir + "/scan.truth.json") << scan.truth.dump();
+  ConvertFile(scan_path, dir + "/result", ConvertOptions());
+  nlohmann::json ev = eval::EvaluateFiles(dir + "/result", {scan_path}, eval::EvaluateOptions());
+  const auto& doors = ev["openings"]["door"];
+  const auto& windows = ev["openings"]["window"];
+  std::printf("kinect doors: P %.3f R %.3f, windows: P %.3f R %.3f\n",
+              doors["precision"].get<double>(), doors["recall"].get<double>(),
+              windows["precision"].get<double>(), windows["recall"].get<double>());
+  EXPECT_EQ(doors["precision"].get<double>(), 1.0);
+  EXPECT_GE(doors["recall"].get<double>(), 0.8);
+  EXPECT_EQ(windows["precision"].get<double>(), 1.0);
+  EXPECT_EQ(windows["recall"].get<double>(), 1.0);
+  bool living_door = false;
+  for (const auto& m : doors["matches"]) living_door |= m["truth"] == "door_000";
+  EXPECT_TRUE(living_door) << "the door behind its own leaf";
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace scan2bim

@@ -128,6 +128,7 @@ const SceneRun& Cached(const std::string& name) {
   // Coarse: the cupboard's shadow joins the corridor-end door's (wall faces of
   // other rooms on the same plane); walls cast no shadow, so no opening there.
   if (name == "apartment_coarse") r = Simulated(sim::LoadScene(dir + "apartment.json"), "tls", 0.8);
+  if (name == "apartment_kinect") r = Simulated(sim::LoadScene(dir + "apartment.json"), "kinect");
   // Outer walls through both storeys; sills and door contact per storey.
   if (name == "two_storey_tls") r = Simulated(sim::LoadScene(dir + "two_storey.json"), "tls");
   if (name == "hard_tls") r = Simulated(HardCases(), "tls");
@@ -135,8 +136,8 @@ const SceneRun& Cached(const std::string& name) {
   return runs.emplace(name, std::move(r)).first->second;
 }
 
-const char* kScenes[] = {"room_tls", "room_kinect", "apartment_tls", "apartment_dense",
-                         "hard_tls", "hard_kinect", "two_storey_tls"};
+const char* kScenes[] = {"room_tls",         "room_kinect", "apartment_tls", "apartment_dense",
+                         "apartment_kinect", "hard_tls",    "hard_kinect",   "two_storey_tls"};
 
 const Opening* Found(const SceneRun& r, size_t truth_index) {
   return r.match[truth_index] < 0 ? nullptr : &r.found[r.match[truth_index]];
