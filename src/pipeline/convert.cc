@@ -1,3 +1,5 @@
+#include "scan2bim/pipeline/convert.h"
+
 #include <cmath>
 #include <filesystem>
 
@@ -9,7 +11,6 @@
 #include "scan2bim/formats/write_model.h"
 #include "scan2bim/formats/write_ply.h"
 #include "scan2bim/pipeline/elements.h"
-#include "scan2bim/pipeline/convert.h"
 
 namespace scan2bim {
 namespace {
@@ -79,9 +80,21 @@ ConvertResult Convert(const PointCloud& input, const ConvertOptions& options) {
     r.timings.push_back({stage, t.Seconds()});
   };
   WorkingCloud cloud;
-  timed("frame", [&] { r.frame = DetectFrame(input, options.frame); });
+  // Origins that did not see these points (a default viewpoint of a merged
+  // cloud) are dropped before anything uses them; only then is the cloud copied.
+  const PointCloud* seen = &input;
+  PointCloud without;
+  timed("origins", [&] {
+    r.origins = CheckSensorOrigins(input, options.origins);
+    if (r.origins.reason.empty()) return;
+    LogInfo(input.source_path + ": " + r.origins.reason);
+    without = DropSensorOrigins(input, r.origins);
+    seen = &without;
+  });
+  timed("frame", [&] { r.frame = DetectFrame(*seen, options.frame); });
   r.model.frame = r.frame.frame;
-  timed("preprocess", [&] { cloud = Preprocess(input, r.model.frame, options.preprocess); });
+  timed("preprocess", [&] { cloud = Preprocess(*seen, r.model.frame, options.preprocess); });
+  without = PointCloud();
   r.working_points = cloud.size();
   timed("planes", [&] { r.model.planes = DetectPlanes(cloud, options.planes); });
   timed("classify", [&] { ClassifyPlanes(cloud, options.classify, &r.model.planes); });
@@ -130,7 +143,8 @@ void WriteOutputs(const std::string& out_dir, const PointCloud& input, const Con
   };
   if (wants("ply")) {
     std::vector<Eigen::Vector3d> pts(input.size());
-    for (size_t i = 0; i < input.size(); ++i) pts[i] = input.points[i].cast<double>() + input.offset;
+    for (size_t i = 0; i < input.size(); ++i)
+      pts[i] = input.points[i].cast<double>() + input.offset;
     WriteLabelsPly(target("labels.ply"), pts,
                    {{"class", &result.point_class},
                     {"room", &result.point_room},

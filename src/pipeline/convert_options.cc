@@ -19,6 +19,7 @@ void OutputOptions::Check() const {
 void ConvertOptions::Check() const {
   read.Check();
   frame.Check();
+  origins.Check();
   preprocess.Check();
   planes.Check();
   classify.Check();

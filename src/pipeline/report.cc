@@ -27,8 +27,19 @@ nlohmann::json MakeReport(const PointCloud& input, const ConvertResult& r,
   in["fields"] = input.fields;
   if (input.organized()) in["organized"] = {input.organized_width, input.organized_height};
   json origins = json::array();
-  for (const auto& o : input.sensor_origins) origins.push_back(Vec(o.cast<double>() + input.offset));
+  for (const auto& o : input.sensor_origins)
+    origins.push_back(Vec(o.cast<double>() + input.offset));
   in["sensor_origins"] = origins;
+  if (!r.origins.hidden_ratio.empty()) {
+    json kept = json::array(), hidden = json::array();
+    for (size_t k = 0; k < r.origins.keep.size(); ++k) {
+      kept.push_back(r.origins.keep[k] != 0);
+      hidden.push_back(r.origins.hidden_ratio[k]);
+    }
+    in["sensor_origins_kept"] = kept;
+    in["sensor_origins_hidden_ratio"] = hidden;
+    if (!r.origins.reason.empty()) in["sensor_origins_reason"] = r.origins.reason;
+  }
   in["warnings"] = input.warnings;
   report["input"] = in;
 
@@ -61,10 +72,8 @@ nlohmann::json MakeReport(const PointCloud& input, const ConvertResult& r,
     jp["normal"] = Vec(n);
     jp["offset"] = n.dot(c);
     jp["centroid"] = Vec(c);
-    jp["working"] = {{"normal", Vec(p.normal)},
-                     {"offset", p.offset},
-                     {"min", Vec(p.min)},
-                     {"max", Vec(p.max)}};
+    jp["working"] = {
+        {"normal", Vec(p.normal)}, {"offset", p.offset}, {"min", Vec(p.min)}, {"max", Vec(p.max)}};
     jp["area_m2"] = p.area_m2;
     jp["rms_m"] = p.rms_m;
     jp["voxels"] = p.inliers.size();

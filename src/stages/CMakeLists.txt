@@ -16,6 +16,7 @@ add_library(scan2bim_stages STATIC
   opening_rules.cc
   opening_shapes.cc
   segment_rooms.cc
+  sensor_origins.cc
   room_grid.cc
   room_footprint.cc
   room_graph.cc

@@ -17,6 +17,7 @@
 #include "scan2bim/stages/detect_planes.h"
 #include "scan2bim/stages/preprocess.h"
 #include "scan2bim/stages/segment_rooms.h"
+#include "scan2bim/stages/sensor_origins.h"
 
 namespace scan2bim {
 
@@ -35,6 +36,7 @@ struct OutputOptions {
 struct ConvertOptions {
   ReadOptions read;
   FrameOptions frame;
+  OriginCheckOptions origins;
   PreprocessOptions preprocess;
   PlaneOptions planes;
   ClassifyOptions classify;
@@ -48,6 +50,7 @@ struct ConvertOptions {
   void VisitSections(V&& v) {
     v("read", read);
     v("frame", frame);
+    v("origins", origins);
     v("preprocess", preprocess);
     v("planes", planes);
     v("classify", classify);
@@ -71,6 +74,7 @@ struct StageTiming {
 struct ConvertResult {
   BuildingModel model;
   FrameResult frame;
+  OriginCheck origins;  // the sensor origins kept (the file's may be defaults)
   size_t working_points = 0;
   std::vector<int32_t> point_class;  // per input point (PointClass)
   std::vector<int32_t> point_plane;  // per input point, plane id or -1
