@@ -36,8 +36,8 @@ void OpeningOptions::Check() const {
     throw Error("openings", "", "door size limits must satisfy 0 < min <= max");
   if (!positive(window_min_width_m) || !positive(window_min_height_m))
     throw Error("openings", "", "window minimum sizes must be > 0");
-  for (double r : {opening_max_fill_ratio, opening_min_seen_ratio, opening_enclosed_ratio,
-                   door_closed_min_ratio, window_bar_min_ratio})
+  for (double r : {opening_max_fill_ratio, opening_min_seen_ratio, opening_through_min_ratio,
+                   opening_enclosed_ratio, door_closed_min_ratio, window_bar_min_ratio})
     if (!(r > 0 && r <= 1)) throw Error("openings", "", "ratios must be in (0, 1]");
 }
 

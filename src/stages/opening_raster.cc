@@ -188,7 +188,8 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
   r.nu = std::max(1, static_cast<int>(std::ceil((u1 - r.u0) / r.cell)));
   r.nv = std::max(1, static_cast<int>(std::ceil((r.ceiling_z - r.floor_z) / r.cell)));
   const size_t cells = static_cast<size_t>(r.nu) * r.nv;
-  for (auto* v : {&r.wall, &r.edge, &r.through, &r.shadow, &r.leaf, &r.frame}) v->assign(cells, 0);
+  for (auto* v : {&r.wall, &r.edge, &r.face, &r.through, &r.shadow, &r.leaf, &r.frame})
+    v->assign(cells, 0);
   r.through_by.assign(cells, 0);
   r.shadow_by.assign(cells, 0);
   r.gap.assign(cells, 0);
@@ -273,13 +274,16 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
     // those on the face or behind it (the reveal): an open leaf standing on
     // the face in front of it is no jamb.
     const double face_band = o.opening_behind_min_m + noise * range2;
-    if (plane_of[i] < 0 && dp > -face_band && dp <= 0.25 * face_band &&
-        r.Cell(uv.x(), uv.y(), &iu, &iv))
-      r.edge_uv.push_back(uv);
+    if (std::abs(dp) < face_band && r.Cell(uv.x(), uv.y(), &iu, &iv)) {
+      ++r.face[r.Index(iu, iv)];
+      if (plane_of[i] < 0 && dp <= 0.25 * face_band) r.edge_uv.push_back(uv);
+    }
     if (oi < 0) continue;
     const Eigen::Vector3d org = D(cloud.sensor_origins[oi]);
     if (std::abs(w.normal.dot(p - org)) < cos_incidence * std::sqrt(range2)) continue;
-    const bool behind = dp <= -o.opening_behind_min_m - noise * range2;
+    // Seen through: beyond two depth steps of a depth camera (its points on a
+    // flat wall fall in layers one step apart, noise * range^2).
+    const bool behind = dp <= -o.opening_behind_min_m - 2 * noise * range2;
     const bool front =
         dp >= o.opening_occluder_min_m && dp < d_o && !(plane_of[i] >= 0 && twin[plane_of[i]]);
     if (!behind && !front) continue;

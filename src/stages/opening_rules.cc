@@ -206,7 +206,12 @@ std::vector<CellRect> Candidates(const WallRaster& r, const OpeningOptions& o) {
   std::vector<int> gap_comp, seen_comp;
   Components(r, r.gap, &gap_comp, nullptr);
   std::vector<char> cand(r.gap.size());
-  for (size_t i = 0; i < cand.size(); ++i) cand[i] = r.gap[i] && (!rays || r.through[i] > 0);
+  // Seen through: rays crossed the face there, not just the noise tail of
+  // those ending on it (a depth camera puts a few of a poster's points behind).
+  for (size_t i = 0; i < cand.size(); ++i)
+    cand[i] =
+        r.gap[i] &&
+        (!rays || (r.through[i] > 0 && r.through[i] >= o.opening_through_min_ratio * r.face[i]));
   std::vector<CellRect> rects;
   Components(r, cand, &seen_comp, &rects);
   std::vector<int> host(rects.size(), -1);

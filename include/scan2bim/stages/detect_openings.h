@@ -23,6 +23,7 @@ struct OpeningOptions {
   double opening_depth_max_m = 0.30;       // leaf, frame and reveals lie within this depth
   double opening_max_fill_ratio = 0.15;    // paper: < 15% of the rectangle holds wall points
   double opening_min_seen_ratio = 0.1;     // share of an opening's cells seen through (frame ring)
+  double opening_through_min_ratio = 0.1;  // rays through a cell vs rays ending on its face
   double opening_enclosed_ratio = 0.5;     // a shadowed extension must end at this much wall
   double opening_parallel_tol_deg = 10;    // planes this close in direction are parallel
   double opening_merge_m = 0.35;           // same-class openings closer than this are one
@@ -70,6 +71,9 @@ struct OpeningOptions {
       "an opening rectangle holds wall points in less than this share of its cells");
     v("opening_min_seen_ratio", opening_min_seen_ratio,
       "at least this share of an opening's cells is seen through (rays cross more than stop)");
+    v("opening_through_min_ratio", opening_through_min_ratio,
+      "a cell is seen through when the rays crossing the face there are at least this share "
+      "of those ending on it (depth-camera noise puts a few points behind any surface)");
     v("opening_enclosed_ratio", opening_enclosed_ratio,
       "an opening grows over shadowed cells only up to a strip this much covered by wall");
     v("opening_parallel_tol_deg", opening_parallel_tol_deg,

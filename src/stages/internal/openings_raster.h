@@ -34,6 +34,7 @@ struct WallRaster {
   // Per cell (index iv * nu + iu):
   std::vector<int32_t> wall;     // wall inliers
   std::vector<int32_t> edge;     // unassigned points on the face (see edge_uv)
+  std::vector<int32_t> face;     // rays ending on the face (any plane or none)
   std::vector<int32_t> through;  // rays that crossed the face here (points behind it)
   std::vector<int32_t> shadow;   // rays stopped by an occluder in front of the face
   std::vector<uint32_t> through_by, shadow_by;  // ... from which stations (bit: index % 32)
