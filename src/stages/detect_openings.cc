@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <exception>
 #include <numeric>
+#include <thread>
 
 #include "internal/openings_raster.h"
 #include "scan2bim/core/error.h"
@@ -190,8 +192,14 @@ std::vector<Opening> DetectOpenings(const WorkingCloud& cloud, const std::vector
   std::vector<int> plane_of(cloud.size(), -1);  // index into planes
   for (size_t k = 0; k < planes.size(); ++k)
     for (int32_t i : planes[k].inliers) plane_of[i] = static_cast<int>(k);
-  for (const Plane& w : planes) {
-    if (w.cls != PointClass::kWall || w.inliers.size() < 3) continue;
+  std::vector<const Plane*> walls;
+  for (const Plane& w : planes)
+    if (w.cls == PointClass::kWall && w.inliers.size() >= 3) walls.push_back(&w);
+  // Walls are independent: one worker per core takes every n-th wall; the
+  // results keep the wall order, so they do not depend on the thread count.
+  std::vector<std::vector<Found>> per_wall(walls.size());
+  auto one_wall = [&](size_t k) {
+    const Plane& w = *walls[k];
     std::vector<BandPoint> band;
     const WallRaster r = internal::BuildRaster(cloud, w, planes, plane_of, options, &band);
     for (const CellRect& c : internal::Candidates(r, options)) {
@@ -203,9 +211,26 @@ std::vector<Opening> DetectOpenings(const WorkingCloud& cloud, const std::vector
       for (const BandPoint& b : band)
         if (std::abs(b.u - u) <= 0.5 * op.width_m && b.v >= h0 && b.v <= h0 + op.height_m)
           op.inliers.push_back(b.index);
-      found.push_back({std::move(op), c.support, u, r.t, sigma});
+      per_wall[k].push_back({std::move(op), c.support, u, r.t, sigma});
     }
-  }
+  };
+  const size_t n_threads =
+      std::min<size_t>(walls.size(), std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  std::vector<std::exception_ptr> failed(n_threads);
+  for (size_t t = 0; t < n_threads; ++t)
+    pool.emplace_back([&, t] {
+      try {
+        for (size_t k = t; k < walls.size(); k += n_threads) one_wall(k);
+      } catch (...) {
+        failed[t] = std::current_exception();
+      }
+    });
+  for (auto& th : pool) th.join();
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
+  for (auto& v : per_wall)
+    for (Found& f : v) found.push_back(std::move(f));
   // Duplicates (both faces of a wall, pieces of one opening): the best
   // supported one stays.
   std::vector<size_t> order(found.size());
