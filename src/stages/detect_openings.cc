@@ -16,7 +16,9 @@ void OpeningOptions::Check() const {
   auto positive = [](double x) { return x > 0 && std::isfinite(x); };
   if (!positive(opening_cell_m) || !positive(opening_alpha_radius_m) || !positive(door_leaf_cell_m))
     throw Error("openings", "", "cell sizes and the alpha radius must be > 0");
-  if (!(door_leaf_hinge_m >= 0)) throw Error("openings", "", "door_leaf_hinge_m must be >= 0");
+  if (!(door_leaf_hinge_m >= 0) || !(door_leaf_slack_m >= 0) || !(door_leaf_height_slack_m >= 0) ||
+      !(door_leaf_min_length_m >= 0))
+    throw Error("openings", "", "door leaf tolerances must be >= 0");
   if (!(window_mullion_max_m >= 0) || !(window_pane_tol_m >= 0))
     throw Error("openings", "", "window_mullion_max_m and window_pane_tol_m must be >= 0");
   if (!(opening_border_m >= 0) || !(opening_behind_min_m >= 0) || !(opening_merge_m >= 0) ||
@@ -39,7 +41,8 @@ void OpeningOptions::Check() const {
   if (!positive(window_min_width_m) || !positive(window_min_height_m))
     throw Error("openings", "", "window minimum sizes must be > 0");
   for (double r : {opening_max_fill_ratio, opening_min_seen_ratio, opening_through_min_ratio,
-                   opening_enclosed_ratio, door_closed_min_ratio, window_bar_min_ratio})
+                   door_leaf_min_seen_ratio, opening_enclosed_ratio, door_closed_min_ratio,
+                   window_bar_min_ratio})
     if (!(r > 0 && r <= 1)) throw Error("openings", "", "ratios must be in (0, 1]");
 }
 
@@ -98,6 +101,7 @@ void AttachDoorLeaves(const std::vector<Plane>& planes, const OpeningOptions& o,
                       std::vector<Opening>* openings) {
   std::vector<char> taken(planes.size(), 0);
   const double poor = 0.5 * o.opening_cell_m;
+  const double sin_tilt = std::sin(o.opening_parallel_tol_deg * kDeg);  // leaves are vertical
   for (size_t d = 0; d < openings->size(); ++d) {
     Opening& door = (*openings)[d];
     const double floor_z = door.center.z() - 0.5 * door.height_m - door.bottom_m;
@@ -121,22 +125,23 @@ void AttachDoorLeaves(const std::vector<Plane>& planes, const OpeningOptions& o,
     double best_du = 1e300, best_u = 0, best_length = 0;
     for (size_t k = 0; k < planes.size(); ++k) {
       const Plane& p = planes[k];
-      if (taken[k] || p.cls != PointClass::kOther || std::abs(p.normal.z()) > 0.2) continue;
+      if (taken[k] || p.cls != PointClass::kOther || std::abs(p.normal.z()) > sin_tilt) continue;
       const double h = p.max.z() - p.min.z();
-      if (h > o.door_max_height_m + 0.1) continue;
+      if (h > o.door_max_height_m + o.door_leaf_slack_m) continue;
       if (hidden_door) {
         // Seen above what hid the doorway: its top at the opening's top.
-        if (h < 0.5 * o.door_min_height_m ||
-            std::abs(p.max.z() - top) > o.door_floor_contact_m + 0.1)
+        if (h < o.door_leaf_min_seen_ratio * o.door_min_height_m ||
+            std::abs(p.max.z() - top) > o.door_floor_contact_m + o.door_leaf_slack_m)
           continue;
-      } else if (h < o.door_min_height_m - 0.3 ||
-                 p.min.z() > floor_z + o.door_floor_contact_m + 0.1) {
+      } else if (h < o.door_min_height_m - o.door_leaf_height_slack_m ||
+                 p.min.z() > floor_z + o.door_floor_contact_m + o.door_leaf_slack_m) {
         continue;
       }
       // The hinge: one end of the leaf's trace near a jamb of the doorway.
       const Eigen::Vector2d a(p.min.x(), p.min.y()), b(p.max.x(), p.max.y());
       const double length = (b - a).norm();
-      if (length > o.door_max_width_m + 0.1 || length < 0.3) continue;
+      if (length > o.door_max_width_m + o.door_leaf_slack_m || length < o.door_leaf_min_length_m)
+        continue;
       for (const Eigen::Vector2d& end :
            {a, b, Eigen::Vector2d(a.x(), b.y()), Eigen::Vector2d(b.x(), a.y())}) {
         const double dn = std::abs(n.dot(end) - n.dot(host->centroid.head<2>()));

@@ -1,5 +1,6 @@
 #include "scan2bim/stages/sensor_origins.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -69,12 +70,14 @@ OriginCheck CheckSensorOrigins(const PointCloud& cloud, const OriginCheckOptions
       range[j] = rr;
       nearest[bin[j]] = std::min(nearest[bin[j]], rr);
     }
-    // "Well behind": beyond the mixed ranges of a depth edge inside one bin.
+    // "Well behind": beyond the mixed ranges of a depth edge inside one bin
+    // (a bin of 0.5 degrees spans a few cm of range on surfaces seen at a slant).
+    constexpr float kEdgeRangeFactor = 1.2f, kEdgeRangeMargin = 0.2f;
     size_t hidden = 0, counted = 0;
     for (size_t j = 0; j < m; ++j) {
       if (bin[j] < 0) continue;
       ++counted;
-      hidden += range[j] > 1.2f * nearest[bin[j]] + 0.2f;
+      hidden += range[j] > kEdgeRangeFactor * nearest[bin[j]] + kEdgeRangeMargin;
     }
     r.hidden_ratio[k] = counted ? double(hidden) / counted : 0.0;
     if (r.hidden_ratio[k] > o.origin_max_hidden_ratio) r.keep[k] = 0;

@@ -32,14 +32,18 @@ struct OpeningOptions {
   double door_min_height_m = 1.8;          // paper 000 §4.3
   double door_max_height_m = 2.3;
   double door_min_width_m = 0.6;
-  double door_max_width_m = 1.2;         // paper: 1.0; real buildings have wider doors
-  double door_floor_contact_m = 0.10;    // a doorway reaches the floor within this
-  double door_leaf_min_offset_m = 0.01;  // closed leaf: recessed or protruding at least ...
-  double door_leaf_max_offset_m = 0.15;  // ... and at most this
-  double door_leaf_hinge_m = 0.15;       // an open leaf's edge lies this close to a jamb
-  double door_leaf_cell_m = 0.10;        // cells of the leaf-in-wall test (median offset)
-  double door_closed_min_ratio = 0.5;    // share of the doorway covered by a leaf when closed
-  double window_min_width_m = 0.3;       // paper 000 §4.4
+  double door_max_width_m = 1.2;          // paper: 1.0; real buildings have wider doors
+  double door_floor_contact_m = 0.10;     // a doorway reaches the floor within this
+  double door_leaf_min_offset_m = 0.01;   // closed leaf: recessed or protruding at least ...
+  double door_leaf_max_offset_m = 0.15;   // ... and at most this
+  double door_leaf_hinge_m = 0.15;        // an open leaf's edge lies this close to a jamb
+  double door_leaf_cell_m = 0.10;         // cells of the leaf-in-wall test (median offset)
+  double door_leaf_slack_m = 0.10;        // an open leaf's extent may pass the doorway's by this
+  double door_leaf_height_slack_m = 0.3;  // ... and its seen height fall short by this
+  double door_leaf_min_length_m = 0.3;    // narrower vertical planes are no leaf
+  double door_leaf_min_seen_ratio = 0.5;  // a leaf seen above clutter: this share of a door
+  double door_closed_min_ratio = 0.5;     // share of the doorway covered by a leaf when closed
+  double window_min_width_m = 0.3;        // paper 000 §4.4
   double window_min_height_m = 0.3;
   double window_bar_min_ratio = 0.6;  // a frame bar covers this share of the window height
   double window_mullion_max_m = 0.2;  // panes side by side this close are one window
@@ -97,6 +101,15 @@ struct OpeningOptions {
       "a closed leaf lies at most this far from the wall face (metres)");
     v("door_leaf_cell_m", door_leaf_cell_m,
       "cell of the median-offset test for leaves merged into the wall plane (metres)");
+    v("door_leaf_slack_m", door_leaf_slack_m,
+      "an open leaf's height and length may exceed the doorway's by this (metres)");
+    v("door_leaf_height_slack_m", door_leaf_height_slack_m,
+      "an open leaf's seen height may fall short of the lowest door by this (metres)");
+    v("door_leaf_min_length_m", door_leaf_min_length_m,
+      "narrower vertical planes are no door leaf (metres)");
+    v("door_leaf_min_seen_ratio", door_leaf_min_seen_ratio,
+      "a leaf seen only above what hid its foot covers at least this share of the lowest "
+      "door's height");
     v("door_closed_min_ratio", door_closed_min_ratio,
       "a doorway this much covered by a leaf is a closed door");
     v("window_min_width_m", window_min_width_m, "narrowest window (metres)");
