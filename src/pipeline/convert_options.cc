@@ -12,7 +12,8 @@ void OutputOptions::Check() const {
   std::string f;
   static const std::set<std::string> known = {"obj", "glb", "gltf", "om", "ply", "json"};
   while (std::getline(ss, f, ',')) {
-    if (!known.count(f)) throw Error("output", "", "unknown output format '" + f + "' in --formats");
+    if (!known.count(f))
+      throw Error("output", "", "unknown output format '" + f + "' in --formats");
   }
 }
 

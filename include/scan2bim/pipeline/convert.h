@@ -12,8 +12,8 @@
 #include "scan2bim/formats/read_cloud.h"
 #include "scan2bim/stages/build_model.h"
 #include "scan2bim/stages/classify.h"
-#include "scan2bim/stages/detect_openings.h"
 #include "scan2bim/stages/detect_frame.h"
+#include "scan2bim/stages/detect_openings.h"
 #include "scan2bim/stages/detect_planes.h"
 #include "scan2bim/stages/preprocess.h"
 #include "scan2bim/stages/segment_rooms.h"
@@ -76,8 +76,8 @@ struct ConvertResult {
   FrameResult frame;
   OriginCheck origins;  // the sensor origins kept (the file's may be defaults)
   size_t working_points = 0;
-  std::vector<int32_t> point_class;  // per input point (PointClass)
-  std::vector<int32_t> point_plane;  // per input point, plane id or -1
+  std::vector<int32_t> point_class;    // per input point (PointClass)
+  std::vector<int32_t> point_plane;    // per input point, plane id or -1
   std::vector<int32_t> point_element;  // per input point, element index (ListElements) or -1
   std::vector<int32_t> point_room;     // per input point, room index or -1
   std::vector<StageTiming> timings;

@@ -19,7 +19,8 @@ std::vector<float> MeanNeighborDistance(const std::vector<Eigen::Vector3f>& poin
 // (CSR: neighbours of i are neighbors[offsets[i] .. offsets[i+1]]).
 void PcaNormals(const std::vector<Eigen::Vector3f>& points, int k,
                 std::vector<Eigen::Vector3f>* normals, std::vector<float>* curvature,
-                std::vector<uint32_t>* offsets = nullptr, std::vector<int32_t>* neighbors = nullptr);
+                std::vector<uint32_t>* offsets = nullptr,
+                std::vector<int32_t>* neighbors = nullptr);
 
 // Orients normals consistently by CGAL's minimum spanning tree propagation.
 // Returns false when CGAL could not orient every point.
