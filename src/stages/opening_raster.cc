@@ -232,11 +232,10 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
         (std::abs(planes[k].normal.dot(w.normal)) > std::cos(o.opening_parallel_tol_deg * kDeg) &&
          std::abs(w.Distance(planes[k].centroid)) <= o.opening_depth_max_m);
   const double cos_incidence = std::cos(o.opening_max_incidence_deg * kDeg);
-  auto slab_plane = [&](int k) {
+  auto slab = [&](size_t i) {
+    const int k = plane_of[i];
     return k >= 0 && (planes[k].cls == PointClass::kFloor || planes[k].cls == PointClass::kCeiling);
   };
-  std::vector<char> slab(cloud.size());
-  for (size_t i = 0; i < cloud.size(); ++i) slab[i] = slab_plane(plane_of[i]);
   // Points just behind the face (reveals, frames) and just in front of it
   // (an open leaf's foot, furniture), in columns finer than the raster.
   const double fine = r.cell / 5;
@@ -269,7 +268,7 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
       if (dp >= o.opening_behind_min_m && dp <= o.opening_depth_max_m) ++front_fine[f];
       // The floor running through a doorway stays floor.
       if (a >= o.opening_behind_min_m && dp >= -o.opening_depth_max_m &&
-          dp <= o.door_leaf_max_offset_m && !slab[i])
+          dp <= o.door_leaf_max_offset_m && !slab(i))
         band->push_back(
             {static_cast<int32_t>(i), static_cast<float>(uv.x()), static_cast<float>(uv.y())});
     }

@@ -17,12 +17,10 @@ void OriginCheckOptions::Check() const {
 
 namespace {
 
-// Which origin point i was seen from (-1: none).
+// Index of the origin point i was seen from (-1: none).
 int32_t OriginOf(const PointCloud& c, size_t i) {
-  if (c.sensor_origins.empty()) return -1;
-  if (c.origin_index.empty()) return 0;
-  const int32_t k = c.origin_index[i];
-  return k >= 0 && static_cast<size_t>(k) < c.sensor_origins.size() ? k : -1;
+  const Eigen::Vector3f* o = c.OriginOf(i);
+  return o ? static_cast<int32_t>(o - c.sensor_origins.data()) : -1;
 }
 
 }  // namespace
