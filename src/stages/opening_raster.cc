@@ -225,9 +225,9 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
   // Walls cast no shadow: the other face of this wall (seen from the next
   // room) and the walls meeting it, behind which its part lies in another
   // room. Shadows are furniture, clutter and leaves, which may hide openings.
-  std::vector<char> twin(planes.size(), 0);
+  std::vector<char> no_shadow(planes.size(), 0);
   for (size_t k = 0; k < planes.size(); ++k)
-    twin[k] =
+    no_shadow[k] =
         planes[k].cls == PointClass::kWall ||
         (std::abs(planes[k].normal.dot(w.normal)) > std::cos(o.opening_parallel_tol_deg * kDeg) &&
          std::abs(w.Distance(planes[k].centroid)) <= o.opening_depth_max_m);
@@ -290,7 +290,7 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
     // flat wall fall in layers one step apart, noise * range^2).
     const bool behind = dp <= -o.opening_behind_min_m - 2 * noise * range2;
     const bool front =
-        dp >= o.opening_occluder_min_m && dp < d_o && !(plane_of[i] >= 0 && twin[plane_of[i]]);
+        dp >= o.opening_occluder_min_m && dp < d_o && !(plane_of[i] >= 0 && no_shadow[plane_of[i]]);
     if (!behind && !front) continue;
     // Where the ray from the origin through p meets the face.
     const Eigen::Vector3d x = org + (d_o / (d_o - dp)) * (p - org);
