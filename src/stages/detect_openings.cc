@@ -62,6 +62,13 @@ struct Found {
   std::array<double, 4> sigma;  // edge uncertainty: left, right (along t), bottom, top
 };
 
+// Adds the points of `from` to an opening's inliers (sorted, each once).
+void AddInliers(const std::vector<int32_t>& from, Opening* to) {
+  to->inliers.insert(to->inliers.end(), from.begin(), from.end());
+  std::sort(to->inliers.begin(), to->inliers.end());
+  to->inliers.erase(std::unique(to->inliers.begin(), to->inliers.end()), to->inliers.end());
+}
+
 // Both faces of a wall see the same opening, often one much better (the other
 // at grazing incidence, or hidden by the open leaf): each edge is taken from
 // the face that saw it best.
@@ -85,9 +92,7 @@ void MergeFaces(const Found& f, Found* g) {
   a.width_m = hi - lo;
   a.height_m = top - bot;
   a.bottom_m = bot - floor_z;
-  a.inliers.insert(a.inliers.end(), b.inliers.begin(), b.inliers.end());
-  std::sort(a.inliers.begin(), a.inliers.end());
-  a.inliers.erase(std::unique(a.inliers.begin(), a.inliers.end()), a.inliers.end());
+  AddInliers(b.inliers, &a);
 }
 
 // An open or ajar door's leaf stands in the room as its own small vertical
@@ -171,9 +176,7 @@ void AttachDoorLeaves(const std::vector<Plane>& planes, const OpeningOptions& o,
     if (hidden_door && !valid) continue;  // too narrow a glimpse for a doorway
     taken[best] = 1;
     const Plane& p = planes[best];
-    door.inliers.insert(door.inliers.end(), p.inliers.begin(), p.inliers.end());
-    std::sort(door.inliers.begin(), door.inliers.end());
-    door.inliers.erase(std::unique(door.inliers.begin(), door.inliers.end()), door.inliers.end());
+    AddInliers(p.inliers, &door);
     if (hidden_door) {
       door.cls = PointClass::kDoor;
       door.state = "open";
@@ -284,8 +287,7 @@ std::vector<Opening> DetectOpenings(const WorkingCloud& cloud, const std::vector
         a.center.head<2>() += dir * (0.5 * (lo + hi));
         a.width_m = hi - lo;
         a.parts += b.parts;
-        a.inliers.insert(a.inliers.end(), b.inliers.begin(), b.inliers.end());
-        std::sort(a.inliers.begin(), a.inliers.end());
+        AddInliers(b.inliers, &a);
         continue;
       }
     }

@@ -203,12 +203,11 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
     if (!merged_leaf[k]) d.push_back(w.Distance(D(cloud.points[w.inliers[k]])));
   double face = 0, tol = o.opening_face_tol_m;
   if (!d.empty()) {
-    std::vector<double> a = d;
-    std::nth_element(a.begin(), a.begin() + a.size() / 2, a.end());
-    face = a[a.size() / 2];
-    for (double& x : a) x = std::abs(x - face);
-    std::nth_element(a.begin(), a.begin() + a.size() / 2, a.end());
-    tol = std::max(tol, 3 * 1.4826 * a[a.size() / 2]);
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    face = d[d.size() / 2];
+    for (double& x : d) x = std::abs(x - face);
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    tol = std::max(tol, 3 * 1.4826 * d[d.size() / 2]);
   }
   for (size_t k = 0; k < w.inliers.size(); ++k) {
     if (merged_leaf[k]) continue;

@@ -284,7 +284,6 @@ bool FitRect(const WallRaster& r, const Plane& wall, const CellRect& c, const Op
   const double cell = r.cell;
   const double grid[4] = {r.U(c.iu0), r.U(c.iu1 + 1), r.V(c.iv0), r.V(c.iv1 + 1)};
   double edge[4];
-  if (sigma_m) sigma_m->fill(0);
   for (int side = 0; side < 4; ++side) {
     const SideFit f = FitSide(r, grid, side);
     edge[side] = f.edge;
