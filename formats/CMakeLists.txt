@@ -32,6 +32,9 @@ add_library(scan2bim_formats STATIC
   xyz_reader.cc
 )
 target_link_libraries(scan2bim_formats PUBLIC scan2bim_core PRIVATE ${SCAN2BIM_LZF})
+# GCC 12 warns inside OpenMesh's own PropertyT<Vec3d>::push_back (a default
+# VectorT is uninitialised by design); not our code.
+set_source_files_properties(openmesh_writer.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 
 # Depth images (libpng, libtiff) and Kinect v1 capture (libfreenect, optional).
 find_package(PNG REQUIRED)

@@ -12,3 +12,5 @@ find_package(TinyGLTF REQUIRED)  # reads the written glTF back
 find_package(OpenMesh CONFIG REQUIRED)  # ... and the OpenMesh model
 scan2bim_add_test(formats_model_writer_test model_writer_test.cc
   LIBS scan2bim_formats TinyGLTF::TinyGLTF OpenMeshCore)
+# OpenMesh's own header warning, as in formats/CMakeLists.txt.
+set_source_files_properties(model_writer_test.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
