@@ -20,6 +20,8 @@ add_library(scan2bim_stages STATIC
   room_grid.cc
   room_footprint.cc
   room_graph.cc
+  viewpoints.cc
+  voxel_occupancy.cc
 )
 target_include_directories(scan2bim_stages PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(scan2bim_stages PUBLIC scan2bim_core PRIVATE CGAL::CGAL Threads::Threads)

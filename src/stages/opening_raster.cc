@@ -241,6 +241,30 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
   const int fine_nu = r.nu * 5;
   std::vector<int32_t> behind_fine(static_cast<size_t>(fine_nu) * r.nv, 0),
       front_fine(behind_fine.size(), 0);
+  // The ray from origin oi to point i: seen through the face (the point lies
+  // behind it) or shadowed (something stands in front of it).
+  auto vote = [&](size_t i, const Eigen::Vector3d& p, int32_t oi) {
+    const Eigen::Vector3d org = D(cloud.sensor_origins[oi]);
+    double d_o = w.Distance(org);
+    if (std::abs(d_o) < o.opening_occluder_min_m) return;
+    const double dp = (d_o > 0 ? 1 : -1) * w.Distance(p);
+    d_o = std::abs(d_o);
+    const double range2 = (p - org).squaredNorm();
+    if (std::abs(w.normal.dot(p - org)) < cos_incidence * std::sqrt(range2)) return;
+    // Seen through: beyond two depth steps of a depth camera (its points on a
+    // flat wall fall in layers one step apart, noise * range^2).
+    const bool behind = dp <= -o.opening_behind_min_m - 2 * noise * range2;
+    const bool front =
+        dp >= o.opening_occluder_min_m && dp < d_o && !(plane_of[i] >= 0 && no_shadow[plane_of[i]]);
+    if (!behind && !front) return;
+    // Where the ray from the origin through p meets the face.
+    const Eigen::Vector3d x = org + (d_o / (d_o - dp)) * (p - org);
+    int iu, iv;
+    if (!r.Cell(r.t.dot(x.head<2>()), x.z(), &iu, &iv)) return;
+    ++(behind ? r.through : r.shadow)[r.Index(iu, iv)];
+    (behind ? r.through_by : r.shadow_by)[r.Index(iu, iv)] |= 1u << (oi % 32);
+    if (behind) r.through_uv.emplace_back(r.t.dot(x.head<2>()), x.z());
+  };
   for (size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3d p = D(cloud.points[i]);
     const int32_t oi = cloud.origin_index.empty() ? -1 : cloud.origin_index[i];
@@ -282,22 +306,15 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
       ++r.face[r.Index(iu, iv)];
       if (plane_of[i] < 0 && dp <= 0.25 * face_band) r.edge_uv.push_back(uv);
     }
-    if (oi < 0) continue;
-    const Eigen::Vector3d org = D(cloud.sensor_origins[oi]);
-    if (std::abs(w.normal.dot(p - org)) < cos_incidence * std::sqrt(range2)) continue;
-    // Seen through: beyond two depth steps of a depth camera (its points on a
-    // flat wall fall in layers one step apart, noise * range^2).
-    const bool behind = dp <= -o.opening_behind_min_m - 2 * noise * range2;
-    const bool front =
-        dp >= o.opening_occluder_min_m && dp < d_o && !(plane_of[i] >= 0 && no_shadow[plane_of[i]]);
-    if (!behind && !front) continue;
-    // Where the ray from the origin through p meets the face.
-    const Eigen::Vector3d x = org + (d_o / (d_o - dp)) * (p - org);
-    if (!r.Cell(r.t.dot(x.head<2>()), x.z(), &iu, &iv)) continue;
-    ++(behind ? r.through : r.shadow)[r.Index(iu, iv)];
-    (behind ? r.through_by : r.shadow_by)[r.Index(iu, iv)] |= 1u << (oi % 32);
-    if (behind) r.through_uv.emplace_back(r.t.dot(x.head<2>()), x.z());
+    if (oi >= 0) vote(i, p, oi);
   }
+  // Virtual viewpoints: every other viewpoint that sees a point votes too
+  // (the nearest one is often in the point's own room, the others see it
+  // through the openings between).
+  if (!cloud.view_offsets.empty())
+    for (size_t i = 0; i < cloud.size(); ++i)
+      for (uint32_t k = cloud.view_offsets[i] + 1; k < cloud.view_offsets[i + 1]; ++k)
+        vote(i, D(cloud.points[i]), cloud.views[k]);
   // ... unless the surface there stands in front of the face (an open leaf
   // hinged at the jamb): more points in front than behind at that column.
   std::vector<Eigen::Vector2d> edge;

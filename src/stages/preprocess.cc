@@ -1,5 +1,6 @@
 #include "scan2bim/stages/preprocess.h"
 
+#include <algorithm>
 #include <cmath>
 #include <unordered_map>
 
@@ -15,6 +16,7 @@ void PreprocessOptions::Check() const {
   if (outlier_k < 0) throw Error("preprocess", "", "outlier_k must be >= 0");
   if (!(outlier_std_ratio > 0)) throw Error("preprocess", "", "outlier_std_ratio must be > 0");
   if (normal_k < 3) throw Error("preprocess", "", "normal_k must be >= 3");
+  viewpoints.Check();
 }
 
 namespace {
@@ -84,6 +86,33 @@ void RemoveOutliers(int k, double std_ratio, WorkingCloud* cloud) {
     if (v >= 0) v = remap[v];
 }
 
+// Normals towards the sensor (real or virtual) that saw each point; points
+// no sensor saw take the orientation of their oriented neighbours, spreading
+// breadth-first over the normals' neighbourhood graph.
+void OrientTowardsOrigins(WorkingCloud* cloud) {
+  const size_t n = cloud->size();
+  std::vector<uint8_t> done(n, 0);
+  std::vector<int32_t> queue;
+  for (size_t i = 0; i < n; ++i) {
+    const int32_t o = cloud->origin_index[i];
+    if (o < 0) continue;
+    if (cloud->normals[i].dot(cloud->sensor_origins[o] - cloud->points[i]) < 0) cloud->normals[i] *= -1.f;
+    done[i] = 1;
+    queue.push_back(int32_t(i));
+  }
+  if (cloud->neighbor_offsets.size() != n + 1) return;
+  for (size_t q = 0; q < queue.size(); ++q) {
+    const int32_t i = queue[q];
+    for (uint32_t k = cloud->neighbor_offsets[i]; k < cloud->neighbor_offsets[i + 1]; ++k) {
+      const int32_t j = cloud->neighbors[k];
+      if (j < 0 || done[j]) continue;
+      if (cloud->normals[j].dot(cloud->normals[i]) < 0) cloud->normals[j] *= -1.f;
+      done[j] = 1;
+      queue.push_back(j);
+    }
+  }
+}
+
 }  // namespace
 
 WorkingCloud Preprocess(const PointCloud& cloud, const Frame& frame,
@@ -101,17 +130,22 @@ WorkingCloud Preprocess(const PointCloud& cloud, const Frame& frame,
   internal::PcaNormals(out.points, options.normal_k, &out.normals, &out.curvature,
                        &out.neighbor_offsets, &out.neighbors);
 
-  // Orient towards the sensor where it is known, else by CGAL's MST propagation.
-  bool any_origin = false;
-  for (size_t i = 0; i < out.size(); ++i) {
-    int32_t o = out.origin_index[i];
-    if (o < 0) continue;
-    any_origin = true;
-    if (out.normals[i].dot(out.sensor_origins[o] - out.points[i]) < 0) out.normals[i] *= -1.f;
+  const bool any_origin = std::any_of(out.origin_index.begin(), out.origin_index.end(),
+                                      [](int32_t o) { return o >= 0; });
+  if (!any_origin && options.viewpoints.virtual_viewpoints) {
+    Viewpoints vp = PlaceViewpoints(out.points, out.normals, options.viewpoints);
+    if (!vp.positions.empty()) {
+      out.sensor_origins = std::move(vp.positions);
+      out.origin_index = std::move(vp.of_point);
+      out.view_offsets = std::move(vp.view_offsets);
+      out.views = std::move(vp.views);
+      out.virtual_origins = true;
+    }
   }
-  if (!any_origin) {
-    if (!internal::OrientNormalsMst(out.points, options.normal_k, &out.normals))
-      LogVerbose("preprocess: some normals could not be oriented consistently");
+  if (any_origin || out.virtual_origins) {
+    OrientTowardsOrigins(&out);
+  } else if (!internal::OrientNormalsMst(out.points, options.normal_k, &out.normals)) {
+    LogVerbose("preprocess: some normals could not be oriented consistently");
   }
   return out;
 }

@@ -173,9 +173,8 @@ RoomResult SegmentRooms(const WorkingCloud& cloud, const std::vector<Plane>& pla
   for (size_t i = 0; i < cloud.size() && !origins; ++i)
     origins = cloud.origin_index.size() == cloud.size() && cloud.origin_index[i] >= 0;
   if (origins) {
-    for (size_t i = 0; i < cloud.size(); ++i) {
-      const int32_t oi = cloud.origin_index[i];
-      if (oi < 0 || oi >= int32_t(cloud.sensor_origins.size())) continue;
+    auto carve = [&](size_t i, int32_t oi) {
+      if (oi < 0 || oi >= int32_t(cloud.sensor_origins.size())) return;
       const Eigen::Vector3d a = cloud.sensor_origins[oi].cast<double>();
       const Eigen::Vector3d d = cloud.points[i].cast<double>() - a;
       const double len = d.norm();
@@ -184,6 +183,17 @@ RoomResult SegmentRooms(const WorkingCloud& cloud, const std::vector<Plane>& pla
         rooms::Voxel* w = g.Find(cell(q.x()), cell(q.y()), cell(q.z()));
         if (w && w->state == rooms::kEmpty) w->mask |= rooms::kSeen;
       }
+    };
+    // Virtual viewpoints: each point carves the lines of sight of every
+    // viewpoint that sees it (view_offsets), real origins the one ray measured.
+    const bool all_views = !cloud.view_offsets.empty();
+    for (size_t i = 0; i < cloud.size(); ++i) {
+      if (!all_views) {
+        carve(i, cloud.origin_index[i]);
+        continue;
+      }
+      for (uint32_t k = cloud.view_offsets[i]; k < cloud.view_offsets[i + 1]; ++k)
+        carve(i, cloud.views[k]);
     }
     size_t kept = 0;
     for (Key key : inside) {

@@ -3,6 +3,7 @@
 
 #include "scan2bim/core/frame.h"
 #include "scan2bim/core/point_cloud.h"
+#include "scan2bim/stages/viewpoints.h"
 #include "scan2bim/stages/working_cloud.h"
 
 namespace scan2bim {
@@ -12,6 +13,7 @@ struct PreprocessOptions {
   int outlier_k = 12;          // neighbours for statistical outlier removal (0 = off)
   double outlier_std_ratio = 3.0;  // remove points whose mean neighbour distance exceeds mean + ratio * std
   int normal_k = 16;           // neighbours for PCA normals
+  ViewpointOptions viewpoints;  // stand-in sensor origins for clouds without any
   template <class V>
   void Visit(V& v) {
     v("voxel_size_m", voxel_size_m, "voxel grid cell size (metres)");
@@ -19,6 +21,7 @@ struct PreprocessOptions {
     v("outlier_std_ratio", outlier_std_ratio,
       "outlier threshold: mean + ratio * std of the mean neighbour distance");
     v("normal_k", normal_k, "neighbours per normal estimate");
+    viewpoints.Visit(v);
   }
   void Check() const;
 };

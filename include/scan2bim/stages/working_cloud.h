@@ -17,6 +17,14 @@ struct WorkingCloud {
   std::vector<int32_t> neighbors;
   std::vector<int32_t> origin_index;     // sensor origin per point, -1 unknown
   std::vector<Eigen::Vector3f> sensor_origins;  // working frame
+  // The origins are virtual viewpoints placed in the cloud's empty space (the
+  // input had none): lines of sight are plausible, not measured.
+  bool virtual_origins = false;
+  // Virtual origins only: every viewpoint that sees point i (the first is
+  // origin_index[i]): views[view_offsets[i] .. view_offsets[i + 1]]. Empty
+  // for real origins, where each point has the one that measured it.
+  std::vector<uint32_t> view_offsets;
+  std::vector<int32_t> views;
   // For every input point: the working point it was merged into, -1 if removed.
   std::vector<int32_t> of_input;
   double voxel_size_m = 0.0;

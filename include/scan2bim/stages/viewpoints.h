@@ -1,0 +1,63 @@
+// Virtual viewpoints: sensor origins placed in the empty space of a cloud
+// that carries none (merged LAS / XYZ / PLY exports), so that normal
+// orientation, openings and rooms can reason about what was seen from where
+// without the real stations. Part of the preprocess stage.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace scan2bim {
+
+struct ViewpointOptions {
+  bool virtual_viewpoints = true;       // place viewpoints when the cloud has no sensor origins
+  double viewpoint_voxel_m = 0.1;       // occupancy cell of the line-of-sight test
+  double viewpoint_clearance_m = 0.45;  // free cube half-side around a viewpoint: a person's room
+  double viewpoint_spacing_m = 0.5;     // candidate lattice step in plan
+  double viewpoint_min_free_height_m = 1.6;  // free run between floor and ceiling of a candidate
+  double viewpoint_max_range_m = 25.0;       // longest line of sight tested
+  int viewpoint_max_count = 200;             // at most this many viewpoints
+  int viewpoint_sample_points = 60000;       // points whose rays decide what a viewpoint covers
+  double viewpoint_min_gain = 0.002;  // a new viewpoint must see this share of the sample anew
+  template <class V>
+  void Visit(V& v) {
+    v("virtual_viewpoints", virtual_viewpoints,
+      "without sensor origins, place virtual viewpoints in the empty space (else MST orientation)");
+    v("viewpoint_voxel_m", viewpoint_voxel_m, "occupancy cell of the line-of-sight test (metres)");
+    v("viewpoint_clearance_m", viewpoint_clearance_m,
+      "a viewpoint has no point within this distance, per axis (metres)");
+    v("viewpoint_spacing_m", viewpoint_spacing_m,
+      "candidate viewpoint lattice step in plan (metres)");
+    v("viewpoint_min_free_height_m", viewpoint_min_free_height_m,
+      "candidates lie in a free vertical run at least this tall, between surfaces (metres)");
+    v("viewpoint_max_range_m", viewpoint_max_range_m, "longest line of sight tested (metres)");
+    v("viewpoint_max_count", viewpoint_max_count, "at most this many virtual viewpoints");
+    v("viewpoint_sample_points", viewpoint_sample_points,
+      "points sampled to decide what each viewpoint covers");
+    v("viewpoint_min_gain", viewpoint_min_gain,
+      "a further viewpoint must newly see at least this share of the sample");
+  }
+  void Check() const;
+};
+
+struct Viewpoints {
+  std::vector<Eigen::Vector3f> positions;  // working frame
+  // Per point: the nearest viewpoint with a free line of sight, -1 for none.
+  std::vector<int32_t> of_point;
+  // Every viewpoint (of the nearest few) that sees point i, nearest first:
+  // views[view_offsets[i] .. view_offsets[i + 1]].
+  std::vector<uint32_t> view_offsets;
+  std::vector<int32_t> views;
+  size_t unseen = 0;  // points no viewpoint sees
+};
+
+// Places viewpoints in free space (z up, metres) and assigns each point the
+// nearest one that sees it. `normals` are unoriented PCA normals: they set
+// how far a grazing ray may run through the point's own surface cells.
+// Deterministic.
+Viewpoints PlaceViewpoints(const std::vector<Eigen::Vector3f>& points,
+                           const std::vector<Eigen::Vector3f>& normals,
+                           const ViewpointOptions& options);
+
+}  // namespace scan2bim

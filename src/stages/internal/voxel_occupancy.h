@@ -1,0 +1,48 @@
+// Internal: a dense occupancy grid of a point cloud with line-of-sight
+// queries (virtual viewpoints). Plain arrays, no CGAL.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace scan2bim::internal {
+
+class VoxelOccupancy {
+ public:
+  // Cells of `voxel` metres (coarsened when the grid would exceed kMaxCells)
+  // over the points' robust extent: stray far points (seen through windows)
+  // lie outside it and neither block nor widen the grid.
+  VoxelOccupancy(const std::vector<Eigen::Vector3f>& points, double voxel);
+
+  double voxel = 0;
+  std::array<int, 3> n{0, 0, 0};
+  Eigen::Vector3f origin = Eigen::Vector3f::Zero();  // corner of cell (0, 0, 0)
+
+  size_t Index(int i, int j, int k) const { return (size_t(k) * n[1] + j) * n[0] + i; }
+  bool Occupied(int i, int j, int k) const { return occ_[Index(i, j, k)] != 0; }
+  Eigen::Vector3f Center(const std::array<int, 3>& c) const {
+    return origin + float(voxel) * Eigen::Vector3f(c[0] + 0.5f, c[1] + 0.5f, c[2] + 0.5f);
+  }
+  // Cell index of p, clamped to the grid (points outside share border cells).
+  size_t CellOf(const Eigen::Vector3f& p) const;
+  // 1 where an occupied cell lies within r cells per axis (a cube dilation).
+  std::vector<uint8_t> Dilated(int r) const;
+  // True when no occupied cell lies on the segment a -> b. Within the last
+  // `end_skip` metres a cell blocks only when its points' mean lies off the
+  // target's tangent plane (normal `n`): a grazing ray runs through the
+  // target's own surface there, but not through a wall face behind it.
+  // Parts outside the grid never block.
+  bool LineOfSight(const Eigen::Vector3f& a, const Eigen::Vector3f& b, float end_skip,
+                   const Eigen::Vector3f& n = Eigen::Vector3f::Zero()) const;
+
+ private:
+  static constexpr size_t kMaxCells = size_t(64) << 20;  // 64 MB of cells
+  std::vector<uint8_t> occ_;
+  std::vector<std::pair<size_t, Eigen::Vector3f>>
+      mean_;  // occupied cells, sorted, their points' mean
+  const Eigen::Vector3f* MeanOf(size_t cell) const;
+};
+
+}  // namespace scan2bim::internal

@@ -1,0 +1,126 @@
+// Dense occupancy grid with line-of-sight queries (see the header).
+#include "internal/voxel_occupancy.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace scan2bim::internal {
+namespace {
+
+// Share of points trimmed at each end of every axis: stray far returns.
+constexpr double kTrimShare = 0.001;
+// Margin around the trimmed extent, metres: surfaces just past it still block.
+constexpr double kMarginM = 0.5;
+// Near the target, a cell whose points' mean lies this many cells off the
+// target's tangent plane is another surface (a wall's far face, furniture).
+constexpr double kOffPlaneCells = 0.3;
+
+}  // namespace
+
+VoxelOccupancy::VoxelOccupancy(const std::vector<Eigen::Vector3f>& points, double voxel_m) {
+  Eigen::Vector3f lo, hi;
+  const size_t stride = std::max<size_t>(1, points.size() / 200000);
+  std::vector<float> c;
+  for (int a = 0; a < 3; ++a) {
+    c.clear();
+    for (size_t i = 0; i < points.size(); i += stride) c.push_back(points[i][a]);
+    const size_t t = size_t(kTrimShare * c.size());
+    std::nth_element(c.begin(), c.begin() + t, c.end());
+    lo[a] = c[t] - float(kMarginM);
+    std::nth_element(c.begin(), c.end() - 1 - t, c.end());
+    hi[a] = c[c.size() - 1 - t] + float(kMarginM);
+  }
+  voxel = voxel_m;
+  for (;;) {
+    for (int a = 0; a < 3; ++a) n[a] = std::max(1, int(std::ceil((hi[a] - lo[a]) / voxel)));
+    const double cells = double(n[0]) * n[1] * n[2];
+    if (cells <= double(kMaxCells)) break;
+    voxel *= std::cbrt(cells / double(kMaxCells)) * 1.01;
+  }
+  origin = lo;
+  occ_.assign(size_t(n[0]) * n[1] * n[2], 0);
+  const float inv = float(1.0 / voxel);
+  std::vector<std::pair<size_t, uint32_t>> cell_point;
+  cell_point.reserve(points.size());
+  for (size_t m = 0; m < points.size(); ++m) {
+    const Eigen::Vector3f q = (points[m] - origin) * inv;
+    const int i = int(std::floor(q.x())), j = int(std::floor(q.y())), k = int(std::floor(q.z()));
+    if (i < 0 || j < 0 || k < 0 || i >= n[0] || j >= n[1] || k >= n[2]) continue;
+    occ_[Index(i, j, k)] = 1;
+    cell_point.emplace_back(Index(i, j, k), uint32_t(m));
+  }
+  std::sort(cell_point.begin(), cell_point.end());
+  for (size_t a = 0; a < cell_point.size();) {
+    size_t b = a;
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    for (; b < cell_point.size() && cell_point[b].first == cell_point[a].first; ++b)
+      sum += points[cell_point[b].second];
+    mean_.emplace_back(cell_point[a].first, sum / float(b - a));
+    a = b;
+  }
+}
+
+const Eigen::Vector3f* VoxelOccupancy::MeanOf(size_t cell) const {
+  auto it = std::lower_bound(mean_.begin(), mean_.end(), cell,
+                             [](const auto& e, size_t c) { return e.first < c; });
+  return it != mean_.end() && it->first == cell ? &it->second : nullptr;
+}
+
+size_t VoxelOccupancy::CellOf(const Eigen::Vector3f& p) const {
+  const Eigen::Vector3f q = (p - origin) / float(voxel);
+  int c[3];
+  for (int a = 0; a < 3; ++a) c[a] = std::clamp(int(std::floor(q[a])), 0, n[a] - 1);
+  return Index(c[0], c[1], c[2]);
+}
+
+std::vector<uint8_t> VoxelOccupancy::Dilated(int r) const {
+  std::vector<uint8_t> cur = occ_, next(occ_.size());
+  if (r <= 0) return cur;
+  const size_t strides[3] = {1, size_t(n[0]), size_t(n[0]) * n[1]};
+  for (int a = 0; a < 3; ++a) {
+    const int len = n[a];
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    const size_t s = strides[a];
+    for (int y = 0; y < n[c]; ++y)
+      for (int x = 0; x < n[b]; ++x) {
+        const size_t base = size_t(x) * strides[b] + size_t(y) * strides[c];
+        int count = 0;
+        for (int t = 0; t < std::min(r, len); ++t) count += cur[base + t * s];
+        for (int t = 0; t < len; ++t) {
+          if (t + r < len) count += cur[base + (t + r) * s];
+          if (t - r - 1 >= 0) count -= cur[base + (t - r - 1) * s];
+          next[base + t * s] = count > 0;
+        }
+      }
+    cur.swap(next);
+  }
+  return cur;
+}
+
+bool VoxelOccupancy::LineOfSight(const Eigen::Vector3f& a, const Eigen::Vector3f& b, float end_skip,
+                                 const Eigen::Vector3f& normal) const {
+  const Eigen::Vector3f d = b - a;
+  const float len = d.norm();
+  if (len <= 0) return true;
+  const float inv = float(1.0 / voxel);
+  const Eigen::Vector3f qa = (a - origin) * inv, qd = d / len;  // t in cells
+  const float step = 0.5f;  // half a cell: every cell the ray crosses deeply is sampled
+  // The target's own cell never blocks; near it only cells off its plane do.
+  const float end_cells = len * inv - 0.5f, skip_from = (len - end_skip) * inv;
+  const float plane_tol = float(kOffPlaneCells * voxel);
+  size_t last = size_t(-1);
+  for (float t = 0; t < end_cells; t += step) {
+    const Eigen::Vector3f q = qa + t * qd;
+    const int i = int(std::floor(q.x())), j = int(std::floor(q.y())), k = int(std::floor(q.z()));
+    if (i < 0 || j < 0 || k < 0 || i >= n[0] || j >= n[1] || k >= n[2]) continue;
+    const size_t c = Index(i, j, k);
+    if (c == last || !occ_[c]) continue;
+    last = c;
+    if (t < skip_from) return false;
+    const Eigen::Vector3f* m = MeanOf(c);
+    if (m && std::abs(normal.dot(*m - b)) > plane_tol) return false;
+  }
+  return true;
+}
+
+}  // namespace scan2bim::internal
