@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <unordered_map>
 
 #include "scan2bim/core/error.h"
@@ -22,6 +23,10 @@ void ClassifyOptions::Check() const {
   if (!(contact_m >= 0) || !(min_slab_area_m2 >= 0) || !(min_wall_area_m2 >= 0) ||
       !(min_wall_length_m >= 0) || !(missing_wall_min_area_m2 >= 0))
     throw Error("classify", "", "thresholds must be >= 0");
+  if (!(max_ceiling_slope_deg >= horizontal_tol_deg && max_ceiling_slope_deg < 80))
+    throw Error("classify", "", "max_ceiling_slope_deg must be in [horizontal_tol_deg, 80)");
+  if (!(min_sloped_ceiling_height_m >= 0))
+    throw Error("classify", "", "min_sloped_ceiling_height_m must be >= 0");
   if (!(min_wall_height_ratio > 0 && min_wall_height_ratio <= 1))
     throw Error("classify", "", "min_wall_height_ratio must be in (0, 1]");
 }
@@ -29,6 +34,16 @@ void ClassifyOptions::Check() const {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
+// Slab planes smaller than this leave no mark in the columns (lamps, sills).
+constexpr double kMinColumnAreaM2 = 0.05;
+// Surfaces closer than this in z count as one level in a column.
+constexpr double kLevelStepM = 0.1;
+// A furniture top lies within a larger floor's bounding box grown by this.
+constexpr double kFootprintMarginM = 0.2;
+// A wall's floor and ceiling: slabs within this xy margin of its extent ...
+constexpr double kLevelSearchMarginM = 0.5;
+// ... and at most this far above its foot / below its top.
+constexpr double kLevelSearchMarginZ = 0.3;
 
 // Which side a horizontal plane is seen from: +1 from above (floor-like), -1
 // from below. Uses the sensor origins when known, else the side holding more
@@ -47,8 +62,7 @@ int FacingOf(const Plane& p, const WorkingCloud& cloud) {
   size_t above = 0, below = 0;
   const double z = p.centroid.z();
   for (const auto& q : cloud.points) {
-    if (q.x() < p.min.x() || q.x() > p.max.x() || q.y() < p.min.y() || q.y() > p.max.y())
-      continue;
+    if (q.x() < p.min.x() || q.x() > p.max.x() || q.y() < p.min.y() || q.y() > p.max.y()) continue;
     double dz = q.z() - z;
     if (dz > 0.2 && dz < 1.5) ++above;
     if (dz < -0.2 && dz > -1.5) ++below;
@@ -144,7 +158,8 @@ void DemoteUnenclosedSlabs(const WorkingCloud& cloud, const std::vector<int>& wa
   int sides = 0;
   for (const auto& d : dirs) {
     bool any = false;
-    for (int id : walls) any |= Eigen::Vector2d((*planes)[id].normal.x(), (*planes)[id].normal.y()).dot(d) > 0.9;
+    for (int id : walls)
+      any |= Eigen::Vector2d((*planes)[id].normal.x(), (*planes)[id].normal.y()).dot(d) > 0.9;
     sides += any;
   }
   // Conservative: only slabs almost nowhere between two walls are outside;
@@ -168,73 +183,101 @@ void DemoteUnenclosedSlabs(const WorkingCloud& cloud, const std::vector<int>& wa
   }
 }
 
-}  // namespace
-
-void ClassifyPlanes(const WorkingCloud& cloud, const ClassifyOptions& o,
-                    std::vector<Plane>* planes_ptr) {
-  o.Check();
-  std::vector<Plane>& planes = *planes_ptr;
+// Slab candidates face their viewer: horizontal planes get +1 (seen from
+// above) or -1 (from below), their normal turned towards that side; sloped
+// planes (roofs) only when seen from below. 0 for the others.
+std::vector<int> OrientSlabs(const WorkingCloud& cloud, const ClassifyOptions& o,
+                             std::vector<Plane>* planes) {
   const double cos_h = std::cos(o.horizontal_tol_deg * kDeg);
-  const double sin_v = std::sin(o.vertical_tol_deg * kDeg);
-  std::vector<int> facing(planes.size(), 0);
-  for (Plane& p : planes) {
+  const double cos_slope = std::cos(o.max_ceiling_slope_deg * kDeg);
+  std::vector<int> facing(planes->size(), 0);
+  for (Plane& p : *planes) {
     p.cls = PointClass::kOther;
     p.reason = "clutter";
-    if (std::abs(p.normal.z()) >= cos_h) {
+    const double nz = std::abs(p.normal.z());
+    if (nz >= cos_h) {
       facing[p.id] = FacingOf(p, cloud);
       if (facing[p.id] * p.normal.z() < 0) {  // make the normal face the viewer
         p.normal = -p.normal;
         p.offset = -p.offset;
       }
+    } else if (nz >= cos_slope && p.area_m2 >= o.min_slab_area_m2 && FacingOf(p, cloud) < 0) {
+      facing[p.id] = -1;  // a roof underside; up-facing slopes (ramps, seats) stay clutter
+      if (p.normal.z() > 0) {
+        p.normal = -p.normal;
+        p.offset = -p.offset;
+      }
     }
   }
+  return facing;
+}
 
-  // Vertical columns: which horizontal surfaces lie above each xy cell.
-  const double cell = o.column_cell_m;
+// Height of plane p above (x, y); level planes (|n_z| >= cos_h) keep their
+// centroid's, so that a degree of noise tilt does not move them far away.
+double PlaneZAt(const Plane& p, double x, double y, double cos_h) {
+  if (std::abs(p.normal.z()) >= cos_h) return p.centroid.z();
+  return p.centroid.z() -
+         (p.normal.x() * (x - p.centroid.x()) + p.normal.y() * (y - p.centroid.y())) / p.normal.z();
+}
+
+// Vertical columns: which slab candidates lie above each xy cell.
+struct Columns {
+  std::unordered_map<int64_t, std::vector<Surface>> cells;
+  std::vector<std::vector<int64_t>> of_plane;
+};
+
+Columns BuildColumns(const WorkingCloud& cloud, const std::vector<Plane>& planes,
+                     const std::vector<int>& facing, double cell) {
+  Columns c;
+  c.of_plane.resize(planes.size());
   auto key = [cell](double x, double y) {
     int64_t i = static_cast<int64_t>(std::floor(x / cell)) + (1 << 20);
     int64_t j = static_cast<int64_t>(std::floor(y / cell)) + (1 << 20);
     return (i << 22) | j;
   };
-  std::unordered_map<int64_t, std::vector<Surface>> columns;
-  std::vector<std::vector<int64_t>> cells_of(planes.size());
   for (const Plane& p : planes) {
-    if (!facing[p.id] || p.area_m2 < 0.05) continue;
-    std::vector<int64_t>& cells = cells_of[p.id];
+    if (!facing[p.id] || p.area_m2 < kMinColumnAreaM2) continue;
+    std::vector<int64_t>& cells = c.of_plane[p.id];
     for (int32_t i : p.inliers) cells.push_back(key(cloud.points[i].x(), cloud.points[i].y()));
     std::sort(cells.begin(), cells.end());
     cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
-    for (int64_t c : cells) columns[c].push_back({p.id, p.centroid.z(), facing[p.id]});
+    for (int64_t k : cells) c.cells[k].push_back({p.id, p.centroid.z(), facing[p.id]});
   }
-  for (auto& [c, v] : columns)
+  for (auto& [k, v] : c.cells)
     std::sort(v.begin(), v.end(), [](const Surface& a, const Surface& b) { return a.z < b.z; });
+  return c;
+}
 
-  const double step = 0.1;  // surfaces closer than this in z count as one level
-  // Floors: up-facing, with no up-facing surface right below them in most cells.
+// Floors: up-facing level slabs with no up-facing surface right below them
+// in most cells; then those over a larger floor's footprint, higher than a
+// step but lower than a storey, are furniture whose underside hid the floor.
+void ClassifyFloors(const Columns& columns, const std::vector<int>& facing,
+                    const ClassifyOptions& o, std::vector<Plane>* planes_ptr) {
+  std::vector<Plane>& planes = *planes_ptr;
+  const double cos_h = std::cos(o.horizontal_tol_deg * kDeg);
   for (Plane& p : planes) {
-    if (facing[p.id] != 1 || p.area_m2 < o.min_slab_area_m2) continue;
+    if (facing[p.id] != 1 || std::abs(p.normal.z()) < cos_h || p.area_m2 < o.min_slab_area_m2)
+      continue;
     size_t ok = 0;
-    for (int64_t c : cells_of[p.id]) {
-      const auto& v = columns[c];
+    for (int64_t c : columns.of_plane[p.id]) {
       const Surface* below = nullptr;
-      for (const Surface& s : v)
-        if (s.z < p.centroid.z() - step && s.plane != p.id) below = &s;
+      for (const Surface& s : columns.cells.at(c))
+        if (s.z < p.centroid.z() - kLevelStepM && s.plane != p.id) below = &s;
       if (!below || below->facing < 0) ++ok;
     }
-    if (ok * 2 >= cells_of[p.id].size()) {
+    if (ok * 2 >= columns.of_plane[p.id].size()) {
       p.cls = PointClass::kFloor;
       p.reason = "lowest up-facing slab of its columns";
     }
   }
-  // A "floor" over a larger floor's footprint, higher than a step but lower
-  // than a storey, is furniture whose underside hid the floor below it.
   for (Plane& p : planes) {
     if (p.cls != PointClass::kFloor) continue;
     for (const Plane& q : planes) {
       if (q.id == p.id || q.cls != PointClass::kFloor || q.area_m2 <= p.area_m2) continue;
       double rise = p.centroid.z() - q.centroid.z();
-      bool inside = p.min.x() >= q.min.x() - 0.2 && p.max.x() <= q.max.x() + 0.2 &&
-                    p.min.y() >= q.min.y() - 0.2 && p.max.y() <= q.max.y() + 0.2;
+      const double m = kFootprintMarginM;
+      bool inside = p.min.x() >= q.min.x() - m && p.max.x() <= q.max.x() + m &&
+                    p.min.y() >= q.min.y() - m && p.max.y() <= q.max.y() + m;
       if (inside && rise > o.max_floor_step_m && rise < o.min_room_height_m) {
         p.cls = PointClass::kOther;
         p.reason = "horizontal, a furniture height above a larger floor";
@@ -242,68 +285,102 @@ void ClassifyPlanes(const WorkingCloud& cloud, const ClassifyOptions& o,
       }
     }
   }
-  // Ceilings: down-facing, a room height above the floor of their columns
-  // (or, where the floor was not seen, above the lowest points of the scan).
-  double lowest = 0;
-  {
-    std::vector<float> z(cloud.size());
-    for (size_t i = 0; i < z.size(); ++i) z[i] = cloud.points[i].z();
-    std::nth_element(z.begin(), z.begin() + z.size() / 200, z.end());
-    lowest = z[z.size() / 200];
-  }
+}
+
+// Ceilings: down-facing slabs a room height above the floor of their
+// columns (or, where the floor was not seen, above the lowest points of the
+// scan). Sloped ones (roof undersides) need that height only at their lowest
+// point's share of a knee wall.
+void ClassifyCeilings(const WorkingCloud& cloud, const Columns& columns,
+                      const std::vector<int>& facing, const ClassifyOptions& o,
+                      std::vector<Plane>* planes_ptr) {
+  std::vector<Plane>& planes = *planes_ptr;
+  const double cos_h = std::cos(o.horizontal_tol_deg * kDeg);
+  std::vector<float> z(cloud.size());
+  for (size_t i = 0; i < z.size(); ++i) z[i] = cloud.points[i].z();
+  std::nth_element(z.begin(), z.begin() + z.size() / 200, z.end());
+  const double lowest = z[z.size() / 200];  // 0.5% quantile: below stray points
   for (Plane& p : planes) {
     if (facing[p.id] != -1 || p.area_m2 < o.min_slab_area_m2) continue;
+    const bool level = std::abs(p.normal.z()) >= cos_h;
     size_t ok = 0;
-    for (int64_t c : cells_of[p.id]) {
-      const auto& v = columns[c];
+    for (int64_t c : columns.of_plane[p.id]) {
       const Surface* floor = nullptr;
-      for (const Surface& s : v)
+      for (const Surface& s : columns.cells.at(c))
         if (s.z < p.centroid.z() && planes[s.plane].cls == PointClass::kFloor) floor = &s;
-      double base = floor ? floor->z : lowest;
+      const double base = floor ? floor->z : lowest;
       if (p.centroid.z() - base >= o.min_room_height_m) ++ok;
     }
-    if (ok * 2 >= cells_of[p.id].size()) {
-      p.cls = PointClass::kCeiling;
-      p.reason = "highest down-facing slab a room height above its floor";
+    if (ok * 2 < columns.of_plane[p.id].size()) continue;
+    if (!level) {
+      double floor_z = lowest;
+      for (const Plane& f : planes)
+        if (f.cls == PointClass::kFloor && f.centroid.z() < p.min.z())
+          floor_z = std::max(floor_z, f.centroid.z());
+      if (p.min.z() - floor_z < o.min_sloped_ceiling_height_m) continue;
     }
+    p.cls = PointClass::kCeiling;
+    p.reason = level ? "highest down-facing slab a room height above its floor"
+                     : "sloped, down-facing, a room height above its floor (roof underside)";
   }
+}
 
-  // Storey levels for the walls: the floor and ceiling over each wall.
-  double global_floor = 1e300, global_ceiling = -1e300;
+struct Levels {
+  double floor = 0, ceiling = 0;
+};
+
+// The lowest floor and highest ceiling, else the 1% / 99% height quantiles.
+Levels GlobalLevels(const WorkingCloud& cloud, const std::vector<Plane>& planes) {
+  std::optional<double> floor, ceiling;
   for (const Plane& p : planes) {
-    if (p.cls == PointClass::kFloor) global_floor = std::min(global_floor, p.centroid.z());
-    if (p.cls == PointClass::kCeiling) global_ceiling = std::max(global_ceiling, p.centroid.z());
+    if (p.cls == PointClass::kFloor)
+      floor = std::min(floor.value_or(p.centroid.z()), p.centroid.z());
+    if (p.cls == PointClass::kCeiling)
+      ceiling = std::max(ceiling.value_or(p.centroid.z()), p.centroid.z());
   }
-  if (global_floor > 1e299 || global_ceiling < -1e299) {
+  if (!floor || !ceiling) {
     std::vector<float> z(cloud.size());
     for (size_t i = 0; i < z.size(); ++i) z[i] = cloud.points[i].z();
     std::sort(z.begin(), z.end());
-    if (global_floor > 1e299) global_floor = z[z.size() / 100];
-    if (global_ceiling < -1e299) global_ceiling = z[z.size() - 1 - z.size() / 100];
+    if (!floor) floor = z[z.size() / 100];
+    if (!ceiling) ceiling = z[z.size() - 1 - z.size() / 100];
   }
-  auto overlaps = [](const Plane& a, const Plane& b, double m) {
-    return a.min.x() <= b.max.x() + m && b.min.x() <= a.max.x() + m &&
-           a.min.y() <= b.max.y() + m && b.min.y() <= a.max.y() + m;
-  };
+  return {*floor, *ceiling};
+}
+
+bool Overlaps(const Plane& a, const Plane& b, double m) {
+  return a.min.x() <= b.max.x() + m && b.min.x() <= a.max.x() + m && a.min.y() <= b.max.y() + m &&
+         b.min.y() <= a.max.y() + m;
+}
+
+// Walls: vertical planes near a slab that reach the local ceiling and floor,
+// or the ceiling and most of the storey when clutter hides their foot (door
+// leaves and cupboards stop short of the ceiling). Returns their ids.
+std::vector<int> ClassifyWalls(const ClassifyOptions& o, const Levels& global,
+                               std::vector<Plane>* planes_ptr) {
+  std::vector<Plane>& planes = *planes_ptr;
+  const double sin_v = std::sin(o.vertical_tol_deg * kDeg);
+  const double cos_h = std::cos(o.horizontal_tol_deg * kDeg);
   bool any_slab = false;
   for (const Plane& p : planes)
     any_slab |= p.cls == PointClass::kFloor || p.cls == PointClass::kCeiling;
   std::vector<int> wall_ids;
   for (Plane& p : planes) {
     if (std::abs(p.normal.z()) > sin_v) continue;
-    double floor_z = -1e300, ceiling_z = 1e300;
+    std::optional<double> floor_z, ceiling_z;
+    const double cx = p.centroid.x(), cy = p.centroid.y();
     for (const Plane& s : planes) {
-      if (!overlaps(p, s, 0.5)) continue;
-      if (s.cls == PointClass::kFloor && s.centroid.z() <= p.min.z() + 0.3)
-        floor_z = std::max(floor_z, s.centroid.z());
-      if (s.cls == PointClass::kCeiling && s.centroid.z() >= p.max.z() - 0.3)
-        ceiling_z = std::min(ceiling_z, s.centroid.z());
+      if (!Overlaps(p, s, kLevelSearchMarginM)) continue;
+      const double sz = PlaneZAt(s, cx, cy, cos_h);
+      if (s.cls == PointClass::kFloor && sz <= p.min.z() + kLevelSearchMarginZ)
+        floor_z = std::max(floor_z.value_or(sz), sz);
+      if (s.cls == PointClass::kCeiling && sz >= p.max.z() - kLevelSearchMarginZ)
+        ceiling_z = std::min(ceiling_z.value_or(sz), sz);
     }
-    if (floor_z < -1e299) floor_z = global_floor;
-    if (ceiling_z > 1e299) ceiling_z = std::max(global_ceiling, floor_z + o.min_room_height_m);
-    p.level_floor_z = floor_z;
-    p.level_ceiling_z = ceiling_z;
-    const double storey = ceiling_z - floor_z;
+    p.level_floor_z = floor_z.value_or(global.floor);
+    p.level_ceiling_z =
+        ceiling_z.value_or(std::max(global.ceiling, p.level_floor_z + o.min_room_height_m));
+    const double storey = p.level_ceiling_z - p.level_floor_z;
     const double height = p.max.z() - p.min.z();
     const double length = std::hypot(p.max.x() - p.min.x(), p.max.y() - p.min.y());
     if (length < o.min_wall_length_m) continue;
@@ -312,25 +389,38 @@ void ClassifyPlanes(const WorkingCloud& cloud, const ClassifyOptions& o,
     bool near_slab = !any_slab;
     for (const Plane& s : planes)
       if ((s.cls == PointClass::kFloor || s.cls == PointClass::kCeiling) &&
-          overlaps(p, s, o.wall_max_slab_distance_m))
+          Overlaps(p, s, o.wall_max_slab_distance_m))
         near_slab = true;
     if (!near_slab) continue;
-    // Walls reach the ceiling; clutter in front may hide their foot, so a wall
-    // that does not reach the floor must span most of the storey instead.
-    // Door leaves and cupboards stop short of the ceiling.
     // The top of a wall is often thinly sampled (grazing rays near the
     // ceiling), so a tall wall may stop up to twice the contact short of it.
-    const bool top = p.max.z() >= ceiling_z - o.contact_m;
-    const bool near_top = p.max.z() >= ceiling_z - 2 * o.contact_m;
-    const bool bottom = p.min.z() <= floor_z + o.contact_m;
-    const bool large = height >= o.min_wall_height_ratio * storey && p.area_m2 >= o.min_wall_area_m2;
+    const bool top = p.max.z() >= p.level_ceiling_z - o.contact_m;
+    const bool near_top = p.max.z() >= p.level_ceiling_z - 2 * o.contact_m;
+    const bool bottom = p.min.z() <= p.level_floor_z + o.contact_m;
+    const bool large =
+        height >= o.min_wall_height_ratio * storey && p.area_m2 >= o.min_wall_area_m2;
     if ((top && bottom) || (near_top && large)) {
       p.cls = PointClass::kWall;
       p.reason = bottom ? "vertical, touches floor and ceiling" : "vertical, spans the storey";
       wall_ids.push_back(p.id);
     }
   }
-  PromoteMissingWalls(cloud, o, global_floor, global_ceiling, &planes, &wall_ids);
+  return wall_ids;
+}
+
+}  // namespace
+
+void ClassifyPlanes(const WorkingCloud& cloud, const ClassifyOptions& o,
+                    std::vector<Plane>* planes_ptr) {
+  o.Check();
+  std::vector<Plane>& planes = *planes_ptr;
+  const std::vector<int> facing = OrientSlabs(cloud, o, &planes);
+  const Columns columns = BuildColumns(cloud, planes, facing, o.column_cell_m);
+  ClassifyFloors(columns, facing, o, &planes);
+  ClassifyCeilings(cloud, columns, facing, o, &planes);
+  const Levels global = GlobalLevels(cloud, planes);
+  std::vector<int> wall_ids = ClassifyWalls(o, global, &planes);
+  PromoteMissingWalls(cloud, o, global.floor, global.ceiling, &planes, &wall_ids);
   DemoteUnenclosedSlabs(cloud, wall_ids, &planes);
   LogVerbose("classify: " + std::to_string(wall_ids.size()) + " wall planes");
 }

@@ -54,6 +54,9 @@ struct Storey {
   double floor_z = 0, ceiling_z = 0;
 };
 
+// |n_z| of a level ceiling: within 10 degrees of horizontal (classify's default).
+constexpr double kLevelCeilingMinNz = 0.985;
+
 // Storeys from the floor planes (a new storey starts a storey height above
 // the last), each up to its highest ceiling below the next floor; the cloud's
 // z extent stands in for missing floors and ceilings (cropped scans).
@@ -88,7 +91,9 @@ std::vector<Storey> FindStoreys(const WorkingCloud& cloud, const std::vector<Pla
     const double top = s + 1 < storeys.size() ? storeys[s + 1].floor_z : zmax + o.room_voxel_m;
     double ceiling = -1e300;
     for (const Plane* c : ceilings) {
-      double z = c->centroid.z();
+      // A sloped ceiling (roof underside) bounds its storey at its top.
+      const bool level = std::abs(c->normal.z()) >= kLevelCeilingMinNz;
+      double z = level ? c->centroid.z() : c->max.z();
       if (z > storeys[s].floor_z + o.room_voxel_m && z < top) ceiling = std::max(ceiling, z);
     }
     if (ceiling == -1e300) {  // no ceiling plane: the highest point of the storey

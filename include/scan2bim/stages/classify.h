@@ -12,6 +12,8 @@ namespace scan2bim {
 struct ClassifyOptions {
   double horizontal_tol_deg = 10.0;  // a plane this close to horizontal may be floor/ceiling
   double vertical_tol_deg = 10.0;    // a plane this close to vertical may be a wall
+  double max_ceiling_slope_deg = 60.0;  // roof undersides up to this pitch are (sloped) ceilings
+  double min_sloped_ceiling_height_m = 0.9;  // ... when their low edge is this high: a knee wall
   double min_slab_area_m2 = 1.0;     // smallest floor or ceiling
   double column_cell_m = 0.25;       // xy cell of the vertical-column test
   double min_room_height_m = 1.8;    // ceiling at least this far above its floor
@@ -27,6 +29,10 @@ struct ClassifyOptions {
   void Visit(V& v) {
     v("horizontal_tol_deg", horizontal_tol_deg, "max tilt of floors and ceilings (degrees)");
     v("vertical_tol_deg", vertical_tol_deg, "max tilt of walls from vertical (degrees)");
+    v("max_ceiling_slope_deg", max_ceiling_slope_deg,
+      "down-facing planes tilted up to this from horizontal can be sloped ceilings (degrees)");
+    v("min_sloped_ceiling_height_m", min_sloped_ceiling_height_m,
+      "a sloped ceiling's lowest point lies at least this far above its floor (metres)");
     v("min_slab_area_m2", min_slab_area_m2, "smallest floor or ceiling plane (m2)");
     v("column_cell_m", column_cell_m, "cell of the vertical column test (metres)");
     v("min_room_height_m", min_room_height_m, "min floor-to-ceiling height (metres)");
