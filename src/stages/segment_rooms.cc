@@ -54,6 +54,8 @@ struct Storey {
   double floor_z = 0, ceiling_z = 0;
 };
 
+// A floor plane belongs to a storey whose floor level is this close (metres).
+constexpr double kSlabLevelTolM = 0.3;
 // |n_z| of a level ceiling: within 10 degrees of horizontal (classify's default).
 constexpr double kLevelCeilingMinNz = 0.985;
 
@@ -103,6 +105,33 @@ std::vector<Storey> FindStoreys(const WorkingCloud& cloud, const std::vector<Pla
     storeys[s].ceiling_z = ceiling == -1e300 ? top : ceiling;
   }
   return storeys;
+}
+
+// Plan cells (side v) holding points of a floor of storey st and of a
+// ceiling above it, closed by one cell (sampling gaps far from the sensor).
+std::vector<rooms::Cell2> SlabCoveredCells(const WorkingCloud& cloud,
+                                           const std::vector<Plane>& planes, const Storey& st,
+                                           double v) {
+  std::set<rooms::Cell2> floor, ceiling;
+  auto at = [v](const Eigen::Vector3f& p) {
+    return rooms::Cell2(int(std::floor(p.x() / v)), int(std::floor(p.y() / v)));
+  };
+  for (const Plane& p : planes) {
+    const bool f =
+        p.cls == PointClass::kFloor && std::abs(p.centroid.z() - st.floor_z) < kSlabLevelTolM;
+    const bool c = p.cls == PointClass::kCeiling && p.centroid.z() > st.floor_z &&
+                   p.min.z() < st.ceiling_z + kSlabLevelTolM;
+    if (!f && !c) continue;
+    for (int32_t i : p.inliers) (f ? floor : ceiling).insert(at(cloud.points[i]));
+  }
+  std::set<rooms::Cell2> both;
+  for (const rooms::Cell2& c : floor)
+    for (int di = -1; di <= 1; ++di)
+      for (int dj = -1; dj <= 1; ++dj) {
+        const rooms::Cell2 n(c.first + di, c.second + dj);
+        if (ceiling.count(n) || ceiling.count(c)) both.insert(n);
+      }
+  return {both.begin(), both.end()};
 }
 
 double Median(std::vector<double> z) {
@@ -159,6 +188,13 @@ RoomResult SegmentRooms(const WorkingCloud& cloud, const std::vector<Plane>& pla
       for (int i = lo.first; i <= hi.first; ++i)
         for (int j = lo.second; j <= hi.second; ++j) cells.emplace_back(i, j);
     }
+    // A partial scan's rooms open onto unscanned space through their doors,
+    // so the contour leaks: cells under a ceiling and over a floor of this
+    // storey are inside whatever the contour says.
+    const std::vector<rooms::Cell2> covered = SlabCoveredCells(cloud, planes, st, v);
+    cells.insert(cells.end(), covered.begin(), covered.end());
+    std::sort(cells.begin(), cells.end());
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
     band_lo[s] = cell(st.floor_z) + (((cell(st.floor_z) + 0.5) * v > st.floor_z) ? 0 : 1);
     band_hi[s] = cell(st.ceiling_z) - (((cell(st.ceiling_z) + 0.5) * v < st.ceiling_z) ? 0 : 1);
     for (const auto& c : cells)
