@@ -17,13 +17,19 @@ for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 install_validator() {
-  # The Khronos glTF validator (npm) for the writer tests, kept in tools/node.
+  # npm tools kept in tools/node: the Khronos glTF validator (writer tests) and
+  # web-ifc (scripts/ifc_to_scene.mjs, the IFC scene tests). Pinned versions.
   local root
   root="$(cd "$(dirname "$0")/.." && pwd)"
   if [ ! -d "$root/tools/node/node_modules/gltf-validator" ]; then
     echo "install-deps: installing gltf-validator into tools/node"
-    npm install --silent --no-audit --no-fund --prefix "$root/tools/node" gltf-validator@2.0.0-dev.3.10 ||
+    npm install --silent --no-audit --no-fund --save-exact --prefix "$root/tools/node" gltf-validator@2.0.0-dev.3.10 ||
       echo "install-deps: warning: gltf-validator not installed; its tests will be skipped"
+  fi
+  if [ ! -d "$root/tools/node/node_modules/web-ifc" ]; then
+    echo "install-deps: installing web-ifc into tools/node"
+    npm install --silent --no-audit --no-fund --save-exact --prefix "$root/tools/node" web-ifc@0.0.78 ||
+      echo "install-deps: warning: web-ifc not installed; the IFC scene tests will be skipped"
   fi
 }
 if [ ${#missing[@]} -eq 0 ]; then
