@@ -9,6 +9,7 @@
 #include "polygon.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/options.h"
+#include "mesh_scene.h"
 #include "scan2bim/sim/simulate.h"
 #include "scene_mesh.h"
 
@@ -117,7 +118,48 @@ class OptionKeyCollector {
 
 }  // namespace
 
+namespace internal {
+
+std::vector<SceneStation> ParseStationsJson(const json& stations, const std::string& source) {
+  Parser p(source);
+  if (!stations.is_array()) p.Fail("", "\"stations\" must be an array");
+  std::vector<SceneStation> out;
+  for (size_t i = 0; i < stations.size(); ++i) {
+    const json& st = stations[i];
+    std::string where = "stations[" + std::to_string(i) + "]";
+    p.CheckKeys(st, where, {"position", "yaw_deg", "kinect_pan_deg", "kinect_tilt_deg"});
+    SceneStation station;
+    station.position = p.Vec3(st, where, "position");
+    station.yaw_deg = p.Number(st, where, "yaw_deg", 0.0);
+    if (st.count("kinect_pan_deg"))
+      station.kinect_pan_deg = p.Numbers(st["kinect_pan_deg"], where + ".kinect_pan_deg", 0);
+    if (st.count("kinect_tilt_deg"))
+      station.kinect_tilt_deg = p.Numbers(st["kinect_tilt_deg"], where + ".kinect_tilt_deg", 0);
+    out.push_back(station);
+  }
+  return out;
+}
+
+json ParseSimulateJson(const json& o, const std::string& source) {
+  Parser p(source);
+  if (!o.is_object()) p.Fail("simulate", "expected a JSON object of simulate options");
+  SimulateOptions opts;
+  OptionKeyCollector keys;
+  opts.Visit(keys);
+  p.CheckKeys(o, "simulate", keys.names);
+  try {
+    JsonOptionReader reader(o);
+    opts.Visit(reader);
+  } catch (const json::exception& e) {
+    p.Fail("simulate", std::string("bad option value: ") + e.what());
+  }
+  return o;
+}
+
+}  // namespace internal
+
 Scene SceneFromJson(const json& j, const std::string& source) {
+  if (internal::IsMeshSceneJson(j)) return internal::MeshSceneFromJson(j, source);
   Parser p(source);
   p.CheckKeys(j, "scene", {"name", "wall_thickness_m", "rooms", "doors", "windows", "boxes",
                            "stations", "simulate", "description"});
@@ -201,42 +243,15 @@ Scene SceneFromJson(const json& j, const std::string& source) {
     s.boxes.push_back(box);
   }
 
-  const json& stations = p.Array(j, "stations", empty);
-  for (size_t i = 0; i < stations.size(); ++i) {
-    const json& st = stations[i];
-    std::string where = "stations[" + std::to_string(i) + "]";
-    p.CheckKeys(st, where, {"position", "yaw_deg", "kinect_pan_deg", "kinect_tilt_deg"});
-    SceneStation station;
-    station.position = p.Vec3(st, where, "position");
-    station.yaw_deg = p.Number(st, where, "yaw_deg", 0.0);
-    if (st.count("kinect_pan_deg"))
-      station.kinect_pan_deg = p.Numbers(st["kinect_pan_deg"], where + ".kinect_pan_deg", 0);
-    if (st.count("kinect_tilt_deg"))
-      station.kinect_tilt_deg = p.Numbers(st["kinect_tilt_deg"], where + ".kinect_tilt_deg", 0);
-    s.stations.push_back(station);
-  }
-
-  if (j.count("simulate")) {
-    const json& o = j["simulate"];
-    if (!o.is_object()) p.Fail("simulate", "expected a JSON object of simulate options");
-    SimulateOptions opts;
-    OptionKeyCollector keys;
-    opts.Visit(keys);
-    p.CheckKeys(o, "simulate", keys.names);
-    try {
-      JsonOptionReader reader(o);
-      opts.Visit(reader);
-    } catch (const json::exception& e) {
-      p.Fail("simulate", std::string("bad option value: ") + e.what());
-    }
-    s.simulate = o;
-  }
+  s.stations = internal::ParseStationsJson(p.Array(j, "stations", empty), source);
+  if (j.count("simulate")) s.simulate = internal::ParseSimulateJson(j["simulate"], source);
 
   ValidateScene(s, source);
   return s;
 }
 
 void ValidateScene(const Scene& s, const std::string& source) {
+  if (s.mesh) return;  // checked when parsed (MeshSceneFromJson)
   auto fail = [&](const std::string& cause) { throw Error("simulate", source, cause); };
   if (!(s.wall_thickness_m > 0) || !std::isfinite(s.wall_thickness_m))
     fail("wall_thickness_m must be > 0");
@@ -270,6 +285,7 @@ void ValidateScene(const Scene& s, const std::string& source) {
 }
 
 json SceneToJson(const Scene& s) {
+  if (s.mesh) throw Error("simulate", "", "scene \"" + s.name + "\" is a mesh scene: not serialised");
   json j;
   j["name"] = s.name;
   j["wall_thickness_m"] = s.wall_thickness_m;
@@ -342,6 +358,11 @@ void SimulateOptions::Check() const {
   if (kinect_pixel_stride < 1 || kinect_pixel_stride > 64) fail("kinect_pixel_stride must be in 1..64");
   if (!(kinect_tilt_axis_m >= 0 && kinect_tilt_axis_m < 1)) fail("kinect_tilt_axis_m must be in [0, 1)");
   if (sim_threads < 1 || sim_threads > 256) fail("sim_threads must be in 1..256");
+  if (max_stations < 0) fail("max_stations must be >= 0");
+  if (!door_state.empty() && door_state != "open" && door_state != "closed" && door_state != "mixed")
+    fail("door_state must be open, closed or mixed, not \"" + door_state + "\"");
+  if (stations.find_first_not_of("0123456789, ") != std::string::npos)
+    fail("stations must be comma-separated station indices, not \"" + stations + "\"");
 }
 
 }  // namespace scan2bim::sim

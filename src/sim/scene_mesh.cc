@@ -282,6 +282,7 @@ ResolvedScene ResolveOpenings(const Scene& scene, const std::string& source) {
 }
 
 SceneModel BuildSceneModel(const Scene& scene, const std::string& source) {
+  if (scene.mesh) return BuildMeshSceneModel(scene);
   ValidateScene(scene, source);
   const ResolvedScene rs = ResolveOpenings(scene, source);
   const double t = scene.wall_thickness_m;

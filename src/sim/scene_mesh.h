@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -10,6 +11,8 @@
 #include "scan2bim/sim/scene.h"
 
 namespace scan2bim::sim {
+
+struct SimulateOptions;
 
 // Structural and geometric checks of a scene (also run by SceneFromJson);
 // throws Error("simulate", source, cause).
@@ -57,9 +60,25 @@ ResolvedScene ResolveOpenings(const Scene& scene, const std::string& source);
 struct SceneModel {
   std::vector<LabelledTriangle> triangles;
   nlohmann::json elements = nlohmann::json::array();
+  // Mesh scenes: per-point labels from the hit point p on `triangle` seen
+  // along unit `dir` (room behind the surface, wall face run); the
+  // triangle's cls / element / room are the defaults. Empty for polygon scenes.
+  std::function<void(const Eigen::Vector3d& p, const Eigen::Vector3d& dir,
+                     const LabelledTriangle& tri, int32_t triangle, int32_t* element, int32_t* room)>
+      relabel;
+  // Room index of a point (stations); empty: RoomContaining.
+  std::function<int(const Eigen::Vector3d&)> room_at;
+  // Extra top-level truth fields (mesh scenes: "mesh_scene", "wall_thickness").
+  nlohmann::json info = nlohmann::json::object();
 };
 
+// Dispatches: mesh scenes go to BuildMeshSceneModel (mesh_model.cc).
 SceneModel BuildSceneModel(const Scene& scene, const std::string& source = "");
+SceneModel BuildMeshSceneModel(const Scene& scene);
+
+// The scene as SimulateOptions select it: storey (mesh scenes), stations,
+// door states. Throws Error("simulate", "", ...) on a bad selection.
+Scene SelectScene(const Scene& scene, const SimulateOptions& options);
 
 // Index of the room containing p (xy inside the polygon, floor_z <= z <= ceiling_z), or -1.
 int RoomContaining(const Scene& scene, const Eigen::Vector3d& p);

@@ -50,9 +50,9 @@ struct BlockResult {
 
 class Scanner {
  public:
-  Scanner(const Scene& scene, const SimulateOptions& o, const std::vector<LabelledTriangle>& tris,
+  Scanner(const Scene& scene, const SimulateOptions& o, const internal::SceneModel& model,
           const RayCaster& caster)
-      : scene_(scene), o_(o), tris_(tris), caster_(caster) {
+      : scene_(scene), o_(o), tris_(model.triangles), relabel_(model.relabel), caster_(caster) {
     n_az_ = std::max(1, static_cast<int>(std::lround(360.0 / o.tls_step_deg)));
     n_el_ = static_cast<int>(std::floor(
                 (o.tls_max_elevation_deg - o.tls_min_elevation_deg) / o.tls_step_deg + 1e-9)) + 1;
@@ -95,12 +95,15 @@ class Scanner {
     std::normal_distribution<double> gauss(0.0, 1.0);
     const SceneStation& st = scene_.stations[b.station];
     RayHit hit;
-    auto keep = [&](const Vector3d& p) {
+    // p: the noisy point; the labels come from the exact hit of ray (o, dir).
+    auto keep = [&](const Vector3d& p, const Vector3d& o, const Vector3d& dir) {
       const LabelledTriangle& tri = tris_[hit.triangle];
+      int32_t element = tri.element, room = tri.room;
+      if (relabel_) relabel_(o + hit.t * dir, dir, tri, hit.triangle, &element, &room);
       out->points.push_back(p.cast<float>());
       out->cls.push_back(tri.cls);
-      out->element.push_back(tri.element);
-      out->room.push_back(tri.room);
+      out->element.push_back(element);
+      out->room.push_back(room);
     };
     if (o_.sensor == "tls") {
       const Vector3d origin = st.position;
@@ -113,7 +116,7 @@ class Scanner {
           ++out->rays;
           if (!caster_.Cast(origin, dir, o_.tls_max_range_m, &hit)) continue;
           const double r = hit.t + o_.tls_noise_m * gauss(rng);
-          keep(origin + r * dir);
+          keep(origin + r * dir, origin, dir);
         }
       }
       return;
@@ -139,7 +142,7 @@ class Scanner {
         const double z = hit.t * cosang;
         if (z < o_.kinect_min_range_m || z > o_.kinect_max_range_m) continue;
         const double zn = z + o_.kinect_noise_coeff * z * z * gauss(rng);
-        keep(origin + dir * (hit.t * zn / z));
+        keep(origin + dir * (hit.t * zn / z), origin, dir);
       }
   }
 
@@ -147,24 +150,28 @@ class Scanner {
   const Scene& scene_;
   const SimulateOptions& o_;
   const std::vector<LabelledTriangle>& tris_;
+  const decltype(internal::SceneModel::relabel)& relabel_;
   const RayCaster& caster_;
   int n_az_ = 0, n_el_ = 0;
 };
 
 }  // namespace
 
-SimulateResult Simulate(const Scene& scene, const SimulateOptions& options) {
+SimulateResult Simulate(const Scene& full_scene, const SimulateOptions& options) {
   options.Check();
+  const Scene scene = internal::SelectScene(full_scene, options);
   if (scene.stations.empty()) throw Error("simulate", "", "scene \"" + scene.name + "\" has no stations");
   internal::SceneModel model = internal::BuildSceneModel(scene);
-  for (size_t s = 0; s < scene.stations.size(); ++s)
-    if (internal::RoomContaining(scene, scene.stations[s].position) < 0)
+  for (size_t s = 0; s < scene.stations.size(); ++s) {
+    const Vector3d& p = scene.stations[s].position;
+    if ((model.room_at ? model.room_at(p) : internal::RoomContaining(scene, p)) < 0)
       LogWarning("simulate: station " + std::to_string(s) + " is not inside any room");
+  }
 
   Timer timer;
   RayCaster caster(model.triangles);
   const double build_s = timer.Seconds();
-  Scanner scanner(scene, options, model.triangles, caster);
+  Scanner scanner(scene, options, model, caster);
   const std::vector<Block> blocks = scanner.Blocks();
   std::vector<BlockResult> results(blocks.size());
   std::atomic<size_t> next{0};
@@ -217,7 +224,7 @@ SimulateResult Simulate(const Scene& scene, const SimulateOptions& options) {
              std::to_string(cast_s) + " s (" + std::to_string(static_cast<long long>(rate)) +
              " rays/s on " + std::to_string(nthreads) + " threads), " + std::to_string(total) +
              " points");
-  result.truth = internal::MakeTruth(scene, model.elements);
+  result.truth = internal::MakeTruth(scene, model);
   return result;
 }
 

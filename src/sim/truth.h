@@ -4,9 +4,10 @@
 #include <nlohmann/json.hpp>
 
 #include "scan2bim/sim/scene.h"
+#include "scene_mesh.h"
 
 namespace scan2bim::sim::internal {
 
-nlohmann::json MakeTruth(const Scene& scene, const nlohmann::json& elements);
+nlohmann::json MakeTruth(const Scene& scene, const SceneModel& model);
 
 }  // namespace scan2bim::sim::internal

@@ -1,14 +1,20 @@
 // A building scene for the simulator: rooms, walls, openings, clutter and
 // sensor stations, in metres with z up. Loaded from JSON (samples/*.json) or
-// built in code by tests.
+// built in code by tests. Mesh scenes (IFC buildings exported by
+// scripts/ifc_to_scene.mjs) carry their geometry in `mesh` instead.
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 namespace scan2bim::sim {
+
+namespace internal {
+struct MeshScene;  // src/sim/mesh_scene.h
+}
 
 struct SceneRoom {
   std::string name;
@@ -67,9 +73,14 @@ struct Scene {
   // Optional SimulateOptions defaults for this scene (e.g. {"tls_step_deg": 0.4}),
   // applied by the CLI unless a flag overrides them.
   nlohmann::json simulate = nlohmann::json::object();
+  // Mesh scenes only: labelled triangles, rooms, openings (rooms, doors,
+  // windows and boxes above stay empty). Shared, never modified.
+  std::shared_ptr<const internal::MeshScene> mesh;
 };
 
 // Parse / serialise the scene JSON format documented in samples/README.md.
+// SceneFromJson also reads mesh scenes ("format": "scan2bim-mesh-scene");
+// SceneToJson writes polygon scenes only (throws for a mesh scene).
 // Throws Error("simulate", source, cause) on invalid scenes.
 Scene SceneFromJson(const nlohmann::json& j, const std::string& source = "");
 nlohmann::json SceneToJson(const Scene& scene);

@@ -25,6 +25,11 @@ struct SimulateOptions {
   double tls_max_elevation_deg = 85.0;
   double kinect_tilt_axis_m = 0.03;  // camera centre above the tilt axis (paper 000 eqs. 1-3)
   int sim_threads = 2;                 // ray-casting threads (output does not depend on it)
+  // Scene selection (applied before scanning; the truth follows it).
+  std::string storey;        // mesh scenes: storey name or index; empty = all
+  std::string stations;      // comma-separated station indices to keep; empty = all
+  int max_stations = 0;      // keep at most this many (evenly spread); 0 = all
+  std::string door_state;    // open, closed or mixed (mesh scenes); empty = the scene's own
   template <class V>
   void Visit(V& v) {
     v("sensor", sensor, "simulated sensor: tls or kinect");
@@ -40,6 +45,10 @@ struct SimulateOptions {
     v("tls_max_elevation_deg", tls_max_elevation_deg, "TLS highest elevation (degrees)");
     v("kinect_tilt_axis_m", kinect_tilt_axis_m, "Kinect camera centre above its tilt axis (metres)");
     v("sim_threads", sim_threads, "ray-casting threads (results do not depend on it)");
+    v("storey", storey, "mesh scenes: scan only this storey (name or index)");
+    v("stations", stations, "keep only these stations (comma-separated indices)");
+    v("max_stations", max_stations, "keep at most this many stations, evenly spread (0 = all)");
+    v("door_state", door_state, "override door states: open, closed or mixed (seeded)");
   }
   void Check() const;
 };
