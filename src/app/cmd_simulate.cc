@@ -1,5 +1,5 @@
 // scan2bim simulate SCENE.json -o OUT.ply: a virtual TLS / Kinect scan of a
-// scene file with per-point ground truth, plus OUT.truth.json.
+// scene file (polygon or mesh scene) with per-point ground truth, plus OUT.truth.json.
 #include <iostream>
 
 #include "cli_options.h"
@@ -75,10 +75,11 @@ int RunSimulate(const Args& args) {
   const std::string truth_path = TruthPath(out_path);
   WriteFileAtomically(truth_path, "simulate",
                       [&](std::ostream& os) { os << result.truth.dump(1) << "\n"; });
+  const size_t stations = result.truth["stations"].size();  // after --storey / --stations
   if (GetLogLevel() != LogLevel::kQuiet)
-    std::cout << result.cloud.size() << " points (" << options.sensor << ", "
-            << scene.stations.size() << " station" << (scene.stations.size() == 1 ? "" : "s")
-            << ") -> " << out_path << ", truth -> " << truth_path << "\n";
+    std::cout << result.cloud.size() << " points (" << options.sensor << ", " << stations
+              << " station" << (stations == 1 ? "" : "s") << ") -> " << out_path << ", truth -> "
+              << truth_path << "\n";
   return 0;
 }
 

@@ -1,11 +1,12 @@
 // Mesh scene -> labelled triangles and truth elements in the simulator's truth
 // format: rooms, floors, ceilings, walls (face runs), doors, windows, others.
+#include "mesh_model.h"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "mesh_model.h"
 #include "mesh_prepare.h"
 #include "scan2bim/core/point_cloud.h"
 #include "scene_mesh.h"
@@ -39,19 +40,34 @@ void AddRooms(const MeshModelContext& c, json* el) {
     for (size_t w = 0; w < c.faces->runs.size(); ++w)
       if (c.faces->runs[w].room == k) walls.push_back(c.RunElement(static_cast<int>(w)));
     const double h = r.ceiling_z - r.floor_z;
-    el->push_back({{"id", Id("room", k)}, {"index", k}, {"class", "room"}, {"name", r.name},
-                   {"long_name", r.long_name}, {"ifc_global_id", r.global_id}, {"source", r.source},
+    el->push_back({{"id", Id("room", k)},
+                   {"index", k},
+                   {"class", "room"},
+                   {"name", r.name},
+                   {"long_name", r.long_name},
+                   {"ifc_global_id", r.global_id},
+                   {"source", r.source},
                    {"storey", r.storey >= 0 ? json(c.m.storeys[r.storey].name) : json(nullptr)},
-                   {"polygon", poly}, {"floor_z", r.floor_z}, {"ceiling_z", r.ceiling_z}, {"top_z", r.top_z},
-                   {"height", h}, {"area", r.area}, {"volume", r.volume}, {"floor", R + k},
-                   {"ceiling", 2 * R + k}, {"walls", walls}});
+                   {"polygon", poly},
+                   {"floor_z", r.floor_z},
+                   {"ceiling_z", r.ceiling_z},
+                   {"top_z", r.top_z},
+                   {"height", h},
+                   {"area", r.area},
+                   {"volume", r.volume},
+                   {"floor", R + k},
+                   {"ceiling", 2 * R + k},
+                   {"walls", walls}});
   }
   for (int kind = 0; kind < 2; ++kind)
     for (int k = 0; k < R; ++k) {
       const MeshRoom& r = c.Room(k);
-      el->push_back({{"id", Id(kind ? "ceiling" : "floor", k)}, {"index", (kind + 1) * R + k},
-                     {"class", kind ? "ceiling" : "floor"}, {"room", k},
-                     {"z", kind ? r.ceiling_z : r.floor_z}, {"area", r.area}});
+      el->push_back({{"id", Id(kind ? "ceiling" : "floor", k)},
+                     {"index", (kind + 1) * R + k},
+                     {"class", kind ? "ceiling" : "floor"},
+                     {"room", k},
+                     {"z", kind ? r.ceiling_z : r.floor_z},
+                     {"area", r.area}});
     }
 }
 
@@ -61,12 +77,22 @@ void AddWalls(const MeshModelContext& c, json* el) {
     const WallRun& r = f.runs[i];
     const WallCluster& w = f.clusters[r.cluster];
     const MeshProduct& p = c.m.products[w.product];
-    json e = {{"id", Id("wall", static_cast<int>(i))}, {"index", c.RunElement(static_cast<int>(i))},
-              {"class", "wall"}, {"room", r.room}, {"start", Xy(r.Start(w))}, {"end", Xy(r.End(w))},
-              {"bottom_z", r.z0}, {"top_z", r.z1}, {"height", r.z1 - r.z0}, {"length", r.s1 - r.s0},
-              {"normal", {w.n.x() + 0.0, w.n.y() + 0.0, 0.0}}, {"offset", w.d + 0.0},
-              {"paired_with", c.RunElement(r.paired)}, {"exterior", r.paired < 0},
-              {"ifc_global_id", p.global_id}, {"name", p.name}};
+    json e = {{"id", Id("wall", static_cast<int>(i))},
+              {"index", c.RunElement(static_cast<int>(i))},
+              {"class", "wall"},
+              {"room", r.room},
+              {"start", Xy(r.Start(w))},
+              {"end", Xy(r.End(w))},
+              {"bottom_z", r.z0},
+              {"top_z", r.z1},
+              {"height", r.z1 - r.z0},
+              {"length", r.s1 - r.s0},
+              {"normal", {w.n.x() + 0.0, w.n.y() + 0.0, 0.0}},
+              {"offset", w.d + 0.0},
+              {"paired_with", c.RunElement(r.paired)},
+              {"exterior", r.paired < 0},
+              {"ifc_global_id", p.global_id},
+              {"name", p.name}};
     if (w.thickness > 0) e["thickness"] = w.thickness;
     el->push_back(e);
   }
@@ -78,8 +104,10 @@ void AddOthers(MeshModelContext* c, json* el) {
       hi(c->m.products.size(), Vector3d::Constant(-1e300));
   for (size_t i = 0; i < c->m.triangles.size(); ++i)
     for (int k = 0; k < 3; ++k) {
-      lo[c->m.tri_product[i]] = lo[c->m.tri_product[i]].cwiseMin(c->m.vertices[c->m.triangles[i][k]]);
-      hi[c->m.tri_product[i]] = hi[c->m.tri_product[i]].cwiseMax(c->m.vertices[c->m.triangles[i][k]]);
+      lo[c->m.tri_product[i]] =
+          lo[c->m.tri_product[i]].cwiseMin(c->m.vertices[c->m.triangles[i][k]]);
+      hi[c->m.tri_product[i]] =
+          hi[c->m.tri_product[i]].cwiseMax(c->m.vertices[c->m.triangles[i][k]]);
     }
   std::vector<int> element(c->m.products.size(), -1);
   int n = 0;
@@ -87,11 +115,17 @@ void AddOthers(MeshModelContext* c, json* el) {
     const MeshProduct& p = c->m.products[i];
     if (p.cls != static_cast<int>(PointClass::kOther) || lo[i].x() > hi[i].x()) continue;
     if (c->m.storey >= 0 && p.storey != c->m.storey) continue;
-    const Vector3d base(0.5 * (lo[i].x() + hi[i].x()), 0.5 * (lo[i].y() + hi[i].y()), lo[i].z() + 0.1);
+    const Vector3d base(0.5 * (lo[i].x() + hi[i].x()), 0.5 * (lo[i].y() + hi[i].y()),
+                        lo[i].z() + 0.1);
     element[i] = static_cast<int>(el->size());
-    el->push_back({{"id", Id("other", n++)}, {"index", element[i]}, {"class", "other"}, {"name", p.name},
-                   {"ifc_class", p.ifc_class}, {"ifc_global_id", p.global_id},
-                   {"min", {lo[i].x(), lo[i].y(), lo[i].z()}}, {"max", {hi[i].x(), hi[i].y(), hi[i].z()}},
+    el->push_back({{"id", Id("other", n++)},
+                   {"index", element[i]},
+                   {"class", "other"},
+                   {"name", p.name},
+                   {"ifc_class", p.ifc_class},
+                   {"ifc_global_id", p.global_id},
+                   {"min", {lo[i].x(), lo[i].y(), lo[i].z()}},
+                   {"max", {hi[i].x(), hi[i].y(), hi[i].z()}},
                    {"room", c->locator->Find(base)}});
   }
   for (size_t t = 0; t < c->m.triangles.size(); ++t)
@@ -99,8 +133,8 @@ void AddOthers(MeshModelContext* c, json* el) {
       c->tri_element[t] = element[c->m.tri_product[t]];
 }
 
-void Quad(std::vector<LabelledTriangle>* out, const Vector3d& a, const Vector3d& b, const Vector3d& c,
-          const Vector3d& d) {
+void Quad(std::vector<LabelledTriangle>* out, const Vector3d& a, const Vector3d& b,
+          const Vector3d& c, const Vector3d& d) {
   LabelledTriangle t;
   t.cls = static_cast<int>(PointClass::kOther);
   t.a = a, t.b = b, t.c = c;
@@ -118,7 +152,8 @@ void AddOutsideWorld(const MeshScene& m, std::vector<LabelledTriangle>* out) {
   }
   if (lo.x() > hi.x()) return;
   const double gz = lo.z() - 0.2, tz = hi.z() + 10, x0 = lo.x() - kWorldMarginM,
-               x1 = hi.x() + kWorldMarginM, y0 = lo.y() - kWorldMarginM, y1 = hi.y() + kWorldMarginM;
+               x1 = hi.x() + kWorldMarginM, y0 = lo.y() - kWorldMarginM,
+               y1 = hi.y() + kWorldMarginM;
   Quad(out, {x0, y0, gz}, {x1, y0, gz}, {x1, y1, gz}, {x0, y1, gz});
   const Vector2d c[4] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
   for (int k = 0; k < 4; ++k) {
@@ -131,14 +166,17 @@ json Info(const MeshModelContext& c) {
   const MeshScene& m = c.m;
   std::vector<double> t;
   for (const WallRun& r : c.faces->runs)
-    if (c.faces->clusters[r.cluster].thickness > 0) t.push_back(c.faces->clusters[r.cluster].thickness);
+    if (c.faces->clusters[r.cluster].thickness > 0)
+      t.push_back(c.faces->clusters[r.cluster].thickness);
   std::sort(t.begin(), t.end());
-  json info = {{"source", m.source_file}, {"schema", m.schema},
+  json info = {{"source", m.source_file},
+               {"schema", m.schema},
                {"storey", m.storey >= 0 ? json(m.storeys[m.storey].name) : json(nullptr)},
                {"door_state", m.door_state},
                {"synthetic_floor_triangles", m.synthetic_floor_triangles},
                {"synthetic_ceiling_triangles", m.synthetic_ceiling_triangles},
-               {"openings_not_in_truth", c.skipped}, {"warnings", m.warnings}};
+               {"openings_not_in_truth", c.skipped},
+               {"warnings", m.warnings}};
   json out = {{"mesh_scene", info}};
   if (!t.empty()) out["wall_thickness"] = t[t.size() / 2];  // median of the truth walls
   return out;
@@ -158,7 +196,8 @@ SceneModel BuildMeshSceneModel(const Scene& scene) {
   ctx->tri_hidden.assign(m.triangles.size(), false);
   ctx->children.assign(m.products.size(), {});
   for (size_t i = 0; i < m.products.size(); ++i)
-    if (m.products[i].parent >= 0) ctx->children[m.products[i].parent].push_back(static_cast<int>(i));
+    if (m.products[i].parent >= 0)
+      ctx->children[m.products[i].parent].push_back(static_cast<int>(i));
 
   SceneModel model;
   AddRooms(*ctx, &model.elements);
@@ -176,14 +215,15 @@ SceneModel BuildMeshSceneModel(const Scene& scene) {
     t.cls = ctx->tri_cls[i];
     t.element = ctx->tri_element[i];
     SplitLong(t, t.cls == static_cast<int>(PointClass::kWall) ? ctx->faces->tri_cluster[i] : -1,
-             &model.triangles, cluster.get());
+              &model.triangles, cluster.get());
   }
   AddOutsideWorld(m, &model.triangles);
   cluster->resize(model.triangles.size(), -1);
 
   const int R = static_cast<int>(ctx->rooms.size());
-  model.relabel = [ctx, cluster, R](const Vector3d& p, const Vector3d& dir, const LabelledTriangle& tri,
-                                    int32_t triangle, int32_t* element, int32_t* room) {
+  model.relabel = [ctx, cluster, R](const Vector3d& p, const Vector3d& dir,
+                                    const LabelledTriangle& tri, int32_t triangle, int32_t* element,
+                                    int32_t* room) {
     // The room the surface faces: behind the hit towards the sensor, else off
     // the surface on the sensor's side (grazing rays along walls).
     int r = ctx->locator->Find(p - kBackOffM * dir);
@@ -194,10 +234,17 @@ SceneModel BuildMeshSceneModel(const Scene& scene) {
     }
     *room = r;
     switch (static_cast<PointClass>(tri.cls)) {
-      case PointClass::kFloor: *element = r >= 0 ? R + r : -1; break;
-      case PointClass::kCeiling: *element = r >= 0 ? 2 * R + r : -1; break;
-      case PointClass::kWall: *element = ctx->RunElement(ctx->faces->RunAt((*cluster)[triangle], p, r)); break;
-      default: break;
+      case PointClass::kFloor:
+        *element = r >= 0 ? R + r : -1;
+        break;
+      case PointClass::kCeiling:
+        *element = r >= 0 ? 2 * R + r : -1;
+        break;
+      case PointClass::kWall:
+        *element = ctx->RunElement(ctx->faces->RunAt((*cluster)[triangle], p, r));
+        break;
+      default:
+        break;
     }
   };
   model.room_at = [ctx](const Vector3d& p) { return ctx->locator->Find(p); };

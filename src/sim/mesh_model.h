@@ -24,7 +24,7 @@ struct MeshModelContext {
   // (reveals become door / window), and whether it is left out (open doors).
   std::vector<int> tri_cls, tri_element;
   std::vector<bool> tri_hidden;
-  std::vector<std::vector<int>> children;  // product -> aggregated parts
+  std::vector<std::vector<int>> children;            // product -> aggregated parts
   nlohmann::json skipped = nlohmann::json::array();  // openings left out of the truth, why
 
   int RunElement(int run) const { return run < 0 ? -1 : wall0 + run; }

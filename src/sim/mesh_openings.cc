@@ -16,9 +16,9 @@ using Eigen::Vector2d;
 using Eigen::Vector3d;
 using nlohmann::json;
 
-constexpr double kHostSlackM = 0.3;      // opening centre at most thickness + this from its host face
+constexpr double kHostSlackM = 0.3;  // opening centre at most thickness + this from its host face
 constexpr double kUnknownThicknessM = 0.3;
-constexpr double kRevealMaxCos = 0.3;    // reveal faces are (near) perpendicular to the host face
+constexpr double kRevealMaxCos = 0.3;  // reveal faces are (near) perpendicular to the host face
 constexpr double kRevealSlackM = 0.02;
 
 struct Extent {  // points in a run's face frame
@@ -41,7 +41,8 @@ class OpeningResolver {
  public:
   explicit OpeningResolver(MeshModelContext* ctx) : ctx_(*ctx), f_(*ctx->faces) {
     product_tris_.resize(ctx_.m.products.size());
-    for (size_t i = 0; i < ctx_.m.triangles.size(); ++i) product_tris_[ctx_.m.tri_product[i]].push_back(static_cast<int>(i));
+    for (size_t i = 0; i < ctx_.m.triangles.size(); ++i)
+      product_tris_[ctx_.m.tri_product[i]].push_back(static_cast<int>(i));
   }
 
   void Add(const MeshOpening& o, bool door, int index, json* elements) {
@@ -57,8 +58,11 @@ class OpeningResolver {
     }
     if (run < 0) {
       if (ctx_.m.storey < 0 || o.storey == ctx_.m.storey)
-        ctx_.skipped.push_back({{"class", door ? "door" : "window"}, {"ifc_global_id", p.global_id},
-                                {"name", p.name}, {"reason", ref.empty() ? "no geometry" : "no wall face of a room hosts it"}});
+        ctx_.skipped.push_back(
+            {{"class", door ? "door" : "window"},
+             {"ifc_global_id", p.global_id},
+             {"name", p.name},
+             {"reason", ref.empty() ? "no geometry" : "no wall face of a room hosts it"}});
       return;
     }
     const WallRun& r = f_.runs[run];
@@ -94,7 +98,8 @@ class OpeningResolver {
 
   // The run hosting the opening: overlapping at least half its width and
   // height, nearest to the element's centre; host_only: runs of `host`.
-  int HostRun(const std::vector<Vector3d>& ref, const Vector3d& centre, int host, bool host_only) const {
+  int HostRun(const std::vector<Vector3d>& ref, const Vector3d& centre, int host,
+              bool host_only) const {
     if (host_only && host < 0) return -1;
     int best = -1;
     double best_dist = 1e300;
@@ -129,25 +134,34 @@ class OpeningResolver {
       const double s = c.u.dot(mid);
       const double half = 0.5 * (e.s1 - e.s0);
       if (c.n.dot(hc.n) > -0.99 || s + half < r.s0 || s - half > r.s1) continue;
-      if (e.z1 < r.z0 || e.z0 > r.z1 || std::abs(c.n.dot(mid) - c.d) > hc.thickness + 0.05) continue;
+      if (e.z1 < r.z0 || e.z0 > r.z1 || std::abs(c.n.dot(mid) - c.d) > hc.thickness + 0.05)
+        continue;
       cuts.push_back(ctx_.RunElement(static_cast<int>(i)));
     }
     return cuts;
   }
 
-  json Element(const MeshOpening& o, bool door, int element, int run, const Extent& e, DoorState state) const {
+  json Element(const MeshOpening& o, bool door, int element, int run, const Extent& e,
+               DoorState state) const {
     const WallRun& r = f_.runs[run];
     const WallCluster& c = f_.clusters[r.cluster];
     const MeshProduct& p = ctx_.m.products[o.product];
     const Vector2d mid = c.d * c.n + 0.5 * (e.s0 + e.s1) * c.u;
     char id[32];
     std::snprintf(id, sizeof id, "%s_%03d", door ? "door" : "window", door ? doors_++ : windows_++);
-    json j = {{"id", id}, {"index", element}, {"class", door ? "door" : "window"},
-              {"host", ctx_.RunElement(run)}, {"room", r.room},
-              {"center", {mid.x(), mid.y(), 0.5 * (e.z0 + e.z1)}}, {"width", e.s1 - e.s0},
-              {"height", e.z1 - e.z0}, {"bottom", e.z0 - ctx_.Room(r.room).floor_z},
-              {"normal", {c.n.x(), c.n.y(), 0.0}}, {"cuts", Cuts(run, e)},
-              {"ifc_global_id", p.global_id}, {"name", p.name},
+    json j = {{"id", id},
+              {"index", element},
+              {"class", door ? "door" : "window"},
+              {"host", ctx_.RunElement(run)},
+              {"room", r.room},
+              {"center", {mid.x(), mid.y(), 0.5 * (e.z0 + e.z1)}},
+              {"width", e.s1 - e.s0},
+              {"height", e.z1 - e.z0},
+              {"bottom", e.z0 - ctx_.Room(r.room).floor_z},
+              {"normal", {c.n.x(), c.n.y(), 0.0}},
+              {"cuts", Cuts(run, e)},
+              {"ifc_global_id", p.global_id},
+              {"name", p.name},
               {"overall_width", o.overall_width ? json(*o.overall_width) : json(nullptr)},
               {"overall_height", o.overall_height ? json(*o.overall_height) : json(nullptr)},
               {"size_from", o.opening.empty() ? "element geometry" : "IfcOpeningElement"}};
@@ -163,10 +177,13 @@ class OpeningResolver {
     for (int i : product_tris_[c.product]) {
       if (ctx_.tri_cls[i] != static_cast<int>(PointClass::kWall)) continue;
       const auto& tri = ctx_.m.triangles[i];
-      const Vector3d &a = ctx_.m.vertices[tri[0]], &b = ctx_.m.vertices[tri[1]], &d = ctx_.m.vertices[tri[2]];
+      const Vector3d &a = ctx_.m.vertices[tri[0]], &b = ctx_.m.vertices[tri[1]],
+                     &d = ctx_.m.vertices[tri[2]];
       const Vector3d g = (a + b + d) / 3, n = (b - a).cross(d - a).normalized();
       const double s = c.u.dot(g.head<2>()), q = c.n.dot(g.head<2>()) - c.d;
-      if (s < e.s0 - k || s > e.s1 + k || g.z() < e.z0 - k || g.z() > e.z1 + k || q > k || q < -t - k) continue;
+      if (s < e.s0 - k || s > e.s1 + k || g.z() < e.z0 - k || g.z() > e.z1 + k || q > k ||
+          q < -t - k)
+        continue;
       if (std::abs(n.head<2>().dot(c.n)) > kRevealMaxCos) continue;
       ctx_.tri_cls[i] = static_cast<int>(door ? PointClass::kDoor : PointClass::kWindow);
       ctx_.tri_element[i] = element;
@@ -190,8 +207,10 @@ std::vector<int> MeshModelContext::Descendants(int product) const {
 
 void AddOpenings(MeshModelContext* ctx, json* elements) {
   OpeningResolver resolver(ctx);
-  for (size_t i = 0; i < ctx->m.doors.size(); ++i) resolver.Add(ctx->m.doors[i], true, static_cast<int>(i), elements);
-  for (size_t i = 0; i < ctx->m.windows.size(); ++i) resolver.Add(ctx->m.windows[i], false, static_cast<int>(i), elements);
+  for (size_t i = 0; i < ctx->m.doors.size(); ++i)
+    resolver.Add(ctx->m.doors[i], true, static_cast<int>(i), elements);
+  for (size_t i = 0; i < ctx->m.windows.size(); ++i)
+    resolver.Add(ctx->m.windows[i], false, static_cast<int>(i), elements);
 }
 
 }  // namespace scan2bim::sim::internal

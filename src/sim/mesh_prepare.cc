@@ -27,16 +27,19 @@ constexpr int kMaxStationCandidates = 400;
 std::vector<Vector2d> Probes(const std::array<Vector2d, 3>& t) {
   std::vector<Vector2d> out = {(t[0] + t[1] + t[2]) / 3.0};
   Vector2d lo = t[0].cwiseMin(t[1]).cwiseMin(t[2]), hi = t[0].cwiseMax(t[1]).cwiseMax(t[2]);
-  for (double x = std::floor(lo.x() / kProbeStepM + 0.5) * kProbeStepM; x <= hi.x(); x += kProbeStepM)
-    for (double y = std::floor(lo.y() / kProbeStepM + 0.5) * kProbeStepM; y <= hi.y(); y += kProbeStepM)
+  for (double x = std::floor(lo.x() / kProbeStepM + 0.5) * kProbeStepM; x <= hi.x();
+       x += kProbeStepM)
+    for (double y = std::floor(lo.y() / kProbeStepM + 0.5) * kProbeStepM; y <= hi.y();
+         y += kProbeStepM)
       if (InTriangle2(t, {x, y})) out.emplace_back(x, y);
   return out;
 }
 
 // Height of the first surface of class `want` along the ray, passing through
 // other surfaces (furniture, fittings); nullopt when none within max_t.
-std::optional<double> FirstOfClass(const RayCaster& caster, const std::vector<LabelledTriangle>& tris,
-                                   Vector3d origin, const Vector3d& dir, double max_t, int want) {
+std::optional<double> FirstOfClass(const RayCaster& caster,
+                                   const std::vector<LabelledTriangle>& tris, Vector3d origin,
+                                   const Vector3d& dir, double max_t, int want) {
   for (int k = 0; k < 32 && max_t > 0; ++k) {
     RayHit hit;
     if (!caster.Cast(origin, dir, max_t, &hit)) return std::nullopt;
@@ -59,27 +62,33 @@ class SurfaceBuilder {
 
   void Room(int r) {
     MeshRoom& room = m_->rooms[r];
-    const int floor = static_cast<int>(PointClass::kFloor), ceil = static_cast<int>(PointClass::kCeiling);
+    const int floor = static_cast<int>(PointClass::kFloor),
+              ceil = static_cast<int>(PointClass::kCeiling);
     std::vector<double> floors, ceilings;
     std::vector<bool> floor_missing(room.footprint.size()), ceiling_missing(room.footprint.size());
     size_t probes = 0;
     for (size_t t = 0; t < room.footprint.size(); ++t)
       for (const Vector2d& p : Probes(room.footprint[t])) {
         ++probes;
-        auto f = FirstOfClass(caster_, tris_, {p.x(), p.y(), room.floor_z + kFloorProbeM}, {0, 0, -1},
-                              kFloorProbeM + kFloorToleranceM, floor);
-        if (f && std::abs(*f - room.floor_z) <= kFloorToleranceM) floors.push_back(*f);
-        else floor_missing[t] = true;
+        auto f = FirstOfClass(caster_, tris_, {p.x(), p.y(), room.floor_z + kFloorProbeM},
+                              {0, 0, -1}, kFloorProbeM + kFloorToleranceM, floor);
+        if (f && std::abs(*f - room.floor_z) <= kFloorToleranceM)
+          floors.push_back(*f);
+        else
+          floor_missing[t] = true;
         const double z0 = room.floor_z + kCeilingProbeM;
         auto c = FirstOfClass(caster_, tris_, {p.x(), p.y(), z0}, {0, 0, 1},
                               room.top_z + kCeilingAboveTopM - z0, ceil);
-        if (c) ceilings.push_back(*c);
-        else ceiling_missing[t] = true;
+        if (c)
+          ceilings.push_back(*c);
+        else
+          ceiling_missing[t] = true;
       }
     if (2 * floors.size() >= probes) room.floor_z = Median(floors);
     if (2 * ceilings.size() >= probes) room.ceiling_z = Median(ceilings);
     m_->synthetic_floor_triangles += Emit(room, floor_missing, room.floor_z, PointClass::kFloor);
-    m_->synthetic_ceiling_triangles += Emit(room, ceiling_missing, room.ceiling_z, PointClass::kCeiling);
+    m_->synthetic_ceiling_triangles +=
+        Emit(room, ceiling_missing, room.ceiling_z, PointClass::kCeiling);
   }
 
  private:
@@ -93,7 +102,8 @@ class SurfaceBuilder {
       for (const Vector2d& p : room.footprint[t]) m_->vertices.emplace_back(p.x(), p.y(), z);
       // Floors face up, ceilings down (footprints may come in either orientation).
       const auto& f = room.footprint[t];
-      const bool ccw = (f[1] - f[0]).x() * (f[2] - f[0]).y() - (f[1] - f[0]).y() * (f[2] - f[0]).x() > 0;
+      const bool ccw =
+          (f[1] - f[0]).x() * (f[2] - f[0]).y() - (f[1] - f[0]).y() * (f[2] - f[0]).x() > 0;
       const bool up = cls == PointClass::kFloor;
       m_->triangles.push_back(ccw == up ? std::array<int, 3>{v0, v0 + 1, v0 + 2}
                                         : std::array<int, 3>{v0, v0 + 2, v0 + 1});
@@ -103,7 +113,9 @@ class SurfaceBuilder {
     }
     if (n) {
       MeshProduct p;
-      p.name = std::string(cls == PointClass::kFloor ? "synthetic floor of " : "synthetic ceiling of ") + room.name;
+      p.name =
+          std::string(cls == PointClass::kFloor ? "synthetic floor of " : "synthetic ceiling of ") +
+          room.name;
       p.role = "synthetic";
       p.storey = room.storey;
       p.cls = static_cast<int>(cls);
@@ -127,11 +139,12 @@ double PointTriangleDistance2(const Vector2d& p, const std::array<Vector2d, 3>& 
 // Obstacles of a room: triangles (other than floors / ceilings) reaching into
 // the band above its floor, near its footprint, projected to 2D.
 std::vector<std::array<Vector2d, 3>> Obstacles(const MeshScene& m, const MeshRoom& room,
-                                                const Vector2d& lo, const Vector2d& hi) {
+                                               const Vector2d& lo, const Vector2d& hi) {
   std::vector<std::array<Vector2d, 3>> out;
   for (size_t i = 0; i < m.triangles.size(); ++i) {
     const int c = m.tri_class[i];
-    if (c == static_cast<int>(PointClass::kFloor) || c == static_cast<int>(PointClass::kCeiling)) continue;
+    if (c == static_cast<int>(PointClass::kFloor) || c == static_cast<int>(PointClass::kCeiling))
+      continue;
     const auto& t = m.triangles[i];
     const Vector3d &a = m.vertices[t[0]], &b = m.vertices[t[1]], &d = m.vertices[t[2]];
     const Vector3d mn = a.cwiseMin(b).cwiseMin(d), mx = a.cwiseMax(b).cwiseMax(d);
@@ -162,7 +175,8 @@ SceneStation RoomStation(const MeshScene& m, const MeshRoom& room) {
         continue;
       double score = 1e300;
       for (size_t k = 0, n = room.polygon.size(); k < n; ++k)
-        score = std::min(score, PointSegmentDistance(p, room.polygon[k], room.polygon[(k + 1) % n]));
+        score =
+            std::min(score, PointSegmentDistance(p, room.polygon[k], room.polygon[(k + 1) % n]));
       for (const auto& t : obstacles) {
         if (score <= best_score) break;  // cannot win any more
         score = std::min(score, PointTriangleDistance2(p, t));
@@ -174,8 +188,9 @@ SceneStation RoomStation(const MeshScene& m, const MeshRoom& room) {
     }
   SceneStation s;
   const double height = room.ceiling_z - room.floor_z;
-  s.position = Vector3d(best.x(), best.y(),
-                        room.floor_z + (height >= 1.2 * kStationHeightM ? kStationHeightM : 0.5 * height));
+  s.position =
+      Vector3d(best.x(), best.y(),
+               room.floor_z + (height >= 1.2 * kStationHeightM ? kStationHeightM : 0.5 * height));
   return s;
 }
 
@@ -183,7 +198,8 @@ SceneStation RoomStation(const MeshScene& m, const MeshRoom& room) {
 
 void SplitLong(const LabelledTriangle& t, int tag, std::vector<LabelledTriangle>* out,
                std::vector<int>* tags, double max_edge_m) {
-  const double ab = (t.b - t.a).squaredNorm(), bc = (t.c - t.b).squaredNorm(), ca = (t.a - t.c).squaredNorm();
+  const double ab = (t.b - t.a).squaredNorm(), bc = (t.c - t.b).squaredNorm(),
+               ca = (t.a - t.c).squaredNorm();
   const double longest = std::max({ab, bc, ca});
   if (longest <= max_edge_m * max_edge_m) {
     out->push_back(t);

@@ -7,8 +7,9 @@
 namespace scan2bim::sim::internal {
 namespace {
 
-constexpr double kCellM = 1.0;       // grid cell of the footprint index
-constexpr double kZToleranceM = 0.03;  // floors / ceilings measured to a few mm; surfaces sit on the bounds
+constexpr double kCellM = 1.0;  // grid cell of the footprint index
+constexpr double kZToleranceM =
+    0.03;  // floors / ceilings measured to a few mm; surfaces sit on the bounds
 
 double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& p) {
   return (b.x() - a.x()) * (p.y() - a.y()) - (b.y() - a.y()) * (p.x() - a.x());
@@ -24,7 +25,8 @@ bool InTriangle2(const std::array<Eigen::Vector2d, 3>& t, const Eigen::Vector2d&
   return !(neg && pos);
 }
 
-RoomLocator::RoomLocator(const MeshScene& m, std::vector<int> rooms) : m_(m), rooms_(std::move(rooms)) {
+RoomLocator::RoomLocator(const MeshScene& m, std::vector<int> rooms)
+    : m_(m), rooms_(std::move(rooms)) {
   for (size_t k = 0; k < rooms_.size(); ++k) {
     const MeshRoom& r = m_.rooms[rooms_[k]];
     for (size_t t = 0; t < r.footprint.size(); ++t) {

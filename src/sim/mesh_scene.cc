@@ -46,7 +46,8 @@ class Reader {
   }
   int Index(const json& v, const std::string& where, int lo, int hi) const {
     if (!v.is_number_integer() || v.get<int64_t>() < lo || v.get<int64_t>() >= hi)
-      Fail(where, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + ")");
+      Fail(where,
+           "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + ")");
     return v.get<int>();
   }
   std::string String(const json& j, const char* key) const {
@@ -95,7 +96,8 @@ int ClassCode(const Reader& r, const std::string& name, const std::string& where
 
 void ReadProducts(const Reader& r, const json& j, MeshScene* m) {
   for (const json& s : r.Array(j, "", "storeys"))
-    m->storeys.push_back({r.String(s, "name"), r.String(s, "global_id"), r.Number(s, "storeys", "elevation")});
+    m->storeys.push_back(
+        {r.String(s, "name"), r.String(s, "global_id"), r.Number(s, "storeys", "elevation")});
   const json& ps = r.Array(j, "", "products");
   const int ns = static_cast<int>(m->storeys.size()), np = static_cast<int>(ps.size());
   for (size_t i = 0; i < ps.size(); ++i) {
@@ -131,9 +133,11 @@ void ReadRooms(const Reader& r, const json& j, MeshScene* m) {
     q.top_z = r.Optional(o, where, "top_z").value_or(q.ceiling_z);
     q.area = r.Number(o, where, "area");
     q.volume = r.Number(o, where, "volume");
-    for (const json& p : r.Array(o, where, "polygon")) q.polygon.push_back(r.Vec2(p, where + ".polygon"));
+    for (const json& p : r.Array(o, where, "polygon"))
+      q.polygon.push_back(r.Vec2(p, where + ".polygon"));
     const json& f = r.Array(o, where, "footprint");
-    if (f.size() % 6 || f.empty()) r.Fail(where, "\"footprint\" must hold 2D triangles (6 numbers each)");
+    if (f.size() % 6 || f.empty())
+      r.Fail(where, "\"footprint\" must hold 2D triangles (6 numbers each)");
     for (size_t k = 0; k < f.size(); k += 6) {
       std::array<Eigen::Vector2d, 3> t;
       for (int c = 0; c < 3; ++c)
@@ -160,12 +164,16 @@ void ReadOpenings(const Reader& r, const json& j, const char* key, MeshScene* m)
     auto ov = o.find("opening");
     if (ov != o.end() && !ov->is_null())
       for (const json& p : *ov) q.opening.push_back(r.Vec3(p, where + ".opening"));
-    if (o.contains("glass_parts")) q.glass_parts = r.Index(o["glass_parts"], where + ".glass_parts", 0, 1 << 20);
+    if (o.contains("glass_parts"))
+      q.glass_parts = r.Index(o["glass_parts"], where + ".glass_parts", 0, 1 << 20);
     const std::string state = r.String(o, "state");
     if (!doors && !state.empty()) r.Fail(where, "windows have no \"state\"");
-    if (state == "open") q.state = DoorState::kOpen;
-    else if (state == "closed") q.state = DoorState::kClosed;
-    else if (!state.empty()) r.Fail(where, "\"state\" must be open or closed, not \"" + state + "\"");
+    if (state == "open")
+      q.state = DoorState::kOpen;
+    else if (state == "closed")
+      q.state = DoorState::kClosed;
+    else if (!state.empty())
+      r.Fail(where, "\"state\" must be open or closed, not \"" + state + "\"");
     (doors ? m->doors : m->windows).push_back(q);
   }
 }
@@ -189,7 +197,8 @@ DoorState MeshScene::DoorStateOf(size_t i) const {
   if (door_state != "mixed") return DoorState::kOpen;
   // Mixed: about one door in three closed, chosen by a hash of its GlobalId and the seed.
   uint64_t h = 1469598103934665603ull ^ door_seed;
-  for (char c : products[doors[i].product].global_id + std::to_string(i)) h = (h ^ uint8_t(c)) * 1099511628211ull;
+  for (char c : products[doors[i].product].global_id + std::to_string(i))
+    h = (h ^ uint8_t(c)) * 1099511628211ull;
   return (h >> 33) % 3 == 0 ? DoorState::kClosed : DoorState::kOpen;
 }
 
@@ -208,15 +217,35 @@ int FindStorey(const MeshScene& m, const std::string& which) {
 
 Scene MeshSceneFromJson(const json& j, const std::string& source) {
   Reader r(source);
-  static const std::set<std::string> keys = {
-      "format", "version", "name", "description", "source", "units", "up", "door_state",
-      "ifc_counts", "stats", "storeys", "products", "rooms", "skipped_spaces", "doors", "windows",
-      "vertices", "triangles", "triangle_product", "triangle_class", "warnings", "stations",
-      "simulate", "storey"};
+  static const std::set<std::string> keys = {"format",
+                                             "version",
+                                             "name",
+                                             "description",
+                                             "source",
+                                             "units",
+                                             "up",
+                                             "door_state",
+                                             "ifc_counts",
+                                             "stats",
+                                             "storeys",
+                                             "products",
+                                             "rooms",
+                                             "skipped_spaces",
+                                             "doors",
+                                             "windows",
+                                             "vertices",
+                                             "triangles",
+                                             "triangle_product",
+                                             "triangle_class",
+                                             "warnings",
+                                             "stations",
+                                             "simulate",
+                                             "storey"};
   for (auto it = j.begin(); it != j.end(); ++it)
     if (!keys.count(it.key())) r.Fail("scene", "unknown key \"" + it.key() + "\"");
   if (j.value("version", 0) != 1) r.Fail("scene", "unsupported mesh scene version (expected 1)");
-  if (j.value("units", "m") != "m" || j.value("up", "z") != "z") r.Fail("scene", "units must be m and up z");
+  if (j.value("units", "m") != "m" || j.value("up", "z") != "z")
+    r.Fail("scene", "units must be m and up z");
   auto m = std::make_shared<MeshScene>();
   m->name = j.value("name", "mesh");
   if (j.contains("source") && j["source"].is_object()) {

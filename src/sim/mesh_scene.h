@@ -26,11 +26,11 @@ struct MeshRoom {
   std::string name, long_name, global_id, source;  // source: IfcSpace, wall section, floor slabs
   int storey = -1;
   double floor_z = 0, ceiling_z = 0, top_z = 0, area = 0, volume = 0;
-  std::vector<Eigen::Vector2d> polygon;                  // outline, counter-clockwise
+  std::vector<Eigen::Vector2d> polygon;                   // outline, counter-clockwise
   std::vector<std::array<Eigen::Vector2d, 3>> footprint;  // down-facing faces, 2D
 };
 
-struct MeshOpening {  // a door or window
+struct MeshOpening {                         // a door or window
   int product = -1, storey = -1, host = -1;  // host: wall product, -1 unknown
   std::optional<double> overall_width, overall_height;
   std::vector<Eigen::Vector3d> opening;  // IfcOpeningElement vertices (empty: use the product)
@@ -77,7 +77,8 @@ Scene MeshSceneFromJson(const nlohmann::json& j, const std::string& source);
 
 // Shared with the polygon scene parser (scene.cc): the "stations" array and
 // the "simulate" option defaults, checked.
-std::vector<SceneStation> ParseStationsJson(const nlohmann::json& stations, const std::string& source);
+std::vector<SceneStation> ParseStationsJson(const nlohmann::json& stations,
+                                            const std::string& source);
 nlohmann::json ParseSimulateJson(const nlohmann::json& simulate, const std::string& source);
 
 // Storey by name or index ("Level 2", "1"); throws when there is none.

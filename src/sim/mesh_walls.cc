@@ -14,13 +14,13 @@ namespace {
 using Eigen::Vector2d;
 using Eigen::Vector3d;
 
-constexpr double kVerticalMaxNz = 0.1;    // |n.z| of wall-face triangles
+constexpr double kVerticalMaxNz = 0.1;     // |n.z| of wall-face triangles
 constexpr double kSameNormalCos = 0.9998;  // ~1.1 deg: one planar face
 constexpr double kSamePlaneM = 0.01;
-constexpr double kMinFaceAreaM2 = 0.5;    // smaller faces (and runs) are reveals, ends, trims
-constexpr double kMinRunM = 0.2;          // shorter runs are corners of a room
-constexpr double kSampleM = 0.1;          // room sampling step along a face
-constexpr double kFrontM = 0.1;           // rooms are looked up this far in front of a face
+constexpr double kMinFaceAreaM2 = 0.5;  // smaller faces (and runs) are reveals, ends, trims
+constexpr double kMinRunM = 0.2;        // shorter runs are corners of a room
+constexpr double kSampleM = 0.1;        // room sampling step along a face
+constexpr double kFrontM = 0.1;         // rooms are looked up this far in front of a face
 constexpr double kMinRunHeightM = 0.3;
 constexpr double kMaxThicknessM = 1.5;
 
@@ -34,15 +34,20 @@ std::vector<std::pair<double, double>> Merge(std::vector<std::pair<double, doubl
   std::sort(v.begin(), v.end());
   std::vector<std::pair<double, double>> out;
   for (const auto& iv : v) {
-    if (!out.empty() && iv.first <= out.back().second + 1e-3) out.back().second = std::max(out.back().second, iv.second);
-    else out.push_back(iv);
+    if (!out.empty() && iv.first <= out.back().second + 1e-3)
+      out.back().second = std::max(out.back().second, iv.second);
+    else
+      out.push_back(iv);
   }
   return out;
 }
 
 // Groups one product's vertical triangles into planar faces.
-void ClusterProduct(int product, std::vector<Tri> tris, WallFaces* f, std::vector<int>* tri_cluster) {
-  std::sort(tris.begin(), tris.end(), [](const Tri& x, const Tri& y) { return x.area > y.area || (x.area == y.area && x.index < y.index); });
+void ClusterProduct(int product, std::vector<Tri> tris, WallFaces* f,
+                    std::vector<int>* tri_cluster) {
+  std::sort(tris.begin(), tris.end(), [](const Tri& x, const Tri& y) {
+    return x.area > y.area || (x.area == y.area && x.index < y.index);
+  });
   const size_t first = f->clusters.size();
   std::vector<std::vector<std::pair<double, double>>> spans;
   for (const Tri& t : tris) {
@@ -77,7 +82,8 @@ void ClusterProduct(int product, std::vector<Tri> tris, WallFaces* f, std::vecto
     c.area += t.area;
     (*tri_cluster)[t.index] = static_cast<int>(k);
   }
-  for (size_t k = first; k < f->clusters.size(); ++k) f->clusters[k].cover = Merge(spans[k - first]);
+  for (size_t k = first; k < f->clusters.size(); ++k)
+    f->clusters[k].cover = Merge(spans[k - first]);
 }
 
 // Opposite faces of the same solid and the wall thickness between them.
@@ -90,7 +96,8 @@ void PairClusters(WallFaces* f) {
       if (!(t > 0.01 && t < kMaxThicknessM)) continue;
       bool overlap = false;
       for (const auto& x : a.cover)
-        for (const auto& y : b.cover) overlap |= std::min(x.second, -y.first) - std::max(x.first, -y.second) > 0.05;
+        for (const auto& y : b.cover)
+          overlap |= std::min(x.second, -y.first) - std::max(x.first, -y.second) > 0.05;
       if (overlap && (a.opposite < 0 || t < a.thickness)) {
         a.opposite = static_cast<int>(j);
         a.thickness = t;
@@ -101,7 +108,8 @@ void PairClusters(WallFaces* f) {
 
 class RunFinder {
  public:
-  RunFinder(const MeshScene& m, const RoomLocator& rooms, WallFaces* f) : m_(m), rooms_(rooms), f_(f) {}
+  RunFinder(const MeshScene& m, const RoomLocator& rooms, WallFaces* f)
+      : m_(m), rooms_(rooms), f_(f) {}
 
   void Cluster(int k) {
     const WallCluster& c = f_->clusters[k];
@@ -139,7 +147,8 @@ class RunFinder {
     return 0.5 * (s_in + s_out);
   }
 
-  void Runs(int k, int room, double a, double b, int n, const std::vector<std::pair<int, double>>& samples) {
+  void Runs(int k, int room, double a, double b, int n,
+            const std::vector<std::pair<int, double>>& samples) {
     const WallCluster& c = f_->clusters[k];
     const double step = (b - a) / n;
     auto at = [&](int i) { return a + (i + 0.5) * step; };
@@ -155,7 +164,8 @@ class RunFinder {
       const MeshRoom& mr = m_.rooms[rooms_.rooms()[room]];
       r.z0 = std::max(c.z0, mr.floor_z);
       r.z1 = std::min(c.z1, mr.ceiling_z);
-      if (r.s1 - r.s0 >= kMinRunM && r.z1 - r.z0 >= kMinRunHeightM && c.AreaWithin(r.s0, r.s1) >= kMinFaceAreaM2)
+      if (r.s1 - r.s0 >= kMinRunM && r.z1 - r.z0 >= kMinRunHeightM &&
+          c.AreaWithin(r.s0, r.s1) >= kMinFaceAreaM2)
         f_->runs.push_back(r);
       i = j + 1;
     }
@@ -214,8 +224,12 @@ WallFaces ExtractWallFaces(const MeshScene& m, const RoomLocator& rooms) {
   for (size_t i = 0; i < m.triangles.size(); ++i) {
     const MeshProduct& p = m.products[m.tri_product[i]];
     if (p.role != "wall" || m.tri_class[i] != static_cast<int>(PointClass::kWall)) continue;
-    Tri t{static_cast<int>(i), m.vertices[m.triangles[i][0]], m.vertices[m.triangles[i][1]],
-          m.vertices[m.triangles[i][2]], Vector3d::Zero(), 0};
+    Tri t{static_cast<int>(i),
+          m.vertices[m.triangles[i][0]],
+          m.vertices[m.triangles[i][1]],
+          m.vertices[m.triangles[i][2]],
+          Vector3d::Zero(),
+          0};
     const Vector3d cr = (t.b - t.a).cross(t.c - t.a);
     t.area = 0.5 * cr.norm();
     if (t.area < 1e-8) continue;
@@ -223,12 +237,14 @@ WallFaces ExtractWallFaces(const MeshScene& m, const RoomLocator& rooms) {
     if (std::abs(t.n.z()) > kVerticalMaxNz) continue;
     per_product[m.tri_product[i]].push_back(t);
   }
-  for (auto& [product, tris] : per_product) ClusterProduct(product, std::move(tris), &f, &f.tri_cluster);
+  for (auto& [product, tris] : per_product)
+    ClusterProduct(product, std::move(tris), &f, &f.tri_cluster);
   PairClusters(&f);
   RunFinder finder(m, rooms, &f);
   for (size_t k = 0; k < f.clusters.size(); ++k) finder.Cluster(static_cast<int>(k));
   f.cluster_runs.assign(f.clusters.size(), {});
-  for (size_t r = 0; r < f.runs.size(); ++r) f.cluster_runs[f.runs[r].cluster].push_back(static_cast<int>(r));
+  for (size_t r = 0; r < f.runs.size(); ++r)
+    f.cluster_runs[f.runs[r].cluster].push_back(static_cast<int>(r));
   PairRuns(&f);
   return f;
 }

@@ -31,10 +31,10 @@ struct WallCluster {  // one planar vertical face of a wall product
 
 struct WallRun {  // one truth wall
   int cluster = -1;
-  int room = -1;           // position in the locator's room list
-  double s0 = 0, s1 = 0;   // along the cluster's u
-  double z0 = 0, z1 = 0;   // visible height range (face within the room's floor..ceiling)
-  int paired = -1;         // run on the opposite face overlapping most, -1 none
+  int room = -1;          // position in the locator's room list
+  double s0 = 0, s1 = 0;  // along the cluster's u
+  double z0 = 0, z1 = 0;  // visible height range (face within the room's floor..ceiling)
+  int paired = -1;        // run on the opposite face overlapping most, -1 none
   Eigen::Vector2d Start(const WallCluster& c) const { return c.d * c.n + s0 * c.u; }
   Eigen::Vector2d End(const WallCluster& c) const { return c.d * c.n + s1 * c.u; }
 };

@@ -6,10 +6,10 @@
 #include <set>
 #include <sstream>
 
+#include "mesh_scene.h"
 #include "polygon.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/options.h"
-#include "mesh_scene.h"
 #include "scan2bim/sim/simulate.h"
 #include "scene_mesh.h"
 
@@ -285,7 +285,8 @@ void ValidateScene(const Scene& s, const std::string& source) {
 }
 
 json SceneToJson(const Scene& s) {
-  if (s.mesh) throw Error("simulate", "", "scene \"" + s.name + "\" is a mesh scene: not serialised");
+  if (s.mesh)
+    throw Error("simulate", "", "scene \"" + s.name + "\" is a mesh scene: not serialised");
   json j;
   j["name"] = s.name;
   j["wall_thickness_m"] = s.wall_thickness_m;
@@ -359,7 +360,8 @@ void SimulateOptions::Check() const {
   if (!(kinect_tilt_axis_m >= 0 && kinect_tilt_axis_m < 1)) fail("kinect_tilt_axis_m must be in [0, 1)");
   if (sim_threads < 1 || sim_threads > 256) fail("sim_threads must be in 1..256");
   if (max_stations < 0) fail("max_stations must be >= 0");
-  if (!door_state.empty() && door_state != "open" && door_state != "closed" && door_state != "mixed")
+  if (!door_state.empty() && door_state != "open" && door_state != "closed" &&
+      door_state != "mixed")
     fail("door_state must be open, closed or mixed, not \"" + door_state + "\"");
   if (stations.find_first_not_of("0123456789, ") != std::string::npos)
     fail("stations must be comma-separated station indices, not \"" + stations + "\"");

@@ -64,7 +64,8 @@ struct SceneModel {
   // along unit `dir` (room behind the surface, wall face run); the
   // triangle's cls / element / room are the defaults. Empty for polygon scenes.
   std::function<void(const Eigen::Vector3d& p, const Eigen::Vector3d& dir,
-                     const LabelledTriangle& tri, int32_t triangle, int32_t* element, int32_t* room)>
+                     const LabelledTriangle& tri, int32_t triangle, int32_t* element,
+                     int32_t* room)>
       relabel;
   // Room index of a point (stations); empty: RoomContaining.
   std::function<int(const Eigen::Vector3d&)> room_at;

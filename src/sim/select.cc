@@ -10,7 +10,8 @@
 namespace scan2bim::sim::internal {
 namespace {
 
-std::vector<SceneStation> PickIndices(const std::vector<SceneStation>& all, const std::string& list) {
+std::vector<SceneStation> PickIndices(const std::vector<SceneStation>& all,
+                                      const std::string& list) {
   std::vector<SceneStation> out;
   std::stringstream ss(list);
   std::string item;
@@ -18,7 +19,8 @@ std::vector<SceneStation> PickIndices(const std::vector<SceneStation>& all, cons
     if (item.find_first_not_of(' ') == std::string::npos) continue;
     const size_t k = std::stoul(item);
     if (k >= all.size())
-      throw Error("simulate", "", "no station " + item + " (the scene has " + std::to_string(all.size()) + ")");
+      throw Error("simulate", "",
+                  "no station " + item + " (the scene has " + std::to_string(all.size()) + ")");
     out.push_back(all[k]);
   }
   return out;

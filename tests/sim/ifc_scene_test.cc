@@ -37,7 +37,8 @@ std::string Slurp(const std::string& path) {
 // Entities of one type in the STEP text ("#12= IFCDOOR(" and "#12=IFCDOOR(").
 int CountEntities(const std::string& step, const std::string& type) {
   int n = 0;
-  for (size_t at = step.find(type + "("); at != std::string::npos; at = step.find(type + "(", at + 1)) {
+  for (size_t at = step.find(type + "("); at != std::string::npos;
+       at = step.find(type + "(", at + 1)) {
     size_t k = at;
     while (k > 0 && step[k - 1] == ' ') --k;
     n += k > 0 && step[k - 1] == '=';
@@ -56,8 +57,9 @@ std::string Exported(const std::string& ifc_name, std::string* why) {
   if (ifc.empty()) return *why = "no ../shared/data/ifc/" + ifc_name, "";
   static const std::string dir = scan2bim::testing::TempDir("ifc_scene");
   const std::string out = dir + "/" + fs::path(ifc_name).stem().string() + ".json";
-  const std::string cmd = "node " + std::string(SCAN2BIM_SOURCE_DIR) + "/scripts/ifc_to_scene.mjs " + ifc +
-                          " -o " + out + " > " + out + ".log 2>&1";
+  const std::string cmd = "node " + std::string(SCAN2BIM_SOURCE_DIR) +
+                          "/scripts/ifc_to_scene.mjs " + ifc + " -o " + out + " > " + out +
+                          ".log 2>&1";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << Slurp(out + ".log");
   return done[ifc_name] = out;
 }
@@ -82,7 +84,8 @@ TEST_P(IfcScene, CountsMatchTheIfc) {
   EXPECT_EQ(j["windows"].size(), CountEntities(ifc_, "IFCWINDOW"));
   int from_spaces = 0;
   for (const json& r : j["rooms"]) from_spaces += r["source"] == "IfcSpace";
-  EXPECT_EQ(from_spaces + static_cast<int>(j["skipped_spaces"].size()), CountEntities(ifc_, "IFCSPACE"));
+  EXPECT_EQ(from_spaces + static_cast<int>(j["skipped_spaces"].size()),
+            CountEntities(ifc_, "IFCSPACE"));
   EXPECT_GT(j["triangles"].size(), 0u);
   // Every room has a footprint and a plausible height; the scene loads with one station per room.
   for (const json& r : j["rooms"]) {
@@ -160,7 +163,8 @@ TEST_P(IfcScene, CoarseScanIsConsistent) {
     const json& h = el[e["host"].get<int>()];
     ASSERT_EQ(h["class"], "wall");
     const double d = h["normal"][0].get<double>() * e["center"][0].get<double>() +
-                     h["normal"][1].get<double>() * e["center"][1].get<double>() - h["offset"].get<double>();
+                     h["normal"][1].get<double>() * e["center"][1].get<double>() -
+                     h["offset"].get<double>();
     EXPECT_NEAR(d, 0.0, 1e-6) << e["id"];
     EXPECT_GT(e["width"].get<double>(), 0.3) << e["id"];
   }
@@ -200,8 +204,10 @@ TEST(IfcSceneSelect, StoreyAndDoorState) {
   o.door_state = "closed";
   SimulateResult closed = Simulate(s, o);
   size_t doors_open = 0, doors_closed = 0;
-  for (int32_t c : open.cloud.int_fields.at("class")) doors_open += c == static_cast<int>(PointClass::kDoor);
-  for (int32_t c : closed.cloud.int_fields.at("class")) doors_closed += c == static_cast<int>(PointClass::kDoor);
+  for (int32_t c : open.cloud.int_fields.at("class"))
+    doors_open += c == static_cast<int>(PointClass::kDoor);
+  for (int32_t c : closed.cloud.int_fields.at("class"))
+    doors_closed += c == static_cast<int>(PointClass::kDoor);
   EXPECT_GT(doors_closed, doors_open);
   for (const json& e : closed.truth["elements"])
     if (e["class"] == "door") {
@@ -222,7 +228,8 @@ TEST(IfcSceneSelect, KinectSweep) {
   o.stations = "0";
   SimulateResult r = Simulate(LoadScene(path), o);
   ASSERT_GT(r.cloud.size(), 10000u);
-  std::set<int32_t> classes(r.cloud.int_fields.at("class").begin(), r.cloud.int_fields.at("class").end());
+  std::set<int32_t> classes(r.cloud.int_fields.at("class").begin(),
+                            r.cloud.int_fields.at("class").end());
   for (PointClass c : {PointClass::kFloor, PointClass::kCeiling, PointClass::kWall})
     EXPECT_TRUE(classes.count(static_cast<int>(c))) << PointClassName(c);
 }

@@ -26,10 +26,10 @@ struct SimulateOptions {
   double kinect_tilt_axis_m = 0.03;  // camera centre above the tilt axis (paper 000 eqs. 1-3)
   int sim_threads = 2;                 // ray-casting threads (output does not depend on it)
   // Scene selection (applied before scanning; the truth follows it).
-  std::string storey;        // mesh scenes: storey name or index; empty = all
-  std::string stations;      // comma-separated station indices to keep; empty = all
-  int max_stations = 0;      // keep at most this many (evenly spread); 0 = all
-  std::string door_state;    // open, closed or mixed (mesh scenes); empty = the scene's own
+  std::string storey;      // mesh scenes: storey name or index; empty = all
+  std::string stations;    // comma-separated station indices to keep; empty = all
+  int max_stations = 0;    // keep at most this many (evenly spread); 0 = all
+  std::string door_state;  // open, closed or mixed (mesh scenes); empty = the scene's own
   template <class V>
   void Visit(V& v) {
     v("sensor", sensor, "simulated sensor: tls or kinect");
