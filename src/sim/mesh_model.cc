@@ -175,6 +175,8 @@ json Info(const MeshModelContext& c) {
                {"door_state", m.door_state},
                {"synthetic_floor_triangles", m.synthetic_floor_triangles},
                {"synthetic_ceiling_triangles", m.synthetic_ceiling_triangles},
+               {"floor_from_other_triangles", m.floor_from_other_triangles},
+               {"rooms_in_truth", c.rooms.size()},
                {"openings_not_in_truth", c.skipped},
                {"warnings", m.warnings}};
   json out = {{"mesh_scene", info}};
@@ -182,10 +184,7 @@ json Info(const MeshModelContext& c) {
   return out;
 }
 
-}  // namespace
-
-SceneModel BuildMeshSceneModel(const Scene& scene) {
-  const MeshScene& m = *scene.mesh;
+std::shared_ptr<MeshModelContext> MakeContext(const MeshScene& m) {
   auto ctx = std::make_shared<MeshModelContext>(m);
   ctx->rooms = m.SelectedRooms();
   ctx->locator = std::make_shared<RoomLocator>(m, ctx->rooms);
@@ -198,34 +197,34 @@ SceneModel BuildMeshSceneModel(const Scene& scene) {
   for (size_t i = 0; i < m.products.size(); ++i)
     if (m.products[i].parent >= 0)
       ctx->children[m.products[i].parent].push_back(static_cast<int>(i));
+  return ctx;
+}
 
-  SceneModel model;
-  AddRooms(*ctx, &model.elements);
-  AddWalls(*ctx, &model.elements);
-  AddOpenings(ctx.get(), &model.elements);
-  AddOthers(ctx.get(), &model.elements);
-
-  auto cluster = std::make_shared<std::vector<int>>();  // per output triangle
+// The visible triangles with their resolved class and element, split for the ray caster.
+void EmitTriangles(const MeshModelContext& c, std::vector<LabelledTriangle>* out,
+                   std::vector<int>* cluster) {
+  const MeshScene& m = c.m;
   for (size_t i = 0; i < m.triangles.size(); ++i) {
-    if (ctx->tri_hidden[i]) continue;
+    if (c.tri_hidden[i]) continue;
     LabelledTriangle t;
     t.a = m.vertices[m.triangles[i][0]];
     t.b = m.vertices[m.triangles[i][1]];
     t.c = m.vertices[m.triangles[i][2]];
-    t.cls = ctx->tri_cls[i];
-    t.element = ctx->tri_element[i];
-    SplitLong(t, t.cls == static_cast<int>(PointClass::kWall) ? ctx->faces->tri_cluster[i] : -1,
-              &model.triangles, cluster.get());
+    t.cls = c.tri_cls[i];
+    t.element = c.tri_element[i];
+    SplitLong(t, t.cls == static_cast<int>(PointClass::kWall) ? c.faces->tri_cluster[i] : -1, out,
+              cluster);
   }
-  AddOutsideWorld(m, &model.triangles);
-  cluster->resize(model.triangles.size(), -1);
+}
 
+// Per-point labels: the room the hit surface faces (behind the hit towards
+// the sensor, else off the surface on the sensor's side, for grazing rays),
+// and for floors / ceilings / walls the element of that room or wall run.
+decltype(SceneModel::relabel) Relabeller(std::shared_ptr<MeshModelContext> ctx,
+                                         std::shared_ptr<std::vector<int>> cluster) {
   const int R = static_cast<int>(ctx->rooms.size());
-  model.relabel = [ctx, cluster, R](const Vector3d& p, const Vector3d& dir,
-                                    const LabelledTriangle& tri, int32_t triangle, int32_t* element,
-                                    int32_t* room) {
-    // The room the surface faces: behind the hit towards the sensor, else off
-    // the surface on the sensor's side (grazing rays along walls).
+  return [ctx, cluster, R](const Vector3d& p, const Vector3d& dir, const LabelledTriangle& tri,
+                           int32_t triangle, int32_t* element, int32_t* room) {
     int r = ctx->locator->Find(p - kBackOffM * dir);
     if (r < 0) {
       Vector3d n = (tri.b - tri.a).cross(tri.c - tri.a).normalized();
@@ -247,6 +246,22 @@ SceneModel BuildMeshSceneModel(const Scene& scene) {
         break;
     }
   };
+}
+
+}  // namespace
+
+SceneModel BuildMeshSceneModel(const Scene& scene) {
+  auto ctx = MakeContext(*scene.mesh);
+  SceneModel model;
+  AddRooms(*ctx, &model.elements);
+  AddWalls(*ctx, &model.elements);
+  AddOpenings(ctx.get(), &model.elements);
+  AddOthers(ctx.get(), &model.elements);
+  auto cluster = std::make_shared<std::vector<int>>();  // wall face cluster per output triangle
+  EmitTriangles(*ctx, &model.triangles, cluster.get());
+  AddOutsideWorld(ctx->m, &model.triangles);
+  cluster->resize(model.triangles.size(), -1);
+  model.relabel = Relabeller(ctx, cluster);
   model.room_at = [ctx](const Vector3d& p) { return ctx->locator->Find(p); };
   model.info = Info(*ctx);
   return model;

@@ -1,6 +1,7 @@
 // Mesh scene preparation: floor / ceiling probes, synthetic surfaces, stations.
 #include "mesh_prepare.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
@@ -19,7 +20,9 @@ constexpr double kFloorProbeM = 0.5;       // floor probes start this far above 
 constexpr double kFloorToleranceM = 0.3;   // a floor within this of floor_z belongs to the room
 constexpr double kCeilingProbeM = 1.0;     // ceiling probes start this far above the floor
 constexpr double kCeilingAboveTopM = 0.3;  // a ceiling up to this far above the space top counts
-constexpr double kStationHeightM = 1.5;    // TLS centre / Kinect tilt axis above the floor
+constexpr double kOtherAsFloorM = 0.05;    // other products' top faces this near floor_z are floor
+constexpr double kHorizontalMinNz = 0.9;
+constexpr double kStationHeightM = 1.5;  // TLS centre / Kinect tilt axis above the floor
 constexpr double kObstacleLowM = 0.1, kObstacleHighM = 2.0;  // obstacle band above the floor
 constexpr int kMaxStationCandidates = 400;
 
@@ -35,16 +38,20 @@ std::vector<Vector2d> Probes(const std::array<Vector2d, 3>& t) {
   return out;
 }
 
-// Height of the first surface of class `want` along the ray, passing through
-// other surfaces (furniture, fittings); nullopt when none within max_t.
-std::optional<double> FirstOfClass(const RayCaster& caster,
-                                   const std::vector<LabelledTriangle>& tris, Vector3d origin,
-                                   const Vector3d& dir, double max_t, int want) {
+// Height of the first surface along the ray that `accept` takes, passing
+// through the others (furniture, fittings); nullopt when none within max_t.
+// *hit_triangle: the accepted (split) triangle.
+template <class Accept>
+std::optional<double> FirstAccepted(const RayCaster& caster, Vector3d origin, const Vector3d& dir,
+                                    double max_t, const Accept& accept, int* hit_triangle) {
   for (int k = 0; k < 32 && max_t > 0; ++k) {
     RayHit hit;
     if (!caster.Cast(origin, dir, max_t, &hit)) return std::nullopt;
     const Vector3d p = origin + hit.t * dir;
-    if (tris[hit.triangle].cls == want) return p.z();
+    if (accept(hit.triangle, p.z())) {
+      *hit_triangle = hit.triangle;
+      return p.z();
+    }
     origin = p + 1e-4 * dir;
     max_t -= hit.t + 1e-4;
   }
@@ -58,27 +65,39 @@ double Median(std::vector<double> v) {
 
 class SurfaceBuilder {
  public:
-  explicit SurfaceBuilder(MeshScene* m) : m_(m), tris_(MeshTriangles(*m)), caster_(tris_) {}
+  explicit SurfaceBuilder(MeshScene* m) : m_(m), tris_(Split(*m, &tag_)), caster_(tris_) {}
+
+  // A floor surface, or an up-facing face of another product at the room's floor level.
+  auto FloorTest(const MeshRoom& room) const {
+    return [this, z = room.floor_z](int tri, double hit_z) {
+      const LabelledTriangle& t = tris_[tri];
+      if (t.cls == kFloor) return true;
+      if (t.cls != kOther || std::abs(hit_z - z) > kOtherAsFloorM) return false;
+      return (t.b - t.a).cross(t.c - t.a).normalized().z() > kHorizontalMinNz;
+    };
+  }
 
   void Room(int r) {
     MeshRoom& room = m_->rooms[r];
-    const int floor = static_cast<int>(PointClass::kFloor),
-              ceil = static_cast<int>(PointClass::kCeiling);
     std::vector<double> floors, ceilings;
     std::vector<bool> floor_missing(room.footprint.size()), ceiling_missing(room.footprint.size());
     size_t probes = 0;
+    int hit = -1;
     for (size_t t = 0; t < room.footprint.size(); ++t)
       for (const Vector2d& p : Probes(room.footprint[t])) {
         ++probes;
-        auto f = FirstOfClass(caster_, tris_, {p.x(), p.y(), room.floor_z + kFloorProbeM},
-                              {0, 0, -1}, kFloorProbeM + kFloorToleranceM, floor);
-        if (f && std::abs(*f - room.floor_z) <= kFloorToleranceM)
+        auto f = FirstAccepted(caster_, {p.x(), p.y(), room.floor_z + kFloorProbeM}, {0, 0, -1},
+                               kFloorProbeM + kFloorToleranceM, FloorTest(room), &hit);
+        if (f && std::abs(*f - room.floor_z) <= kFloorToleranceM) {
           floors.push_back(*f);
-        else
+          if (tris_[hit].cls != kFloor) as_floor_.push_back(tag_[hit]);
+        } else {
           floor_missing[t] = true;
+        }
         const double z0 = room.floor_z + kCeilingProbeM;
-        auto c = FirstOfClass(caster_, tris_, {p.x(), p.y(), z0}, {0, 0, 1},
-                              room.top_z + kCeilingAboveTopM - z0, ceil);
+        auto c = FirstAccepted(
+            caster_, {p.x(), p.y(), z0}, {0, 0, 1}, room.top_z + kCeilingAboveTopM - z0,
+            [&](int tri, double) { return tris_[tri].cls == kCeiling; }, &hit);
         if (c)
           ceilings.push_back(*c);
         else
@@ -89,6 +108,15 @@ class SurfaceBuilder {
     m_->synthetic_floor_triangles += Emit(room, floor_missing, room.floor_z, PointClass::kFloor);
     m_->synthetic_ceiling_triangles +=
         Emit(room, ceiling_missing, room.ceiling_z, PointClass::kCeiling);
+  }
+
+  // Up-facing faces of other products found as a room's floor (a footing,
+  // the site) become class floor; returns their number.
+  int Reclassify() {
+    std::sort(as_floor_.begin(), as_floor_.end());
+    as_floor_.erase(std::unique(as_floor_.begin(), as_floor_.end()), as_floor_.end());
+    for (int t : as_floor_) m_->tri_class[t] = kFloor;
+    return static_cast<int>(as_floor_.size());
   }
 
  private:
@@ -124,8 +152,27 @@ class SurfaceBuilder {
     return n;
   }
 
+  // The scene's triangles for the ray caster; tags: the mesh triangle of each piece.
+  static std::vector<LabelledTriangle> Split(const MeshScene& m, std::vector<int>* tags) {
+    std::vector<LabelledTriangle> out;
+    for (size_t i = 0; i < m.triangles.size(); ++i) {
+      LabelledTriangle t;
+      t.a = m.vertices[m.triangles[i][0]];
+      t.b = m.vertices[m.triangles[i][1]];
+      t.c = m.vertices[m.triangles[i][2]];
+      t.cls = m.tri_class[i];
+      SplitLong(t, static_cast<int>(i), &out, tags);
+    }
+    return out;
+  }
+
+  static constexpr int kFloor = static_cast<int>(PointClass::kFloor);
+  static constexpr int kCeiling = static_cast<int>(PointClass::kCeiling);
+  static constexpr int kOther = static_cast<int>(PointClass::kOther);
   MeshScene* m_;
+  std::vector<int> tag_;  // mesh triangle of each split triangle (filled before tris_)
   std::vector<LabelledTriangle> tris_;
+  std::vector<int> as_floor_;  // mesh triangles of other products taken for floors
   RayCaster caster_;
 };
 
@@ -218,23 +265,11 @@ void SplitLong(const LabelledTriangle& t, int tag, std::vector<LabelledTriangle>
   SplitLong(y, tag, out, tags, max_edge_m);
 }
 
-std::vector<LabelledTriangle> MeshTriangles(const MeshScene& m) {
-  std::vector<LabelledTriangle> out;
-  for (size_t i = 0; i < m.triangles.size(); ++i) {
-    LabelledTriangle t;
-    t.a = m.vertices[m.triangles[i][0]];
-    t.b = m.vertices[m.triangles[i][1]];
-    t.c = m.vertices[m.triangles[i][2]];
-    t.cls = m.tri_class[i];
-    SplitLong(t, 0, &out, nullptr);
-  }
-  return out;
-}
-
 void PrepareSurfaces(MeshScene* m) {
   if (m->rooms.empty()) return;
   SurfaceBuilder builder(m);
   for (size_t r = 0; r < m->rooms.size(); ++r) builder.Room(static_cast<int>(r));
+  m->floor_from_other_triangles = builder.Reclassify();
 }
 
 std::vector<SceneStation> DefaultStations(const MeshScene& m) {

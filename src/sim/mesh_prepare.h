@@ -9,9 +9,6 @@
 
 namespace scan2bim::sim::internal {
 
-// The scene's triangles with their class (element and room -1), split by SplitLong.
-std::vector<LabelledTriangle> MeshTriangles(const MeshScene& m);
-
 // Appends t, halved at its longest edge until no edge exceeds max_edge_m, and
 // `tag` once per piece. IFC meshes have long slivers (a wall face in two
 // triangles) whose boxes overlap much of the building and slow ray casting.
@@ -21,7 +18,8 @@ void SplitLong(const LabelledTriangle& t, int tag, std::vector<LabelledTriangle>
 // Per room: probes the floor (down) and ceiling (up) over the footprint,
 // sets floor_z / ceiling_z to the measured median heights when at least half
 // the probes found one, and adds synthetic floor / ceiling triangles (new
-// products, role "synthetic") where probes found none.
+// products, role "synthetic") where probes found none. Up-facing faces of
+// other products at a room's floor level (a footing) become class floor.
 void PrepareSurfaces(MeshScene* m);
 
 }  // namespace scan2bim::sim::internal

@@ -1,6 +1,7 @@
 // Mesh scene JSON: parsing and checks, selection helpers.
 #include "mesh_scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -185,10 +186,14 @@ bool IsMeshSceneJson(const json& j) {
 }
 
 std::vector<int> MeshScene::SelectedRooms() const {
-  std::vector<int> out;
-  for (size_t i = 0; i < rooms.size(); ++i)
-    if (storey < 0 || rooms[i].storey == storey) out.push_back(static_cast<int>(i));
-  return out;
+  std::vector<int> out, with_station;
+  for (size_t i = 0; i < rooms.size(); ++i) {
+    if (storey >= 0 && rooms[i].storey != storey) continue;
+    out.push_back(static_cast<int>(i));
+    if (std::binary_search(station_rooms.begin(), station_rooms.end(), static_cast<int>(i)))
+      with_station.push_back(static_cast<int>(i));
+  }
+  return with_station.empty() ? out : with_station;
 }
 
 DoorState MeshScene::DoorStateOf(size_t i) const {

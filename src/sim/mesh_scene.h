@@ -56,13 +56,16 @@ struct MeshScene {
   // Surfaces the loader added where the model has none over a room
   // (e.g. Office_A has no floor slabs): triangle counts.
   int synthetic_floor_triangles = 0, synthetic_ceiling_triangles = 0;
+  int floor_from_other_triangles = 0;  // footing / site faces serving as a room's floor
 
   // Selection (Simulate options or the scene's own fields).
   int storey = -1;                  // -1: every storey
+  std::vector<int> station_rooms;   // rooms holding a station (empty: not restricted)
   std::string door_state = "open";  // open, closed or mixed
   uint64_t door_seed = 1;           // mixed: which doors are closed
 
-  // Rooms of the selected storey (all when storey < 0).
+  // Rooms of the selected storey (all when storey < 0) that hold a station
+  // (every one when station_rooms is empty or holds none of them).
   std::vector<int> SelectedRooms() const;
   // Effective state of door i.
   DoorState DoorStateOf(size_t i) const;

@@ -1,4 +1,5 @@
 // Scene selection before a scan: storey (mesh scenes), stations, door states.
+#include <algorithm>
 #include <sstream>
 
 #include "mesh_rooms.h"
@@ -9,6 +10,14 @@
 
 namespace scan2bim::sim::internal {
 namespace {
+
+// At most n stations (n > 0), evenly spread over the list.
+void KeepAtMost(int n, std::vector<SceneStation>* stations) {
+  if (n <= 0 || static_cast<int>(stations->size()) <= n) return;
+  std::vector<SceneStation> kept;
+  for (int k = 0; k < n; ++k) kept.push_back((*stations)[k * stations->size() / n]);
+  *stations = kept;
+}
 
 std::vector<SceneStation> PickIndices(const std::vector<SceneStation>& all,
                                       const std::string& list) {
@@ -26,17 +35,37 @@ std::vector<SceneStation> PickIndices(const std::vector<SceneStation>& all,
   return out;
 }
 
-// Stations standing in a room of storey `storey`.
-std::vector<SceneStation> OnStorey(const MeshScene& m, const std::vector<SceneStation>& all) {
+// Room of each station (-1 outside every room).
+std::vector<int> StationRooms(const MeshScene& m, const std::vector<SceneStation>& stations) {
   std::vector<int> everything(m.rooms.size());
   for (size_t i = 0; i < everything.size(); ++i) everything[i] = static_cast<int>(i);
   const RoomLocator locator(m, everything);
-  std::vector<SceneStation> out;
-  for (const SceneStation& s : all) {
-    const int r = locator.Find(s.position);
-    if (r >= 0 && m.rooms[r].storey == m.storey) out.push_back(s);
-  }
+  std::vector<int> out;
+  for (const SceneStation& s : stations) out.push_back(locator.Find(s.position));
   return out;
+}
+
+// Mesh scenes: storey and door state; stations off the storey dropped; the
+// truth limited to the rooms holding the remaining stations.
+void SelectMesh(const SimulateOptions& o, Scene* s) {
+  auto m = std::make_shared<MeshScene>(*s->mesh);
+  m->door_seed = o.seed;
+  if (!o.storey.empty()) m->storey = FindStorey(*m, o.storey);
+  if (!o.door_state.empty()) m->door_state = o.door_state;
+  std::vector<int> rooms = StationRooms(*m, s->stations);
+  if (m->storey >= 0) {
+    std::vector<SceneStation> kept;
+    for (size_t i = 0; i < rooms.size(); ++i)
+      if (rooms[i] >= 0 && m->rooms[rooms[i]].storey == m->storey) kept.push_back(s->stations[i]);
+    s->stations = kept;
+  }
+  KeepAtMost(o.max_stations, &s->stations);
+  rooms = StationRooms(*m, s->stations);
+  rooms.erase(std::remove(rooms.begin(), rooms.end(), -1), rooms.end());
+  std::sort(rooms.begin(), rooms.end());
+  rooms.erase(std::unique(rooms.begin(), rooms.end()), rooms.end());
+  m->station_rooms = rooms;
+  s->mesh = m;
 }
 
 }  // namespace
@@ -44,28 +73,16 @@ std::vector<SceneStation> OnStorey(const MeshScene& m, const std::vector<SceneSt
 Scene SelectScene(const Scene& scene, const SimulateOptions& o) {
   Scene s = scene;
   if (!o.stations.empty()) s.stations = PickIndices(scene.stations, o.stations);
-  if (!o.storey.empty() || !o.door_state.empty()) {
-    if (scene.mesh) {
-      auto m = std::make_shared<MeshScene>(*scene.mesh);
-      m->door_seed = o.seed;
-      if (!o.storey.empty()) m->storey = FindStorey(*m, o.storey);
-      if (!o.door_state.empty()) m->door_state = o.door_state;
-      s.mesh = m;
-    } else if (!o.storey.empty()) {
-      throw Error("simulate", "", "--storey applies to mesh scenes (IFC exports) only");
-    } else {
-      const DoorState st = o.door_state == "closed" ? DoorState::kClosed : DoorState::kOpen;
-      for (SceneDoor& d : s.doors)
-        if (o.door_state != "mixed") d.state = st;
-    }
+  if (s.mesh) {
+    SelectMesh(o, &s);
+    return s;
   }
-  if (s.mesh && s.mesh->storey >= 0) s.stations = OnStorey(*s.mesh, s.stations);
-  if (o.max_stations > 0 && static_cast<int>(s.stations.size()) > o.max_stations) {
-    std::vector<SceneStation> kept;
-    const size_t n = s.stations.size();
-    for (int k = 0; k < o.max_stations; ++k) kept.push_back(s.stations[k * n / o.max_stations]);
-    s.stations = kept;
-  }
+  if (!o.storey.empty())
+    throw Error("simulate", "", "--storey applies to mesh scenes (IFC exports) only");
+  if (o.door_state == "open" || o.door_state == "closed")
+    for (SceneDoor& d : s.doors)
+      d.state = o.door_state == "open" ? DoorState::kOpen : DoorState::kClosed;
+  KeepAtMost(o.max_stations, &s.stations);
   return s;
 }
 

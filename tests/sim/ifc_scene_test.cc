@@ -3,6 +3,7 @@
 // match the IFC file, and a coarse scan has consistently labelled points.
 // Skipped without node, tools/node/node_modules/web-ifc or the IFC data.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -46,22 +47,32 @@ int CountEntities(const std::string& step, const std::string& type) {
   return n;
 }
 
-// The exported scene of an IFC file (exported once per test process), or "" when it cannot be.
+// The exported scene of an IFC file, or "" (and why) when it cannot be made.
+// ctest runs every test in its own process: exports are kept in a shared
+// temp directory and redone when the IFC file or the exporter is newer.
 std::string Exported(const std::string& ifc_name, std::string* why) {
-  static std::map<std::string, std::string> done;
-  if (done.count(ifc_name)) return done[ifc_name];
-  const std::string web_ifc = std::string(SCAN2BIM_SOURCE_DIR) + "/tools/node/node_modules/web-ifc";
+  const std::string root = SCAN2BIM_SOURCE_DIR;
+  const std::string web_ifc = root + "/tools/node/node_modules/web-ifc";
   const std::string ifc = scan2bim::testing::RealData("../ifc/" + ifc_name);
   if (std::system("node --version > /dev/null 2>&1") != 0) return *why = "node not installed", "";
   if (!fs::exists(web_ifc)) return *why = "web-ifc not installed (scripts/install-deps.sh)", "";
   if (ifc.empty()) return *why = "no ../shared/data/ifc/" + ifc_name, "";
-  static const std::string dir = scan2bim::testing::TempDir("ifc_scene");
-  const std::string out = dir + "/" + fs::path(ifc_name).stem().string() + ".json";
-  const std::string cmd = "node " + std::string(SCAN2BIM_SOURCE_DIR) +
-                          "/scripts/ifc_to_scene.mjs " + ifc + " -o " + out + " > " + out +
-                          ".log 2>&1";
-  EXPECT_EQ(std::system(cmd.c_str()), 0) << Slurp(out + ".log");
-  return done[ifc_name] = out;
+  const fs::path dir = fs::temp_directory_path() / "scan2bim_test_ifc_scenes";
+  fs::create_directories(dir);
+  const std::string out = (dir / (fs::path(ifc_name).stem().string() + ".json")).string();
+  auto newest_input =
+      std::max({fs::last_write_time(ifc), fs::last_write_time(root + "/scripts/ifc_to_scene.mjs"),
+                fs::last_write_time(root + "/scripts/ifc_scene")});
+  for (const auto& e : fs::directory_iterator(root + "/scripts/ifc_scene"))
+    newest_input = std::max(newest_input, fs::last_write_time(e.path()));
+  if (fs::exists(out) && fs::last_write_time(out) > newest_input) return out;
+  const std::string tmp = out + "." + std::to_string(::getpid());
+  const std::string cmd = "node " + root + "/scripts/ifc_to_scene.mjs " + ifc + " -o " + tmp +
+                          " > " + tmp + ".log 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << Slurp(tmp + ".log");
+  fs::remove(tmp + ".log");
+  fs::rename(tmp, out);  // atomic: a concurrent test sees the old file or the new one
+  return out;
 }
 
 class IfcScene : public ::testing::TestWithParam<Case> {
