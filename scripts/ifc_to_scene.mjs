@@ -9,7 +9,7 @@
 // Needs web-ifc 0.0.78 in tools/node (scripts/install-deps.sh).
 import fs from 'fs';
 import path from 'path';
-import W, { WEB_IFC_VERSION } from './ifc_scene/web_ifc.mjs';
+import W, { WEB_IFC_VERSION, webIfcMessages } from './ifc_scene/web_ifc.mjs';
 import { IfcModel } from './ifc_scene/model.mjs';
 import { streamAll, streamIds, forTriangles, bounds, distinctVertices } from './ifc_scene/mesh.mjs';
 import { productRole, roleClass, isGlass, triangleClass, CLASS_NAMES } from './ifc_scene/classify.mjs';
@@ -33,18 +33,6 @@ function parseArgs(argv) {
   }
   if (!['open', 'closed', 'mixed'].includes(a.doorState)) throw new Error('--door-state must be open, closed or mixed');
   return a;
-}
-
-// Collects web-ifc's console messages (e.g. "No basis found for brep") as warnings.
-function captureLogs(warnings, f) {
-  const saved = [console.log, console.warn, console.error];
-  const keep = (...args) => {
-    const msg = args.join(' ');
-    if (msg.includes('WEB-IFC')) warnings.push(msg.trim());
-    process.stderr.write(msg + '\n');
-  };
-  console.log = console.warn = console.error = keep;
-  try { return f(); } finally { [console.log, console.warn, console.error] = saved; }
 }
 
 class Exporter {
@@ -288,8 +276,8 @@ async function main() {
   }
   const api = new W.IfcAPI();
   await api.Init();
-  const warnings = [];
-  const scene = captureLogs(warnings, () => {
+  const warnings = webIfcMessages;
+  const scene = (() => {
     const modelID = api.OpenModel(new Uint8Array(fs.readFileSync(args.input)), { COORDINATE_TO_ORIGIN: false });
     if (modelID < 0) throw new Error(`web-ifc cannot open ${args.input}`);
     const ex = new Exporter(api, modelID, warnings);
@@ -310,7 +298,7 @@ async function main() {
       vertices: products.vertices, triangles: products.triangles,
       triangle_product: products.tri_product, triangle_class: products.tri_class, warnings,
     };
-  });
+  })();
   fs.writeFileSync(args.output, JSON.stringify(scene) + '\n');
   const s = scene.stats;
   console.error(`ifc_to_scene: ${args.input}: ${scene.products.length} products, ${s.triangles} triangles ` +

@@ -12,6 +12,19 @@ if (!fs.existsSync(entry)) {
                 '(npm install --prefix tools/node web-ifc@0.0.78)');
   process.exit(3);
 }
+// web-ifc's messages (e.g. "No basis found for brep") go through console.log /
+// console.error, bound when the module loads: wrapped first, they are kept as
+// warnings and printed on stderr.
+export const webIfcMessages = [];
+for (const name of ['log', 'error']) {
+  const print = console[name].bind(console);
+  console[name] = (...args) => {
+    const msg = args.join(' ');
+    if (!msg.includes('WEB-IFC')) return print(...args);
+    webIfcMessages.push(msg.trim());
+    process.stderr.write(msg + '\n');
+  };
+}
 const W = await import(pathToFileURL(entry).href);
 export const WEB_IFC_VERSION = JSON.parse(fs.readFileSync(path.join(dir, 'package.json'), 'utf8')).version;
 export default W;
