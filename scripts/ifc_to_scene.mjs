@@ -12,7 +12,7 @@ import path from 'path';
 import W, { WEB_IFC_VERSION, webIfcMessages } from './ifc_scene/web_ifc.mjs';
 import { IfcModel } from './ifc_scene/model.mjs';
 import { streamAll, streamIds, forTriangles, bounds, distinctVertices } from './ifc_scene/mesh.mjs';
-import { productRole, roleClass, isGlass, triangleClass, CLASS_NAMES } from './ifc_scene/classify.mjs';
+import { productRole, roleClass, isGlass, triangleClass, isDoor, isWindow, CLASS_NAMES } from './ifc_scene/classify.mjs';
 import { spaceRoom, outline } from './ifc_scene/rooms.mjs';
 import { deriveRooms } from './ifc_scene/derive_rooms.mjs';
 
@@ -50,6 +50,10 @@ class Exporter {
     this.storeyMemo = new Map();
   }
 
+  // IfcDoor / IfcWindow and their IFC4 *StandardCase subtypes.
+  doorIds() { return [W.IFCDOOR, W.IFCDOORSTANDARDCASE].filter(Boolean).flatMap((t) => this.m.ids(t)); }
+  windowIds() { return [W.IFCWINDOW, W.IFCWINDOWSTANDARDCASE].filter(Boolean).flatMap((t) => this.m.ids(t)); }
+
   storeyOf(eid, depth = 0) {
     if (this.storeyIndex.has(eid)) return this.storeyIndex.get(eid);
     if (this.storeyMemo.has(eid)) return this.storeyMemo.get(eid);
@@ -76,7 +80,7 @@ class Exporter {
 
   // Products with geometry, plus every door and window; triangles of visible pieces.
   products(meshes) {
-    const doorIds = this.m.ids(W.IFCDOOR), windowIds = this.m.ids(W.IFCWINDOW);
+    const doorIds = this.doorIds(), windowIds = this.windowIds();
     const eids = [...new Set([...meshes.keys(), ...doorIds, ...windowIds])].sort((a, b) => a - b);
     const out = { list: [], index: new Map(), vertices: [], triangles: [], tri_product: [], tri_class: [],
                   glass_triangles: 0, glass: new Map() };
@@ -205,7 +209,7 @@ class Exporter {
     const free = openingIds.filter((o) => !filled.has(o) && openingMeshes.has(o)).map((o) => ({ o, b: bounds(openingMeshes.get(o)) }));
     const items = [], users = new Map();  // users: opening -> number of doors / windows in it
     for (const [i, p] of products.list.entries()) {
-      if (p.ifc_class !== 'IfcDoor' && p.ifc_class !== 'IfcWindow') continue;
+      if (!isDoor(p.ifc_class) && !isWindow(p.ifc_class)) continue;
       const own = this.descendants(p.eid).flatMap((e) => meshes.get(e) || []);
       let opening = this.open.fill.get(p.eid), how = opening !== undefined ? 'IfcRelFillsElement' : null;
       if (opening === undefined) opening = this.matchOpening(own, free, (o) => { how = 'geometry'; return o; });
@@ -226,9 +230,9 @@ class Exporter {
                   host_from: host !== undefined ? how : null, opening: ov,
                   center: b ? b.min.map((x, d) => r4((x + b.max[d]) / 2)) : null,
                   bottom: b && p.storey >= 0 ? r4(b.min[2] - this.storeys[p.storey].elevation) : null };
-      if (p.ifc_class === 'IfcWindow')
+      if (isWindow(p.ifc_class))
         e.glass_parts = this.descendants(p.eid).reduce((n, d) => n + (products.glass.get(products.index.get(d)) || []).length, 0);
-      (p.ifc_class === 'IfcDoor' ? out.doors : out.windows).push(e);
+      (isDoor(p.ifc_class) ? out.doors : out.windows).push(e);
       if (e.host < 0) this.warnings.push(`${p.ifc_class} ${p.global_id} (${p.name}): no host wall found`);
     }
     return out;
@@ -253,8 +257,8 @@ class Exporter {
 
   counts() {
     const n = (t) => this.m.ids(t).length;
-    return { IfcBuildingStorey: n(W.IFCBUILDINGSTOREY), IfcSpace: n(W.IFCSPACE), IfcDoor: n(W.IFCDOOR),
-             IfcWindow: n(W.IFCWINDOW), IfcWall: n(W.IFCWALL), IfcWallStandardCase: n(W.IFCWALLSTANDARDCASE),
+    return { IfcBuildingStorey: n(W.IFCBUILDINGSTOREY), IfcSpace: n(W.IFCSPACE), IfcDoor: this.doorIds().length,
+             IfcWindow: this.windowIds().length, IfcWall: n(W.IFCWALL), IfcWallStandardCase: n(W.IFCWALLSTANDARDCASE),
              IfcOpeningElement: n(W.IFCOPENINGELEMENT), IfcCovering: n(W.IFCCOVERING), IfcSlab: n(W.IFCSLAB) };
   }
 }

@@ -12,14 +12,17 @@ const FLOOR_MIN_NZ = 0.7;
 const CEILING_MAX_NZ = -0.1;
 const SLAB_CEILING_MAX_NZ = -0.7;
 
+export const isDoor = (ifcClass) => ifcClass === 'IfcDoor' || ifcClass === 'IfcDoorStandardCase';
+export const isWindow = (ifcClass) => ifcClass === 'IfcWindow' || ifcClass === 'IfcWindowStandardCase';
+
 // Role of a product from its class, predefined type and aggregation ancestors
 // (a list of {ifc_class, predefined}, nearest first):
 //   wall, door, window, curtain_frame, glass, slab, roof, ceiling, flooring, other.
 export function productRole(ifcClass, predefined, ancestors) {
   const up = ancestors.map((a) => a.ifc_class);
   if (WALLS.has(ifcClass)) return 'wall';
-  if (ifcClass === 'IfcDoor' || up.includes('IfcDoor')) return 'door';
-  if (ifcClass === 'IfcWindow' || up.includes('IfcWindow')) return 'window';
+  if (isDoor(ifcClass) || up.some(isDoor)) return 'door';
+  if (isWindow(ifcClass) || up.some(isWindow)) return 'window';
   if (ifcClass === 'IfcCurtainWall' || up.includes('IfcCurtainWall'))
     return ifcClass === 'IfcPlate' ? 'glass' : 'curtain_frame';
   if (ifcClass === 'IfcRoof' || up.includes('IfcRoof')) return 'roof';

@@ -91,8 +91,10 @@ class IfcScene : public ::testing::TestWithParam<Case> {
 TEST_P(IfcScene, CountsMatchTheIfc) {
   const json& j = scene_json_;
   EXPECT_EQ(j["storeys"].size(), CountEntities(ifc_, "IFCBUILDINGSTOREY"));
-  EXPECT_EQ(j["doors"].size(), CountEntities(ifc_, "IFCDOOR"));
-  EXPECT_EQ(j["windows"].size(), CountEntities(ifc_, "IFCWINDOW"));
+  EXPECT_EQ(j["doors"].size(),
+            CountEntities(ifc_, "IFCDOOR") + CountEntities(ifc_, "IFCDOORSTANDARDCASE"));
+  EXPECT_EQ(j["windows"].size(),
+            CountEntities(ifc_, "IFCWINDOW") + CountEntities(ifc_, "IFCWINDOWSTANDARDCASE"));
   int from_spaces = 0;
   for (const json& r : j["rooms"]) from_spaces += r["source"] == "IfcSpace";
   EXPECT_EQ(from_spaces + static_cast<int>(j["skipped_spaces"].size()),
