@@ -34,9 +34,7 @@ export class IfcModel {
       for (const uid of refs(this.line(ref(units)).Units)) {
         const u = this.line(uid);
         if (ref(u.UnitType) !== 'LENGTHUNIT') continue;
-        if (u.Prefix !== undefined || u.Name) {
-          if (ref(u.Name) === 'METRE') return prefixes[ref(u.Prefix)] ?? 1;
-        }
+        if (ref(u.Name) === 'METRE') return prefixes[ref(u.Prefix)] ?? 1;  // IfcSIUnit
         if (u.ConversionFactor) {  // IfcConversionBasedUnit, e.g. foot
           const mwu = this.line(ref(u.ConversionFactor));
           const base = mwu.UnitComponent ? this.line(ref(mwu.UnitComponent)) : null;
