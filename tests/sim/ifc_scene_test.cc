@@ -30,6 +30,8 @@ struct Case {
   std::set<std::string> classes;  // point classes a 2-station scan must see
 };
 
+void PrintTo(const Case& c, std::ostream* os) { *os << c.file; }  // readable test names
+
 std::string Slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});
@@ -88,7 +90,9 @@ class IfcScene : public ::testing::TestWithParam<Case> {
   json scene_json_;
 };
 
-TEST_P(IfcScene, CountsMatchTheIfc) {
+using sim_ifc_scene = IfcScene;  // test names start with the module, as elsewhere
+
+TEST_P(sim_ifc_scene, CountsMatchTheIfc) {
   const json& j = scene_json_;
   EXPECT_EQ(j["storeys"].size(), CountEntities(ifc_, "IFCBUILDINGSTOREY"));
   EXPECT_EQ(j["doors"].size(),
@@ -136,7 +140,7 @@ double OnTruthShare(const SimulateResult& r, PointClass cls, size_t* labelled) {
   return n ? static_cast<double>(on) / n : 0.0;
 }
 
-TEST_P(IfcScene, CoarseScanIsConsistent) {
+TEST_P(sim_ifc_scene, CoarseScanIsConsistent) {
   Scene s = LoadScene(path_);
   SimulateOptions o;
   o.tls_step_deg = 1.0;
@@ -186,7 +190,7 @@ TEST_P(IfcScene, CoarseScanIsConsistent) {
 const std::set<std::string> kAll = {"other", "floor", "ceiling", "wall", "door", "window"};
 
 INSTANTIATE_TEST_SUITE_P(
-    Models, IfcScene,
+    models, sim_ifc_scene,
     ::testing::Values(Case{"Office_A_20110811.ifc", kAll}, Case{"Ifc4_SampleHouse.ifc", kAll},
                       Case{"tested_sample_project.ifc", kAll},
                       Case{"example.ifc", {"other", "floor", "ceiling", "wall"}},
@@ -199,7 +203,7 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 // Storey selection: only that storey's rooms are in the truth and scanned.
-TEST(IfcSceneSelect, StoreyAndDoorState) {
+TEST(sim_ifc_scene_select, StoreyAndDoorState) {
   std::string why;
   const std::string path = Exported("Office_A_20110811.ifc", &why);
   if (path.empty()) GTEST_SKIP() << why;
@@ -231,7 +235,7 @@ TEST(IfcSceneSelect, StoreyAndDoorState) {
 }
 
 // The Kinect sweep works on mesh scenes too.
-TEST(IfcSceneSelect, KinectSweep) {
+TEST(sim_ifc_scene_select, KinectSweep) {
   std::string why;
   const std::string path = Exported("Ifc4_SampleHouse.ifc", &why);
   if (path.empty()) GTEST_SKIP() << why;
