@@ -13,6 +13,7 @@
 #include <map>
 #include <set>
 
+#include "ifc_test_util.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/point_cloud.h"
 #include "scan2bim/sim/scene.h"
@@ -24,6 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using scan2bim::testing::Slurp;
 
 struct Case {
   const char* file;
@@ -31,11 +33,6 @@ struct Case {
 };
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.file; }  // readable test names
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
 
 // Entities of one type in the STEP text ("#12= IFCDOOR(" and "#12=IFCDOOR(").
 int CountEntities(const std::string& step, const std::string& type) {
@@ -49,39 +46,11 @@ int CountEntities(const std::string& step, const std::string& type) {
   return n;
 }
 
-// The exported scene of an IFC file, or "" (and why) when it cannot be made.
-// ctest runs every test in its own process: exports are kept in a shared
-// temp directory and redone when the IFC file or the exporter is newer.
-std::string Exported(const std::string& ifc_name, std::string* why) {
-  const std::string root = SCAN2BIM_SOURCE_DIR;
-  const std::string web_ifc = root + "/tools/node/node_modules/web-ifc";
-  const std::string ifc = scan2bim::testing::RealData("../ifc/" + ifc_name);
-  if (std::system("node --version > /dev/null 2>&1") != 0) return *why = "node not installed", "";
-  if (!fs::exists(web_ifc)) return *why = "web-ifc not installed (scripts/install-deps.sh)", "";
-  if (ifc.empty()) return *why = "no ../shared/data/ifc/" + ifc_name, "";
-  const fs::path dir = fs::temp_directory_path() / "scan2bim_test_ifc_scenes";
-  fs::create_directories(dir);
-  const std::string out = (dir / (fs::path(ifc_name).stem().string() + ".json")).string();
-  auto newest_input =
-      std::max({fs::last_write_time(ifc), fs::last_write_time(root + "/scripts/ifc_to_scene.mjs"),
-                fs::last_write_time(root + "/scripts/ifc_scene")});
-  for (const auto& e : fs::directory_iterator(root + "/scripts/ifc_scene"))
-    newest_input = std::max(newest_input, fs::last_write_time(e.path()));
-  if (fs::exists(out) && fs::last_write_time(out) > newest_input) return out;
-  const std::string tmp = out + "." + std::to_string(::getpid());
-  const std::string cmd = "node " + root + "/scripts/ifc_to_scene.mjs " + ifc + " -o " + tmp +
-                          " > " + tmp + ".log 2>&1";
-  EXPECT_EQ(std::system(cmd.c_str()), 0) << Slurp(tmp + ".log");
-  fs::remove(tmp + ".log");
-  fs::rename(tmp, out);  // atomic: a concurrent test sees the old file or the new one
-  return out;
-}
-
 class IfcScene : public ::testing::TestWithParam<Case> {
  protected:
   void SetUp() override {
     std::string why;
-    path_ = Exported(GetParam().file, &why);
+    path_ = testing::ExportedIfcScene(GetParam().file, &why);
     if (path_.empty()) GTEST_SKIP() << why;
     ifc_ = Slurp(scan2bim::testing::RealData(std::string("../ifc/") + GetParam().file));
     scene_json_ = json::parse(Slurp(path_));
@@ -205,7 +174,7 @@ INSTANTIATE_TEST_SUITE_P(
 // Storey selection: only that storey's rooms are in the truth and scanned.
 TEST(sim_ifc_scene_select, StoreyAndDoorState) {
   std::string why;
-  const std::string path = Exported("Office_A_20110811.ifc", &why);
+  const std::string path = testing::ExportedIfcScene("Office_A_20110811.ifc", &why);
   if (path.empty()) GTEST_SKIP() << why;
   Scene s = LoadScene(path);
   SimulateOptions o;
@@ -237,7 +206,7 @@ TEST(sim_ifc_scene_select, StoreyAndDoorState) {
 // The Kinect sweep works on mesh scenes too.
 TEST(sim_ifc_scene_select, KinectSweep) {
   std::string why;
-  const std::string path = Exported("Ifc4_SampleHouse.ifc", &why);
+  const std::string path = testing::ExportedIfcScene("Ifc4_SampleHouse.ifc", &why);
   if (path.empty()) GTEST_SKIP() << why;
   SimulateOptions o;
   o.sensor = "kinect";

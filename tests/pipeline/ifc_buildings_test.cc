@@ -1,0 +1,106 @@
+// Real architects' buildings (IFC models scanned by the simulator), converted
+// with and without sensor origins: the sloped roof of IfcOpenHouse is
+// ceiling, every scanned room of an Office_A storey and of the Revit house is
+// found. Skipped without node, web-ifc or ../shared/data/ifc.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "ifc_test_util.h"
+#include "scan2bim/eval/evaluate.h"
+#include "scan2bim/formats/write_ply.h"
+#include "scan2bim/pipeline/convert.h"
+#include "scan2bim/sim/scene.h"
+#include "scan2bim/sim/simulate.h"
+#include "test_util.h"
+
+namespace scan2bim {
+namespace {
+
+struct Scan {
+  std::string dir, ply, xyz;
+};
+
+// A coarse TLS scan of the IFC building (PLY with origins and the same
+// points as bare x y z text), or an empty path when the scene is unavailable.
+Scan Simulated(const std::string& ifc, const std::string& storey, int max_stations,
+               const std::string& tag) {
+  std::string why;
+  const std::string scene_path = testing::ExportedIfcScene(ifc, &why);
+  if (scene_path.empty()) return {};
+  sim::SimulateOptions so;
+  so.tls_step_deg = 0.7;
+  so.storey = storey;
+  so.max_stations = max_stations;
+  sim::SimulateResult r = sim::Simulate(sim::LoadScene(scene_path), so);
+  Scan s;
+  s.dir = testing::TempDir("ifc_" + tag);
+  s.ply = s.dir + "/scan.ply";
+  s.xyz = s.dir + "/scan.xyz";
+  WritePointCloudPly(s.ply, r.cloud);
+  std::ofstream(s.dir + "/scan.truth.json") << r.truth.dump();
+  std::ofstream xyz(s.xyz);
+  for (const auto& p : r.cloud.points) xyz << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+  return s;
+}
+
+nlohmann::json ConvertAndEvaluate(const Scan& s, const std::string& input, const std::string& out) {
+  ConvertOptions options;
+  ConvertFile(input, s.dir + "/" + out, options);
+  return eval::EvaluateFiles(s.dir + "/" + out, {s.ply}, eval::EvaluateOptions());
+}
+
+double Iou(const nlohmann::json& ev, const char* cls) {
+  return ev["points"]["per_class"][cls]["iou"].get<double>();
+}
+
+TEST(IfcBuildings, OpenHouseSlopedRoofIsCeiling) {
+  const Scan s = Simulated("IfcOpenHouse_IFC4.ifc", "", 0, "openhouse");
+  if (s.ply.empty()) GTEST_SKIP() << "IFC scenes unavailable";
+  for (const std::string& input : {s.ply, s.xyz}) {
+    const nlohmann::json ev = ConvertAndEvaluate(s, input, input == s.ply ? "ply" : "xyz");
+    std::printf("%s: IoU floor %.3f ceiling %.3f wall %.3f, room points %.3f\n", input.c_str(),
+                Iou(ev, "floor"), Iou(ev, "ceiling"), Iou(ev, "wall"),
+                ev["rooms"]["correct_share"].get<double>());
+    EXPECT_GT(Iou(ev, "floor"), 0.95) << input;
+    EXPECT_GT(Iou(ev, "ceiling"), 0.95) << input;  // the roof underside, 35-40 deg
+    EXPECT_GT(Iou(ev, "wall"), 0.9) << input;
+    EXPECT_GE(ev["rooms"]["correct_share"].get<double>(), 0.95) << input;
+  }
+}
+
+// Six rooms of the office's ground floor scanned from one station each: a
+// partial scan whose doors open onto unscanned corridors.
+TEST(IfcBuildings, OfficeStoreyEveryScannedRoomFound) {
+  const Scan s = Simulated("Office_A_20110811.ifc", "0", 6, "office");
+  if (s.ply.empty()) GTEST_SKIP() << "IFC scenes unavailable";
+  for (const std::string& input : {s.ply, s.xyz}) {
+    const nlohmann::json ev = ConvertAndEvaluate(s, input, input == s.ply ? "ply" : "xyz");
+    const auto& rooms = ev["rooms"];
+    std::printf("%s: rooms %d of %d, points right %.3f; IoU floor %.3f ceiling %.3f wall %.3f\n",
+                input.c_str(), rooms["found_count"].get<int>(), rooms["truth_count"].get<int>(),
+                rooms["correct_share"].get<double>(), Iou(ev, "floor"), Iou(ev, "ceiling"),
+                Iou(ev, "wall"));
+    EXPECT_EQ(rooms["found_count"].get<int>(), rooms["truth_count"].get<int>()) << input;
+    EXPECT_GE(rooms["correct_share"].get<double>(), 0.95) << input;
+    EXPECT_GT(Iou(ev, "floor"), 0.95) << input;
+    EXPECT_GT(Iou(ev, "ceiling"), 0.95) << input;
+    EXPECT_GT(Iou(ev, "wall"), 0.9) << input;
+  }
+}
+
+TEST(IfcBuildings, RevitHouseRoomsFound) {
+  const Scan s = Simulated("Ifc4_SampleHouse.ifc", "0", 0, "house");
+  if (s.ply.empty()) GTEST_SKIP() << "IFC scenes unavailable";
+  for (const std::string& input : {s.ply, s.xyz}) {
+    const nlohmann::json ev = ConvertAndEvaluate(s, input, input == s.ply ? "ply" : "xyz");
+    const auto& rooms = ev["rooms"];
+    EXPECT_EQ(rooms["found_count"].get<int>(), 3) << input;
+    EXPECT_GE(rooms["correct_share"].get<double>(), 0.93) << input;
+    EXPECT_GT(Iou(ev, "ceiling"), 0.95) << input;
+  }
+}
+
+}  // namespace
+}  // namespace scan2bim
