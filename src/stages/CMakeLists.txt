@@ -11,6 +11,10 @@ add_library(scan2bim_stages STATIC
   preprocess.cc
   region_growing.cc
   wall_mesh.cc
+  wall_joins.cc
+  wall_side.cc
+  slab_outline.cc
+  slab_raster.cc
   detect_openings.cc
   opening_raster.cc
   opening_rules.cc

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "internal/model_walls.h"
+#include "internal/slab_outline.h"
 #include "internal/wall_mesh.h"
 #include "scan2bim/core/error.h"
 
@@ -17,6 +18,9 @@ void ModelOptions::Check() const {
     throw Error("model", "", "pair_angle_deg must be in [0, 45)");
   if (!(pair_min_overlap_ratio >= 0 && pair_min_overlap_ratio <= 1))
     throw Error("model", "", "pair_min_overlap_ratio must be in [0, 1]");
+  if (!(corner_gap_m >= 0) || !(wall_side_band_m > 0) || !(slab_cell_m > 0) ||
+      !(slab_close_m >= 0) || !(slab_room_margin_m >= 0) || !(slab_wall_extension_m >= 0))
+    throw Error("model", "", "corner, wall side and slab sizes must be >= 0 (cell and band > 0)");
   if (!(join_distance_m >= 0) || !(slab_thickness_m > 0) || !(door_leaf_thickness_m > 0) ||
       !(frame_width_m > 0) || !(glass_thickness_m > 0))
     throw Error("model", "", "model sizes must be > 0");
@@ -103,27 +107,84 @@ void AssignWallRooms(BuildingModel* model) {
   }
 }
 
+// Slab points this close to a room's floor or ceiling height are its own.
+constexpr double kSlabLevelTolerance = 0.3;
+// Points this close to a slab's height are on it, planed or not.
+constexpr double kLevelBand = 0.05;
+
+// The walls standing between the heights z0 and z1 (over half of them).
+std::vector<const Wall*> WallsBetween(const std::vector<Wall>& walls, double z0, double z1) {
+  std::vector<const Wall*> out;
+  for (const Wall& w : walls) {
+    const double overlap = std::min(w.top_z, z1) - std::max(w.bottom_z, z0);
+    if (overlap >= 0.5 * std::max(z1 - z0, 0.0)) out.push_back(&w);
+  }
+  return out;
+}
+
+// A floor and a ceiling slab per room, bounded by the walls and the room's
+// own floor / ceiling points; without rooms one slab per floor / ceiling plane.
+std::vector<Slab> BuildSlabs(const WorkingCloud& cloud, const BuildingModel& m,
+                             const ModelOptions& o) {
+  std::vector<Slab> slabs;
+  for (size_t r = 0; r < m.rooms.size(); ++r) {
+    const Room& room = m.rooms[r];
+    const auto walls = WallsBetween(m.walls, room.floor_z, room.ceiling_z);
+    // Both slabs of a room bound the same space: their points together (a
+    // laser's floor fades at grazing range before the ceiling does), and the
+    // unplaned points at their heights.
+    std::vector<Eigen::Vector2d> xy;
+    for (const Plane& p : m.planes) {
+      if (p.cls != PointClass::kFloor && p.cls != PointClass::kCeiling) continue;
+      const double z = p.cls == PointClass::kFloor ? room.floor_z : room.ceiling_z;
+      for (int32_t i : p.inliers)
+        if (std::abs(cloud.points[i].z() - z) < kSlabLevelTolerance)
+          xy.push_back(cloud.points[i].head<2>().cast<double>());
+    }
+    for (const auto& p : cloud.points)
+      if (std::abs(p.z() - room.floor_z) < kLevelBand ||
+          std::abs(p.z() - room.ceiling_z) < kLevelBand)
+        xy.push_back(p.head<2>().cast<double>());
+    auto outlines = internal::SlabOutlines(xy, walls, room.footprint, o);
+    if (outlines.empty()) outlines.push_back(room.footprint);
+    for (PointClass cls : {PointClass::kFloor, PointClass::kCeiling})
+      for (const auto& outline : outlines) {
+        Slab s;
+        s.cls = cls;
+        s.room = static_cast<int>(r);
+        s.z = cls == PointClass::kFloor ? room.floor_z : room.ceiling_z;
+        s.polygon = outline;
+        slabs.push_back(std::move(s));
+      }
+  }
+  if (!m.rooms.empty()) return slabs;
+  for (const Plane& p : m.planes) {
+    if (p.cls != PointClass::kFloor && p.cls != PointClass::kCeiling) continue;
+    std::vector<Eigen::Vector2d> xy;
+    xy.reserve(p.inliers.size());
+    for (int32_t i : p.inliers) xy.push_back(cloud.points[i].head<2>().cast<double>());
+    Slab s;
+    s.cls = p.cls;
+    s.plane = p.id;
+    s.z = p.centroid.z();
+    const auto walls = WallsBetween(m.walls, s.z - kSlabLevelTolerance, s.z + kSlabLevelTolerance);
+    auto outlines = internal::SlabOutlines(xy, walls, {}, o);
+    if (outlines.empty()) outlines.push_back(internal::ConvexHull2(xy));
+    for (auto& outline : outlines) {
+      if (outline.size() < 3) continue;
+      s.polygon = std::move(outline);
+      slabs.push_back(s);
+    }
+  }
+  return slabs;
+}
+
 }  // namespace
 
 void BuildModel(const WorkingCloud& cloud, const ModelOptions& options, BuildingModel* model) {
   options.Check();
   model->walls = internal::BuildWalls(cloud, model->planes, options);
-  // Slab outlines from the planes, for scans without rooms.
-  model->slabs.clear();
-  if (model->rooms.empty()) {
-    for (const Plane& p : model->planes) {
-      if (p.cls != PointClass::kFloor && p.cls != PointClass::kCeiling) continue;
-      std::vector<Eigen::Vector2d> xy;
-      xy.reserve(p.inliers.size());
-      for (int32_t i : p.inliers) xy.push_back(cloud.points[i].head<2>().cast<double>());
-      Slab s;
-      s.cls = p.cls;
-      s.plane = p.id;
-      s.polygon = internal::ConvexHull2(xy);
-      s.z = p.centroid.z();
-      if (s.polygon.size() >= 3) model->slabs.push_back(std::move(s));
-    }
-  }
+  model->slabs = BuildSlabs(cloud, *model, options);
   AssignWallRooms(model);
   BuildMeshes(options, model);
 }
@@ -169,22 +230,9 @@ void BuildMeshes(const ModelOptions& options, BuildingModel* model) {
     wall.mesh = internal::WallSolidMesh(FrameOf(wall), cuts, &wall.opening_area_m2);
   }
   const double st = options.slab_thickness_m;
-  // Rooms: the space volume and a floor and ceiling slab each.
-  if (!model->rooms.empty()) {
-    model->slabs.clear();
-    for (size_t r = 0; r < model->rooms.size(); ++r) {
-      Room& room = model->rooms[r];
-      room.mesh = PrismMesh(room.footprint, room.floor_z, room.ceiling_z);
-      for (PointClass cls : {PointClass::kFloor, PointClass::kCeiling}) {
-        Slab s;
-        s.cls = cls;
-        s.room = static_cast<int>(r);
-        s.polygon = room.footprint;
-        s.z = cls == PointClass::kFloor ? room.floor_z : room.ceiling_z;
-        model->slabs.push_back(std::move(s));
-      }
-    }
-  }
+  // Rooms: the space volume.
+  for (Room& room : model->rooms)
+    room.mesh = PrismMesh(room.footprint, room.floor_z, room.ceiling_z);
   for (Slab& s : model->slabs) {
     s.thickness_m = st;
     s.mesh = s.cls == PointClass::kFloor ? PrismMesh(s.polygon, s.z - st, s.z)

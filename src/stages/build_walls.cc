@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "internal/model_walls.h"
+#include "internal/wall_side.h"
 
 namespace scan2bim::internal {
 namespace {
@@ -16,8 +17,27 @@ struct Face {
   double d;           // n . p = d
   double s0, s1;      // extent along t (robust)
   double bottom, top;
+  SeenSide side;       // how n was decided to point to the seen side
+  bool fixed = false;  // n may no longer flip (paired)
   double length() const { return s1 - s0; }
+  void Flip() {
+    n = -n;
+    t = -t;
+    d = -d;
+    std::swap(s0, s1);
+    s0 = -s0;
+    s1 = -s1;
+  }
+  FaceLine Line() const { return {n, t, d, s0, s1, bottom, top}; }
 };
+
+// Points of the room strips on either side decide where a one-sided wall is
+// not bound to be wrong: an origin vote, or a clear majority of strip points.
+constexpr double kStrongPointShare = 0.85;
+bool Decided(const SeenSide& s) {
+  return s.source == SideSource::kOrigins ||
+         (s.source == SideSource::kPoints && s.share >= kStrongPointShare);
+}
 
 Face MakeFace(const WorkingCloud& cloud, const Plane& p) {
   Face f;
@@ -41,7 +61,8 @@ Face MakeFace(const WorkingCloud& cloud, const Plane& p) {
 // A wall plane running past a floor (the facade of several storeys) is one
 // wall per storey: cut it at each floor over it, the lower part ending at the
 // ceiling under that floor.
-std::vector<Face> SplitAtStoreys(const Face& f, const Plane& wall, const std::vector<Plane>& planes) {
+std::vector<Face> SplitAtStoreys(const Face& f, const Plane& wall,
+                                 const std::vector<Plane>& planes) {
   auto overlaps = [&](const Plane& s) {
     const double m = 0.5;
     return wall.min.x() <= s.max.x() + m && s.min.x() <= wall.max.x() + m &&
@@ -81,17 +102,6 @@ std::vector<Face> SplitAtStoreys(const Face& f, const Plane& wall, const std::ve
   }
   out.push_back(upper);
   return out;
-}
-
-// Intersection of the lines a + s da and b + r db; false when parallel.
-bool Intersect(const Eigen::Vector2d& a, const Eigen::Vector2d& da, const Eigen::Vector2d& b,
-               const Eigen::Vector2d& db, Eigen::Vector2d* x) {
-  double den = da.x() * db.y() - da.y() * db.x();
-  if (std::abs(den) < 1e-9) return false;
-  Eigen::Vector2d w = b - a;
-  double s = (w.x() * db.y() - w.y() * db.x()) / den;
-  *x = a + s * da;
-  return true;
 }
 
 // Distance of p from the segment's line and its parameter along it.
@@ -137,6 +147,46 @@ std::vector<Wall> SplitAtJunctions(const std::vector<Wall>& walls, const ModelOp
   return out;
 }
 
+// Turns every face's normal towards the free space it was seen from.
+void OrientFaces(const WorkingCloud& cloud, const std::vector<Plane>& planes,
+                 const WallContext& ctx, const ModelOptions& o, std::vector<Face>* faces) {
+  std::vector<const Plane*> by_id;
+  for (const Plane& p : planes) {
+    if (p.id < 0) continue;
+    if (size_t(p.id) >= by_id.size()) by_id.resize(p.id + 1, nullptr);
+    by_id[p.id] = &p;
+  }
+  for (Face& f : *faces) {
+    f.side = DecideSeenSide(cloud, ctx.grid, by_id[f.plane]->inliers, ctx.wall_point, f.Line(),
+                            ctx.centre, o);
+    if (f.side.sign < 0) {
+      f.Flip();
+      f.side.sign = 1;
+    }
+  }
+}
+
+// Can B be the back face of the wall whose front is A? Returns the depth of B
+// behind A, and whether A (not yet fixed, weakly decided) or B must flip for
+// their free sides to face away from each other; NaN when they cannot pair.
+double PairDepth(const Face& A, const Face& B, double cos_pair, const ModelOptions& o, bool* flip_a,
+                 bool* flip_b) {
+  const double nn = A.n.dot(B.n);
+  if (std::abs(nn) < cos_pair) return std::nan("");
+  if (std::min(A.top, B.top) - std::max(A.bottom, B.bottom) < 0.5 * (A.top - A.bottom))
+    return std::nan("");  // another storey
+  const Eigen::Vector2d cb = B.d * B.n + 0.5 * (B.s0 + B.s1) * B.t;
+  double depth = A.d - A.n.dot(cb);
+  *flip_a = depth < 0;
+  if (*flip_a && (A.fixed || Decided(A.side))) return std::nan("");
+  // B's free side must face away from A's.
+  *flip_b = (*flip_a ? -nn : nn) > 0;
+  if (*flip_b && Decided(B.side)) return std::nan("");
+  depth = std::abs(depth);
+  if (depth < o.min_wall_thickness_m || depth > o.max_wall_thickness_m) return std::nan("");
+  return depth;
+}
+
 }  // namespace
 
 std::vector<Wall> BuildWalls(const WorkingCloud& cloud, const std::vector<Plane>& planes,
@@ -145,6 +195,9 @@ std::vector<Wall> BuildWalls(const WorkingCloud& cloud, const std::vector<Plane>
   for (const Plane& p : planes)
     if (p.cls == PointClass::kWall && p.inliers.size() >= 3)
       for (const Face& f : SplitAtStoreys(MakeFace(cloud, p), p, planes)) faces.push_back(f);
+  if (faces.empty()) return {};
+  const WallContext ctx(cloud, planes);
+  OrientFaces(cloud, planes, ctx, o, &faces);
   // Longest faces first: a long corridor face absorbs the room faces behind it.
   std::stable_sort(faces.begin(), faces.end(),
                    [](const Face& a, const Face& b) { return a.length() > b.length(); });
@@ -154,33 +207,38 @@ std::vector<Wall> BuildWalls(const WorkingCloud& cloud, const std::vector<Plane>
   for (size_t a = 0; a < faces.size(); ++a) {
     if (used[a]) continue;
     used[a] = true;
-    const Face& A = faces[a];
+    Face& A = faces[a];
     Wall w;
     w.face_plane = A.plane;
     w.planes.push_back(A.plane);
-    double s0 = A.s0, s1 = A.s1;
     std::vector<double> thickness;
+    std::vector<size_t> partners;
     for (size_t b = 0; b < faces.size(); ++b) {
       if (used[b]) continue;
-      const Face& B = faces[b];
-      if (A.n.dot(B.n) > -cos_pair) continue;
-      if (std::min(A.top, B.top) - std::max(A.bottom, B.bottom) < 0.5 * (A.top - A.bottom))
-        continue;  // another storey
-      // B's side of the solid is behind A: its plane lies at A's back.
-      const Eigen::Vector2d cb = B.d * B.n + 0.5 * (B.s0 + B.s1) * B.t;
-      double depth = A.d - A.n.dot(cb);
-      if (depth < o.min_wall_thickness_m || depth > o.max_wall_thickness_m) continue;
+      Face& B = faces[b];
+      bool flip_a = false, flip_b = false;
+      const double depth = PairDepth(A, B, cos_pair, o, &flip_a, &flip_b);
+      if (std::isnan(depth)) continue;
       // Overlap along A (B's t runs the other way).
       double b0 = A.t.dot(B.d * B.n + B.s0 * B.t), b1 = A.t.dot(B.d * B.n + B.s1 * B.t);
       if (b0 > b1) std::swap(b0, b1);
       double overlap = std::min(A.s1, b1) - std::max(A.s0, b0);
       if (overlap < o.pair_min_overlap_ratio * std::min(A.length(), B.length())) continue;
+      if (flip_a) A.Flip();
+      if (flip_b) B.Flip();
+      A.fixed = B.fixed = true;
       used[b] = true;
+      partners.push_back(b);
       if (w.other_plane < 0) w.other_plane = B.plane;
       w.planes.push_back(B.plane);
       thickness.push_back(depth);
-      s0 = std::min(s0, b0);
-      s1 = std::max(s1, b1);
+    }
+    double s0 = A.s0, s1 = A.s1;
+    for (size_t b : partners) {
+      const Face& B = faces[b];
+      double b0 = A.t.dot(B.d * B.n + B.s0 * B.t), b1 = A.t.dot(B.d * B.n + B.s1 * B.t);
+      s0 = std::min(s0, std::min(b0, b1));
+      s1 = std::max(s1, std::max(b0, b1));
     }
     if (!thickness.empty()) {
       std::nth_element(thickness.begin(), thickness.begin() + thickness.size() / 2,
@@ -198,33 +256,7 @@ std::vector<Wall> BuildWalls(const WorkingCloud& cloud, const std::vector<Plane>
     w.top_z = A.top;
     walls.push_back(w);
   }
-
-  // Corners and T-junctions: move each end onto the axis of the wall it meets.
-  for (size_t i = 0; i < walls.size(); ++i) {
-    for (int end = 0; end < 2; ++end) {
-      Eigen::Vector2d& e = end ? walls[i].end : walls[i].start;
-      const Eigen::Vector2d di = (walls[i].end - walls[i].start).normalized();
-      double best = o.join_distance_m;
-      Eigen::Vector2d target = e;
-      for (size_t j = 0; j < walls.size(); ++j) {
-        if (j == i) continue;
-        const Wall& wj = walls[j];
-        Eigen::Vector2d dj = (wj.end - wj.start).normalized();
-        if (std::abs(di.dot(dj)) > std::cos(30 * kDeg)) continue;  // near parallel
-        Eigen::Vector2d x;
-        if (!Intersect(walls[i].start, di, wj.start, dj, &x)) continue;
-        // The junction must lie on (or just beyond the end of) the other wall.
-        double along = (x - wj.start).dot(dj);
-        if (along < -o.join_distance_m || along > wj.length() + o.join_distance_m) continue;
-        double dist = (x - e).norm();
-        if (dist < best) {
-          best = dist;
-          target = x;
-        }
-      }
-      e = target;
-    }
-  }
+  JoinWalls(ctx, o, &walls);
   walls.erase(std::remove_if(walls.begin(), walls.end(),
                              [](const Wall& w) { return w.length() < 1e-3; }),
               walls.end());

@@ -3,3 +3,5 @@ scan2bim_add_test(pipeline_real_data_test real_data_test.cc LIBS scan2bim_pipeli
 scan2bim_add_test(pipeline_end_to_end_test end_to_end_test.cc
   LIBS scan2bim_pipeline scan2bim_sim scan2bim_eval scan2bim_formats)
 scan2bim_add_test(pipeline_model_test model_test.cc LIBS scan2bim_pipeline scan2bim_sim)
+scan2bim_add_test(pipeline_closed_model_test closed_model_test.cc
+  LIBS scan2bim_pipeline scan2bim_sim scan2bim_formats)

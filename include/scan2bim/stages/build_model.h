@@ -16,6 +16,12 @@ struct ModelOptions {
   double pair_angle_deg = 10.0;            // opposite faces of one wall: max angle from antiparallel
   double pair_min_overlap_ratio = 0.5;     // ... and overlap along the wall (share of the shorter)
   double join_distance_m = 0.6;            // wall ends this close to another wall's axis are joined
+  double corner_gap_m = 2.0;               // ... or across a hidden corner gap up to this long
+  double wall_side_band_m = 0.6;           // one-sided walls: strips whose points tell the room
+  double slab_cell_m = 0.05;               // raster of the slab outlines
+  double slab_close_m = 0.5;               // slab points: gaps up to twice this are closed
+  double slab_room_margin_m = 0.3;         // a room's slab stays within its footprint grown by this
+  double slab_wall_extension_m = 5.0;      // free wall ends still bound the slab up to this further
   double slab_thickness_m = 0.2;           // floor / ceiling slab thickness
   double door_leaf_thickness_m = 0.04;     // modelled closed door leaf
   double frame_width_m = 0.05;             // door and window frame bars
@@ -30,6 +36,19 @@ struct ModelOptions {
     v("pair_min_overlap_ratio", pair_min_overlap_ratio,
       "opposite wall faces: min overlap along the wall, share of the shorter face");
     v("join_distance_m", join_distance_m, "join wall ends within this distance of another wall");
+    v("corner_gap_m", corner_gap_m,
+      "extend walls over a corner gap up to this long (metres) unless points are seen through it");
+    v("wall_side_band_m", wall_side_band_m,
+      "walls seen from one side, no sensor origins: width of the strips either side of the face "
+      "whose points tell the room side (metres)");
+    v("slab_cell_m", slab_cell_m, "cell of the raster the slab outlines are traced on (metres)");
+    v("slab_close_m", slab_close_m,
+      "slab outlines: gaps in the slab's points up to twice this wide are closed (metres)");
+    v("slab_room_margin_m", slab_room_margin_m,
+      "a room's floor and ceiling slab stay within its footprint grown by this (metres)");
+    v("slab_wall_extension_m", slab_wall_extension_m,
+      "slab outlines: a wall end joined to no wall still bounds the slab along the wall's line, "
+      "while that runs over the slab's points, up to this far and the wall's length (metres)");
     v("slab_thickness_m", slab_thickness_m, "floor and ceiling slab thickness (metres)");
     v("door_leaf_thickness_m", door_leaf_thickness_m, "thickness of a modelled closed door leaf");
     v("frame_width_m", frame_width_m, "width of modelled door and window frame bars");
