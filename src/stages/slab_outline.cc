@@ -18,6 +18,10 @@ constexpr double kMinOwnCover = 0.3;
 // this much inside the room's own footprint (not in the margin around it).
 constexpr double kMinPartArea = 1.0;
 constexpr double kMinPartInside = 0.8;
+// A ring of walls around most of a room's footprint and at most this much
+// larger bounds its slab, also where the footprint stops short of the walls
+// (space hidden behind a door leaf); a larger one holds other rooms too.
+constexpr double kEnclosureSlack = 1.25;
 // Slab edges this many cells from a wall face are moved onto it.
 constexpr double kSnapCells = 2.0;
 constexpr double kSnapAngleDeg = 10.0;
@@ -176,6 +180,28 @@ std::vector<Mask> SlabParts(const Grid& g, const Mask& keep, const Mask& own, co
   return parts;
 }
 
+// Adds to `room` the space enclosed by walls that holds most of the room's
+// footprint, unless it is more than kEnclosureSlack times larger.
+void AddEnclosure(const Grid& g, const Mask& footprint, const Mask& open, const Mask& solid,
+                  Mask* room) {
+  Mask enclosed(g.size(), 0);
+  size_t n_foot = 0;
+  for (size_t k = 0; k < g.size(); ++k) {
+    enclosed[k] = !open[k] && !solid[k];
+    n_foot += footprint[k] ? 1 : 0;
+  }
+  std::vector<int> label;
+  const int count = Components(g, enclosed, &label);
+  std::vector<size_t> n_all(count, 0), n_in(count, 0);
+  for (size_t k = 0; k < g.size(); ++k)
+    if (label[k] >= 0) ++n_all[label[k]], n_in[label[k]] += footprint[k] ? 1 : 0;
+  for (int l = 0; l < count; ++l) {
+    if (2 * n_in[l] < n_foot || n_all[l] > kEnclosureSlack * n_foot) continue;
+    for (size_t k = 0; k < g.size(); ++k)
+      if (label[k] == l) (*room)[k] = 1;
+  }
+}
+
 std::vector<rooms::WallLine> FaceLines(const std::vector<const Wall*>& walls) {
   std::vector<rooms::WallLine> lines;
   for (const Wall* w : walls) {
@@ -254,6 +280,7 @@ std::vector<std::vector<Eigen::Vector2d>> SlabOutlines(const std::vector<Eigen::
   Mask solid(g.size(), 0);
   for (size_t k = 0; k < g.size(); ++k) solid[k] = wall[k] >= 0;
   const Mask open = Flood(g, Not(solid), Border(g));
+  if (!limit.empty()) AddEnclosure(g, footprint, open, solid, &room);
   Mask keep(g.size(), 0);
   for (size_t k = 0; k < g.size(); ++k) keep[k] = (slab[k] || !open[k]) && room[k] && !solid[k];
   std::vector<std::vector<Eigen::Vector2d>> out;
