@@ -241,15 +241,13 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
   const int fine_nu = r.nu * 5;
   std::vector<int32_t> behind_fine(static_cast<size_t>(fine_nu) * r.nv, 0),
       front_fine(behind_fine.size(), 0);
-  // The ray from origin oi to point i: seen through the face (the point lies
-  // behind it) or shadowed (something stands in front of it).
-  auto vote = [&](size_t i, const Eigen::Vector3d& p, int32_t oi) {
+  // The ray from origin oi to point p (index i): seen through the face (the
+  // point lies behind it) or shadowed (something stands in front of it). dp:
+  // p's distance to the face, positive on the origin's side; d_o: the
+  // origin's distance; range2: squared ray length.
+  auto vote = [&](size_t i, const Eigen::Vector3d& p, int32_t oi, double dp, double d_o,
+                  double range2) {
     const Eigen::Vector3d org = D(cloud.sensor_origins[oi]);
-    double d_o = w.Distance(org);
-    if (std::abs(d_o) < o.opening_occluder_min_m) return;
-    const double dp = (d_o > 0 ? 1 : -1) * w.Distance(p);
-    d_o = std::abs(d_o);
-    const double range2 = (p - org).squaredNorm();
     if (std::abs(w.normal.dot(p - org)) < cos_incidence * std::sqrt(range2)) return;
     // Seen through: beyond two depth steps of a depth camera (its points on a
     // flat wall fall in layers one step apart, noise * range^2).
@@ -306,15 +304,22 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
       ++r.face[r.Index(iu, iv)];
       if (plane_of[i] < 0 && dp <= 0.25 * face_band) r.edge_uv.push_back(uv);
     }
-    if (oi >= 0) vote(i, p, oi);
+    if (oi >= 0) vote(i, p, oi, dp, d_o, range2);
   }
   // Virtual viewpoints: every other viewpoint that sees a point votes too
   // (the nearest one is often in the point's own room, the others see it
   // through the openings between).
   if (!cloud.view_offsets.empty())
-    for (size_t i = 0; i < cloud.size(); ++i)
-      for (uint32_t k = cloud.view_offsets[i] + 1; k < cloud.view_offsets[i + 1]; ++k)
-        vote(i, D(cloud.points[i]), cloud.views[k]);
+    for (size_t i = 0; i < cloud.size(); ++i) {
+      const Eigen::Vector3d p = D(cloud.points[i]);
+      for (uint32_t k = cloud.view_offsets[i] + 1; k < cloud.view_offsets[i + 1]; ++k) {
+        const int32_t oi = cloud.views[k];
+        const Eigen::Vector3d org = D(cloud.sensor_origins[oi]);
+        const double d_o = w.Distance(org);
+        if (std::abs(d_o) < o.opening_occluder_min_m) continue;
+        vote(i, p, oi, (d_o > 0 ? 1 : -1) * w.Distance(p), std::abs(d_o), (p - org).squaredNorm());
+      }
+    }
   // ... unless the surface there stands in front of the face (an open leaf
   // hinged at the jamb): more points in front than behind at that column.
   std::vector<Eigen::Vector2d> edge;
