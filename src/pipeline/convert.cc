@@ -17,10 +17,11 @@ namespace {
 
 // Labels every input point with the class of the plane its voxel joined, when
 // the point itself lies close to that plane (a corner voxel mixes surfaces);
-// door and window points and rooms come from their stages.
+// door and window points and rooms come from their stages. A noisy plane
+// (depth camera) widens the tolerance to k of its residual sigmas plus a voxel.
 void LabelInputPoints(const PointCloud& input, const WorkingCloud& cloud,
                       const BuildingModel& model, const std::vector<int32_t>& working_room,
-                      double tolerance, ConvertResult* r) {
+                      double tolerance, double k_sigma, ConvertResult* r) {
   const Frame& frame = model.frame;
   const std::vector<Plane>& planes = model.planes;
   const ElementIndex ix = IndexElements(model);
@@ -55,7 +56,8 @@ void LabelInputPoints(const PointCloud& input, const WorkingCloud& cloud,
     if (plane_of[w] < 0) continue;
     const Plane& p = planes[plane_of[w]];
     Eigen::Vector3d q = frame.ToWorking(input.points[i].cast<double>() + input.offset);
-    if (std::abs(p.Distance(q)) > tolerance) continue;
+    const double tol = std::max(tolerance, k_sigma * p.noise_sigma_m + cloud.voxel_size_m);
+    if (std::abs(p.Distance(q)) > tol) continue;
     r->point_plane[i] = p.id;
     r->point_class[i] = static_cast<int32_t>(p.cls);
     r->point_element[i] = element_of_plane[p.id];
@@ -122,7 +124,7 @@ ConvertResult Convert(const PointCloud& input, const ConvertOptions& options) {
   timed("model", [&] { BuildModel(cloud, options.model, &r.model); });
   timed("label", [&] {
     double tol = std::max(2.0 * options.planes.max_distance_m, cloud.voxel_size_m);
-    LabelInputPoints(input, cloud, r.model, working_room, tol, &r);
+    LabelInputPoints(input, cloud, r.model, working_room, tol, options.planes.label_k_sigma, &r);
   });
   return r;
 }

@@ -9,6 +9,8 @@ add_library(scan2bim_stages STATIC
   mesh_check.cc
   point_ops.cc
   preprocess.cc
+  plane_noise.cc
+  up_evidence.cc
   region_growing.cc
   wall_mesh.cc
   detect_openings.cc

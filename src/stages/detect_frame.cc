@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "internal/point_ops.h"
+#include "internal/up_evidence.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
 
@@ -22,6 +23,13 @@ void FrameOptions::Check() const {
 }
 
 namespace {
+
+// The up axis among the dominant directions: those whose horizontal surfaces
+// stand a storey apart in at least this share of the best one's cells ...
+constexpr double kStoreyShareRatio = 0.5;
+constexpr double kMinStoreyShare = 0.1;  // ... when the best one shows storeys at all
+// The up sign flips on evidence beyond this normalised score (UpEvidence::Score).
+constexpr double kMinSignScore = 0.2;
 
 Eigen::Vector3d AxisVector(const std::string& name) {
   double s = name[0] == '-' ? -1.0 : 1.0;
@@ -174,6 +182,70 @@ bool ScanPatternUp(const PointCloud& cloud, size_t stride, const std::vector<Eig
   return true;
 }
 
+// The up axis of a cloud without a scan pattern: storeys are lower than they
+// are wide, so the dominant direction with the smallest extent (preferring the
+// conventional z, then y), among those along which the horizontal surfaces
+// stand a storey height apart (a two-storey block 4 m deep and 6 m high, or a
+// corridor, is taller than wide).
+Eigen::Vector3d AutoUpAxis(const std::vector<Eigen::Vector3f>& sample,
+                           const std::vector<Eigen::Vector3f>& normals, const Direction dirs[3],
+                           std::string* why) {
+  double share[3] = {0, 0, 0}, best_share = 0;
+  for (int k = 0; k < 3; ++k) {
+    if (dirs[k].support == 0) continue;
+    share[k] = internal::StoreyShare(sample, normals, dirs[k].d);
+    best_share = std::max(best_share, share[k]);
+  }
+  LogVerbose("frame: storey-height share " + std::to_string(share[0]) + " " +
+             std::to_string(share[1]) + " " + std::to_string(share[2]));
+  double best = 1e300;
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  bool by_storey = false;
+  for (int k = 0; k < 3; ++k) {
+    const Direction& d = dirs[k];
+    if (d.support == 0) continue;
+    const bool storeys = share[k] >= kStoreyShareRatio * best_share;
+    if (best_share >= kMinStoreyShare && !storeys) continue;
+    Eigen::Vector3d a = d.d.cwiseAbs();
+    double prior = a.z() >= a.maxCoeff() ? 1.0 : a.y() >= a.maxCoeff() ? 1.3 : 1.6;
+    double score = RobustExtent(sample, d.d) * prior;
+    if (score < best) {
+      best = score;
+      int i;
+      a.maxCoeff(&i);
+      up = d.d(i) < 0 ? -d.d : d.d;  // positive along its file axis by default
+      by_storey = false;
+      for (int o = 0; o < 3; ++o)
+        if (o != k && dirs[o].support > 0 && share[o] < kStoreyShareRatio * best_share)
+          by_storey = best_share >= kMinStoreyShare;
+    }
+  }
+  *why = "smallest-extent dominant direction";
+  if (by_storey) *why += " with slabs a storey apart";
+  return up;
+}
+
+// The sign of an up axis: furniture tops and doorways stand on floors.
+Eigen::Vector3d UpSign(const std::vector<Eigen::Vector3f>& sample,
+                       const std::vector<Eigen::Vector3f>& normals, const Eigen::Vector3d& up,
+                       std::string* why) {
+  const Eigen::Matrix3d rot =
+      Eigen::Quaterniond::FromTwoVectors(up, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const double m = internal::RefineManhattanDeg(normals, rot, 0.0) * M_PI / 180.0;
+  const std::vector<Eigen::Vector3d> walls = {
+      rot.transpose() * Eigen::Vector3d(std::cos(m), std::sin(m), 0),
+      rot.transpose() * Eigen::Vector3d(-std::sin(m), std::cos(m), 0)};
+  const internal::UpEvidence ev = internal::UpSignEvidence(sample, normals, up, walls);
+  LogVerbose("frame: up evidence: " + ev.Describe());
+  const double score = ev.Score();
+  if (score < -kMinSignScore) {
+    *why += ", flipped: " + ev.Describe();
+    return -up;
+  }
+  if (score > kMinSignScore) *why += ", sign: " + ev.Describe();
+  return up;
+}
+
 }  // namespace
 
 FrameResult DetectFrame(const PointCloud& cloud, const FrameOptions& options) {
@@ -247,54 +319,23 @@ FrameResult DetectFrame(const PointCloud& cloud, const FrameOptions& options) {
     up = nearest_dominant(-Eigen::Vector3d::UnitY(), std::cos(45.0 * M_PI / 180.0));
     r.up_reason = "organized depth-camera frame (y down)";
   } else {
-    // Storeys are lower than they are wide: take the dominant direction with the
-    // smallest extent, with a preference for the conventional z then y up.
-    double best = 1e300;
-    up = Eigen::Vector3d::UnitZ();
-    for (const Direction& d : dirs) {
-      if (d.support == 0) continue;
-      Eigen::Vector3d a = d.d.cwiseAbs();
-      double prior = a.z() >= a.maxCoeff() ? 1.0 : a.y() >= a.maxCoeff() ? 1.3 : 1.6;
-      double score = RobustExtent(sample, d.d) * prior;
-      if (score < best) {
-        best = score;
-        int i;
-        a.maxCoeff(&i);
-        up = d.d(i) < 0 ? -d.d : d.d;  // positive along its file axis by default
-      }
-    }
-    r.up_reason = "smallest-extent dominant direction";
+    up = AutoUpAxis(sample, normals, dirs, &r.up_reason);
     std::string why;
     Eigen::Vector3d pattern_up;
     if (ScanPatternUp(cloud, stride, sample, dirs, &pattern_up, &why)) {
       up = pattern_up;
       r.up_reason = why;
     }
-    // Furniture tops and seats lie in the lower half of a storey: flip an up
-    // whose horizontal surfaces pile up in the "upper" half.
-    double lo, hi;
-    RobustExtent(sample, up, &lo, &hi);
-    size_t below = 0, above = 0;
-    double margin = 0.1 * (hi - lo), mid = 0.5 * (lo + hi);
-    for (size_t i = 0; i < sample.size(); ++i) {
-      if (std::abs(normals[i].cast<double>().dot(up)) < cos_tol) continue;
-      double h = up.dot(sample[i].cast<double>());
-      if (h < lo + margin || h > hi - margin) continue;  // floor and ceiling themselves
-      (h < mid ? below : above)++;
-    }
-    if (above > 3 * below && above > sample.size() / 100) {
-      up = -up;
-      r.up_reason += ", flipped: horizontal clutter in the upper half";
-    }
+    up = UpSign(sample, normals, up, &r.up_reason);
   }
   f.up_in_file = up.normalized();
   f.up_axis = AxisName(f.up_in_file);
   f.rotation = Eigen::Quaterniond::FromTwoVectors(f.up_in_file, Eigen::Vector3d::UnitZ())
                    .toRotationMatrix();
-
   f.manhattan_found = manhattan;
   if (manhattan) {
-    // The best-supported direction that is not up, seen in the working frame.
+    // The best-supported direction that is not up, seen in the working frame,
+    // refined on every wall normal.
     Eigen::Vector3d h = Eigen::Vector3d::Zero();
     size_t best = 0;
     for (const Direction& d : dirs) {
@@ -303,6 +344,7 @@ FrameResult DetectFrame(const PointCloud& cloud, const FrameOptions& options) {
       h = f.rotation * d.d;
     }
     double deg = std::atan2(h.y(), h.x()) * 180.0 / M_PI;
+    deg = internal::RefineManhattanDeg(normals, f.rotation, deg);
     f.manhattan_deg = std::fmod(std::fmod(deg, 90.0) + 90.0, 90.0);
     if (best == 0) f.manhattan_found = false;
   }

@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "internal/plane_fit.h"
+#include "internal/plane_noise.h"
 #include "internal/region_growing.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
@@ -19,6 +20,16 @@ void PlaneOptions::Check() const {
   if (min_points < 3) throw Error("planes", "", "plane_min_points must be >= 3");
   if (!(merge_angle_deg >= 0) || !(merge_distance_m >= 0) || !(merge_gap_m >= 0))
     throw Error("planes", "", "merge thresholds must be >= 0");
+  if (!(label_k_sigma >= 0)) throw Error("planes", "", "label_k_sigma must be >= 0");
+  if (!(noise_tile_m > 0)) throw Error("planes", "", "noise_tile_m must be > 0");
+  if (!(noise_min_sigma_m > 0 && noise_max_sigma_m >= noise_min_sigma_m))
+    throw Error("planes", "", "noise sigmas must satisfy 0 < noise_min_sigma_m <= noise_max_sigma_m");
+  if (!(noise_max_angle_deg > 0 && noise_max_angle_deg < 90))
+    throw Error("planes", "", "noise_max_angle_deg must be in (0, 90)");
+  if (!(merge_band_share > 0 && merge_band_share <= 1))
+    throw Error("planes", "", "merge_band_share must be in (0, 1]");
+  if (!(merge_band_angle_deg >= 0 && merge_band_angle_deg < 90))
+    throw Error("planes", "", "merge_band_angle_deg must be in [0, 90)");
 }
 
 namespace internal {
@@ -120,62 +131,124 @@ double InPlaneGap(const Plane& a, const Plane& b, const std::vector<Eigen::Vecto
 
 }  // namespace
 
-std::vector<Plane> DetectPlanes(const WorkingCloud& cloud, const PlaneOptions& options) {
-  options.Check();
-  if (cloud.size() < static_cast<size_t>(options.min_points))
-    throw Error("planes", "", "too few points for plane detection (" +
-                                  std::to_string(cloud.size()) + ")");
+namespace {
+
+// Range-dependent tolerance of depth cameras (zero for laser scans).
+double RangeNoise(const WorkingCloud& cloud, const PlaneOptions& o) {
+  return o.range_noise_per_m2 >= 0 ? o.range_noise_per_m2 : (cloud.depth_camera ? 0.003 : 0.0);
+}
+
+double RangeSq(const WorkingCloud& cloud, const Eigen::Vector3d& p) {
+  double best = -1;
+  for (const auto& o : cloud.sensor_origins) {
+    double d = (p - o.cast<double>()).squaredNorm();
+    if (best < 0 || d < best) best = d;
+  }
+  return std::max(0.0, best);
+}
+
+std::vector<Plane> GrowPlanes(const WorkingCloud& cloud, const PlaneOptions& options) {
   internal::RegionGrowingParams rg;
   rg.max_distance = options.max_distance_m;
   rg.max_angle_deg = options.max_angle_deg;
   rg.min_points = options.min_points;
-  // Range-dependent tolerance of depth cameras (zero for laser scans).
-  const double noise =
-      options.range_noise_per_m2 >= 0 ? options.range_noise_per_m2 : (cloud.depth_camera ? 0.003 : 0.0);
+  const double noise = RangeNoise(cloud, options);
   std::vector<float> tolerance;
-  auto range_sq = [&](const Eigen::Vector3d& p) {
-    double best = -1;
-    for (const auto& o : cloud.sensor_origins) {
-      double d = (p - o.cast<double>()).squaredNorm();
-      if (best < 0 || d < best) best = d;
-    }
-    return std::max(0.0, best);
-  };
   if (noise > 0 && !cloud.sensor_origins.empty()) {
     tolerance.resize(cloud.size());
     for (size_t i = 0; i < cloud.size(); ++i)
-      tolerance[i] = static_cast<float>(noise * range_sq(cloud.points[i].cast<double>()));
+      tolerance[i] = static_cast<float>(noise * RangeSq(cloud, cloud.points[i].cast<double>()));
   }
   auto regions = internal::GrowPlaneRegions(cloud.points, cloud.normals, cloud.curvature,
                                             cloud.neighbor_offsets, cloud.neighbors, tolerance, rg);
   LogVerbose("planes: region growing found " + std::to_string(regions.size()) + " regions");
-
   std::vector<Plane> planes(regions.size());
   for (size_t i = 0; i < regions.size(); ++i) {
     planes[i].inliers = std::move(regions[i]);
     internal::FitPlane(cloud.points, cloud.normals, cloud.voxel_size_m, &planes[i]);
   }
+  return planes;
+}
 
-  // Merge coplanar neighbours (walls split by doorways or clutter).
+// Median radius of the normal estimate's neighbourhoods (over a sample).
+double NormalRadius(const WorkingCloud& cloud) {
+  std::vector<float> r;
+  const size_t step = std::max<size_t>(1, cloud.size() / 5000);
+  for (size_t i = 0; i + 1 < cloud.neighbor_offsets.size() && i < cloud.size(); i += step) {
+    float m = 0;
+    for (uint32_t e = cloud.neighbor_offsets[i]; e < cloud.neighbor_offsets[i + 1]; ++e)
+      m = std::max(m, (cloud.points[cloud.neighbors[e]] - cloud.points[i]).norm());
+    r.push_back(m);
+  }
+  if (r.empty()) return 2.0 * cloud.voxel_size_m;
+  std::nth_element(r.begin(), r.begin() + r.size() / 2, r.end());
+  return std::max<double>(r[r.size() / 2], cloud.voxel_size_m);
+}
+
+internal::NoiseParams MakeNoiseParams(const WorkingCloud& cloud, const PlaneOptions& o) {
+  internal::NoiseParams np;
+  np.k_sigma = o.label_k_sigma;
+  np.tile_m = o.noise_tile_m;
+  np.min_sigma_m = o.noise_min_sigma_m;
+  np.max_sigma_m = o.noise_max_sigma_m;
+  np.base_angle_deg = o.max_angle_deg;
+  np.max_angle_deg = std::max(o.noise_max_angle_deg, o.max_angle_deg);
+  np.normal_radius_m = NormalRadius(cloud);
+  return np;
+}
+
+// Coplanar planes (walls split by doorways or clutter, depth steps): normals
+// within merge_angle_deg and offsets within the larger of merge_distance_m and
+// k times the smaller of their sigmas (a fragment
+// whose band caught two surfaces has a large one), or the smaller one inside the larger one's
+// k-sigma band; in-plane gap up to merge_gap_m.
+std::vector<Plane> MergeCoplanar(const WorkingCloud& cloud, const PlaneOptions& options,
+                                 const std::vector<internal::PlaneScale>& scales,
+                                 const internal::NoiseParams& np, std::vector<Plane> planes) {
+  const double noise = RangeNoise(cloud, options);
   const double cos_merge = std::cos(options.merge_angle_deg * M_PI / 180.0);
+  const double cos_band = std::cos(options.merge_band_angle_deg * M_PI / 180.0);
+  const bool by_scale = options.label_k_sigma > 0 && !scales.empty();
   UnionFind uf(planes.size());
+  // Band rule: each plane joins at most one larger host (the one holding the
+  // largest share of it), so a mixed fragment cannot chain two surfaces.
+  std::vector<int> host(planes.size(), -1);
+  std::vector<double> host_share(planes.size(), 0.0);
   for (size_t a = 0; a < planes.size(); ++a) {
     for (size_t b = a + 1; b < planes.size(); ++b) {
       const Plane &pa = planes[a], &pb = planes[b];
-      if (pa.normal.dot(pb.normal) < cos_merge) continue;
-      const double merge_dist = std::max(
+      const double cos_ab = pa.normal.dot(pb.normal);
+      if (cos_ab < std::min(cos_merge, by_scale ? cos_band : 1.0)) continue;
+      double merge_dist = std::max(
           options.merge_distance_m,
-          noise * std::min(range_sq(pa.centroid), range_sq(pb.centroid)));
-      if (std::abs(pa.Distance(pb.centroid)) > merge_dist ||
-          std::abs(pb.Distance(pa.centroid)) > merge_dist)
-        continue;
-      // Cheap bounding-box rejection before the exact in-plane gap.
+          noise * std::min(RangeSq(cloud, pa.centroid), RangeSq(cloud, pb.centroid)));
+      if (by_scale)
+        merge_dist = std::max(merge_dist, options.label_k_sigma *
+                                              std::min(scales[a].plane_sigma(),
+                                                       scales[b].plane_sigma()));
+      // Cheap bounding-box rejection before the exact tests.
       Eigen::Vector3d gap = (pa.min - pb.max).cwiseMax(pb.min - pa.max).cwiseMax(0.0);
       if (gap.norm() > options.merge_gap_m + merge_dist) continue;
+      const bool coplanar = cos_ab >= cos_merge &&
+                            std::abs(pa.Distance(pb.centroid)) <= merge_dist &&
+                            std::abs(pb.Distance(pa.centroid)) <= merge_dist;
+      if (coplanar) {
+        if (InPlaneGap(pa, pb, cloud.points) <= options.merge_gap_m)
+          uf.Unite(static_cast<int>(a), static_cast<int>(b));
+        continue;
+      }
+      if (!by_scale) continue;
+      const size_t big = pa.inliers.size() >= pb.inliers.size() ? a : b, small = a + b - big;
+      const double share =
+          internal::ShareInBand(cloud, planes[big], scales[big], planes[small], np);
+      if (share < options.merge_band_share || share <= host_share[small]) continue;
       if (InPlaneGap(pa, pb, cloud.points) > options.merge_gap_m) continue;
-      uf.Unite(static_cast<int>(a), static_cast<int>(b));
+      host[small] = static_cast<int>(big);
+      host_share[small] = share;
     }
   }
+  for (size_t b = 0; b < planes.size(); ++b)
+    if (host[b] >= 0) uf.Unite(static_cast<int>(b), host[b]);
   std::vector<Plane> merged;
   std::vector<int> slot(planes.size(), -1);
   for (size_t i = 0; i < planes.size(); ++i) {
@@ -190,6 +263,32 @@ std::vector<Plane> DetectPlanes(const WorkingCloud& cloud, const PlaneOptions& o
   for (Plane& p : merged) {
     std::sort(p.inliers.begin(), p.inliers.end());
     internal::FitPlane(cloud.points, cloud.normals, cloud.voxel_size_m, &p);
+  }
+  return merged;
+}
+
+}  // namespace
+
+std::vector<Plane> DetectPlanes(const WorkingCloud& cloud, const PlaneOptions& options) {
+  options.Check();
+  if (cloud.size() < static_cast<size_t>(options.min_points))
+    throw Error("planes", "", "too few points for plane detection (" +
+                                  std::to_string(cloud.size()) + ")");
+  std::vector<Plane> planes = GrowPlanes(cloud, options);
+  const bool by_scale = options.label_k_sigma > 0;
+  const internal::NoiseParams np = MakeNoiseParams(cloud, options);
+  std::vector<internal::PlaneScale> scales;
+  if (by_scale) scales = internal::EstimatePlaneScales(cloud, planes, np);
+  std::vector<Plane> merged = MergeCoplanar(cloud, options, scales, np, std::move(planes));
+  if (by_scale) {
+    scales = internal::EstimatePlaneScales(cloud, merged, np);
+    size_t n = internal::AssignByScale(cloud, scales, np, &merged);
+    LogVerbose("planes: " + std::to_string(n) + " points joined a plane within " +
+               std::to_string(options.label_k_sigma) + " sigma");
+    for (size_t i = 0; i < merged.size(); ++i) {
+      internal::FitPlane(cloud.points, cloud.normals, cloud.voxel_size_m, &merged[i]);
+      merged[i].noise_sigma_m = scales[i].max_sigma();
+    }
   }
   std::stable_sort(merged.begin(), merged.end(),
                    [](const Plane& a, const Plane& b) { return a.inliers.size() > b.inliers.size(); });

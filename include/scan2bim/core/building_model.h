@@ -25,6 +25,9 @@ struct Plane {
   Eigen::Vector3d max = Eigen::Vector3d::Zero();
   double area_m2 = 0.0;   // covered area: 10 cm in-plane cells holding inliers
   double rms_m = 0.0;     // RMS distance of inliers to the plane
+  // Robust residual sigma, the largest over the plane's tiles (depth cameras:
+  // grows with range squared); the input points within k of it take its label.
+  double noise_sigma_m = 0.0;
   std::vector<int32_t> inliers;  // indices into the working cloud
   std::string reason;     // why it got its class (for the report and debugging)
   // Walls: the floor and ceiling heights the wall stands between (set by classify).
