@@ -26,8 +26,10 @@ void LabelInputPoints(const PointCloud& input, const WorkingCloud& cloud,
   const std::vector<Plane>& planes = model.planes;
   const ElementIndex ix = IndexElements(model);
   std::vector<int32_t> plane_of(cloud.size(), -1);
-  for (const Plane& p : planes)
+  for (const Plane& p : planes) {
     for (int32_t i : p.inliers) plane_of[i] = p.id;
+    for (int32_t i : p.band) plane_of[i] = p.id;
+  }
   std::vector<int32_t> element_of_plane(planes.size(), -1);
   for (size_t w = 0; w < model.walls.size(); ++w)
     for (int p : model.walls[w].planes) element_of_plane[p] = ix.wall[w];

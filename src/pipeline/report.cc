@@ -76,7 +76,9 @@ nlohmann::json MakeReport(const PointCloud& input, const ConvertResult& r,
         {"normal", Vec(p.normal)}, {"offset", p.offset}, {"min", Vec(p.min)}, {"max", Vec(p.max)}};
     jp["area_m2"] = p.area_m2;
     jp["rms_m"] = p.rms_m;
+    jp["noise_sigma_m"] = p.noise_sigma_m;
     jp["voxels"] = p.inliers.size();
+    jp["band_voxels"] = p.band.size();
     planes.push_back(jp);
     ++plane_counts[static_cast<int>(p.cls)];
   }

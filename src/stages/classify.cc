@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <map>
 #include <unordered_map>
 
@@ -29,6 +30,45 @@ void ClassifyOptions::Check() const {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
+// A raised "floor" is beside a lower one when this share of its column cells
+// has one of the lower floor's cells within this many cells (0.5 m).
+constexpr double kBesideShare = 0.25;
+constexpr int64_t kBesideCells = 2;
+// Two horizontal planes this far apart over one footprint are a slab's faces.
+constexpr double kSlabMinM = 0.1, kSlabMaxM = 0.6;
+
+// The two faces of a slab between storeys: a horizontal plane with another
+// one 0.1-0.6 m above it over most of its footprint is the slab's underside
+// (-1), the other its top (+1); 0 for the rest. Without sensor origins the
+// point counts of FacingOf cannot tell them, both sides being rooms.
+std::vector<int> SlabFaces(const std::vector<Plane>& planes, const WorkingCloud& cloud,
+                           double cos_h, double cell, double min_area) {
+  std::vector<std::vector<int64_t>> cells(planes.size());
+  for (size_t k = 0; k < planes.size(); ++k) {
+    const Plane& p = planes[k];
+    if (std::abs(p.normal.z()) < cos_h || p.area_m2 < min_area) continue;
+    for (int32_t i : p.inliers) {
+      int64_t a = static_cast<int64_t>(std::floor(cloud.points[i].x() / cell)) + (1 << 20);
+      int64_t b = static_cast<int64_t>(std::floor(cloud.points[i].y() / cell)) + (1 << 20);
+      cells[k].push_back((a << 22) | b);
+    }
+    std::sort(cells[k].begin(), cells[k].end());
+    cells[k].erase(std::unique(cells[k].begin(), cells[k].end()), cells[k].end());
+  }
+  std::vector<int> face(planes.size(), 0);
+  for (size_t lo = 0; lo < planes.size(); ++lo)
+    for (size_t hi = 0; hi < planes.size(); ++hi) {
+      if (cells[lo].empty() || cells[hi].empty()) continue;
+      const double dz = planes[hi].centroid.z() - planes[lo].centroid.z();
+      if (dz < kSlabMinM || dz > kSlabMaxM) continue;
+      std::vector<int64_t> both;
+      std::set_intersection(cells[lo].begin(), cells[lo].end(), cells[hi].begin(),
+                            cells[hi].end(), std::back_inserter(both));
+      if (2 * both.size() >= cells[lo].size()) face[lo] = -1;
+      if (2 * both.size() >= cells[hi].size()) face[hi] = 1;
+    }
+  return face;
+}
 
 // Which side a horizontal plane is seen from: +1 from above (floor-like), -1
 // from below. Uses the sensor origins when known, else the side holding more
@@ -177,11 +217,16 @@ void ClassifyPlanes(const WorkingCloud& cloud, const ClassifyOptions& o,
   const double cos_h = std::cos(o.horizontal_tol_deg * kDeg);
   const double sin_v = std::sin(o.vertical_tol_deg * kDeg);
   std::vector<int> facing(planes.size(), 0);
+  bool any_origin = false;
+  for (int32_t oi : cloud.origin_index) any_origin |= oi >= 0;
+  const std::vector<int> slab_face =
+      any_origin ? std::vector<int>(planes.size(), 0)
+                 : SlabFaces(planes, cloud, cos_h, o.column_cell_m, o.min_slab_area_m2);
   for (Plane& p : planes) {
     p.cls = PointClass::kOther;
     p.reason = "clutter";
     if (std::abs(p.normal.z()) >= cos_h) {
-      facing[p.id] = FacingOf(p, cloud);
+      facing[p.id] = slab_face[p.id] != 0 ? slab_face[p.id] : FacingOf(p, cloud);
       if (facing[p.id] * p.normal.z() < 0) {  // make the normal face the viewer
         p.normal = -p.normal;
         p.offset = -p.offset;
@@ -226,16 +271,31 @@ void ClassifyPlanes(const WorkingCloud& cloud, const ClassifyOptions& o,
       p.reason = "lowest up-facing slab of its columns";
     }
   }
-  // A "floor" over a larger floor's footprint, higher than a step but lower
-  // than a storey, is furniture whose underside hid the floor below it.
+  // A "floor" over or beside a larger floor's footprint, higher than a step
+  // but lower than a storey, is furniture whose underside hid the floor below
+  // it. Beside: a bed or counter against walls hides the floor behind it, so
+  // the floor's extent need not contain it (nor does it in a rotated frame).
+  auto beside = [&](const Plane& p, const Plane& q) {
+    const std::vector<int64_t>& qc = cells_of[q.id];
+    size_t near = 0;
+    for (int64_t c : cells_of[p.id]) {
+      bool found = false;
+      for (int64_t di = -kBesideCells; di <= kBesideCells && !found; ++di)
+        for (int64_t dj = -kBesideCells; dj <= kBesideCells && !found; ++dj)
+          found = std::binary_search(qc.begin(), qc.end(), c + (di << 22) + dj);
+      near += found;
+    }
+    return near >= kBesideShare * static_cast<double>(cells_of[p.id].size());
+  };
   for (Plane& p : planes) {
     if (p.cls != PointClass::kFloor) continue;
     for (const Plane& q : planes) {
       if (q.id == p.id || q.cls != PointClass::kFloor || q.area_m2 <= p.area_m2) continue;
       double rise = p.centroid.z() - q.centroid.z();
+      if (rise <= o.max_floor_step_m || rise >= o.min_room_height_m) continue;
       bool inside = p.min.x() >= q.min.x() - 0.2 && p.max.x() <= q.max.x() + 0.2 &&
                     p.min.y() >= q.min.y() - 0.2 && p.max.y() <= q.max.y() + 0.2;
-      if (inside && rise > o.max_floor_step_m && rise < o.min_room_height_m) {
+      if (inside || beside(p, q)) {
         p.cls = PointClass::kOther;
         p.reason = "horizontal, a furniture height above a larger floor";
         break;

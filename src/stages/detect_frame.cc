@@ -27,9 +27,13 @@ namespace {
 // The up axis among the dominant directions: those whose horizontal surfaces
 // stand a storey apart in at least this share of the best one's cells ...
 constexpr double kStoreyShareRatio = 0.5;
-constexpr double kMinStoreyShare = 0.1;  // ... when the best one shows storeys at all
+constexpr double kMinStoreyShare = 0.4;  // ... when the best one shows storeys clearly
 // The up sign flips on evidence beyond this normalised score (UpEvidence::Score).
 constexpr double kMinSignScore = 0.2;
+// Extents within this factor of the smallest are ambiguous (a room 3 m deep
+// and 2.6 m high); another direction wins there by this much more evidence.
+constexpr double kAmbiguousExtent = 1.5;
+constexpr double kEvidenceMargin = 0.5;
 
 Eigen::Vector3d AxisVector(const std::string& name) {
   double s = name[0] == '-' ? -1.0 : 1.0;
@@ -182,11 +186,34 @@ bool ScanPatternUp(const PointCloud& cloud, size_t stride, const std::vector<Eig
   return true;
 }
 
-// The up axis of a cloud without a scan pattern: storeys are lower than they
-// are wide, so the dominant direction with the smallest extent (preferring the
+// Furniture tops and doorways stand on floors: the evidence along `up`,
+// with the wall directions taken from every near-vertical normal.
+internal::UpEvidence Evidence(const std::vector<Eigen::Vector3f>& sample,
+                              const std::vector<Eigen::Vector3f>& normals,
+                              const Eigen::Vector3d& up) {
+  const Eigen::Matrix3d rot =
+      Eigen::Quaterniond::FromTwoVectors(up, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const double m = internal::RefineManhattanDeg(normals, rot, 0.0) * M_PI / 180.0;
+  const std::vector<Eigen::Vector3d> walls = {
+      rot.transpose() * Eigen::Vector3d(std::cos(m), std::sin(m), 0),
+      rot.transpose() * Eigen::Vector3d(-std::sin(m), std::cos(m), 0)};
+  return internal::UpSignEvidence(sample, normals, up, walls);
+}
+
+// Positive along its file axis.
+Eigen::Vector3d FileSigned(const Eigen::Vector3d& d) {
+  int i;
+  d.cwiseAbs().maxCoeff(&i);
+  return d(i) < 0 ? -d : d;
+}
+
+// The up axis of a cloud without a scan pattern. Storeys are lower than they
+// are wide: the dominant direction with the smallest extent (preferring the
 // conventional z, then y), among those along which the horizontal surfaces
 // stand a storey height apart (a two-storey block 4 m deep and 6 m high, or a
-// corridor, is taller than wide).
+// corridor, is taller than wide). A room about as deep as high leaves the
+// extents ambiguous: then the direction with the clearly strongest evidence
+// of standing on a floor wins.
 Eigen::Vector3d AutoUpAxis(const std::vector<Eigen::Vector3f>& sample,
                            const std::vector<Eigen::Vector3f>& normals, const Direction dirs[3],
                            std::string* why) {
@@ -198,44 +225,44 @@ Eigen::Vector3d AutoUpAxis(const std::vector<Eigen::Vector3f>& sample,
   }
   LogVerbose("frame: storey-height share " + std::to_string(share[0]) + " " +
              std::to_string(share[1]) + " " + std::to_string(share[2]));
-  double best = 1e300;
-  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  bool by_storey = false;
+  const bool by_storey = best_share >= kMinStoreyShare;
+  double extent[3];
+  int best = -1;
   for (int k = 0; k < 3; ++k) {
-    const Direction& d = dirs[k];
-    if (d.support == 0) continue;
-    const bool storeys = share[k] >= kStoreyShareRatio * best_share;
-    if (best_share >= kMinStoreyShare && !storeys) continue;
-    Eigen::Vector3d a = d.d.cwiseAbs();
+    extent[k] = 1e300;
+    if (dirs[k].support == 0) continue;
+    if (by_storey && share[k] < kStoreyShareRatio * best_share) continue;
+    Eigen::Vector3d a = dirs[k].d.cwiseAbs();
     double prior = a.z() >= a.maxCoeff() ? 1.0 : a.y() >= a.maxCoeff() ? 1.3 : 1.6;
-    double score = RobustExtent(sample, d.d) * prior;
-    if (score < best) {
-      best = score;
-      int i;
-      a.maxCoeff(&i);
-      up = d.d(i) < 0 ? -d.d : d.d;  // positive along its file axis by default
-      by_storey = false;
-      for (int o = 0; o < 3; ++o)
-        if (o != k && dirs[o].support > 0 && share[o] < kStoreyShareRatio * best_share)
-          by_storey = best_share >= kMinStoreyShare;
-    }
+    extent[k] = RobustExtent(sample, dirs[k].d) * prior;
+    if (best < 0 || extent[k] < extent[best]) best = k;
   }
+  if (best < 0) {
+    *why = "no dominant direction";
+    return Eigen::Vector3d::UnitZ();
+  }
+  int chosen = best;
+  double evidence[3] = {0, 0, 0};
+  for (int k = 0; k < 3; ++k)
+    if (extent[k] <= kAmbiguousExtent * extent[best])
+      evidence[k] = std::abs(Evidence(sample, normals, FileSigned(dirs[k].d)).Score());
+  for (int k = 0; k < 3; ++k)
+    if (extent[k] <= kAmbiguousExtent * extent[best] &&
+        evidence[k] > evidence[chosen] + kEvidenceMargin)
+      chosen = k;
   *why = "smallest-extent dominant direction";
-  if (by_storey) *why += " with slabs a storey apart";
-  return up;
+  bool excluded = false;
+  for (int k = 0; k < 3; ++k) excluded |= dirs[k].support > 0 && extent[k] > 1e299;
+  if (excluded) *why += " with slabs a storey apart";
+  if (chosen != best) *why = "dominant direction with furniture tops and doorways";
+  return FileSigned(dirs[chosen].d);
 }
 
-// The sign of an up axis: furniture tops and doorways stand on floors.
+// The sign of an up axis: flipped on clear evidence only.
 Eigen::Vector3d UpSign(const std::vector<Eigen::Vector3f>& sample,
                        const std::vector<Eigen::Vector3f>& normals, const Eigen::Vector3d& up,
                        std::string* why) {
-  const Eigen::Matrix3d rot =
-      Eigen::Quaterniond::FromTwoVectors(up, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const double m = internal::RefineManhattanDeg(normals, rot, 0.0) * M_PI / 180.0;
-  const std::vector<Eigen::Vector3d> walls = {
-      rot.transpose() * Eigen::Vector3d(std::cos(m), std::sin(m), 0),
-      rot.transpose() * Eigen::Vector3d(-std::sin(m), std::cos(m), 0)};
-  const internal::UpEvidence ev = internal::UpSignEvidence(sample, normals, up, walls);
+  const internal::UpEvidence ev = Evidence(sample, normals, up);
   LogVerbose("frame: up evidence: " + ev.Describe());
   const double score = ev.Score();
   if (score < -kMinSignScore) {

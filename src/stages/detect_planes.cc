@@ -21,6 +21,7 @@ void PlaneOptions::Check() const {
   if (!(merge_angle_deg >= 0) || !(merge_distance_m >= 0) || !(merge_gap_m >= 0))
     throw Error("planes", "", "merge thresholds must be >= 0");
   if (!(label_k_sigma >= 0)) throw Error("planes", "", "label_k_sigma must be >= 0");
+  if (!(merge_k_sigma >= 0)) throw Error("planes", "", "merge_k_sigma must be >= 0");
   if (!(noise_tile_m > 0)) throw Error("planes", "", "noise_tile_m must be > 0");
   if (!(noise_min_sigma_m > 0 && noise_max_sigma_m >= noise_min_sigma_m))
     throw Error("planes", "", "noise sigmas must satisfy 0 < noise_min_sigma_m <= noise_max_sigma_m");
@@ -129,10 +130,6 @@ double InPlaneGap(const Plane& a, const Plane& b, const std::vector<Eigen::Vecto
   return std::hypot(gx, gy);
 }
 
-}  // namespace
-
-namespace {
-
 // Range-dependent tolerance of depth cameras (zero for laser scans).
 double RangeNoise(const WorkingCloud& cloud, const PlaneOptions& o) {
   return o.range_noise_per_m2 >= 0 ? o.range_noise_per_m2 : (cloud.depth_camera ? 0.003 : 0.0);
@@ -199,16 +196,19 @@ internal::NoiseParams MakeNoiseParams(const WorkingCloud& cloud, const PlaneOpti
 
 // Coplanar planes (walls split by doorways or clutter, depth steps): normals
 // within merge_angle_deg and offsets within the larger of merge_distance_m and
-// k times the smaller of their sigmas (a fragment
-// whose band caught two surfaces has a large one), or the smaller one inside the larger one's
-// k-sigma band; in-plane gap up to merge_gap_m.
+// merge_k_sigma times the smaller of their sigmas (a fragment whose band
+// caught two surfaces has a large one), or, where the larger one's band is
+// wider than merge_distance_m, the smaller one inside it; in-plane gap up to
+// merge_gap_m.
 std::vector<Plane> MergeCoplanar(const WorkingCloud& cloud, const PlaneOptions& options,
                                  const std::vector<internal::PlaneScale>& scales,
                                  const internal::NoiseParams& np, std::vector<Plane> planes) {
   const double noise = RangeNoise(cloud, options);
   const double cos_merge = std::cos(options.merge_angle_deg * M_PI / 180.0);
   const double cos_band = std::cos(options.merge_band_angle_deg * M_PI / 180.0);
-  const bool by_scale = options.label_k_sigma > 0 && !scales.empty();
+  const bool by_scale = options.merge_k_sigma > 0 && !scales.empty();
+  internal::NoiseParams merge_np = np;
+  merge_np.k_sigma = options.merge_k_sigma;
   UnionFind uf(planes.size());
   // Band rule: each plane joins at most one larger host (the one holding the
   // largest share of it), so a mixed fragment cannot chain two surfaces.
@@ -223,7 +223,7 @@ std::vector<Plane> MergeCoplanar(const WorkingCloud& cloud, const PlaneOptions& 
           options.merge_distance_m,
           noise * std::min(RangeSq(cloud, pa.centroid), RangeSq(cloud, pb.centroid)));
       if (by_scale)
-        merge_dist = std::max(merge_dist, options.label_k_sigma *
+        merge_dist = std::max(merge_dist, options.merge_k_sigma *
                                               std::min(scales[a].plane_sigma(),
                                                        scales[b].plane_sigma()));
       // Cheap bounding-box rejection before the exact tests.
@@ -239,8 +239,10 @@ std::vector<Plane> MergeCoplanar(const WorkingCloud& cloud, const PlaneOptions& 
       }
       if (!by_scale) continue;
       const size_t big = pa.inliers.size() >= pb.inliers.size() ? a : b, small = a + b - big;
+      // Only a host noisier than the fixed merge distance widens the merge.
+      if (options.merge_k_sigma * scales[big].plane_sigma() <= options.merge_distance_m) continue;
       const double share =
-          internal::ShareInBand(cloud, planes[big], scales[big], planes[small], np);
+          internal::ShareInBand(cloud, planes[big], scales[big], planes[small], merge_np);
       if (share < options.merge_band_share || share <= host_share[small]) continue;
       if (InPlaneGap(pa, pb, cloud.points) > options.merge_gap_m) continue;
       host[small] = static_cast<int>(big);
@@ -275,20 +277,16 @@ std::vector<Plane> DetectPlanes(const WorkingCloud& cloud, const PlaneOptions& o
     throw Error("planes", "", "too few points for plane detection (" +
                                   std::to_string(cloud.size()) + ")");
   std::vector<Plane> planes = GrowPlanes(cloud, options);
-  const bool by_scale = options.label_k_sigma > 0;
   const internal::NoiseParams np = MakeNoiseParams(cloud, options);
   std::vector<internal::PlaneScale> scales;
-  if (by_scale) scales = internal::EstimatePlaneScales(cloud, planes, np);
+  if (options.merge_k_sigma > 0) scales = internal::EstimatePlaneScales(cloud, planes, np);
   std::vector<Plane> merged = MergeCoplanar(cloud, options, scales, np, std::move(planes));
-  if (by_scale) {
+  if (options.label_k_sigma > 0) {
     scales = internal::EstimatePlaneScales(cloud, merged, np);
     size_t n = internal::AssignByScale(cloud, scales, np, &merged);
     LogVerbose("planes: " + std::to_string(n) + " points joined a plane within " +
                std::to_string(options.label_k_sigma) + " sigma");
-    for (size_t i = 0; i < merged.size(); ++i) {
-      internal::FitPlane(cloud.points, cloud.normals, cloud.voxel_size_m, &merged[i]);
-      merged[i].noise_sigma_m = scales[i].max_sigma();
-    }
+    for (size_t i = 0; i < merged.size(); ++i) merged[i].noise_sigma_m = scales[i].max_sigma();
   }
   std::stable_sort(merged.begin(), merged.end(),
                    [](const Plane& a, const Plane& b) { return a.inliers.size() > b.inliers.size(); });

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 #include "internal/plane_fit.h"
 
@@ -11,6 +12,13 @@ namespace {
 
 constexpr double kMadToSigma = 1.482602218505602;  // 1 / Phi^-1(3/4)
 constexpr int64_t kTileBias = int64_t(1) << 20;
+// The plain MAD of inliers grown within a fixed tolerance t underestimates a
+// Gaussian's sigma by 0.74 at sigma = 0.8 t and 0.66 at sigma = t (a Kinect
+// wall at 4.5 m against the 3 cm default); the band refinement may raise a
+// tile's sigma by at most this factor over it, so that a plane of mixed
+// surfaces (a window's frame bars and reveals) cannot widen its band onto
+// the wall face next to it.
+constexpr double kMaxSigmaGrowth = 1.6;
 
 double Residual(const Plane& p, const Eigen::Vector3f& q) {
   return std::abs(p.normal.dot(q.cast<double>()) - p.offset);
@@ -92,17 +100,18 @@ double PlaneScale::At(const Eigen::Vector3f& p, float* min_cos) const {
 
 void PlaneScale::Estimate(const Plane& plane, const std::vector<Eigen::Vector3f>& pts,
                           const std::vector<int32_t>& idx, const std::vector<float>& window,
-                          const NoiseParams& np) {
+                          const NoiseParams& np, const PlaneScale* limit) {
   struct Item {
     int64_t key;
     float r, w;
+    int32_t point;
   };
   std::vector<Item> items;
   items.reserve(idx.size());
   for (size_t k = 0; k < idx.size(); ++k) {
     const Eigen::Vector3f& q = pts[idx[k]];
     float r = static_cast<float>(Residual(plane, q));
-    if (r <= window[k]) items.push_back({Key(q), r, window[k]});
+    if (r <= window[k]) items.push_back({Key(q), r, window[k], idx[k]});
   }
   std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) {
     return a.key != b.key ? a.key < b.key : a.r < b.r;
@@ -122,6 +131,7 @@ void PlaneScale::Estimate(const Plane& plane, const std::vector<Eigen::Vector3f>
       const double window_m = Median(&w);
       double s = TruncatedSigma(items[(a + b) / 2].r, window_m);
       if (std::isfinite(window_m)) s = std::min(s, 2.0 * window_m / np.k_sigma);
+      if (limit) s = std::min(s, kMaxSigmaGrowth * limit->At(pts[items[a].point]));
       s = clamp(s);
       keys_.push_back(items[a].key);
       sigma_.push_back(static_cast<float>(s));
@@ -151,6 +161,7 @@ void PlaneScale::Estimate(const Plane& plane, const std::vector<Eigen::Vector3f>
     const double window_m = Median(&ww);
     double s = TruncatedSigma(Median(&r), window_m);
     if (std::isfinite(window_m)) s = std::min(s, 2.0 * window_m / np.k_sigma);
+    if (limit) s = std::min(s, kMaxSigmaGrowth * limit->plane_sigma());
     plane_sigma_ = clamp(s);
     max_sigma_ = plane_sigma_;
   } else {
@@ -194,23 +205,34 @@ std::vector<int32_t> PlaneBand(const WorkingCloud& cloud, const Plane& plane,
 std::vector<PlaneScale> EstimatePlaneScales(const WorkingCloud& cloud,
                                             const std::vector<Plane>& planes,
                                             const NoiseParams& np) {
-  std::vector<PlaneScale> scales;
-  scales.reserve(planes.size());
-  std::vector<int32_t> stamp(cloud.size(), -1);
-  int32_t mark = 0;
-  for (const Plane& p : planes) {
+  std::vector<PlaneScale> scales(planes.size());
+  auto one = [&](const Plane& p, std::vector<int32_t>* stamp, int32_t* mark) {
     PlaneScale s(p, cloud.points, np);
     s.Estimate(p, cloud.points, p.inliers,
                std::vector<float>(p.inliers.size(), std::numeric_limits<float>::infinity()), np);
+    const PlaneScale first = s;
     for (int it = 0; it < np.iterations; ++it) {
-      std::vector<int32_t> band = PlaneBand(cloud, p, s, np, &stamp, mark++);
+      std::vector<int32_t> band = PlaneBand(cloud, p, s, np, stamp, (*mark)++);
       std::vector<float> window(band.size());
       for (size_t k = 0; k < band.size(); ++k)
         window[k] = static_cast<float>(np.k_sigma * s.At(cloud.points[band[k]]));
-      s.Estimate(p, cloud.points, band, window, np);
+      s.Estimate(p, cloud.points, band, window, np, &first);
     }
-    scales.push_back(std::move(s));
-  }
+    return s;
+  };
+  // Planes are independent: worker t takes every n-th one (the large ones
+  // come first), each with its own visit marks; no result depends on the split.
+  const size_t n_threads =
+      std::min<size_t>(std::max<size_t>(1, planes.size()),
+                       std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (size_t t = 0; t < n_threads; ++t)
+    pool.emplace_back([&, t] {
+      std::vector<int32_t> stamp(cloud.size(), -1);
+      int32_t mark = 0;
+      for (size_t k = t; k < planes.size(); k += n_threads) scales[k] = one(planes[k], &stamp, &mark);
+    });
+  for (auto& th : pool) th.join();
   return scales;
 }
 
@@ -234,12 +256,12 @@ size_t AssignByScale(const WorkingCloud& cloud, const std::vector<PlaneScale>& s
     }
   }
   size_t assigned = 0;
-  for (size_t j = 0; j < cloud.size(); ++j) {
+  for (Plane& p : *planes) p.band.clear();
+  for (size_t j = 0; j < cloud.size(); ++j) {  // ascending: each band is sorted
     if (best_plane[j] < 0) continue;
-    (*planes)[best_plane[j]].inliers.push_back(static_cast<int32_t>(j));
+    (*planes)[best_plane[j]].band.push_back(static_cast<int32_t>(j));
     ++assigned;
   }
-  for (Plane& p : *planes) std::sort(p.inliers.begin(), p.inliers.end());
   return assigned;
 }
 

@@ -14,15 +14,14 @@ namespace {
 constexpr double kHorizontalCos = 0.985;  // normals within 10 deg of the axis
 constexpr double kLevelBinM = 0.1;        // height bins of the slab histogram
 constexpr double kLevelCellM = 0.25;      // xy cells counted per bin (coverage)
-constexpr double kLevelShare = 0.25;      // a slab covers this share of the largest one
+constexpr double kLevelShare = 0.5;       // a slab covers half the largest one (a bed does not)
 constexpr int kLevelMinCells = 20;        // ... and at least 1.25 m2
 constexpr double kOnLevelM = 0.15;        // points this close to a slab belong to it
 constexpr double kTopCellM = 0.1;         // cells of the furniture test
 constexpr int kTopRing = 2;               // a wide top fills the 5 x 5 cells around ...
 constexpr int kTopMinFilled = 20;         // ... at least this many (door heads, sills, beams are narrower)
 constexpr double kTopLowM = 0.3, kTopHighM = 1.2;  // seats, beds, tables, counters above a floor
-constexpr double kMinStoreyM = 1.8;       // the lowest and highest slab bound a room
-constexpr int kBeyondRing = 2;            // cells of slack between the two slabs' footprints
+constexpr double kMinStoreyM = 1.8;       // slabs bounding a room are this far apart
 constexpr double kSurfaceGapM = 0.3;      // heights closer than this are one surface
 constexpr double kStoreyLowM = 2.1, kStoreyHighM = 3.8;  // floor to ceiling
 constexpr double kWallMaxTilt = 0.26;     // |n.z| of a wall normal (15 deg)
@@ -106,7 +105,7 @@ void FurnitureTops(const std::vector<HPoint>& hp, UpEvidence* e) {
     std::nth_element(h.begin(), h.begin() + h.size() / 2, h.end());
     median[c] = h[h.size() / 2];
   }
-  const double cell_area = kTopCellM * kTopCellM;
+  size_t up_cells = 0, down_cells = 0;
   for (const auto& [c, m] : median) {
     int filled = 0;
     for (int64_t di = -kTopRing; di <= kTopRing; ++di)
@@ -121,43 +120,15 @@ void FurnitureTops(const std::vector<HPoint>& hp, UpEvidence* e) {
       if (l < m) below = &l;
       if (l > m && !above) above = &l;
     }
-    const bool up = below && m - *below >= kTopLowM && m - *below <= kTopHighM;
-    const bool down = above && *above - m >= kTopLowM && *above - m <= kTopHighM;
-    if (up && !down) e->furniture_up += cell_area;
-    if (down && !up) e->furniture_down += cell_area;
+    // Only between two slabs a room height apart (cropped clouds have none).
+    if (!below || !above || *above - *below < kMinStoreyM) continue;
+    const bool up = m - *below >= kTopLowM && m - *below <= kTopHighM;
+    const bool down = *above - m >= kTopLowM && *above - m <= kTopHighM;
+    up_cells += up && !down;
+    down_cells += down && !up;
   }
-}
-
-// Floors continue through doorways and the ground shows through windows, far
-// beyond the ceiling of the room; ceilings end at the walls.
-void SlabsBeyond(const std::vector<HPoint>& hp, UpEvidence* e) {
-  if (e->levels.size() < 2) return;
-  const double lo = e->levels.front(), hi = e->levels.back();
-  if (hi - lo < kMinStoreyM) return;
-  std::unordered_set<int64_t> low, high, occluded;
-  for (const HPoint& p : hp) {
-    const int64_t c = Cell(p.a, p.b, kLevelCellM);
-    if (std::abs(p.h - lo) < kOnLevelM)
-      low.insert(c);
-    else if (std::abs(p.h - hi) < kOnLevelM)
-      high.insert(c);
-    else if (p.h > lo && p.h < hi)
-      occluded.insert(c);  // something between hides one of the slabs here
-  }
-  auto outside = [&](const std::unordered_set<int64_t>& a, const std::unordered_set<int64_t>& b) {
-    size_t n = 0;
-    for (int64_t c : a) {
-      if (occluded.count(c)) continue;
-      bool near = false;
-      for (int64_t di = -kBeyondRing; di <= kBeyondRing && !near; ++di)
-        for (int64_t dj = -kBeyondRing; dj <= kBeyondRing && !near; ++dj)
-          near = b.count(c + (di << 24) + dj) > 0;
-      n += !near;
-    }
-    return static_cast<double>(n) * kLevelCellM * kLevelCellM;
-  };
-  e->beyond_low = outside(low, high);
-  e->beyond_high = outside(high, low);
+  e->furniture_up = static_cast<double>(up_cells) * kTopCellM * kTopCellM;
+  e->furniture_down = static_cast<double>(down_cells) * kTopCellM * kTopCellM;
 }
 
 // Doorways: columns of a wall plane empty from its foot up to a door height
@@ -175,7 +146,7 @@ void DoorGaps(const std::vector<Eigen::Vector3f>& points,
     const Eigen::Vector3d p = points[i].cast<double>();
     vp.push_back({w.dot(p), along.dot(p), up.dot(p)});
   }
-  std::unordered_map<int64_t, std::vector<const VPoint*>> by_offset;
+  std::map<int64_t, std::vector<const VPoint*>> by_offset;  // ordered: sums do not depend on hashing
   for (const VPoint& p : vp)
     by_offset[static_cast<int64_t>(std::floor(p.t / kWallBinM))].push_back(&p);
   for (const auto& [bin, members] : by_offset) {
@@ -247,12 +218,12 @@ double UpEvidence::Score() const {
 }
 
 std::string UpEvidence::Describe() const {
-  char buf[200];
+  char buf[300];
   std::snprintf(buf, sizeof buf,
-                "%zu slab levels; furniture tops %.2f m2 vs undersides %.2f m2; doorways %.1f m "
-                "vs %.1f m; lowest slab beyond the highest %.1f m2 vs %.1f m2",
-                levels.size(), furniture_up, furniture_down, doors_up, doors_down, beyond_low,
-                beyond_high);
+                "%zu slab levels (%.2f..%.2f m); furniture tops %.2f m2 vs undersides %.2f m2; "
+                "doorways %.1f m vs %.1f m",
+                levels.size(), levels.empty() ? 0.0 : levels.front(),
+                levels.empty() ? 0.0 : levels.back(), furniture_up, furniture_down, doors_up, doors_down);
   return buf;
 }
 
@@ -319,7 +290,6 @@ UpEvidence UpSignEvidence(const std::vector<Eigen::Vector3f>& points,
   UpEvidence e;
   e.levels = SlabLevels(hp);
   FurnitureTops(hp, &e);
-  SlabsBeyond(hp, &e);
   for (const Eigen::Vector3d& w : wall_normals) {
     Eigen::Vector3d h = w - up * up.dot(w);
     if (h.norm() > 0.9) DoorGaps(points, normals, up, h.normalized(), &e);

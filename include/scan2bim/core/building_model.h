@@ -26,9 +26,13 @@ struct Plane {
   double area_m2 = 0.0;   // covered area: 10 cm in-plane cells holding inliers
   double rms_m = 0.0;     // RMS distance of inliers to the plane
   // Robust residual sigma, the largest over the plane's tiles (depth cameras:
-  // grows with range squared); the input points within k of it take its label.
+  // grows with range squared); input points within k of it take its label.
   double noise_sigma_m = 0.0;
   std::vector<int32_t> inliers;  // indices into the working cloud
+  // Points no plane grew over that lie within k of this plane's noise sigma
+  // (noisy depth-camera surfaces): they take its label, but the geometry
+  // (fit, extent, openings) stays with the inliers.
+  std::vector<int32_t> band;
   std::string reason;     // why it got its class (for the report and debugging)
   // Walls: the floor and ceiling heights the wall stands between (set by classify).
   double level_floor_z = 0.0, level_ceiling_z = 0.0;

@@ -28,6 +28,7 @@ struct PlaneOptions {
   double noise_min_sigma_m = 0.002;   // floor of a tile's sigma
   double noise_max_sigma_m = 0.04;    // cap of a tile's sigma
   double noise_max_angle_deg = 60.0;  // cap of the noise-loosened normal deviation
+  double merge_k_sigma = 2.0;         // coplanar merge: offsets within this many sigmas
   double merge_band_share = 0.9;      // a plane this much inside a larger one's band merges
   double merge_band_angle_deg = 30.0; // ... when their normals are within this angle
   template <class V>
@@ -51,9 +52,12 @@ struct PlaneOptions {
     v("noise_max_angle_deg", noise_max_angle_deg,
       "cap of the normal deviation allowed to noisy points, which grows with the sigma "
       "(degrees)");
+    v("merge_k_sigma", merge_k_sigma,
+      "merge coplanar planes whose offsets differ by up to this many residual sigmas (0 keeps "
+      "merge_distance_m only)");
     v("merge_band_share", merge_band_share,
-      "merge a plane into a larger one when this share of its points lies within the larger "
-      "one's k-sigma band");
+      "merge a plane into a larger one when this share of its points lies within merge_k_sigma "
+      "of the larger one");
     v("merge_band_angle_deg", merge_band_angle_deg,
       "... and their normals are within this angle (degrees)");
   }

@@ -21,7 +21,7 @@ struct NoiseParams {
   double base_angle_deg = 15.0;  // normal deviation allowed at zero noise
   double max_angle_deg = 60.0;   // cap of the noise-loosened normal deviation
   double normal_radius_m = 0.04; // radius of the normal estimate's neighbourhood
-  int iterations = 3;            // band / sigma refinements per plane
+  int iterations = 2;            // band / sigma refinements per plane
   int min_tile_points = 30;      // fewer: the tile takes the plane-wide sigma
 };
 
@@ -38,10 +38,11 @@ class PlaneScale {
   // Re-estimates the tiles from the residuals of the points `idx`, each one
   // accepted within window[k] of the plane (MAD, corrected for the truncation;
   // an infinite window gives the plain MAD). A tile's sigma at most doubles
-  // per call, so a band that caught another surface cannot run away.
+  // per call and stays within a fixed factor of `limit` (the plain MAD of the
+  // plane's inliers), so a band that caught another surface cannot run away.
   void Estimate(const Plane& plane, const std::vector<Eigen::Vector3f>& pts,
                 const std::vector<int32_t>& idx, const std::vector<float>& window,
-                const NoiseParams& np);
+                const NoiseParams& np, const PlaneScale* limit = nullptr);
   double plane_sigma() const { return plane_sigma_; }
   double max_sigma() const { return max_sigma_; }
 
@@ -80,8 +81,9 @@ std::vector<int32_t> PlaneBand(const WorkingCloud& cloud, const Plane& plane,
                                const PlaneScale& scale, const NoiseParams& np,
                                std::vector<int32_t>* stamp, int32_t mark);
 
-// Gives every point outside all planes to the plane whose band reaches it
-// with the smallest distance in sigmas; returns the number assigned.
+// Gives every point outside all planes to the band (Plane::band) of the
+// plane that reaches it with the smallest distance in sigmas; returns the
+// number assigned.
 size_t AssignByScale(const WorkingCloud& cloud, const std::vector<PlaneScale>& scales,
                      const NoiseParams& np, std::vector<Plane>* planes);
 
