@@ -222,15 +222,15 @@ std::vector<PlaneScale> EstimatePlaneScales(const WorkingCloud& cloud,
   };
   // Planes are independent: worker t takes every n-th one (the large ones
   // come first), each with its own visit marks; no result depends on the split.
-  const size_t n_threads =
-      std::min<size_t>(std::max<size_t>(1, planes.size()),
-                       std::max(1u, std::thread::hardware_concurrency()));
+  const size_t n_threads = std::min<size_t>(std::max<size_t>(1, planes.size()),
+                                            std::max(1u, std::thread::hardware_concurrency()));
   std::vector<std::thread> pool;
   for (size_t t = 0; t < n_threads; ++t)
     pool.emplace_back([&, t] {
       std::vector<int32_t> stamp(cloud.size(), -1);
       int32_t mark = 0;
-      for (size_t k = t; k < planes.size(); k += n_threads) scales[k] = one(planes[k], &stamp, &mark);
+      for (size_t k = t; k < planes.size(); k += n_threads)
+        scales[k] = one(planes[k], &stamp, &mark);
     });
   for (auto& th : pool) th.join();
   return scales;
@@ -265,8 +265,8 @@ size_t AssignByScale(const WorkingCloud& cloud, const std::vector<PlaneScale>& s
   return assigned;
 }
 
-double ShareInBand(const WorkingCloud& cloud, const Plane& a, const PlaneScale& sa,
-                   const Plane& b, const NoiseParams& np) {
+double ShareInBand(const WorkingCloud& cloud, const Plane& a, const PlaneScale& sa, const Plane& b,
+                   const NoiseParams& np) {
   if (b.inliers.empty()) return 0.0;
   const size_t step = std::max<size_t>(1, b.inliers.size() / 400);
   size_t in = 0, tested = 0;

@@ -19,21 +19,21 @@ constexpr int kLevelMinCells = 20;        // ... and at least 1.25 m2
 constexpr double kOnLevelM = 0.15;        // points this close to a slab belong to it
 constexpr double kTopCellM = 0.1;         // cells of the furniture test
 constexpr int kTopRing = 2;               // a wide top fills the 5 x 5 cells around ...
-constexpr int kTopMinFilled = 20;         // ... at least this many (door heads, sills, beams are narrower)
+constexpr int kTopMinFilled = 20;  // ... at least this many (door heads, sills, beams are narrower)
 constexpr double kTopLowM = 0.3, kTopHighM = 1.2;  // seats, beds, tables, counters above a floor
-constexpr double kMinStoreyM = 1.8;       // slabs bounding a room are this far apart
-constexpr double kSurfaceGapM = 0.3;      // heights closer than this are one surface
+constexpr double kMinStoreyM = 1.8;                // slabs bounding a room are this far apart
+constexpr double kSurfaceGapM = 0.3;               // heights closer than this are one surface
 constexpr double kStoreyLowM = 2.1, kStoreyHighM = 3.8;  // floor to ceiling
-constexpr double kWallMaxTilt = 0.26;     // |n.z| of a wall normal (15 deg)
+constexpr double kWallMaxTilt = 0.26;                    // |n.z| of a wall normal (15 deg)
 constexpr double kManhattanWindowRad = 10.0 * M_PI / 180.0;
-constexpr double kWallCos = 0.906;        // wall points: normals within 25 deg (noisy walls)
-constexpr double kWallBinM = 0.05;        // offset bins of the wall planes
-constexpr size_t kWallMinPoints = 200;    // sample points of a wall plane
-constexpr double kDoorColumnM = 0.1;      // columns along a wall
+constexpr double kWallCos = 0.906;      // wall points: normals within 25 deg (noisy walls)
+constexpr double kWallBinM = 0.05;      // offset bins of the wall planes
+constexpr size_t kWallMinPoints = 200;  // sample points of a wall plane
+constexpr double kDoorColumnM = 0.1;    // columns along a wall
 constexpr double kDoorLowM = 1.7, kDoorHighM = 2.5;  // door heights above the wall's foot
-constexpr double kLintelM = 0.2;          // wall seen above (or below) the gap
+constexpr double kLintelM = 0.2;                     // wall seen above (or below) the gap
 constexpr double kDoorMinWidthM = 0.6, kDoorMaxWidthM = 2.5;
-constexpr double kDoorWeight = 1.5;       // doorway vote relative to the furniture vote
+constexpr double kDoorWeight = 1.5;  // doorway vote relative to the furniture vote
 
 struct HPoint {
   double a, b, h;
@@ -146,7 +146,8 @@ void DoorGaps(const std::vector<Eigen::Vector3f>& points,
     const Eigen::Vector3d p = points[i].cast<double>();
     vp.push_back({w.dot(p), along.dot(p), up.dot(p)});
   }
-  std::map<int64_t, std::vector<const VPoint*>> by_offset;  // ordered: sums do not depend on hashing
+  std::map<int64_t, std::vector<const VPoint*>>
+      by_offset;  // ordered: sums do not depend on hashing
   for (const VPoint& p : vp)
     by_offset[static_cast<int64_t>(std::floor(p.t / kWallBinM))].push_back(&p);
   for (const auto& [bin, members] : by_offset) {
@@ -186,8 +187,8 @@ void DoorGaps(const std::vector<Eigen::Vector3f>& points,
       };
       for (const auto& [c, range] : column) {
         const double gap = from_foot ? range.first - lo : hi - range.second;
-        const bool door = gap >= kDoorLowM && gap <= kDoorHighM &&
-                          range.second - range.first >= kLintelM;
+        const bool door =
+            gap >= kDoorLowM && gap <= kDoorHighM && range.second - range.first >= kLintelM;
         if (door && open && c == prev + 1) {
           prev = c;
           continue;
@@ -223,7 +224,8 @@ std::string UpEvidence::Describe() const {
                 "%zu slab levels (%.2f..%.2f m); furniture tops %.2f m2 vs undersides %.2f m2; "
                 "doorways %.1f m vs %.1f m",
                 levels.size(), levels.empty() ? 0.0 : levels.front(),
-                levels.empty() ? 0.0 : levels.back(), furniture_up, furniture_down, doors_up, doors_down);
+                levels.empty() ? 0.0 : levels.back(), furniture_up, furniture_down, doors_up,
+                doors_down);
   return buf;
 }
 

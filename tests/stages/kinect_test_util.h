@@ -7,12 +7,12 @@
 #include <cmath>
 #include <string>
 
+#include "scan2bim/sim/scene.h"
+#include "scan2bim/sim/simulate.h"
 #include "scan2bim/stages/classify.h"
 #include "scan2bim/stages/detect_frame.h"
 #include "scan2bim/stages/detect_planes.h"
 #include "scan2bim/stages/preprocess.h"
-#include "scan2bim/sim/scene.h"
-#include "scan2bim/sim/simulate.h"
 
 namespace scan2bim::testing {
 

@@ -24,9 +24,11 @@ void Print(const char* what, const ClassIoU& r) {
               r.ceiling, r.wall, r.walls);
 }
 
+// The planes stage before the per-plane scales: fixed tolerances only.
 PlaneOptions FixedTolerance() {
   PlaneOptions o;
-  o.label_k_sigma = 0;  // the membership before the per-plane scales
+  o.label_k_sigma = 0;
+  o.merge_k_sigma = 0;
   return o;
 }
 

@@ -21,8 +21,9 @@ struct PlaneOptions {
   double range_noise_per_m2 = -1.0;
   // Noise-aware membership: each plane's robust residual sigma (MAD over
   // in-plane tiles, far parts of depth-camera planes are noisier) decides which
-  // of the points left over by region growing it claims, and which nearly
-  // coplanar planes are one surface (Kinect disparity steps).
+  // of the points left over by region growing take its label (Plane::band),
+  // and which nearly coplanar planes are one surface (Kinect disparity steps).
+  // No sensor model is needed: a laser plane's sigma stays at millimetres.
   double label_k_sigma = 3.0;         // a point within this many sigmas belongs (0 = off)
   double noise_tile_m = 0.5;          // in-plane tile of the sigma estimate
   double noise_min_sigma_m = 0.002;   // floor of a tile's sigma

@@ -14,15 +14,15 @@
 namespace scan2bim::internal {
 
 struct NoiseParams {
-  double k_sigma = 3.0;          // a point within k sigma of its plane belongs to it
-  double tile_m = 0.5;           // in-plane tile of the sigma estimate
-  double min_sigma_m = 0.002;    // floor of a tile's sigma
-  double max_sigma_m = 0.04;     // cap of a tile's sigma
-  double base_angle_deg = 15.0;  // normal deviation allowed at zero noise
-  double max_angle_deg = 60.0;   // cap of the noise-loosened normal deviation
-  double normal_radius_m = 0.04; // radius of the normal estimate's neighbourhood
-  int iterations = 2;            // band / sigma refinements per plane
-  int min_tile_points = 30;      // fewer: the tile takes the plane-wide sigma
+  double k_sigma = 3.0;           // a point within k sigma of its plane belongs to it
+  double tile_m = 0.5;            // in-plane tile of the sigma estimate
+  double min_sigma_m = 0.002;     // floor of a tile's sigma
+  double max_sigma_m = 0.04;      // cap of a tile's sigma
+  double base_angle_deg = 15.0;   // normal deviation allowed at zero noise
+  double max_angle_deg = 60.0;    // cap of the noise-loosened normal deviation
+  double normal_radius_m = 0.04;  // radius of the normal estimate's neighbourhood
+  int iterations = 2;             // band / sigma refinements per plane
+  int min_tile_points = 30;       // fewer: the tile takes the plane-wide sigma
 };
 
 // Robust residual sigma of one plane over in-plane tiles.
@@ -88,7 +88,7 @@ size_t AssignByScale(const WorkingCloud& cloud, const std::vector<PlaneScale>& s
                      const NoiseParams& np, std::vector<Plane>* planes);
 
 // Share of `b`'s inliers (a sample of them) inside `a`'s k-sigma band.
-double ShareInBand(const WorkingCloud& cloud, const Plane& a, const PlaneScale& sa,
-                   const Plane& b, const NoiseParams& np);
+double ShareInBand(const WorkingCloud& cloud, const Plane& a, const PlaneScale& sa, const Plane& b,
+                   const NoiseParams& np);
 
 }  // namespace scan2bim::internal

@@ -13,11 +13,11 @@
 namespace scan2bim::internal {
 
 struct UpEvidence {
-  std::vector<double> levels;     // heights of the large horizontal slabs, ascending
-  double furniture_up = 0;        // m2 of wide tops 0.3-1.2 m above a slab level
-  double furniture_down = 0;      // m2 of wide undersides 0.3-1.2 m below one
-  double doors_up = 0;            // m of wall gaps rising 1.7-2.5 m from the wall's foot
-  double doors_down = 0;          // m of wall gaps hanging 1.7-2.5 m from its top
+  std::vector<double> levels;  // heights of the large horizontal slabs, ascending
+  double furniture_up = 0;     // m2 of wide tops 0.3-1.2 m above a slab level
+  double furniture_down = 0;   // m2 of wide undersides 0.3-1.2 m below one
+  double doors_up = 0;         // m of wall gaps rising 1.7-2.5 m from the wall's foot
+  double doors_down = 0;       // m of wall gaps hanging 1.7-2.5 m from its top
   // > 0: `up` is up, < 0: it is down, 0: no evidence either way.
   double Score() const;
   std::string Describe() const;
