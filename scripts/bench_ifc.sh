@@ -136,7 +136,8 @@ def get(d, *path):
         if not isinstance(d, dict) or d.get(p) is None: return None
         d = d[p]
     return d
-cols = ["points", "IoU floor", "IoU ceiling", "IoU wall", "doors P", "doors R", "windows P", "windows R",
+cols = ["points", "IoU floor", "IoU ceiling", "IoU wall", "doors P", "doors R", "doors R obs",
+        "windows P", "windows R", "windows R obs",
         "room pts right", "rooms found", "wall compl.", "wall corr.", "convert s", "peak RSS MB"]
 rows, values = [], []
 for line in open(raw):
@@ -150,7 +151,9 @@ for line in open(raw):
          "IoU ceiling": get(e, "points", "per_class", "ceiling", "iou"),
          "IoU wall": get(e, "points", "per_class", "wall", "iou"),
          "doors P": get(e, "openings", "door", "precision"), "doors R": get(e, "openings", "door", "recall"),
+         "doors R obs": get(e, "openings", "door", "recall_observed"),
          "windows P": get(e, "openings", "window", "precision"), "windows R": get(e, "openings", "window", "recall"),
+         "windows R obs": get(e, "openings", "window", "recall_observed"),
          "room pts right": get(e, "rooms", "correct_share"),
          "wall compl.": get(e, "walls", "completeness"), "wall corr.": get(e, "walls", "correctness"),
          "convert s": t, "peak RSS MB": rss}
@@ -169,6 +172,9 @@ for line in open(raw):
     rows.append([scene, variant] + [cell(c) for c in cols])
     rows[-1][2 + cols.index("doors P")] += f" ({d['tp']}/{d['truth_count']})" if d else ""
     rows[-1][2 + cols.index("windows P")] += f" ({w['tp']}/{w['truth_count']})" if w else ""
+    for c, o in (("doors R obs", d), ("windows R obs", w)):
+        if o and o.get("observed_count") is not None:
+            rows[-1][2 + cols.index(c)] += f" ({o['tp_observed']}/{o['observed_count']})"
 mean = ["mean", f"{len(values)} runs"]
 for c in cols:
     xs = [v[c] for v in values if v[c] is not None]
@@ -180,5 +186,6 @@ with open(md, "w") as out:
     for r in rows + [mean]: out.write("| " + " | ".join(r) + " |\n")
 print(open(md).read())
 EOF
-echo "(doors / windows P: precision, with matched / truth count; rooms found: truth rooms with >= 50% of their"
+echo "(doors / windows P: precision, with matched / truth count; R obs: recall over the openings the scan"
+echo " observed (>= 100 truth points per m2 on their surround, see evaluate), with matched / observed count; rooms found: truth rooms with >= 50% of their"
 echo " points in one predicted room / truth rooms seen; mean rooms found = mean share; table in $DIR/bench_ifc.md)"

@@ -1,8 +1,9 @@
 # Evaluation against ground truth: pure measures (measures.cc), Evaluate() on
-# plain data (evaluate.cc) and the file loader of `scan2bim evaluate` (load.cc).
+# plain data (evaluate.cc), observed openings (observed.cc) and the file loader of `scan2bim evaluate` (load.cc).
 add_library(scan2bim_eval STATIC
   evaluate.cc
   load.cc
   measures.cc
+  observed.cc
 )
 target_link_libraries(scan2bim_eval PUBLIC scan2bim_core PRIVATE scan2bim_formats)

@@ -8,6 +8,7 @@
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/options.h"
 #include "scan2bim/core/point_cloud.h"
+#include "scan2bim/eval/observed.h"
 
 namespace scan2bim::eval {
 
@@ -70,6 +71,8 @@ void EvaluateOptions::Check() const {
   share("wall-match-min-overlap", wall_match_min_overlap);
   share("opening-min-iou", opening_min_iou);
   share("room-found-min-share", room_found_min_share);
+  if (!(opening_observed_min_density_per_m2 >= 0) || !std::isfinite(opening_observed_min_density_per_m2))
+    throw Error("evaluate", "", "--opening-observed-min-density-per-m2 must be >= 0");
   if (!(wall_match_max_angle_deg >= 0 && wall_match_max_angle_deg <= 90))
     throw Error("evaluate", "", "--wall-match-max-angle-deg must be in [0, 90]");
 }
@@ -209,6 +212,8 @@ json OpeningsJson(const OpeningScores& s, const std::vector<Opening>& truth,
                        {"height_error_m", m.height_error_m}});
   for (int i : s.missed) missed.push_back(truth[i].id);
   for (int i : s.false_positives) fps.push_back(pred[i].id);
+  json unobserved = json::array();
+  for (int i : s.unobserved) unobserved.push_back(truth[i].id);
   return {{"truth_count", s.truth_count},
           {"pred_count", s.pred_count},
           {"tp", s.tp},
@@ -216,6 +221,9 @@ json OpeningsJson(const OpeningScores& s, const std::vector<Opening>& truth,
           {"fn", s.fn},
           {"precision", Opt(s.precision)},
           {"recall", Opt(s.recall)},
+          {"observed_count", s.observed_count >= 0 ? json(s.observed_count) : json(nullptr)},
+          {"recall_observed", Opt(s.recall_observed)},
+          {"tp_observed", s.observed_count >= 0 ? json(s.tp_observed) : json(nullptr)},
           {"f1", Opt(s.f1)},
           {"mean_iou", Opt(s.mean_iou)},
           {"median_abs_width_error_m", Opt(s.median_abs_width_error_m)},
@@ -224,6 +232,7 @@ json OpeningsJson(const OpeningScores& s, const std::vector<Opening>& truth,
           {"max_abs_height_error_m", Opt(s.max_abs_height_error_m)},
           {"matches", matches},
           {"missed", missed},
+          {"unobserved", unobserved},
           {"false_positives", fps}};
 }
 
@@ -384,12 +393,16 @@ json Evaluate(const EvalInput& in, const EvaluateOptions& options) {
   else if (!tm->has_elements) missing_model = "no 'elements' in " + tm->source;
   if (missing_model.empty()) {
     json op = json::object();
-    op["door"] = OpeningsJson(MatchOpenings(tm->doors, rm->doors, options.opening_min_iou,
-                                            options.opening_max_center_dist_m),
-                              tm->doors, rm->doors);
-    op["window"] = OpeningsJson(MatchOpenings(tm->windows, rm->windows, options.opening_min_iou,
-                                              options.opening_max_center_dist_m),
-                                tm->windows, rm->windows);
+    auto score = [&](const std::vector<Opening>& truth, const std::vector<Opening>& pred) {
+      OpeningScores s =
+          MatchOpenings(truth, pred, options.opening_min_iou, options.opening_max_center_dist_m);
+      if (tp && !tp->xyz.empty())
+        ScoreObserved(OpeningRingDensity(truth, tp->xyz, tp->cls),
+                      options.opening_observed_min_density_per_m2, &s);
+      return OpeningsJson(s, truth, pred);
+    };
+    op["door"] = score(tm->doors, rm->doors);
+    op["window"] = score(tm->windows, rm->windows);
     out["openings"] = op;
     WallScoreOptions wo;
     wo.buffer_m = options.wall_buffer_m;
@@ -465,7 +478,11 @@ std::string FormatSummary(const json& ev) {
       std::snprintf(buf, sizeof buf, "%ss: truth %d, predicted %d, TP %d FP %d FN %d", c,
                     o["truth_count"].get<int>(), o["pred_count"].get<int>(), o["tp"].get<int>(),
                     o["fp"].get<int>(), o["fn"].get<int>());
-      os << buf << ", P " << Pct(o["precision"]) << " R " << Pct(o["recall"]) << " F1 "
+      os << buf << ", P " << Pct(o["precision"]) << " R " << Pct(o["recall"]);
+      if (o.value("observed_count", json()).is_number())
+        os << " (R " << Pct(o["recall_observed"]) << " of the " << o["observed_count"].get<int>()
+           << " observed)";
+      os << " F1 "
          << Pct(o["f1"]) << "; width error median " << Metres(o["median_abs_width_error_m"])
          << " max " << Metres(o["max_abs_width_error_m"]) << ", height error median "
          << Metres(o["median_abs_height_error_m"]) << " max "

@@ -111,6 +111,7 @@ EvalInput LoadEvalInput(const std::string& result_dir, const std::vector<std::st
   if (!truth_cloud.empty()) {
     truth_pts = ReadLabels(truth_cloud);
     in.truth_points = truth_pts.labels;
+    in.truth_points->xyz = truth_pts.xyz;
   }
   if (have_report) in.result_model = ElementsFromJson(ReadJsonFile(report), report);
   if (!truth_json.empty()) in.truth_model = ElementsFromJson(ReadJsonFile(truth_json), truth_json);

@@ -21,6 +21,7 @@ struct EvaluateOptions {
   double opening_min_iou = 0.3;
   double opening_max_center_dist_m = 0.5;
   double room_found_min_share = 0.5;
+  double opening_observed_min_density_per_m2 = 100;
   template <class V>
   void Visit(V& v) {
     v("wall_buffer_m", wall_buffer_m,
@@ -36,6 +37,9 @@ struct EvaluateOptions {
       "doors/windows: least rectangle IoU on the wall plane to match");
     v("opening_max_center_dist_m", opening_max_center_dist_m,
       "doors/windows: largest centre distance to match (metres)");
+    v("opening_observed_min_density_per_m2", opening_observed_min_density_per_m2,
+      "doors/windows: truth points per m2 on an opening's surround for it to count as observed "
+      "(100: 10 cm spacing)");
     v("room_found_min_share", room_found_min_share,
       "rooms: share of a truth room's points its segment must hold to count as found");
   }
@@ -49,6 +53,7 @@ struct PointLabels {
   size_t count = 0;
   std::vector<int32_t> cls;
   std::vector<int32_t> room;
+  std::vector<Eigen::Vector3d> xyz;  // file coordinates (truth cloud only)
 };
 
 // Elements of a report.json or truth JSON, in file order.

@@ -164,6 +164,11 @@ struct OpeningScores {
   std::optional<double> median_abs_width_error_m, max_abs_width_error_m;
   std::optional<double> median_abs_height_error_m, max_abs_height_error_m;
   std::optional<double> mean_iou;  // over matches
+  // Over the truth openings the scan observed (see observed.h); -1 / empty
+  // when not scored.
+  int observed_count = -1, tp_observed = 0;
+  std::optional<double> recall_observed;
+  std::vector<int> unobserved;  // truth indices
 };
 
 // Greedy one-to-one matching by decreasing IoU among pairs with

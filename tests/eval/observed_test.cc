@@ -1,0 +1,71 @@
+// Observed openings: the ring density around a truth opening decides whether
+// its recall counts in recall_observed.
+#include "scan2bim/eval/observed.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace scan2bim::eval {
+namespace {
+
+// A 6 x 2.5 m wall in the plane y = 0 sampled every `step` metres, with a
+// 1 x 2 m hole centred at x = 0 (a doorway from the floor).
+void AddWall(double step, std::vector<Eigen::Vector3d>* pts, std::vector<int32_t>* cls) {
+  for (double x = -3; x <= 3; x += step)
+    for (double z = 0; z <= 2.5; z += step) {
+      if (std::abs(x) < 0.5 && z < 2.0) continue;
+      pts->emplace_back(x, 0.0, z);
+      cls->push_back(3);
+    }
+}
+
+Opening Door(double x) {
+  Opening o;
+  o.id = "d";
+  o.center = Eigen::Vector3d(x, 0, 1.0);
+  o.width = 1.0;
+  o.height = 2.0;
+  o.axis = Eigen::Vector2d::UnitX();
+  return o;
+}
+
+TEST(ObservedOpenings, RingDensityFollowsSampling) {
+  for (double step : {0.05, 0.2}) {
+    std::vector<Eigen::Vector3d> pts;
+    std::vector<int32_t> cls;
+    AddWall(step, &pts, &cls);
+    // Floor points in front of the wall are not frame: they must not count.
+    for (double x = -3; x <= 3; x += 0.02) {
+      pts.emplace_back(x, 0.1, 0.0);
+      cls.push_back(1);
+    }
+    std::vector<double> d = OpeningRingDensity({Door(0)}, pts, cls);
+    ASSERT_EQ(d.size(), 1u);
+    EXPECT_NEAR(d[0], 1 / (step * step), 0.25 / (step * step)) << "step " << step;
+  }
+}
+
+TEST(ObservedOpenings, RecallOverObservedOnly) {
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<int32_t> cls;
+  AddWall(0.05, &pts, &cls);
+  // Truth: the seen doorway and one 20 m away with no points around it.
+  std::vector<Opening> truth = {Door(0), Door(20)};
+  OpeningScores s = MatchOpenings(truth, {Door(0.02)}, 0.3, 0.5);
+  ScoreObserved(OpeningRingDensity(truth, pts, cls), 100, &s);
+  EXPECT_EQ(s.tp, 1);
+  EXPECT_NEAR(*s.recall, 0.5, 1e-12);
+  EXPECT_EQ(s.observed_count, 1);
+  EXPECT_EQ(s.tp_observed, 1);
+  EXPECT_NEAR(*s.recall_observed, 1.0, 1e-12);
+  ASSERT_EQ(s.unobserved.size(), 1u);
+  EXPECT_EQ(s.unobserved[0], 1);
+  // Without an axis the density is unknown and the opening counts as observed.
+  Opening no_axis = Door(20);
+  no_axis.axis = Eigen::Vector2d::Zero();
+  EXPECT_LT(OpeningRingDensity({no_axis}, pts, cls)[0], 0);
+}
+
+}  // namespace
+}  // namespace scan2bim::eval
