@@ -100,6 +100,9 @@ ConvertResult Convert(const PointCloud& input, const ConvertOptions& options) {
   timed("preprocess", [&] { cloud = Preprocess(*seen, r.model.frame, options.preprocess); });
   without = PointCloud();
   r.working_points = cloud.size();
+  if (cloud.virtual_origins)
+    for (const auto& o : cloud.sensor_origins)
+      r.virtual_viewpoints.push_back(r.model.frame.FromWorking(o.cast<double>()));
   timed("planes", [&] { r.model.planes = DetectPlanes(cloud, options.planes); });
   timed("classify", [&] { ClassifyPlanes(cloud, options.classify, &r.model.planes); });
   timed("openings",

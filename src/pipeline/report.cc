@@ -58,6 +58,9 @@ nlohmann::json MakeReport(const PointCloud& input, const ConvertResult& r,
   fr["median_spacing"] = r.frame.median_spacing;
   report["frame"] = fr;
   report["working_points"] = r.working_points;
+  json views = json::array();
+  for (const auto& v : r.virtual_viewpoints) views.push_back(Vec(v));
+  report["virtual_viewpoints"] = views;
 
   // Planes in the input frame and units (n . p = offset), plus working-frame extents.
   json planes = json::array();

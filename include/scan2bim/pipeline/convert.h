@@ -76,6 +76,8 @@ struct ConvertResult {
   FrameResult frame;
   OriginCheck origins;  // the sensor origins kept (the file's may be defaults)
   size_t working_points = 0;
+  // Virtual viewpoints placed by preprocess (input had no origins), input frame.
+  std::vector<Eigen::Vector3d> virtual_viewpoints;
   std::vector<int32_t> point_class;    // per input point (PointClass)
   std::vector<int32_t> point_plane;    // per input point, plane id or -1
   std::vector<int32_t> point_element;  // per input point, element index (ListElements) or -1
