@@ -46,6 +46,13 @@ using internal::VoxelOccupancy;
 constexpr int kTriedPerPoint = 6;
 // A farther view replaces a nearer one as primary only when this much more frontal (|cos|).
 constexpr float kFrontalMargin = 0.1f;
+// A sample point counts as covered by a viewpoint only when seen at least
+// this frontally (|cos| to its normal, 84 deg): a floor seen grazing from
+// across a hall still wants a viewpoint of its own.
+constexpr float kMinCoverCos = 0.1f;
+// Candidates in a viewpoint's line of sight and this close are its own open
+// space; farther ones (across a hall) are still tried.
+constexpr double kCoverRangeM = 8.0;
 // Openness score window: free cells within this many metres in plan.
 constexpr double kOpennessRadiusM = 1.0;
 
@@ -54,12 +61,33 @@ struct Candidate {
   int score = 0;  // free cells around it in plan: room centres first
 };
 
+// The lowest floor of the scan: the lowest layer holding at least this share
+// of the fullest layer's occupied cells (floors and ceilings are the peaks).
+constexpr double kFloorLayerShare = 0.1;
+
+// Index of the lowest floor layer of the grid. Below it lies only what was
+// seen through openings (a stairwell landing, the ground outside): a viewpoint
+// there would see the floors above from beneath, where the unscanned slab
+// leaves no occupied cell to stop the ray.
+int LowestFloorLayer(const VoxelOccupancy& g) {
+  std::vector<size_t> count(g.n[2], 0);
+  for (int k = 0; k < g.n[2]; ++k)
+    for (int j = 0; j < g.n[1]; ++j)
+      for (int i = 0; i < g.n[0]; ++i) count[k] += g.Occupied(i, j, k);
+  const size_t peak = *std::max_element(count.begin(), count.end());
+  for (int k = 0; k < g.n[2]; ++k)
+    if (count[k] >= kFloorLayerShare * double(peak)) return k;
+  return 0;
+}
+
 // Lattice cells in free vertical runs (a surface below and above, at least
-// min_free_height apart) whose free cube is clear: one per run, mid-height.
+// min_free_height apart) whose free cube is clear: one per run, mid-height,
+// above the lowest floor when any candidate is.
 std::vector<Candidate> FindCandidates(const VoxelOccupancy& g, const std::vector<uint8_t>& near,
                                       const ViewpointOptions& o) {
   const int step = std::max(1, int(std::lround(o.viewpoint_spacing_m / g.voxel)));
   const int min_run = std::max(1, int(std::ceil(o.viewpoint_min_free_height_m / g.voxel)));
+  const int lowest_floor = g.n[2] > 0 ? LowestFloorLayer(g) : 0;
   std::vector<Candidate> out;
   for (int j = step / 2; j < g.n[1]; j += step)
     for (int i = step / 2; i < g.n[0]; i += step) {
@@ -79,6 +107,11 @@ std::vector<Candidate> FindCandidates(const VoxelOccupancy& g, const std::vector
         below = k;
       }
     }
+  if (std::any_of(out.begin(), out.end(),
+                  [&](const Candidate& c) { return c.cell[2] > lowest_floor; }))
+    out.erase(std::remove_if(out.begin(), out.end(),
+                             [&](const Candidate& c) { return c.cell[2] <= lowest_floor; }),
+              out.end());
   const int r = std::max(1, int(std::lround(kOpennessRadiusM / g.voxel)));
   internal::ParallelFor(out.size(), [&](size_t b, size_t e) {
     for (size_t c = b; c < e; ++c) {
@@ -116,6 +149,8 @@ std::vector<Eigen::Vector3f> ChooseViewpoints(const VoxelOccupancy& g,
   std::vector<uint8_t> seen(sample.size(), 0), covered(cands.size(), 0);
   const size_t min_gain = std::max<size_t>(20, size_t(o.viewpoint_min_gain * sample.size()));
   const float range2 = float(o.viewpoint_max_range_m * o.viewpoint_max_range_m);
+  const float cover_m = float(std::min(o.viewpoint_max_range_m, kCoverRangeM));
+  const float cover2 = cover_m * cover_m;
   std::vector<Eigen::Vector3f> chosen;
   std::vector<uint8_t> sees(sample.size());
   for (size_t c = 0; c < cands.size() && int(chosen.size()) < o.viewpoint_max_count; ++c) {
@@ -126,8 +161,10 @@ std::vector<Eigen::Vector3f> ChooseViewpoints(const VoxelOccupancy& g,
         const Eigen::Vector3f& p = points[sample[s]];
         const Eigen::Vector3f d = p - v;
         const float len2 = d.squaredNorm();
+        const Eigen::Vector3f dir = d / std::sqrt(len2);
         sees[s] = !seen[s] && len2 < range2 &&
-                  g.LineOfSight(v, p, EndSkip(d / std::sqrt(len2), normals[sample[s]], g.voxel),
+                  std::abs(dir.dot(normals[sample[s]])) >= kMinCoverCos &&
+                  g.LineOfSight(v, p, EndSkip(dir, normals[sample[s]], g.voxel),
                                 normals[sample[s]]);
       }
     });
@@ -136,10 +173,10 @@ std::vector<Eigen::Vector3f> ChooseViewpoints(const VoxelOccupancy& g,
     if (gain < min_gain) continue;
     for (size_t s = 0; s < sample.size(); ++s) seen[s] |= sees[s];
     chosen.push_back(v);
-    // Candidates this viewpoint sees are in its open space: not tried again.
+    // Candidates this viewpoint sees nearby are in its open space: not tried again.
     internal::ParallelFor(cands.size(), [&](size_t b, size_t e) {
       for (size_t k = b; k < e; ++k)
-        if (!covered[k] && (g.Center(cands[k].cell) - v).squaredNorm() < range2 &&
+        if (!covered[k] && (g.Center(cands[k].cell) - v).squaredNorm() < cover2 &&
             g.LineOfSight(v, g.Center(cands[k].cell), 0.f))
           covered[k] = 1;
     });

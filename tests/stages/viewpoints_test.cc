@@ -108,6 +108,38 @@ TEST(Viewpoints, DeterministicAndOptional) {
   EXPECT_TRUE(c.sensor_origins.empty());
 }
 
+// A room box (floor z = 0) with a small landing 1.8 m below its floor, as a
+// stairwell shows through an opening: no viewpoint may stand under the floor,
+// where it would see the floor from beneath and turn it into a ceiling.
+TEST(Viewpoints, NoneBelowTheLowestFloor) {
+  std::vector<Eigen::Vector3f> pts, nrm;
+  const float s = 0.05f, W = 4.f, D = 5.f, H = 2.6f;
+  auto add = [&](float x, float y, float z, float nx, float ny, float nz) {
+    pts.emplace_back(x, y, z);
+    nrm.emplace_back(nx, ny, nz);
+  };
+  for (float x = 0; x <= W; x += s)
+    for (float y = 0; y <= D; y += s) {
+      add(x, y, 0.f, 0, 0, 1);
+      add(x, y, H, 0, 0, -1);
+    }
+  for (float z = s; z < H; z += s) {
+    for (float x = 0; x <= W; x += s) {
+      add(x, 0.f, z, 0, 1, 0);
+      add(x, D, z, 0, -1, 0);
+    }
+    for (float y = 0; y <= D; y += s) {
+      add(0.f, y, z, 1, 0, 0);
+      add(W, y, z, -1, 0, 0);
+    }
+  }
+  for (float x = 1; x <= 2.2f; x += s)
+    for (float y = 1; y <= 2.2f; y += s) add(x, y, -1.8f, 0, 0, 1);
+  Viewpoints vp = PlaceViewpoints(pts, nrm, ViewpointOptions());
+  ASSERT_FALSE(vp.positions.empty());
+  for (const Eigen::Vector3f& v : vp.positions) EXPECT_GT(v.z(), 0.4f) << v.transpose();
+}
+
 TEST(Viewpoints, DegenerateInputs) {
   // A single plane: no free run between two surfaces, so no viewpoint and no crash.
   std::vector<Eigen::Vector3f> pts, nrm;
