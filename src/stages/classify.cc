@@ -37,6 +37,8 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 // Slab planes smaller than this leave no mark in the columns (lamps, sills).
 constexpr double kMinColumnAreaM2 = 0.05;
+// An origin this close in plan to a slab's inliers stands over the slab.
+constexpr double kOriginOverSlabM = 0.5;
 // Surfaces closer than this in z count as one level in a column.
 constexpr double kLevelStepM = 0.1;
 // A furniture top lies within a larger floor's bounding box grown by this.
@@ -116,6 +118,23 @@ struct Surface {
   int facing;  // +1 up-facing, -1 down-facing
 };
 
+bool Overlaps(const Plane& a, const Plane& b, double m) {
+  return a.min.x() <= b.max.x() + m && b.min.x() <= a.max.x() + m && a.min.y() <= b.max.y() + m &&
+         b.min.y() <= a.max.y() + m;
+}
+
+// Surfaces far outside every floor and ceiling (seen through windows or open
+// sides) are not walls of the scanned building; true when there is no slab.
+bool NearSlab(const Plane& p, const std::vector<Plane>& planes, double margin_m) {
+  bool any_slab = false;
+  for (const Plane& s : planes) {
+    if (s.cls != PointClass::kFloor && s.cls != PointClass::kCeiling) continue;
+    any_slab = true;
+    if (Overlaps(p, s, margin_m)) return true;
+  }
+  return !any_slab;
+}
+
 // The missing-wall rule: a room is closed, so a Manhattan side without any
 // wall takes its outermost large vertical plane (a wall mostly hidden behind
 // furniture, or cut short at the top by the scan).
@@ -141,6 +160,7 @@ void PromoteMissingWalls(const WorkingCloud& cloud, const ClassifyOptions& o, do
       if (p.cls != PointClass::kOther || p.normal.dot(d) < cos_side) continue;
       if (p.area_m2 < o.missing_wall_min_area_m2 || p.max.z() - p.min.z() < 0.4 * storey) continue;
       if (d.dot(p.centroid) > extreme + 0.5) continue;
+      if (!NearSlab(p, *planes, o.wall_max_slab_distance_m)) continue;
       if (!best || d.dot(p.centroid) < d.dot(best->centroid)) best = &p;
     }
     if (best) {
@@ -149,6 +169,23 @@ void PromoteMissingWalls(const WorkingCloud& cloud, const ClassifyOptions& o, do
       walls->push_back(best->id);
     }
   }
+}
+
+// A slab with a sensor origin (real or virtual) standing over it, on its
+// seen side, was scanned from inside its room, not through an opening: a
+// short-range camera in a large hall sees no walls around the floor it stands on.
+bool HasOriginOver(const WorkingCloud& cloud, const Plane& p) {
+  const size_t step = std::max<size_t>(1, p.inliers.size() / 400);
+  for (const Eigen::Vector3f& o : cloud.sensor_origins) {
+    if ((o.z() - p.centroid.z()) * p.normal.z() <= 0) continue;
+    if (o.x() < p.min.x() || o.x() > p.max.x() || o.y() < p.min.y() || o.y() > p.max.y()) continue;
+    for (size_t k = 0; k < p.inliers.size(); k += step) {
+      const Eigen::Vector3f& q = cloud.points[p.inliers[k]];
+      if ((q.head<2>() - o.head<2>()).squaredNorm() < kOriginOverSlabM * kOriginOverSlabM)
+        return true;
+    }
+  }
+  return false;
 }
 
 // A slab seen through a doorway or window (the ground outside, a floor
@@ -207,6 +244,7 @@ void DemoteUnenclosedSlabs(const WorkingCloud& cloud, const std::vector<int>& wa
   const int needed = std::min(2, sides);
   for (Plane& p : *planes) {
     if (p.cls != PointClass::kFloor && p.cls != PointClass::kCeiling) continue;
+    if (HasOriginOver(cloud, p)) continue;
     size_t step = std::max<size_t>(1, p.inliers.size() / 200), tested = 0, enclosed = 0;
     for (size_t k = 0; k < p.inliers.size(); k += step) {
       const auto& q = cloud.points[p.inliers[k]];
@@ -410,10 +448,6 @@ Levels GlobalLevels(const WorkingCloud& cloud, const std::vector<Plane>& planes)
   return {*floor, *ceiling};
 }
 
-bool Overlaps(const Plane& a, const Plane& b, double m) {
-  return a.min.x() <= b.max.x() + m && b.min.x() <= a.max.x() + m && a.min.y() <= b.max.y() + m &&
-         b.min.y() <= a.max.y() + m;
-}
 
 // Walls: vertical planes near a slab that reach the local ceiling and floor,
 // or the ceiling and most of the storey when clutter hides their foot (door
@@ -423,9 +457,6 @@ std::vector<int> ClassifyWalls(const ClassifyOptions& o, const Levels& global,
   std::vector<Plane>& planes = *planes_ptr;
   const double sin_v = std::sin(o.vertical_tol_deg * kDeg);
   const double cos_h = std::cos(o.horizontal_tol_deg * kDeg);
-  bool any_slab = false;
-  for (const Plane& p : planes)
-    any_slab |= p.cls == PointClass::kFloor || p.cls == PointClass::kCeiling;
   std::vector<int> wall_ids;
   for (Plane& p : planes) {
     if (std::abs(p.normal.z()) > sin_v) continue;
@@ -446,14 +477,7 @@ std::vector<int> ClassifyWalls(const ClassifyOptions& o, const Levels& global,
     const double height = p.max.z() - p.min.z();
     const double length = std::hypot(p.max.x() - p.min.x(), p.max.y() - p.min.y());
     if (length < o.min_wall_length_m) continue;
-    // Surfaces far outside every floor and ceiling (seen through windows) are
-    // not walls of the scanned building.
-    bool near_slab = !any_slab;
-    for (const Plane& s : planes)
-      if ((s.cls == PointClass::kFloor || s.cls == PointClass::kCeiling) &&
-          Overlaps(p, s, o.wall_max_slab_distance_m))
-        near_slab = true;
-    if (!near_slab) continue;
+    if (!NearSlab(p, planes, o.wall_max_slab_distance_m)) continue;
     // The top of a wall is often thinly sampled (grazing rays near the
     // ceiling), so a tall wall may stop up to twice the contact short of it.
     const bool top = p.max.z() >= p.level_ceiling_z - o.contact_m;
