@@ -19,6 +19,9 @@ add_library(scan2bim_formats STATIC
   depth_image.cc
   kinect_source.cc
   gltf_writer.cc
+  ifc_elements.cc
+  ifc_step.cc
+  ifc_writer.cc
   las_reader.cc
   mapped_file.cc
   obj_writer.cc

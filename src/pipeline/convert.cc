@@ -8,6 +8,7 @@
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
 #include "scan2bim/formats/read_cloud.h"
+#include "scan2bim/formats/write_ifc.h"
 #include "scan2bim/formats/write_model.h"
 #include "scan2bim/formats/write_ply.h"
 #include "scan2bim/pipeline/elements.h"
@@ -150,7 +151,8 @@ void WriteOutputs(const std::string& out_dir, const PointCloud& input, const Con
                     {"room", &result.point_room},
                     {"element", &result.point_element}});
   }
-  const bool mesh_out = wants("obj") || wants("glb") || wants("gltf") || wants("om");
+  const bool mesh_out =
+      wants("obj") || wants("glb") || wants("gltf") || wants("om") || wants("ifc");
   if (mesh_out) {
     std::vector<Element> elements = ListElements(result.model);
     // OBJ keeps the input's axes (in metres); glTF is y-up by its spec.
@@ -161,6 +163,13 @@ void WriteOutputs(const std::string& out_dir, const PointCloud& input, const Con
     if (wants("om")) WriteOpenMesh(target("model.om"), elements, to_input_axes);
     if (wants("glb")) WriteGltf(target("model.glb"), elements, z_to_y, true);
     if (wants("gltf")) WriteGltf(target("model.gltf"), elements, z_to_y, false);
+    if (wants("ifc")) {
+      // GlobalIds follow the input's content (its path when converted in memory).
+      IfcExportInfo info;
+      info.checksum = result.input_checksum.empty() ? input.source_path : result.input_checksum;
+      info.project_name = fs::path(input.source_path).stem().string();
+      WriteIfc(target("model.ifc"), result.model, elements, info);
+    }
   }
   if (wants("json")) {
     // report.json comes last (batch runs take it as the completion mark) and

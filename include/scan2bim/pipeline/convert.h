@@ -22,12 +22,13 @@
 namespace scan2bim {
 
 struct OutputOptions {
-  std::string formats = "obj,glb,gltf,om,ply,json";  // comma-separated outputs to write
+  std::string formats = "obj,glb,gltf,om,ifc,ply,json";  // comma-separated outputs to write
   template <class V>
   void Visit(V& v) {
     v("formats", formats,
       "outputs, comma separated: obj (model.obj+mtl), glb, gltf (model.glb/.gltf), om "
-      "(model.om, OpenMesh with face properties), ply (labels.ply), json (report.json)");
+      "(model.om, OpenMesh with face properties), ifc (model.ifc, IFC4), ply (labels.ply), json "
+      "(report.json)");
   }
   void Check() const;
 };
