@@ -24,7 +24,10 @@ int Writer::Axes(const Eigen::Vector3d& o, const Eigen::Vector3d& z, const Eigen
   const bool default_axes = z.isApprox(Eigen::Vector3d::UnitZ()) && x.isApprox(Eigen::Vector3d::UnitX());
   int p = o.isZero() && origin ? origin : Point(o);
   if (default_axes) return f.Add("IFCAXIS2PLACEMENT3D", Ref(p) + ",$,$");
-  return f.Add("IFCAXIS2PLACEMENT3D", Ref(p) + "," + Ref(Dir(z)) + "," + Ref(Dir(x)));
+  auto dir = [&](const Eigen::Vector3d& d) {
+    return d == Eigen::Vector3d::UnitZ() && dir_z ? dir_z : d == Eigen::Vector3d::UnitX() && dir_x ? dir_x : Dir(d);
+  };
+  return f.Add("IFCAXIS2PLACEMENT3D", Ref(p) + "," + Ref(dir(z)) + "," + Ref(dir(x)));
 }
 
 int Writer::Placement(int rel_to, int axes) {

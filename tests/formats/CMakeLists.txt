@@ -14,3 +14,7 @@ scan2bim_add_test(formats_model_writer_test model_writer_test.cc
   LIBS scan2bim_formats TinyGLTF::TinyGLTF OpenMeshCore)
 # OpenMesh's own header warning, as in formats/CMakeLists.txt.
 set_source_files_properties(model_writer_test.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+# The IFC writer; its STEP encoding header is internal to formats/. ListElements
+# (pipeline) makes the element list the writer takes.
+scan2bim_add_test(formats_ifc_writer_test ifc_writer_test.cc LIBS scan2bim_formats scan2bim_pipeline)
+target_include_directories(formats_ifc_writer_test PRIVATE ${PROJECT_SOURCE_DIR}/formats)
