@@ -2,6 +2,7 @@
 // with their doors and windows, spaces; wall joins.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 #include "ifc_model.h"
 
@@ -39,7 +40,8 @@ const ClassSpec& Spec(const std::string& cls) {
 double Prop(const Element& e, const char* name) { return e.props.value(name, 0.0); }
 
 const Plane* FindPlane(const BuildingModel& m, int id) {
-  if (id >= 0 && id < static_cast<int>(m.planes.size()) && m.planes[id].id == id) return &m.planes[id];
+  if (id >= 0 && id < static_cast<int>(m.planes.size()) && m.planes[id].id == id)
+    return &m.planes[id];
   for (const Plane& p : m.planes)
     if (p.id == id) return &p;
   return nullptr;
@@ -59,7 +61,8 @@ int Shape(Writer* w, const std::vector<int>& reps) {
 // An area profile: rectangle centred at c, or a closed plan polygon.
 int Rectangle(Writer* w, const Eigen::Vector2d& c, double dx, double dy) {
   int pos = w->f.Add("IFCAXIS2PLACEMENT2D", Ref(w->Point2(c)) + ",$");
-  return w->f.Add("IFCRECTANGLEPROFILEDEF", ".AREA.,$," + Ref(pos) + "," + Real(dx) + "," + Real(dy));
+  return w->f.Add("IFCRECTANGLEPROFILEDEF",
+                  ".AREA.,$," + Ref(pos) + "," + Real(dx) + "," + Real(dy));
 }
 int PolygonProfile(Writer* w, const std::vector<Eigen::Vector2d>& poly) {
   return w->f.Add("IFCARBITRARYCLOSEDPROFILEDEF", ".AREA.,$," + Ref(w->ClosedPolyline(poly)));
@@ -93,7 +96,8 @@ void LayerThickness(Writer* w, const Element& e, int product, double t) {
 
 void WriteWall(Writer* w, const BuildingModel& model, const Element& e, const Wall& wall) {
   const double len = wall.length(), t = wall.thickness_m, h = wall.top_z - wall.bottom_z;
-  const Eigen::Vector2d u = len > 0 ? Eigen::Vector2d((wall.end - wall.start) / len) : Eigen::Vector2d::UnitX();
+  const Eigen::Vector2d u =
+      len > 0 ? Eigen::Vector2d((wall.end - wall.start) / len) : Eigen::Vector2d::UnitX();
   int pl = StoreyPlacement(w, e.storey, {wall.start.x(), wall.start.y(), wall.bottom_z}, u);
   int poly = w->f.Add("IFCPOLYLINE", RefList({w->Point2({0, 0}), w->Point2({len, 0})}));
   int axis = w->f.Add("IFCSHAPEREPRESENTATION",
@@ -113,7 +117,8 @@ void WriteWall(Writer* w, const BuildingModel& model, const Element& e, const Wa
                  {"NetVolume", 'V', net * Prop(e, "thickness")}});
   long long points = 0;
   for (int p : wall.planes)
-    if (const Plane* pl_ = FindPlane(model, p)) points += static_cast<long long>(pl_->inliers.size());
+    if (const Plane* pl_ = FindPlane(model, p))
+      points += static_cast<long long>(pl_->inliers.size());
   const Plane* face = FindPlane(model, wall.face_plane);
   w->Properties(id, e.id, kEvidencePset,
                 {TextProp("ElementId", "IFCIDENTIFIER", e.id), IntProp("WorkingPoints", points),
@@ -135,9 +140,8 @@ void WriteSlab(Writer* w, const BuildingModel& model, const Element& e, const Sl
   const ClassSpec& c = Spec(e.cls);
   int id = Product(w, e, e.id, pl, shape, Str(e.id) + "," + c.predefined);
   const double area = Prop(e, "area");
-  std::vector<Quantity> q = {{"Width", 'L', Prop(e, "thickness")},
-                             {"GrossArea", 'A', area},
-                             {"NetArea", 'A', area}};
+  std::vector<Quantity> q = {
+      {"Width", 'L', Prop(e, "thickness")}, {"GrossArea", 'A', area}, {"NetArea", 'A', area}};
   if (floor) {
     q.push_back({"GrossVolume", 'V', area * Prop(e, "thickness")});
     q.push_back({"NetVolume", 'V', area * Prop(e, "thickness")});
@@ -156,7 +160,8 @@ void WriteSlab(Writer* w, const BuildingModel& model, const Element& e, const Sl
 void WriteOpening(Writer* w, const BuildingModel& model, const Element& e, const Opening& o) {
   const Wall& wall = model.walls.at(o.host_wall);
   const double len = wall.length(), t = wall.thickness_m;
-  const Eigen::Vector2d u = len > 0 ? Eigen::Vector2d((wall.end - wall.start) / len) : Eigen::Vector2d::UnitX();
+  const Eigen::Vector2d u =
+      len > 0 ? Eigen::Vector2d((wall.end - wall.start) / len) : Eigen::Vector2d::UnitX();
   const double x0 = (o.center.head<2>() - wall.start).dot(u) - 0.5 * o.width_m;
   // The opening, placed in its wall: x along the axis, z up from the wall base.
   int pl = w->Placement(w->placement.at(e.host), w->Axes({x0, 0.0, o.bottom_m}));
@@ -164,12 +169,12 @@ void WriteOpening(Writer* w, const BuildingModel& model, const Element& e, const
                     Eigen::Vector3d::UnitX());
   int prof = Rectangle(w, {0.5 * o.width_m, 0.5 * o.height_m}, o.width_m, o.height_m);
   int solid = w->Extrusion(prof, pos, t + 2 * kOpeningMarginM, "opening");
-  int opening = w->f.Add("IFCOPENINGELEMENT",
-                         w->Gid("opening:" + e.id) + ",$," + Str("opening of " + e.id) + ",$,$," +
-                             Ref(pl) + "," + Ref(Shape(w, {w->BodyShape("SweptSolid", {solid})})) +
-                             ",$,.OPENING.");
-  w->f.Add("IFCRELVOIDSELEMENT", w->Gid("voids:" + e.id) + ",$,$,$," + Ref(w->product.at(e.host)) +
-                                     "," + Ref(opening));
+  int opening =
+      w->f.Add("IFCOPENINGELEMENT",
+               w->Gid("opening:" + e.id) + ",$," + Str("opening of " + e.id) + ",$,$," + Ref(pl) +
+                   "," + Ref(Shape(w, {w->BodyShape("SweptSolid", {solid})})) + ",$,.OPENING.");
+  w->f.Add("IFCRELVOIDSELEMENT",
+           w->Gid("voids:" + e.id) + ",$,$,$," + Ref(w->product.at(e.host)) + "," + Ref(opening));
   // The door leaf / window frame mesh in the opening's axes.
   Eigen::Matrix3d rot;
   rot.row(0) = Eigen::Vector3d(u.x(), u.y(), 0.0);
@@ -177,15 +182,17 @@ void WriteOpening(Writer* w, const BuildingModel& model, const Element& e, const
   rot.row(2) = Eigen::Vector3d::UnitZ();
   const Eigen::Vector2d o2 = wall.start + x0 * u;
   const Eigen::Vector3d origin(o2.x(), o2.y(), wall.bottom_z + o.bottom_m);
-  int shape = o.mesh.empty()
-                  ? 0
-                  : Shape(w, {w->BodyShape("Tessellation", {w->FaceSet(o.mesh, rot, origin, e.cls)})});
+  int shape =
+      o.mesh.empty()
+          ? 0
+          : Shape(w, {w->BodyShape("Tessellation", {w->FaceSet(o.mesh, rot, origin, e.cls)})});
   const bool door = e.cls == "door";
   // Panes split by vertical bars; a door's swing is not observed.
   static const char* const kPartitioning[] = {".SINGLE_PANEL.", ".DOUBLE_PANEL_VERTICAL.",
                                               ".TRIPLE_PANEL_VERTICAL."};
-  const std::string operation =
-      door ? ".NOTDEFINED." : o.parts >= 1 && o.parts <= 3 ? kPartitioning[o.parts - 1] : ".USERDEFINED.";
+  const std::string operation = door                           ? ".NOTDEFINED."
+                                : o.parts >= 1 && o.parts <= 3 ? kPartitioning[o.parts - 1]
+                                                               : ".USERDEFINED.";
   const std::string user = !door && o.parts > 3 ? Str(std::to_string(o.parts) + " panes") : "$";
   int id = Product(w, e, e.id, w->Placement(pl, w->identity), shape,
                    Str(e.id) + "," + Real(o.height_m) + "," + Real(o.width_m) + "," +
@@ -212,8 +219,10 @@ void WriteSpace(Writer* w, const BuildingModel& model, const Element& e, const R
     int solid = w->Extrusion(PolygonProfile(w, room.footprint), w->identity, h, "room");
     shape = Shape(w, {w->BodyShape("SweptSolid", {solid})});
   }
-  const std::string long_name = room.name.empty() || room.name == e.id ? "Room " + e.id.substr(5)
-                                                                       : room.name;
+  // Detected rooms carry generic names (room_NN): the long name numbers them from 1.
+  const bool generic = room.name.empty() || room.name.rfind("room_", 0) == 0;
+  const std::string long_name =
+      generic ? "Room " + std::to_string(std::atoi(e.id.substr(5).c_str()) + 1) : room.name;
   int id = Product(w, e, e.id, pl, shape,
                    Str(long_name) + ",.ELEMENT.," + Spec("room").predefined + ",$");
   w->spaces[e.storey].push_back(id);

@@ -40,9 +40,12 @@ std::string Str(const std::string& utf8) {
   while (i < utf8.size()) {
     uint32_t cp = NextCodePoint(utf8, &i);
     if (PlainAscii(cp)) {
-      if (cp == '\'') out += "''";
-      else if (cp == '\\') out += "\\\\";
-      else out += static_cast<char>(cp);
+      if (cp == '\'')
+        out += "''";
+      else if (cp == '\\')
+        out += "\\\\";
+      else
+        out += static_cast<char>(cp);
       continue;
     }
     // A run of non-ASCII characters shares one \X2\ (or \X4\) ... \X0\ group.
@@ -99,8 +102,7 @@ std::string RealList(const std::vector<double>& values) {
 }
 
 std::string EncodeGlobalId(uint64_t high, uint64_t low) {
-  static const char kDigits[] =
-      "0123456789ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz_$";
+  static const char kDigits[] = "0123456789ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz_$";
   U128 v = (static_cast<U128>(high) << 64) | low;
   // 22 digits of 6 bits hold 132 bits: the first carries the top 2 bits only.
   std::string out(22, '0');
@@ -137,8 +139,8 @@ int StepFile::Add(const std::string& type, const std::string& args) {
 void StepFile::Write(std::ostream& os, const std::string& file_name,
                      const std::string& description) const {
   os << "ISO-10303-21;\nHEADER;\n";
-  os << "FILE_DESCRIPTION((" << Str("ViewDefinition [DesignTransferView]") << "," << Str(description)
-     << "),'2;1');\n";
+  os << "FILE_DESCRIPTION((" << Str("ViewDefinition [DesignTransferView]") << ","
+     << Str(description) << "),'2;1');\n";
   // A fixed time stamp: the same input gives the same file, byte for byte.
   os << "FILE_NAME(" << Str(file_name) << ",'1970-01-01T00:00:00',(''),(''),"
      << Str(std::string("scan2bim ") + SCAN2BIM_VERSION) << ","

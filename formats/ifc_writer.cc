@@ -21,11 +21,14 @@ int Writer::Dir(const Eigen::Vector3d& d) {
 }
 
 int Writer::Axes(const Eigen::Vector3d& o, const Eigen::Vector3d& z, const Eigen::Vector3d& x) {
-  const bool default_axes = z.isApprox(Eigen::Vector3d::UnitZ()) && x.isApprox(Eigen::Vector3d::UnitX());
+  const bool default_axes =
+      z.isApprox(Eigen::Vector3d::UnitZ()) && x.isApprox(Eigen::Vector3d::UnitX());
   int p = o.isZero() && origin ? origin : Point(o);
   if (default_axes) return f.Add("IFCAXIS2PLACEMENT3D", Ref(p) + ",$,$");
   auto dir = [&](const Eigen::Vector3d& d) {
-    return d == Eigen::Vector3d::UnitZ() && dir_z ? dir_z : d == Eigen::Vector3d::UnitX() && dir_x ? dir_x : Dir(d);
+    return d == Eigen::Vector3d::UnitZ() && dir_z   ? dir_z
+           : d == Eigen::Vector3d::UnitX() && dir_x ? dir_x
+                                                    : Dir(d);
   };
   return f.Add("IFCAXIS2PLACEMENT3D", Ref(p) + "," + Ref(dir(z)) + "," + Ref(dir(x)));
 }
@@ -81,7 +84,8 @@ void Writer::Quantities(int product, const std::string& key, const std::string& 
   std::vector<int> ids;
   for (const Quantity& x : q)
     ids.push_back(f.Add(kEntity.at(x.kind), Str(x.name) + ",$,$," + Real(x.value) + ",$"));
-  int set = f.Add("IFCELEMENTQUANTITY", Gid("qto:" + key) + ",$," + Str(qto) + ",$,$," + RefList(ids));
+  int set =
+      f.Add("IFCELEMENTQUANTITY", Gid("qto:" + key) + ",$," + Str(qto) + ",$,$," + RefList(ids));
   f.Add("IFCRELDEFINESBYPROPERTIES",
         Gid("rel-qto:" + key) + ",$,$,$,(" + Ref(product) + ")," + Ref(set));
 }
@@ -90,8 +94,8 @@ void Writer::Properties(int product, const std::string& key, const std::string& 
                         const std::vector<Property>& p) {
   std::vector<int> ids;
   for (const Property& x : p)
-    ids.push_back(f.Add("IFCPROPERTYSINGLEVALUE",
-                        Str(x.name) + ",$," + x.type + "(" + x.value + "),$"));
+    ids.push_back(
+        f.Add("IFCPROPERTYSINGLEVALUE", Str(x.name) + ",$," + x.type + "(" + x.value + "),$"));
   int set = f.Add("IFCPROPERTYSET", Gid("pset:" + key) + ",$," + Str(pset) + ",$," + RefList(ids));
   f.Add("IFCRELDEFINESBYPROPERTIES",
         Gid("rel-pset:" + key) + ",$,$,$,(" + Ref(product) + ")," + Ref(set));
@@ -115,7 +119,8 @@ std::vector<double> StoreyElevations(const std::vector<Element>& elements) {
   std::vector<double> room(n, none), other(n, none);
   for (const Element& e : elements) {
     if (e.cls == "room") room[e.storey] = std::min(room[e.storey], e.props.value("floor_z", 0.0));
-    if (e.cls == "wall") other[e.storey] = std::min(other[e.storey], e.props.value("bottom_z", 0.0));
+    if (e.cls == "wall")
+      other[e.storey] = std::min(other[e.storey], e.props.value("bottom_z", 0.0));
     if (e.cls == "floor") other[e.storey] = std::min(other[e.storey], e.props.value("z", 0.0));
   }
   std::vector<double> z(n);
@@ -130,7 +135,8 @@ void WriteStyles(Writer* w, const std::vector<Element>& elements) {
     ClassColor(e.cls, rgb);
     // Windows and rooms see-through, as in the OBJ and glTF materials.
     const double transparency = e.cls == "window" || e.cls == "room" ? 0.7 : 0.0;
-    int colour = w->f.Add("IFCCOLOURRGB", "$," + Real(rgb[0]) + "," + Real(rgb[1]) + "," + Real(rgb[2]));
+    int colour =
+        w->f.Add("IFCCOLOURRGB", "$," + Real(rgb[0]) + "," + Real(rgb[1]) + "," + Real(rgb[2]));
     int shading = w->f.Add("IFCSURFACESTYLESHADING", Ref(colour) + "," + Real(transparency));
     w->styles[e.cls] = w->f.Add("IFCSURFACESTYLE", Str(e.cls) + ",.BOTH.,(" + Ref(shading) + ")");
   }
@@ -156,7 +162,8 @@ int WriteUnitsAndContexts(Writer* w, const std::string& name) {
 }
 
 void Aggregate(Writer* w, const std::string& key, int whole, const std::vector<int>& parts) {
-  w->f.Add("IFCRELAGGREGATES", w->Gid("agg:" + key) + ",$,$,$," + Ref(whole) + "," + RefList(parts));
+  w->f.Add("IFCRELAGGREGATES",
+           w->Gid("agg:" + key) + ",$,$,$," + Ref(whole) + "," + RefList(parts));
 }
 
 }  // namespace
@@ -177,11 +184,11 @@ void WriteSpatialStructure(Writer* w, const BuildingModel& model,
                       ? w->Axes(Eigen::Vector3d::Zero(), to_input.col(2), to_input.col(0))
                       : w->identity;
   int site_pl = w->Placement(0, site_axes);
-  int site = f.Add("IFCSITE", w->Gid("site") + ",$,'Site',$,$," + Ref(site_pl) +
-                                  ",$,$,.ELEMENT.,$,$,$,$,$");
+  int site = f.Add("IFCSITE",
+                   w->Gid("site") + ",$,'Site',$,$," + Ref(site_pl) + ",$,$,.ELEMENT.,$,$,$,$,$");
   int building_pl = w->Placement(site_pl, w->identity);
-  int building = f.Add("IFCBUILDING", w->Gid("building") + ",$,'Building',$,$," +
-                                          Ref(building_pl) + ",$,$,.ELEMENT.,$,$,$");
+  int building = f.Add("IFCBUILDING", w->Gid("building") + ",$,'Building',$,$," + Ref(building_pl) +
+                                          ",$,$,.ELEMENT.,$,$,$");
   w->storey_z = StoreyElevations(elements);
   for (size_t s = 0; s < w->storey_z.size(); ++s) {
     const double z = w->storey_z[s];
@@ -204,8 +211,9 @@ void WriteSpatialRelations(Writer* w) {
     if (sp != w->spaces.end()) Aggregate(w, "storey:" + key, w->storeys[s], sp->second);
     auto c = w->contained.find(static_cast<int>(s));
     if (c != w->contained.end())
-      w->f.Add("IFCRELCONTAINEDINSPATIALSTRUCTURE", w->Gid("contain:" + key) + ",$,$,$," +
-                                                        RefList(c->second) + "," + Ref(w->storeys[s]));
+      w->f.Add(
+          "IFCRELCONTAINEDINSPATIALSTRUCTURE",
+          w->Gid("contain:" + key) + ",$,$,$," + RefList(c->second) + "," + Ref(w->storeys[s]));
   }
 }
 
@@ -236,7 +244,8 @@ void WriteIfc(const std::string& path, const BuildingModel& model,
   ifc::WriteWallJoins(&w, model, elements);
   ifc::WriteSpatialRelations(&w);
   WriteFileAtomically(path, "write", [&](std::ostream& os) {
-    w.f.Write(os, std::filesystem::path(path).filename().string(), "scan2bim building model from " + info.project_name);
+    w.f.Write(os, std::filesystem::path(path).filename().string(),
+              "scan2bim building model from " + info.project_name);
   });
 }
 

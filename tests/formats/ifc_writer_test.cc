@@ -22,12 +22,14 @@ TEST(formats_ifc_step, StringsAreEscapedPerIso10303_21) {
   EXPECT_EQ(Str("wall_000"), "'wall_000'");
   EXPECT_EQ(Str("O'Brien"), "'O''Brien'");
   EXPECT_EQ(Str("a\\b"), "'a\\\\b'");
-  EXPECT_EQ(Str("K\xC3\xBC" "che"), "'K\\X2\\00FC\\X0\\che'");             // Küche
-  EXPECT_EQ(Str("\xC3\xA4\xC3\xB6"), "'\\X2\\00E400F6\\X0\\'");            // one group for a run
-  EXPECT_EQ(Str("\xE2\x82\xAC"), "'\\X2\\20AC\\X0\\'");                    // euro sign
-  EXPECT_EQ(Str("\xF0\x9F\x8F\xA0"), "'\\X4\\0001F3E0\\X0\\'");            // beyond the BMP
-  EXPECT_EQ(Str("a\nb"), "'a\\X2\\000A\\X0\\b'");                          // control characters
-  EXPECT_EQ(Str("\xFF"), "'\\X2\\FFFD\\X0\\'");                            // invalid UTF-8
+  EXPECT_EQ(Str("K\xC3\xBC"
+                "che"),
+            "'K\\X2\\00FC\\X0\\che'");                           // Küche
+  EXPECT_EQ(Str("\xC3\xA4\xC3\xB6"), "'\\X2\\00E400F6\\X0\\'");  // one group for a run
+  EXPECT_EQ(Str("\xE2\x82\xAC"), "'\\X2\\20AC\\X0\\'");          // euro sign
+  EXPECT_EQ(Str("\xF0\x9F\x8F\xA0"), "'\\X4\\0001F3E0\\X0\\'");  // beyond the BMP
+  EXPECT_EQ(Str("a\nb"), "'a\\X2\\000A\\X0\\b'");                // control characters
+  EXPECT_EQ(Str("\xFF"), "'\\X2\\FFFD\\X0\\'");                  // invalid UTF-8
 }
 
 TEST(formats_ifc_step, RealsAlwaysHaveADecimalPoint) {
@@ -90,7 +92,9 @@ BuildingModel BoxModel() {
   unhosted.host_wall = -1;
   m.openings = {door, unhosted, window};
   Room r;
-  r.name = "K\xC3\xBC" "che";
+  r.name =
+      "K\xC3\xBC"
+      "che";
   r.footprint = poly;
   r.ceiling_z = 2.5;
   r.area_m2 = 12;
@@ -136,15 +140,28 @@ TEST(formats_ifc_writer, BoxModelHasTheSpatialTreeElementsAndRelations) {
   EXPECT_NE(text.find("FILE_SCHEMA(('IFC4'));"), std::string::npos);
   EXPECT_NE(text.find("END-ISO-10303-21;\n"), std::string::npos);
   const std::vector<std::pair<const char*, size_t>> expected = {
-      {"IFCPROJECT", 1}, {"IFCSITE", 1}, {"IFCBUILDING", 1}, {"IFCBUILDINGSTOREY", 1},
-      {"IFCSPACE", 1}, {"IFCWALL", 4}, {"IFCWALLSTANDARDCASE", 0}, {"IFCDOOR", 1},
-      {"IFCWINDOW", 1}, {"IFCOPENINGELEMENT", 2}, {"IFCRELVOIDSELEMENT", 2},
-      {"IFCRELFILLSELEMENT", 2}, {"IFCSLAB", 1}, {"IFCCOVERING", 1},
+      {"IFCPROJECT", 1},
+      {"IFCSITE", 1},
+      {"IFCBUILDING", 1},
+      {"IFCBUILDINGSTOREY", 1},
+      {"IFCSPACE", 1},
+      {"IFCWALL", 4},
+      {"IFCWALLSTANDARDCASE", 0},
+      {"IFCDOOR", 1},
+      {"IFCWINDOW", 1},
+      {"IFCOPENINGELEMENT", 2},
+      {"IFCRELVOIDSELEMENT", 2},
+      {"IFCRELFILLSELEMENT", 2},
+      {"IFCSLAB", 1},
+      {"IFCCOVERING", 1},
       {"IFCRELAGGREGATES", 4},  // project-site, site-building, building-storey, storey-space
-      {"IFCRELCONTAINEDINSPATIALSTRUCTURE", 1}, {"IFCMATERIALLAYERSETUSAGE", 4},
+      {"IFCRELCONTAINEDINSPATIALSTRUCTURE", 1},
+      {"IFCMATERIALLAYERSETUSAGE", 4},
       {"IFCRELCONNECTSPATHELEMENTS", 4},  // the four corners
-      {"IFCELEMENTQUANTITY", 9}, {"IFCPROPERTYSET", 9},
-      {"IFCGEOMETRICREPRESENTATIONSUBCONTEXT", 2}, {"IFCPRESENTATIONSTYLEASSIGNMENT", 0}};
+      {"IFCELEMENTQUANTITY", 9},
+      {"IFCPROPERTYSET", 9},
+      {"IFCGEOMETRICREPRESENTATIONSUBCONTEXT", 2},
+      {"IFCPRESENTATIONSTYLEASSIGNMENT", 0}};
   for (const auto& [entity, n] : expected) EXPECT_EQ(Count(text, entity), n) << entity;
   // Quantities carry the element dimensions; the door its overall size.
   EXPECT_NE(text.find("IFCQUANTITYLENGTH('Width',$,$,0.9,$)"), std::string::npos);

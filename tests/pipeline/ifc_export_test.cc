@@ -41,7 +41,8 @@ TEST(pipeline_ifc_export, ApartmentIfcLoadsInWebIfcWithTheReportsCountsAndSizes)
   sim::SimulateOptions so;
   so.tls_step_deg = 0.4;
   PointCloud cloud =
-      sim::Simulate(sim::LoadScene(std::string(SCAN2BIM_SOURCE_DIR) + "/samples/apartment.json"), so)
+      sim::Simulate(sim::LoadScene(std::string(SCAN2BIM_SOURCE_DIR) + "/samples/apartment.json"),
+                    so)
           .cloud;
   ConvertOptions options;
   options.output.formats = "ifc,json";
@@ -49,8 +50,8 @@ TEST(pipeline_ifc_export, ApartmentIfcLoadsInWebIfcWithTheReportsCountsAndSizes)
   r.input_checksum = "fnv1a64:apartment";
   WriteOutputs(dir, cloud, r, options);
   const std::string cmd = "WEB_IFC_DIR=" + web_ifc + " node " + SCAN2BIM_SOURCE_DIR +
-                          "/scripts/check_ifc.mjs " + dir + "/model.ifc > " + dir + "/check.json 2> " +
-                          dir + "/check.log";
+                          "/scripts/check_ifc.mjs " + dir + "/model.ifc > " + dir +
+                          "/check.json 2> " + dir + "/check.log";
   const int rc = std::system(cmd.c_str());
   const json check = ReadJson(dir + "/check.json");
   EXPECT_EQ(rc, 0) << check["errors"].dump(1);
