@@ -102,9 +102,12 @@ void WriteWall(Writer* w, const BuildingModel& model, const Element& e, const Wa
   int poly = w->f.Add("IFCPOLYLINE", RefList({w->Point2({0, 0}), w->Point2({len, 0})}));
   int axis = w->f.Add("IFCSHAPEREPRESENTATION",
                       Ref(w->axis_ctx) + ",'Axis','Curve2D',(" + Ref(poly) + ")");
-  int solid = w->Extrusion(Rectangle(w, {0.5 * len, 0.0}, len, t), w->identity, h, "wall");
-  int id = Product(w, e, e.id, pl, Shape(w, {axis, w->BodyShape("SweptSolid", {solid})}),
-                   Str(e.id) + "," + Spec("wall").predefined);
+  std::vector<int> reps = {axis};
+  if (len > 0 && t > 0 && h > 0) {  // IFC profile sizes and depths must be positive
+    int solid = w->Extrusion(Rectangle(w, {0.5 * len, 0.0}, len, t), w->identity, h, "wall");
+    reps.push_back(w->BodyShape("SweptSolid", {solid}));
+  }
+  int id = Product(w, e, e.id, pl, Shape(w, reps), Str(e.id) + "," + Spec("wall").predefined);
   LayerThickness(w, e, id, t);
   const double gross = Prop(e, "length") * Prop(e, "height"), net = gross - Prop(e, "opening_area");
   w->Quantities(id, e.id, Spec("wall").qto,
