@@ -5,6 +5,9 @@
 // WEB_IFC_DIR).
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -33,22 +36,35 @@ json ReadJson(const std::string& path) {
   return json::parse(in);
 }
 
-TEST(pipeline_ifc_export, ApartmentIfcLoadsInWebIfcWithTheReportsCountsAndSizes) {
-  if (std::system("node --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "node not installed";
-  const std::string web_ifc = WebIfcDir();
-  if (web_ifc.empty()) GTEST_SKIP() << "web-ifc not installed (scripts/install-deps.sh)";
-  const std::string dir = testing::TempDir("ifc_export");
+// The web-ifc directory, or "" with *why when node or web-ifc is missing.
+std::string WebIfcOrWhy(std::string* why) {
+  if (std::system("node --version > /dev/null 2>&1") != 0) return *why = "node not installed", "";
+  const std::string d = WebIfcDir();
+  if (d.empty()) *why = "web-ifc not installed (scripts/install-deps.sh)";
+  return d;
+}
+
+// Scans a scene (TLS, 0.4 degrees) and writes model.ifc and report.json of
+// its conversion into dir.
+void ConvertScene(const std::string& scene, const std::string& dir) {
   sim::SimulateOptions so;
   so.tls_step_deg = 0.4;
-  PointCloud cloud =
-      sim::Simulate(sim::LoadScene(std::string(SCAN2BIM_SOURCE_DIR) + "/samples/apartment.json"),
-                    so)
-          .cloud;
+  PointCloud cloud = sim::Simulate(sim::LoadScene(scene), so).cloud;
   ConvertOptions options;
   options.output.formats = "ifc,json";
   ConvertResult r = Convert(cloud, options);
-  r.input_checksum = "fnv1a64:apartment";
+  r.input_checksum = "fnv1a64:" + scene;
   WriteOutputs(dir, cloud, r, options);
+}
+
+const std::string kApartment = std::string(SCAN2BIM_SOURCE_DIR) + "/samples/apartment.json";
+
+TEST(pipeline_ifc_export, ApartmentIfcLoadsInWebIfcWithTheReportsCountsAndSizes) {
+  std::string why;
+  const std::string web_ifc = WebIfcOrWhy(&why);
+  if (web_ifc.empty()) GTEST_SKIP() << why;
+  const std::string dir = testing::TempDir("ifc_export");
+  ConvertScene(kApartment, dir);
   const std::string cmd = "WEB_IFC_DIR=" + web_ifc + " node " + SCAN2BIM_SOURCE_DIR +
                           "/scripts/check_ifc.mjs " + dir + "/model.ifc > " + dir +
                           "/check.json 2> " + dir + "/check.log";
@@ -112,6 +128,112 @@ TEST(pipeline_ifc_export, ApartmentIfcLoadsInWebIfcWithTheReportsCountsAndSizes)
       EXPECT_NEAR(el["volume"].get<double>(), expected_volume, 0.01 * expected_volume) << name;
     }
   }
+}
+
+std::vector<json> OfClass(const json& report, const std::string& cls) {
+  std::vector<json> out;
+  for (const json& e : report["elements"])
+    if (e["class"] == cls) out.push_back(e);
+  return out;
+}
+
+// Where an element is, in the working frame: wall axis midpoint, opening centre.
+Eigen::Vector2d At(const json& e) {
+  if (e.contains("axis_xy"))
+    return 0.5 * (Eigen::Vector2d(e["axis_xy"][0][0], e["axis_xy"][0][1]) +
+                  Eigen::Vector2d(e["axis_xy"][1][0], e["axis_xy"][1][1]));
+  return {e["center_working"][0].get<double>(), e["center_working"][1].get<double>()};
+}
+
+// The element of `list` nearest to e.
+const json& Nearest(const std::vector<json>& list, const json& e) {
+  size_t best = 0;
+  for (size_t k = 1; k < list.size(); ++k)
+    if ((At(list[k]) - At(e)).norm() < (At(list[best]) - At(e)).norm()) best = k;
+  return list[best];
+}
+
+// model.ifc -> IFC scene import (scripts/ifc_to_scene.mjs) -> simulate ->
+// convert. The import gives back the exported rooms, doors and windows
+// exactly (1 mm); the second conversion finds the same walls (2 cm) and as
+// many doors and windows, their sizes within 3 cm (two scans, two
+// detections). Rooms are segmented again from the new scan and are only
+// printed: at this scan density two of them may merge. The IFC scenes'
+// simulator adds an outside world (far walls 12 m around) that can show
+// through the windows: only walls within the original's extent count.
+TEST(pipeline_ifc_export, ApartmentIfcRoundTripsThroughTheIfcSceneImport) {
+  std::string why;
+  const std::string web_ifc = WebIfcOrWhy(&why);
+  if (web_ifc.empty()) GTEST_SKIP() << why;
+  const std::string dir = testing::TempDir("ifc_round_trip");
+  fs::create_directories(dir + "/a");
+  fs::create_directories(dir + "/b");
+  ConvertScene(kApartment, dir + "/a");
+  const std::string cmd = "WEB_IFC_DIR=" + web_ifc + " node " + SCAN2BIM_SOURCE_DIR +
+                          "/scripts/ifc_to_scene.mjs " + dir + "/a/model.ifc -o " + dir +
+                          "/scene.json > " + dir + "/import.log 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << "see " << dir << "/import.log";
+  ConvertScene(dir + "/scene.json", dir + "/b");
+  const json a = ReadJson(dir + "/a/report.json"), b = ReadJson(dir + "/b/report.json");
+  const json scene = ReadJson(dir + "/scene.json");
+  // The import: what model.ifc carries.
+  const double kMm = 1e-3, kCm2 = 0.02, kCm3 = 0.03;
+  const std::vector<json> rooms_a = OfClass(a, "room"), rooms_b = OfClass(b, "room");
+  ASSERT_EQ(scene["rooms"].size(), rooms_a.size());
+  for (const json& r : scene["rooms"]) {
+    const json& e = rooms_a.at(std::stoi(r["name"].get<std::string>().substr(5)));
+    EXPECT_NEAR(r["area"].get<double>(), e["area"].get<double>(), kMm) << e["id"];
+    EXPECT_NEAR(r["ceiling_z"].get<double>() - r["floor_z"].get<double>(),
+                e["height"].get<double>(), kMm)
+        << e["id"];
+  }
+  for (const char* cls : {"door", "window"}) {
+    const std::vector<json> exported = OfClass(a, cls);
+    const json& imported = scene[std::string(cls) + "s"];
+    ASSERT_EQ(imported.size(), exported.size()) << cls;
+    std::vector<double> wa, wb;
+    for (const json& e : exported) wa.push_back(e["width"]);
+    for (const json& o : imported) wb.push_back(o["overall_width"]);
+    std::sort(wa.begin(), wa.end());
+    std::sort(wb.begin(), wb.end());
+    for (size_t k = 0; k < wa.size(); ++k) EXPECT_NEAR(wb[k], wa[k], kMm) << cls;
+  }
+  // The second conversion.
+  for (const char* cls : {"door", "window"})
+    EXPECT_EQ(OfClass(b, cls).size(), OfClass(a, cls).size()) << cls;
+  // Walls: the round trip's inside the original walls' extent, one per original wall.
+  Eigen::AlignedBox2d extent;
+  for (const json& w : OfClass(a, "wall"))
+    for (const json& p : w["axis_xy"]) extent.extend(Eigen::Vector2d(p[0], p[1]));
+  extent.extend(extent.min() - Eigen::Vector2d(0.5, 0.5))
+      .extend(extent.max() + Eigen::Vector2d(0.5, 0.5));
+  std::vector<json> walls_b;
+  for (const json& w : OfClass(b, "wall"))
+    if (extent.contains(At(w))) walls_b.push_back(w);
+  EXPECT_EQ(walls_b.size(), OfClass(a, "wall").size());
+  for (const json& w : OfClass(a, "wall")) {
+    if (walls_b.empty()) break;
+    const json& m = Nearest(walls_b, w);
+    EXPECT_LT((At(m) - At(w)).norm(), kCm2) << w["id"];
+    for (const char* f : {"length", "thickness", "height"})
+      EXPECT_NEAR(m[f].get<double>(), w[f].get<double>(), kCm2) << w["id"] << " " << f;
+  }
+  for (const char* cls : {"door", "window"}) {
+    const std::vector<json> list = OfClass(b, cls);
+    for (const json& o : OfClass(a, cls)) {
+      if (list.empty()) break;
+      const json& m = Nearest(list, o);
+      EXPECT_LT((At(m) - At(o)).norm(), kCm2) << o["id"];
+      for (const char* f : {"width", "height"})
+        EXPECT_NEAR(m[f].get<double>(), o[f].get<double>(), kCm3) << o["id"] << " " << f;
+    }
+  }
+  std::printf("rooms: %zu -> %zu; areas (m2):", rooms_a.size(), rooms_b.size());
+  for (const auto* list : {&rooms_a, &rooms_b}) {
+    std::printf(list == &rooms_a ? "" : " ->");
+    for (const json& r : *list) std::printf(" %.2f", r["area"].get<double>());
+  }
+  std::printf("\n");
 }
 
 }  // namespace
