@@ -277,6 +277,7 @@ std::vector<int> OrientSlabs(const WorkingCloud& cloud, const ClassifyOptions& o
   for (Plane& p : *planes) {
     p.cls = PointClass::kOther;
     p.reason = "clutter";
+    p.sloped = false;
     const double nz = std::abs(p.normal.z());
     if (nz >= cos_h) {
       facing[p.id] = slab_face[p.id] != 0 ? slab_face[p.id] : FacingOf(p, cloud);
@@ -286,6 +287,7 @@ std::vector<int> OrientSlabs(const WorkingCloud& cloud, const ClassifyOptions& o
       }
     } else if (nz >= cos_slope && p.area_m2 >= o.min_slab_area_m2 && FacingOf(p, cloud) < 0) {
       facing[p.id] = -1;  // a roof underside; up-facing slopes (ramps, seats) stay clutter
+      p.sloped = true;
       if (p.normal.z() > 0) {
         p.normal = -p.normal;
         p.offset = -p.offset;

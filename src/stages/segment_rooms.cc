@@ -56,8 +56,6 @@ struct Storey {
 
 // A floor plane belongs to a storey whose floor level is this close (metres).
 constexpr double kSlabLevelTolM = 0.3;
-// |n_z| of a level ceiling: within 10 degrees of horizontal (classify's default).
-constexpr double kLevelCeilingMinNz = 0.985;
 
 // Storeys from the floor planes (a new storey starts a storey height above
 // the last), each up to its highest ceiling below the next floor; the cloud's
@@ -94,8 +92,7 @@ std::vector<Storey> FindStoreys(const WorkingCloud& cloud, const std::vector<Pla
     double ceiling = -1e300;
     for (const Plane* c : ceilings) {
       // A sloped ceiling (roof underside) bounds its storey at its top.
-      const bool level = std::abs(c->normal.z()) >= kLevelCeilingMinNz;
-      double z = level ? c->centroid.z() : c->max.z();
+      const double z = c->sloped ? c->max.z() : c->centroid.z();
       if (z > storeys[s].floor_z + o.room_voxel_m && z < top) ceiling = std::max(ceiling, z);
     }
     if (ceiling == -1e300) {  // no ceiling plane: the highest point of the storey

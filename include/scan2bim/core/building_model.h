@@ -36,6 +36,8 @@ struct Plane {
   std::string reason;     // why it got its class (for the report and debugging)
   // Walls: the floor and ceiling heights the wall stands between (set by classify).
   double level_floor_z = 0.0, level_ceiling_z = 0.0;
+  // Slab candidates tilted beyond horizontal_tol_deg (roof undersides; set by classify).
+  bool sloped = false;
 
   double Distance(const Eigen::Vector3d& p) const { return normal.dot(p) - offset; }
 };
