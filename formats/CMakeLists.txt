@@ -1,4 +1,4 @@
-# Point-cloud readers (PLY, PCD, text, LAS) and PLY writers.
+# Point-cloud readers (PLY, PCD, text, LAS, E57, PTX) and PLY writers.
 find_package(liblzf CONFIG QUIET)
 if(TARGET liblzf::liblzf)
   set(SCAN2BIM_LZF liblzf::liblzf)
@@ -17,6 +17,11 @@ find_package(OpenMesh CONFIG REQUIRED)  # not CGAL's FindOpenMesh, which fails w
 add_library(scan2bim_formats STATIC
   columns.cc
   depth_image.cc
+  e57_pages.cc
+  e57_reader.cc
+  e57_stream.cc
+  e57_xml.cc
+  input_file.cc
   kinect_source.cc
   gltf_writer.cc
   las_reader.cc
@@ -24,6 +29,7 @@ add_library(scan2bim_formats STATIC
   obj_writer.cc
   openmesh_writer.cc
   pcd_reader.cc
+  ptx_reader.cc
   ply_header.cc
   ply_reader.cc
   ply_writer.cc
@@ -32,6 +38,9 @@ add_library(scan2bim_formats STATIC
   xyz_reader.cc
 )
 target_link_libraries(scan2bim_formats PUBLIC scan2bim_core PRIVATE ${SCAN2BIM_LZF})
+# The E57 XML section (libexpat1-dev).
+find_package(EXPAT REQUIRED)
+target_link_libraries(scan2bim_formats PRIVATE EXPAT::EXPAT)
 # GCC 12 warns inside OpenMesh's own PropertyT<Vec3d>::push_back (a default
 # VectorT is uninitialised by design); not our code.
 set_source_files_properties(openmesh_writer.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "mapped_file.h"
 #include "readers.h"
@@ -53,6 +54,18 @@ std::string SniffFormat(const MappedFile& f) {
   return digits ? "xyz" : "";
 }
 
+// "e57" or "ptx" when the streaming readers take the file, else "".
+// The E57 signature wins over any extension; PTX is known by extension only.
+std::string StreamedFormat(const std::string& path, const std::string& ext,
+                           const std::string& forced) {
+  if (forced == "e57" || forced == "ptx") return forced;
+  if (forced != "auto") return "";
+  char sig[8] = {};
+  std::ifstream in(path, std::ios::binary);
+  if (in && in.read(sig, 8) && std::memcmp(sig, "ASTM-E57", 8) == 0) return "e57";
+  return ext == "e57" || ext == "ptx" ? ext : "";
+}
+
 PointCloud Dispatch(const MappedFile& f, const std::string& format) {
   if (format == "ply") return formats_internal::ReadPly(f);
   if (format == "pcd") return formats_internal::ReadPcd(f);
@@ -63,24 +76,28 @@ PointCloud Dispatch(const MappedFile& f, const std::string& format) {
 }  // namespace
 
 void ReadOptions::Check() const {
-  if (format == "auto" || format == "ply" || format == "pcd" || format == "las" || IsText(format)) {
+  if (format == "auto" || format == "ply" || format == "pcd" || format == "las" ||
+      format == "e57" || format == "ptx" || IsText(format)) {
     return;
   }
-  throw Error(
-      "options", "",
-      "unknown input_format '" + format + "' (expected auto, ply, pcd, xyz, pts, txt, las)");
+  throw Error("options", "",
+              "unknown input_format '" + format +
+                  "' (expected auto, ply, pcd, xyz, pts, txt, las, e57, ptx)");
 }
 
 std::vector<std::string> SupportedInputExtensions() {
-  std::vector<std::string> out = {"ply", "pcd", "las"};
+  std::vector<std::string> out = {"ply", "pcd", "las", "e57", "ptx"};
   out.insert(out.end(), std::begin(kTextExtensions), std::end(kTextExtensions));
   return out;
 }
 
 PointCloud ReadPointCloud(const std::string& path, const ReadOptions& options) {
   options.Check();
-  MappedFile file(path);  // throws for missing files, directories, empty files
   const std::string ext = LowerExtension(path);
+  const std::string streamed = StreamedFormat(path, ext, options.format);
+  if (streamed == "e57") return formats_internal::ReadE57(path);
+  if (streamed == "ptx") return formats_internal::ReadPtx(path);
+  MappedFile file(path);  // throws for missing files, directories, empty files
   if (options.format != "auto") return Dispatch(file, options.format);
   if (ext == "laz") {
     throw Error("read", path, "LAZ compression is not supported; decompress with laszip");
@@ -96,10 +113,11 @@ PointCloud ReadPointCloud(const std::string& path, const ReadOptions& options) {
     return cloud;
   }
   if (sniffed.empty()) {
-    throw Error("read", path,
-                "unknown format: extension '" + ext +
-                    "' is not one of ply, pcd, las, xyz, pts, txt, csv, asc and the content is "
-                    "not recognisable");
+    throw Error(
+        "read", path,
+        "unknown format: extension '" + ext +
+            "' is not one of ply, pcd, las, e57, ptx, xyz, pts, txt, csv, asc and the content is "
+            "not recognisable");
   }
   return Dispatch(file, sniffed);
 }

@@ -7,7 +7,7 @@ PACKAGES=(
   libcgal-dev libeigen3-dev libboost-program-options-dev libboost-graph-dev
   nlohmann-json3-dev liblzf-dev libtbb-dev libgtest-dev
   libopenmesh-dev libtinygltf-dev libfreenect-dev libfreenect-bin
-  libyaml-cpp-dev libpng-dev libtiff-dev
+  libyaml-cpp-dev libpng-dev libtiff-dev libexpat1-dev
   python3-numpy python3-pil assimp-utils
 )
 # Node.js for the glTF validator: the machine's own when present, else Debian's.

@@ -1,4 +1,5 @@
 // scan2bim info FILE: what a cloud holds and how scan2bim reads its frame.
+#include <Eigen/Geometry>
 #include <iostream>
 
 #include "cli_options.h"
@@ -51,6 +52,16 @@ int RunInfo(const Args& args) {
   j["up_reason"] = fr.up_reason;
   j["median_spacing"] = fr.median_spacing;
   j["sensor_origins"] = cloud.sensor_origins.size();
+  j["scans"] = nlohmann::json::array();
+  for (const ScanInfo& s : cloud.scans) {
+    const Eigen::Quaterniond q(Eigen::Matrix3d(s.pose.topLeftCorner<3, 3>()));
+    j["scans"].push_back({{"name", s.name},
+                          {"points", s.points},
+                          {"records", s.records},
+                          {"position", {s.pose(0, 3), s.pose(1, 3), s.pose(2, 3)}},
+                          {"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+                          {"fields", s.fields}});
+  }
   j["warnings"] = cloud.warnings;
   if (vm.count("json")) {
     std::cout << j.dump(2) << "\n";
@@ -70,6 +81,17 @@ int RunInfo(const Args& args) {
   std::printf("spacing:     %.4g %s (median nearest neighbour)\n", fr.median_spacing,
               fr.frame.units.c_str());
   std::printf("origins:     %zu sensor origin(s)\n", cloud.sensor_origins.size());
+  for (size_t k = 0; k < cloud.scans.size(); ++k) {
+    const ScanInfo& s = cloud.scans[k];
+    const Eigen::Quaterniond q(Eigen::Matrix3d(s.pose.topLeftCorner<3, 3>()));
+    std::string sf;
+    for (const auto& f : s.fields) sf += (sf.empty() ? "" : " ") + f;
+    std::printf(
+        "scan %zu:      '%s', %zu points (%zu records), position %.4f %.4f %.4f, "
+        "rotation wxyz %.6f %.6f %.6f %.6f, fields %s\n",
+        k, s.name.c_str(), s.points, s.records, s.pose(0, 3), s.pose(1, 3), s.pose(2, 3), q.w(),
+        q.x(), q.y(), q.z(), sf.c_str());
+  }
   for (const auto& w : cloud.warnings) std::printf("warning:     %s\n", w.c_str());
   return 0;
 }

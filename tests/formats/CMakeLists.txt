@@ -14,3 +14,6 @@ scan2bim_add_test(formats_model_writer_test model_writer_test.cc
   LIBS scan2bim_formats TinyGLTF::TinyGLTF OpenMeshCore)
 # OpenMesh's own header warning, as in formats/CMakeLists.txt.
 set_source_files_properties(model_writer_test.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+# E57 / PTX: the simulated multi-station scans come from the simulator.
+scan2bim_add_test(formats_e57_test e57_reader_test.cc LIBS scan2bim_formats scan2bim_sim)
+scan2bim_add_test(formats_ptx_test ptx_reader_test.cc LIBS scan2bim_formats scan2bim_sim)

@@ -39,7 +39,7 @@ TEST(formats_bad_input, UnknownExtensionAndBinaryContent) {
 
 TEST(formats_bad_input, UnknownForcedFormat) {
   ReadOptions o;
-  o.format = "e57";
+  o.format = "e58";
   EXPECT_THROW(o.Check(), Error);
 }
 

@@ -24,6 +24,16 @@ const char* PointClassName(PointClass c);  // "other", "floor", ...
 // Parses a class name; returns false when unknown.
 bool ParsePointClass(const std::string& name, PointClass* out);
 
+// One scan of a multi-scan file (E57 data3D entry, PTX cloud), for `info`.
+struct ScanInfo {
+  std::string name;
+  size_t points = 0;   // points kept (valid, finite)
+  size_t records = 0;  // records in the file, kept or not
+  // Scan -> file coordinates; its translation is the scanner position.
+  Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();
+  std::vector<std::string> fields;  // field names as in the file
+};
+
 // Finite points only, in file order. Optional attributes are either empty or
 // have one entry per point. Positions are float relative to `offset` (as
 // CloudCompare's global shift) so that georeferenced LAS keeps its precision.
@@ -49,6 +59,8 @@ struct PointCloud {
   int organized_height = 0;
   size_t dropped_nonfinite = 0;  // points skipped for NaN/Inf coordinates
   std::vector<std::string> warnings;
+  // Scans of a multi-scan file in file order, scan k = sensor_origins[k]; else empty.
+  std::vector<ScanInfo> scans;
 
   size_t size() const { return points.size(); }
   bool empty() const { return points.empty(); }

@@ -1,4 +1,4 @@
-// Reading point clouds from files: PLY, PCD, XYZ/PTS/TXT, LAS.
+// Reading point clouds from files: PLY, PCD, XYZ/PTS/TXT, LAS, E57, PTX.
 #pragma once
 
 #include <string>
@@ -9,10 +9,10 @@
 namespace scan2bim {
 
 struct ReadOptions {
-  std::string format = "auto";  // auto (by extension, then content), ply, pcd, xyz, pts, txt, las
+  std::string format = "auto";  // auto (by extension, then content), ply, pcd, xyz, pts, txt, las, e57, ptx
   template <class V>
   void Visit(V& v) {
-    v("input_format", format, "input format: auto, ply, pcd, xyz, pts, txt, las");
+    v("input_format", format, "input format: auto, ply, pcd, xyz, pts, txt, las, e57, ptx");
   }
   void Check() const;
 };
