@@ -64,7 +64,9 @@ TEST(E57Reader, CorruptChecksumIsRefusedWithItsOffset) {
 TEST(E57Reader, InvalidStateDropsPoints) {
   REQUIRE_DATA(path, "cartesian_invalid_state_single.e57");
   const PointCloud c = ReadPointCloud(path);
-  EXPECT_LT(c.size(), 3u);
+  // States 0, 1 (direction only), 2 (invalid), stored as Float: one point kept.
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c.points[0], Eigen::Vector3f(-1, -2, -3));
   EXPECT_NE(c.warnings.front().find("marked invalid"), std::string::npos);
 }
 
@@ -78,9 +80,16 @@ TEST(E57Reader, IntensityOfEveryKind) {
     ASSERT_EQ(c.intensity.size(), c.size()) << path;
     for (float v : c.intensity) EXPECT_TRUE(std::isfinite(v)) << path;
   }
-  EXPECT_EQ(ReadPointCloud(i).size(), 2u);
-  EXPECT_EQ(ReadPointCloud(s).size(), 2u);
-  EXPECT_EQ(ReadPointCloud(f).size(), 1u);
+  // Raw values: Integer -66..66 (8 bits), ScaledInteger -666..666 x 0.1 (11 bits), Float.
+  const PointCloud ci = ReadPointCloud(i), cs = ReadPointCloud(s), cf = ReadPointCloud(f);
+  ASSERT_EQ(ci.size(), 2u);
+  EXPECT_EQ(ci.intensity, (std::vector<float>{-66.f, 66.f}));
+  EXPECT_LT((ci.points[1] - Eigen::Vector3f(4.4f, 5.5f, 6.6f)).norm(), 1e-6f);
+  ASSERT_EQ(cs.size(), 2u);
+  EXPECT_NEAR(cs.intensity[0], -66.6f, 1e-4);
+  EXPECT_NEAR(cs.intensity[1], 66.6f, 1e-4);
+  ASSERT_EQ(cf.size(), 1u);
+  EXPECT_EQ(cf.intensity[0], 1.f);
 }
 
 TEST(E57Reader, ImagesAndExtensionsAreIgnored) {

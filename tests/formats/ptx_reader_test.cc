@@ -74,7 +74,7 @@ TEST(PtxBadInput, TruncatedHeader) {
 
 TEST(PtxBadInput, LyingCountsAndBadPoints) {
   const std::string dir = TempDir("ptx_bad_count");
-  ExpectReadError(WriteFile(dir + "/l.ptx", std::string("100000\n100000") +
+  ExpectReadError(WriteFile(dir + "/l.ptx", std::string("100000\n100000\n") +
                                                 std::string(kHeader).substr(4) + "1 0 0 0\n"),
                   "more than the file holds");
   ExpectReadError(WriteFile(dir + "/p.ptx", std::string(kHeader) + "1 0 0 0.5\n1 0 x 0.5\n"),
