@@ -19,13 +19,15 @@ namespace scan2bim::app {
 namespace {
 
 const char* kUsage =
-    "A B [C ...] -o OUTDIR [--pairs FILE] [options]\n"
+    "A B [C ...] | SCANS.e57|.ptx -o OUTDIR [--pairs FILE] [options]\n"
     "       scan2bim register --sweep LIST -o OUTDIR [--sweep-tilt-axis-m M] [options]\n"
     "       scan2bim register --depth-to-cloud IMAGE -o OUT.ply [--intrinsics K.json]\n\n"
     "Registration writes OUTDIR/transforms.json (one row-major 4x4 matrix per input,\n"
     "mapping it into the first input's frame), OUTDIR/merged.ply (int 'station') and\n"
     "OUTDIR/registration.json (RMS, overlap, free-space conflict, confidence per\n"
-    "pair). A pair below --reg-min-overlap, above --reg-max-rms-m or above\n"
+    "pair). A single multi-scan input (E57, PTX) registers its scans as the stations\n"
+    "(their poses applied: the transforms refine them).\n"
+    "A pair below --reg-min-overlap, above --reg-max-rms-m or above\n"
     "--reg-max-conflict (points where the other scanner saw free space) fails:\n"
     "only registration.json is written and the exit code is 1.\n"
     "--pairs FILE: lines 'FROM TO xs ys zs xd yd zd', point (xs,ys,zs) of input FROM\n"
@@ -46,6 +48,26 @@ bool IsDepthImage(const std::string& path) {
   std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return ext == "png" || ext == "pgm" || ext == "tif" || ext == "tiff";
+}
+
+// The scans of a multi-scan file (one sensor origin each) as separate inputs,
+// still in the file frame; their names are "PATH#k".
+std::vector<PointCloud> SplitStations(const PointCloud& c, std::vector<std::string>* names) {
+  std::vector<PointCloud> out(c.sensor_origins.size());
+  const std::string path = names->front();
+  names->clear();
+  for (size_t k = 0; k < out.size(); ++k) {
+    out[k].offset = c.offset;
+    out[k].format = c.format;
+    out[k].sensor_origins = {c.sensor_origins[k]};
+    out[k].source_path = path;
+    names->push_back(path + "#" + std::to_string(k));
+  }
+  for (size_t i = 0; i < c.size(); ++i) {
+    const int32_t k = c.origin_index[i];
+    if (k >= 0 && static_cast<size_t>(k) < out.size()) out[k].points.push_back(c.points[i]);
+  }
+  return out;
 }
 
 void WriteJson(const std::string& path, const nlohmann::json& j) {
@@ -117,14 +139,24 @@ int RunRegister(const Args& args) {
     return 0;
   }
 
-  if (inputs.size() < 2)
-    throw Error("register", "", "give at least two inputs (or --sweep, --depth-to-cloud)");
   std::vector<PointCloud> clouds;
-  for (const std::string& p : inputs) {
-    clouds.push_back(load(p));
-    if (clouds.back().empty()) throw Error("register", p, "the cloud is empty");
-    clouds.back().source_path = p;
+  if (inputs.size() == 1) {
+    PointCloud c = load(inputs[0]);
+    if (c.scans.size() < 2 || c.origin_index.size() != c.size())
+      throw Error("register", inputs[0],
+                  "one input must be a multi-scan file (E57, PTX); give at least two inputs "
+                  "(or --sweep, --depth-to-cloud)");
+    clouds = SplitStations(c, &inputs);
+  } else if (inputs.size() < 2) {
+    throw Error("register", "", "give at least two inputs (or --sweep, --depth-to-cloud)");
+  } else {
+    for (const std::string& p : inputs) {
+      clouds.push_back(load(p));
+      clouds.back().source_path = p;
+    }
   }
+  for (size_t i = 0; i < clouds.size(); ++i)
+    if (clouds[i].empty()) throw Error("register", inputs[i], "the cloud is empty");
   std::vector<const PointCloud*> ptrs;
   for (const PointCloud& c : clouds) ptrs.push_back(&c);
   const std::vector<PointPair> pairs =

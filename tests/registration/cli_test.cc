@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "formats/e57_test_writer.h"
 #include "scan2bim/formats/kinect_source.h"
 #include "scan2bim/formats/read_cloud.h"
 #include "scan2bim/formats/write_ply.h"
@@ -92,6 +93,44 @@ TEST(RegisterCli, TwoStationsAutomatic) {
   EXPECT_EQ(merged.size(), a.size() + b.size());
   ASSERT_EQ(merged.sensor_origins.size(), 2u);  // `station` indexes them
   EXPECT_EQ(merged.origin_index.back(), 1);
+  EXPECT_LT((merged.sensor_origins[1] - Eigen::Vector3f(4.5f, 2.8f, 1.4f)).norm(), 0.01);
+}
+
+// One E57 with two scans (poses = the true stations): its scans are the inputs
+// and registration keeps them where the poses put them.
+TEST(RegisterCli, MultiScanE57AsStations) {
+  const std::string dir = testing::TempDir("reg_cli_e57");
+  std::vector<testing::E57TestScan> scans;
+  for (const Eigen::Vector3d& st :
+       {Eigen::Vector3d(1.5, 1.5, 1.5), Eigen::Vector3d(4.5, 2.8, 1.4)}) {
+    const PointCloud c = Tls(Room(st), scans.size() + 1);
+    std::vector<double> x, y, z;
+    for (const auto& p : c.points) {
+      x.push_back(p.x() - st.x());
+      y.push_back(p.y() - st.y());
+      z.push_back(p.z() - st.z());
+    }
+    testing::E57TestScan s;
+    s.name = "station " + std::to_string(scans.size());
+    s.translation = st;
+    s.fields = {testing::FloatField("cartesianX", x, true),
+                testing::FloatField("cartesianY", y, true),
+                testing::FloatField("cartesianZ", z, true)};
+    scans.push_back(s);
+  }
+  testing::E57TestWriter().Write(dir + "/scans.e57", scans);
+  const std::string log = dir + "/log.txt";
+  ASSERT_EQ(RunCli("register " + dir + "/scans.e57 -o " + dir + "/out", log), 0) << Slurp(log);
+  const auto tj = nlohmann::json::parse(Slurp(dir + "/out/transforms.json"));
+  ASSERT_EQ(tj["transforms"].size(), 2u);
+  EXPECT_EQ(tj["inputs"][1].get<std::string>(), dir + "/scans.e57#1");
+  Eigen::Matrix4d T;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) T(r, c) = tj["transforms"][1][r][c].get<double>();
+  EXPECT_LT(T.block(0, 3, 3, 1).norm(), 0.01);
+  EXPECT_LT((T.block(0, 0, 3, 3) - Eigen::Matrix3d::Identity()).norm(), 0.005);
+  const PointCloud merged = ReadPointCloud(dir + "/out/merged.ply");
+  ASSERT_EQ(merged.sensor_origins.size(), 2u);
   EXPECT_LT((merged.sensor_origins[1] - Eigen::Vector3f(4.5f, 2.8f, 1.4f)).norm(), 0.01);
 }
 
