@@ -35,11 +35,17 @@ struct Node {
 struct Builder {
   std::unique_ptr<Node> root;
   std::vector<Node*> stack;
+  size_t overflow = 0;  // open elements beyond kMaxDepth, not kept
   bool too_deep = false;
 };
 
 void OnStart(void* data, const XML_Char* name, const XML_Char** attrs) {
   auto* b = static_cast<Builder*>(data);
+  if (b->overflow > 0 || b->stack.size() >= size_t(kMaxDepth)) {
+    ++b->overflow;
+    b->too_deep = true;
+    return;
+  }
   auto node = std::make_unique<Node>();
   node->name = name;
   for (int i = 0; attrs[i]; i += 2) node->attrs[attrs[i]] = attrs[i + 1];
@@ -50,14 +56,21 @@ void OnStart(void* data, const XML_Char* name, const XML_Char** attrs) {
     b->stack.back()->children.push_back(std::move(node));
   }
   b->stack.push_back(raw);
-  if (b->stack.size() > kMaxDepth) b->too_deep = true;
 }
 
-void OnEnd(void* data, const XML_Char*) { static_cast<Builder*>(data)->stack.pop_back(); }
+void OnEnd(void* data, const XML_Char*) {
+  auto* b = static_cast<Builder*>(data);
+  if (b->overflow > 0) {
+    --b->overflow;
+  } else {
+    b->stack.pop_back();
+  }
+}
 
 void OnText(void* data, const XML_Char* s, int len) {
   auto* b = static_cast<Builder*>(data);
-  if (!b->stack.empty()) b->stack.back()->text.append(s, static_cast<size_t>(len));
+  if (b->overflow == 0 && !b->stack.empty())
+    b->stack.back()->text.append(s, static_cast<size_t>(len));
 }
 
 std::unique_ptr<Node> ParseTree(const std::string& path, const std::string& xml) {
@@ -75,7 +88,9 @@ std::unique_ptr<Node> ParseTree(const std::string& path, const std::string& xml)
     throw Error("read", path,
                 "malformed E57 XML section: " + why + " at XML line " + std::to_string(line));
   }
-  if (b.too_deep) throw Error("read", path, "E57 XML nested deeper than 64 elements");
+  if (b.too_deep) {
+    throw Error("read", path, "E57 XML nested deeper than 64 elements");
+  }
   if (!b.root || b.root->name != "e57Root") {
     throw Error("read", path, "E57 XML section has no e57Root element");
   }

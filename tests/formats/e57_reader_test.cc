@@ -259,6 +259,18 @@ TEST(E57BadInput, MalformedXmlAndWrongSignature) {
                   "not an E57 file (no ASTM-E57 signature)");
 }
 
+TEST(E57BadInput, DeepXmlIsRefused) {
+  const std::string dir = TempDir("e57_bad_deep");
+  const std::string path = dir + "/d.e57";
+  auto scans = TinyScan(10);
+  std::string deep;
+  for (int i = 0; i < 100000; ++i) deep += "<a>";
+  for (int i = 0; i < 100000; ++i) deep += "</a>";
+  scans[0].name = "]]></name>" + deep + "<name><![CDATA[x";
+  testing::E57TestWriter().Write(path, scans);
+  ExpectReadError(path, "E57 XML nested deeper than 64 elements");
+}
+
 TEST(E57BadInput, EveryTruncationIsAnError) {
   const std::string dir = TempDir("e57_bad_every");
   const std::string path = dir + "/e.e57";
