@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <string_view>
+#include <utility>
 
 #include "columns.h"
 #include "input_file.h"
@@ -46,6 +47,7 @@ class LineReader {
     }
   }
   size_t line_number() const { return line_; }
+  uint64_t consumed() const { return offset_ - (end_ - pos_); }  // bytes of the lines returned
 
  private:
   void Fill() {
@@ -111,7 +113,7 @@ class PtxParser {
     if (cloud_.colors.size() != cloud_.size() && !cloud_.colors.empty())
       cloud_.colors.resize(cloud_.size(), {0, 0, 0});
     FinishCloud(file_.path(), &cloud_);
-    return cloud_;
+    return std::move(cloud_);  // a member: no implicit move
   }
 
  private:
@@ -182,7 +184,11 @@ class PtxParser {
                                 "the translation (where the points' origin goes) is used");
     }
     const size_t before = cloud_.size();
+    const uint64_t start = lines_.consumed();
+    Reserve(cols * rows);
     Points(cols * rows, pose, index);
+    if (index == 0 && cols * rows > 0)
+      bytes_per_line_ = double(lines_.consumed() - start) / double(cols * rows);
     ScanInfo info;
     info.name = "scan " + std::to_string(index) + " (" + std::to_string(cols) + " x " +
                 std::to_string(rows) + ")";
@@ -243,6 +249,21 @@ class PtxParser {
     }
   }
 
+  // Capacity for this scan, or for the whole rest of the file as the first
+  // scan's bytes per line predict it: one reallocation per file, not doubling.
+  void Reserve(uint64_t count) {
+    uint64_t want = cloud_.size() + count;
+    if (bytes_per_line_ > 0)
+      want = std::max<uint64_t>(
+          want, cloud_.size() +
+                    uint64_t(double(file_.size() - lines_.consumed()) / bytes_per_line_ * 1.02));
+    if (cloud_.points.capacity() >= want) return;
+    cloud_.points.reserve(want);
+    cloud_.intensity.reserve(want);
+    cloud_.origin_index.reserve(want);
+    cloud_.int_fields["station"].reserve(want);
+  }
+
   // A scan with colour after scans without: earlier points get black.
   void StartColumns(size_t n) {
     colored_scan_ = n == 7;
@@ -257,6 +278,7 @@ class PtxParser {
   PointCloud cloud_;
   std::vector<Eigen::Vector3d> origins_;
   size_t no_return_ = 0;
+  double bytes_per_line_ = 0;  // of the first scan
   bool colored_scan_ = false;
 };
 
