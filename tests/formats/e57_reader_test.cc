@@ -195,6 +195,27 @@ std::vector<testing::E57TestScan> TinyScan(size_t n) {
   return {s};
 }
 
+TEST(E57Reader, GeoreferencedPoseGetsAnOffsetAndRowIndex) {
+  const std::string dir = TempDir("e57_geo");
+  auto scans = TinyScan(50);
+  scans[0].translation = {500000.25, 5000000.5, 300};
+  scans[0].rotation = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()));
+  std::vector<int64_t> rows(50);
+  for (size_t i = 0; i < rows.size(); ++i) rows[i] = int64_t(i % 7);
+  scans[0].fields.push_back(testing::IntegerField("rowIndex", rows, 0, 6));
+  testing::E57TestWriter().Write(dir + "/g.e57", scans);
+  const PointCloud c = ReadPointCloud(dir + "/g.e57");
+  ASSERT_EQ(c.size(), 50u);
+  // The first point rounded down to whole metres: (500000.25 - 1, 5000000.5, 302).
+  EXPECT_EQ(c.offset, Eigen::Vector3d(499999, 5000000, 302));
+  // Local (i, 1, 2) rotated 90 degrees about z: (-1, i, 2), plus the translation.
+  const Eigen::Vector3d p = c.points[10].cast<double>() + c.offset;
+  EXPECT_LT((p - Eigen::Vector3d(500000.25 - 1, 5000000.5 + 10, 302)).norm(), 1e-3);
+  EXPECT_LT((c.sensor_origins[0] - Eigen::Vector3f(1.25f, 0.5f, -2.f)).norm(), 1e-6f);
+  ASSERT_EQ(c.int_fields.at("row").size(), 50u);
+  EXPECT_EQ(c.int_fields.at("row")[10], 3);
+}
+
 TEST(E57BadInput, TruncatedFile) {
   const std::string dir = TempDir("e57_bad_trunc");
   const std::string path = dir + "/t.e57";
