@@ -95,7 +95,12 @@ PointCloud ReadPointCloud(const std::string& path, const ReadOptions& options) {
   options.Check();
   const std::string ext = LowerExtension(path);
   const std::string streamed = StreamedFormat(path, ext, options.format);
-  if (streamed == "e57") return formats_internal::ReadE57(path);
+  if (streamed == "e57") {
+    PointCloud cloud = formats_internal::ReadE57(path);
+    if (ext != "e57" && options.format == "auto")
+      cloud.warnings.push_back("extension ." + ext + " but the content is e57; read as e57");
+    return cloud;
+  }
   if (streamed == "ptx") return formats_internal::ReadPtx(path);
   MappedFile file(path);  // throws for missing files, directories, empty files
   if (options.format != "auto") return Dispatch(file, options.format);

@@ -216,6 +216,18 @@ TEST(E57Reader, GeoreferencedPoseGetsAnOffsetAndRowIndex) {
   EXPECT_EQ(c.int_fields.at("row")[10], 3);
 }
 
+TEST(E57Reader, SignatureWinsOverTheExtension) {
+  const std::string dir = TempDir("e57_sniff");
+  testing::E57TestWriter().Write(dir + "/scan.ply", TinyScan(20));
+  const PointCloud c = ReadPointCloud(dir + "/scan.ply");
+  EXPECT_EQ(c.format, "e57");
+  EXPECT_EQ(c.size(), 20u);
+  EXPECT_EQ(c.warnings.back(), "extension .ply but the content is e57; read as e57");
+  ReadOptions forced;
+  forced.format = "e57";
+  EXPECT_EQ(ReadPointCloud(dir + "/scan.ply", forced).size(), 20u);
+}
+
 TEST(E57BadInput, TruncatedFile) {
   const std::string dir = TempDir("e57_bad_trunc");
   const std::string path = dir + "/t.e57";
