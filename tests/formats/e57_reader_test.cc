@@ -100,6 +100,12 @@ TEST(E57Reader, ImagesAndExtensionsAreIgnored) {
     EXPECT_GE(c.size(), 1u) << name;
     EXPECT_EQ(c.scans.size(), 1u) << name;
   }
+  // The surface-normals extension (nor:normalX/Y/Z) becomes the cloud's normals.
+  REQUIRE_DATA(ext, "tiny_pc_with_extension.e57");
+  const PointCloud c = ReadPointCloud(ext);
+  ASSERT_TRUE(c.has_normals());
+  EXPECT_EQ(c.points[0], Eigen::Vector3f(1, 2, 3));
+  EXPECT_EQ(c.normals[0], Eigen::Vector3f(1, 0, 0));
 }
 
 TEST(E57Reader, EmptyFileAndEmptyScan) {
