@@ -18,3 +18,6 @@ set_source_files_properties(model_writer_test.cc PROPERTIES COMPILE_OPTIONS -Wno
 # (pipeline) makes the element list the writer takes.
 scan2bim_add_test(formats_ifc_writer_test ifc_writer_test.cc LIBS scan2bim_formats scan2bim_pipeline)
 target_include_directories(formats_ifc_writer_test PRIVATE ${PROJECT_SOURCE_DIR}/formats)
+# E57 / PTX: the simulated multi-station scans come from the simulator.
+scan2bim_add_test(formats_e57_test e57_reader_test.cc LIBS scan2bim_formats scan2bim_sim)
+scan2bim_add_test(formats_ptx_test ptx_reader_test.cc LIBS scan2bim_formats scan2bim_sim)

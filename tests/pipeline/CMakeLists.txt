@@ -8,3 +8,5 @@ scan2bim_add_test(pipeline_ifc_buildings_test ifc_buildings_test.cc
 scan2bim_add_test(pipeline_closed_model_test closed_model_test.cc
   LIBS scan2bim_pipeline scan2bim_sim scan2bim_formats)
 scan2bim_add_test(pipeline_ifc_export_test ifc_export_test.cc LIBS scan2bim_pipeline scan2bim_sim)
+scan2bim_add_test(pipeline_scan_formats_test scan_formats_test.cc
+  LIBS scan2bim_pipeline scan2bim_sim scan2bim_formats)
