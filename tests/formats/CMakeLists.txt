@@ -21,3 +21,7 @@ target_include_directories(formats_ifc_writer_test PRIVATE ${PROJECT_SOURCE_DIR}
 # E57 / PTX: the simulated multi-station scans come from the simulator.
 scan2bim_add_test(formats_e57_test e57_reader_test.cc LIBS scan2bim_formats scan2bim_sim)
 scan2bim_add_test(formats_ptx_test ptx_reader_test.cc LIBS scan2bim_formats scan2bim_sim)
+# Not a test: the E57 / PTX reading benchmark of scripts/bench_e57.sh.
+add_executable(formats_scan_file_bench scan_file_bench.cc)
+target_link_libraries(formats_scan_file_bench PRIVATE scan2bim_formats scan2bim_sim)
+target_include_directories(formats_scan_file_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
