@@ -25,7 +25,7 @@ OUT=$DIR/bench_e57.md
 } > "$OUT"
 run() {
     local f=$1
-X
+    "$TOOL" read "$f" | awk -F'\t' '{printf "| %s | %d | %d | %.2f | %.2f | %d |\n", $1, $2, $3, $4, $5, $6}' >> "$OUT"
 }
 for n in "${COUNTS[@]}"; do
     f=$DIR/scan_${STEP}deg_${n}.e57
