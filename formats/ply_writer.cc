@@ -127,8 +127,12 @@ void WriteLabelsPly(
     const std::string& path, const std::vector<Eigen::Vector3d>& points,
     const std::vector<std::pair<std::string, const std::vector<int32_t>*>>& fields) {
   const size_t n = points.size();
-  std::string h = "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(n) +
-                  "\nproperty float x\nproperty float y\nproperty float z\n";
+  // Georeferenced coordinates (beyond 10 km) need doubles to keep millimetres.
+  bool doubles = false;
+  for (const Eigen::Vector3d& p : points) doubles = doubles || p.cwiseAbs().maxCoeff() > 1e4;
+  const std::string pos_type = doubles ? "double" : "float";
+  std::string h = "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(n) + "\n";
+  for (const char* axis : {"x", "y", "z"}) h += "property " + pos_type + " " + axis + "\n";
   for (const auto& [name, values] : fields) {
     if (!values || values->size() != n) {
       throw Error("write", path,
@@ -138,11 +142,19 @@ void WriteLabelsPly(
     h += "property int " + PlyName(name) + "\n";
   }
   h += "end_header\n";
-  const size_t stride = 12 + 4 * fields.size();
+  const size_t stride = (doubles ? 24 : 12) + 4 * fields.size();
   WriteFileAtomically(path, "write", [&](std::ostream& out) {
     out.write(h.data(), static_cast<std::streamsize>(h.size()));
     WriteRecords(out, n, stride, [&](size_t i, uint8_t* d) {
-      for (int a = 0; a < 3; ++a, d += 4) StoreLE(d, formats_internal::ToFloat(points[i][a]));
+      for (int a = 0; a < 3; ++a) {
+        if (doubles) {
+          StoreLE(d, points[i][a]);
+          d += 8;
+        } else {
+          StoreLE(d, formats_internal::ToFloat(points[i][a]));
+          d += 4;
+        }
+      }
       for (const auto& f : fields) {
         StoreLE(d, (*f.second)[i]);
         d += 4;

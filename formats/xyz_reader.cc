@@ -210,6 +210,7 @@ PointCloud ReadText(const MappedFile& f, const std::string& format) {
   std::vector<std::vector<double>> extra_values(extras.size());
   std::vector<double> v(ncols);
   auto at = [&](Role r) { return v[col[static_cast<int>(r)]]; };
+  bool have_offset = false;
   for (p = data; p < end;) {
     Line l = next_line(p);
     p = l.end < end ? l.end + 1 : end;
@@ -234,7 +235,15 @@ PointCloud ReadText(const MappedFile& f, const std::string& format) {
                   "line " + line_no(l.begin) + ": expected " + std::to_string(ncols) +
                       " values, found " + std::to_string(j));
     }
-    Eigen::Vector3f pt(ToFloat(at(Role::kX)), ToFloat(at(Role::kY)), ToFloat(at(Role::kZ)));
+    const Eigen::Vector3d xyz(at(Role::kX), at(Role::kY), at(Role::kZ));
+    if (!xyz.allFinite()) {
+      ++cloud.dropped_nonfinite;
+      continue;
+    }
+    // One pass: the first point decides the offset that keeps floats precise
+    // for georeferenced coordinates (UTM eastings and northings).
+    if (!have_offset) cloud.offset = ChooseOffset(xyz, xyz), have_offset = true;
+    const Eigen::Vector3f pt = (xyz - cloud.offset).cast<float>();
     if (!pt.allFinite()) {
       ++cloud.dropped_nonfinite;
       continue;

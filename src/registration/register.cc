@@ -56,7 +56,9 @@ Matrix4d CanonicalFrame(const PointCloud& cloud, const FrameOptions& fo, bool* m
   const FrameResult fr = DetectFrame(cloud, fo);
   Matrix4d W = Matrix4d::Identity();
   W.topLeftCorner<3, 3>() = fr.frame.scale * fr.frame.rotation;
-  W.topRightCorner<3, 1>() = fr.frame.translation;
+  // The frame's translation applies to file coordinates (it removes a
+  // georeferencing offset); these points are already without the offset.
+  W.topRightCorner<3, 1>() = Vector3d::Zero();
   *manhattan = fr.frame.manhattan_found && std::isfinite(fr.frame.manhattan_deg);
   const double m = *manhattan ? fr.frame.manhattan_deg : 0.0;
   Matrix4d Z = Matrix4d::Identity();

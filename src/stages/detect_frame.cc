@@ -174,16 +174,54 @@ bool ScanPatternUp(const PointCloud& cloud, size_t stride, const std::vector<Eig
   return true;
 }
 
+// Below these, a cloud has no room to model and the later stages would work on
+// nothing: a spread (standard deviation) under 1e-6 file units is one position
+// (float resolution of coordinates near 1); across a line under 1e-3 of the
+// spread along it is a line (a 20 m corridor would be 2 cm thick).
+constexpr double kMinSpread = 1e-6;
+constexpr double kMinLineRatio = 1e-3;
+
+// Throws when the points all lie at one position or along one line.
+void CheckSpread(const std::vector<Eigen::Vector3f>& sample, const std::string& path,
+                 size_t points) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : sample) mean += p.cast<double>();
+  mean /= static_cast<double>(sample.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : sample) {
+    Eigen::Vector3d d = p.cast<double>() - mean;
+    cov += d * d.transpose();
+  }
+  cov /= static_cast<double>(sample.size());
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  const double along = std::sqrt(std::max(0.0, es.eigenvalues()(2)));
+  const double across = std::sqrt(std::max(0.0, es.eigenvalues()(1)));
+  char buf[200];
+  if (along < kMinSpread) {
+    std::snprintf(buf, sizeof buf, "all %zu points lie at one position: nothing to model", points);
+    throw Error("frame", path, buf);
+  }
+  if (across < kMinLineRatio * along) {
+    std::snprintf(buf, sizeof buf,
+                  "the points lie along one line (spread %.3g across it, %.3g along it, file "
+                  "units): nothing to model",
+                  across, along);
+    throw Error("frame", path, buf);
+  }
+}
+
 }  // namespace
 
 FrameResult DetectFrame(const PointCloud& cloud, const FrameOptions& options) {
   options.Check();
   if (cloud.size() < 10)
-    throw Error("frame", cloud.source_path, "too few points (" + std::to_string(cloud.size()) + ")");
+    throw Error("frame", cloud.source_path,
+                "too few points (" + std::to_string(cloud.size()) + ", at least 10 needed)");
   FrameResult r;
   const size_t stride = std::max<size_t>(1, cloud.size() / options.sample_points);
   std::vector<Eigen::Vector3f> sample;
   for (size_t i = 0; i < cloud.size(); i += stride) sample.push_back(cloud.points[i]);
+  CheckSpread(sample, cloud.source_path, cloud.size());
   // Spacing of a thinned surface sample grows with the square root of the thinning.
   r.median_spacing = internal::MedianSpacing(sample, 20000) / std::sqrt(double(stride));
 
@@ -291,6 +329,14 @@ FrameResult DetectFrame(const PointCloud& cloud, const FrameOptions& options) {
   f.up_axis = AxisName(f.up_in_file);
   f.rotation = Eigen::Quaterniond::FromTwoVectors(f.up_in_file, Eigen::Vector3d::UnitZ())
                    .toRotationMatrix();
+  // The working cloud is float: georeferenced coordinates (the reader's offset)
+  // are shifted to near zero, then the offset's height along the file's up
+  // axis is put back, so heights stay those of the file (a tilt of 1e-4 would
+  // turn a northing of 5,000 km into 500 m of height).
+  if (!cloud.offset.isZero()) {
+    f.translation = -f.scale * (f.rotation * cloud.offset);
+    f.translation.z() += f.scale * AxisVector(f.up_axis).dot(cloud.offset);
+  }
 
   f.manhattan_found = manhattan;
   if (manhattan) {

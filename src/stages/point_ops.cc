@@ -10,6 +10,8 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <memory>
+#include <tuple>
 
 namespace scan2bim::internal {
 namespace {
@@ -23,25 +25,56 @@ using Traits = CGAL::Search_traits_adapter<std::size_t, IndexMap, CGAL::Search_t
 using Search = CGAL::Orthogonal_k_neighbor_search<Traits>;
 using Tree = Search::Tree;
 
+// CGAL's sliding-midpoint split cannot separate coincident points: n copies of
+// one position build a tree n levels deep (a stack overflow for a cloud whose
+// points are all the same, or for the zero points of a depth camera). The tree
+// holds each distinct position once; a query expands positions into points.
 struct IndexedTree {
-  std::vector<Point3> pts;
+  std::vector<Point3> pts;             // distinct positions
+  std::vector<std::size_t> group_of;   // input point -> its position
+  std::vector<std::size_t> first;      // CSR: points of position g are
+  std::vector<std::size_t> members;    //   members[first[g] .. first[g + 1])
   IndexMap map;
   std::unique_ptr<Tree> tree;
   explicit IndexedTree(const std::vector<Eigen::Vector3f>& points) {
-    pts.reserve(points.size());
-    for (const auto& p : points) pts.emplace_back(p.x(), p.y(), p.z());
+    std::vector<std::size_t> order(points.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    auto key = [&](std::size_t i) {
+      return std::make_tuple(points[i].x(), points[i].y(), points[i].z(), i);
+    };
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+    group_of.resize(points.size());
+    members.reserve(points.size());
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const Eigen::Vector3f& p = points[order[k]];
+      if (k == 0 || p != points[order[k - 1]]) {
+        first.push_back(members.size());
+        pts.emplace_back(p.x(), p.y(), p.z());
+      }
+      group_of[order[k]] = pts.size() - 1;
+      members.push_back(order[k]);
+    }
+    first.push_back(members.size());
     std::vector<std::size_t> idx(pts.size());
     for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
     map = CGAL::make_property_map(pts);
     tree = std::make_unique<Tree>(idx.begin(), idx.end(), Tree::Splitter(), Traits(map));
     tree->build();
   }
-  // Neighbour indices of point i (including i itself), nearest first.
+  // The k nearest points to point i (i itself first), nearest first;
+  // coincident points in input order.
   void Knn(std::size_t i, int k, std::vector<std::size_t>* out) const {
     out->clear();
-    Search search(*tree, pts[i], static_cast<unsigned>(k), 0, true,
+    const std::size_t want = static_cast<std::size_t>(k);
+    out->push_back(i);
+    Search search(*tree, pts[group_of[i]], static_cast<unsigned>(k), 0, true,
                   Search::Distance(map));
-    for (const auto& it : search) out->push_back(it.first);
+    for (const auto& it : search) {
+      for (std::size_t m = first[it.first]; m < first[it.first + 1] && out->size() < want; ++m)
+        if (members[m] != i) out->push_back(members[m]);
+      if (out->size() >= want) break;
+    }
   }
 };
 

@@ -126,7 +126,10 @@ WorkingCloud Preprocess(const PointCloud& cloud, const Frame& frame,
   VoxelGrid(cloud, frame, options.voxel_size_m, &out);
   RemoveOutliers(options.outlier_k, options.outlier_std_ratio, &out);
   if (out.size() < 3)
-    throw Error("preprocess", cloud.source_path, "fewer than 3 points left after filtering");
+    throw Error("preprocess", cloud.source_path,
+                std::to_string(out.size()) + " voxels of " + std::to_string(options.voxel_size_m) +
+                    " m left after the voxel grid and outlier removal, at least 3 needed (is the "
+                    "cloud smaller than a few voxels, or in other units than detected?)");
   internal::PcaNormals(out.points, options.normal_k, &out.normals, &out.curvature,
                        &out.neighbor_offsets, &out.neighbors);
 

@@ -14,3 +14,4 @@ scan2bim_add_test(formats_model_writer_test model_writer_test.cc
   LIBS scan2bim_formats TinyGLTF::TinyGLTF OpenMeshCore)
 # OpenMesh's own header warning, as in formats/CMakeLists.txt.
 set_source_files_properties(model_writer_test.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+scan2bim_add_test(formats_degenerate_test degenerate_input_test.cc LIBS scan2bim_formats)

@@ -1,0 +1,115 @@
+// Readers on degenerate input: headers that promise 100M points over 10 points
+// of data fail fast without allocating for the promise; NaN/Inf points are
+// dropped; georeferenced text keeps millimetres.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "format_test_util.h"
+#include "las_test_util.h"
+#include "scan2bim/formats/read_cloud.h"
+#include "test_util.h"
+
+namespace scan2bim {
+namespace {
+
+using testing::Bytes;
+using testing::ExpectReadError;
+using testing::WriteFile;
+
+constexpr uint64_t kPromised = 100000000;  // points the headers claim
+constexpr int kHeld = 10;                  // points the files hold
+
+std::string Dir() {
+  static const std::string d = testing::TempDir("degenerate_input");
+  return d;
+}
+
+std::string PlyHeader(const std::string& format) {
+  return "ply\nformat " + format + " 1.0\nelement vertex " + std::to_string(kPromised) +
+         "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+}
+
+std::string PcdHeader(const std::string& data) {
+  const std::string n = std::to_string(kPromised);
+  return "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " + n +
+         "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + n + "\nDATA " + data + "\n";
+}
+
+TEST(formats_degenerate, HugePlyHeaderBinary) {
+  Bytes b;
+  b.raw(PlyHeader("binary_little_endian"));
+  for (int i = 0; i < kHeld; ++i) b.le(float(i)).le(float(2 * i)).le(float(3 * i));
+  ExpectReadError(WriteFile(Dir() + "/huge_bin.ply", b.str()), "100000000");
+}
+
+TEST(formats_degenerate, HugePlyHeaderAscii) {
+  std::string s = PlyHeader("ascii");
+  for (int i = 0; i < kHeld; ++i) s += std::to_string(i) + " 1 2\n";
+  ExpectReadError(WriteFile(Dir() + "/huge_ascii.ply", s), "100000000");
+}
+
+TEST(formats_degenerate, HugePcdHeaders) {
+  Bytes bin;
+  bin.raw(PcdHeader("binary"));
+  for (int i = 0; i < kHeld; ++i) bin.le(float(i)).le(1.f).le(2.f);
+  ExpectReadError(WriteFile(Dir() + "/huge_bin.pcd", bin.str()), "100000000");
+  std::string ascii = PcdHeader("ascii");
+  for (int i = 0; i < kHeld; ++i) ascii += std::to_string(i) + " 1 2\n";
+  ExpectReadError(WriteFile(Dir() + "/huge_ascii.pcd", ascii), "100000000");
+  // LZF block sizes: 120 bytes compressed and uncompressed (10 points).
+  Bytes lzf;
+  lzf.raw(PcdHeader("binary_compressed")).le(uint32_t{120}).le(uint32_t{120}).zeros(120);
+  ExpectReadError(WriteFile(Dir() + "/huge_lzf.pcd", lzf.str()), "100000000");
+}
+
+TEST(formats_degenerate, HugeLasHeader) {
+  std::vector<testing::LasPoint> pts;
+  for (int i = 0; i < kHeld; ++i) pts.push_back({double(i), 1.0, 2.0});
+  for (int minor : {2, 4}) {
+    testing::LasSpec spec;
+    spec.minor = minor;
+    spec.count_override = static_cast<int64_t>(kPromised);
+    const std::string path = Dir() + "/huge_1" + std::to_string(minor) + ".las";
+    ExpectReadError(WriteFile(path, testing::MakeLas(spec, pts)), "100000000");
+  }
+}
+
+TEST(formats_degenerate, NanAndInfPointsAreDropped) {
+  std::string s;
+  for (int i = 0; i < 20; ++i) s += std::to_string(i) + " 1 2\n";
+  s += "nan 1 2\ninf 0 0\n1 -inf 2\n1 2 NaN\n";
+  PointCloud c = ReadPointCloud(WriteFile(Dir() + "/mixed.xyz", s));
+  EXPECT_EQ(c.size(), 20u);
+  EXPECT_EQ(c.dropped_nonfinite, 4u);
+  ASSERT_FALSE(c.warnings.empty());
+  EXPECT_NE(c.warnings[0].find("dropped 4"), std::string::npos) << c.warnings[0];
+
+  Bytes b;
+  b.raw("ply\nformat binary_little_endian 1.0\nelement vertex 12\nproperty float x\n"
+        "property float y\nproperty float z\nend_header\n");
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  for (int i = 0; i < 12; ++i) b.le(i % 2 ? nan : inf).le(1.f).le(2.f);
+  ExpectReadError(WriteFile(Dir() + "/all_nan.ply", b.str()), "no finite points");
+}
+
+TEST(formats_degenerate, GeoreferencedTextKeepsMillimetres) {
+  // UTM-like coordinates: floats alone resolve 0.5 m at y = 5,000,000.
+  std::string s;
+  for (int i = 0; i < 20; ++i)
+    s += "500123." + std::to_string(100 + i) + " 5000456.789 312.001\n";
+  PointCloud c = ReadPointCloud(WriteFile(Dir() + "/utm.xyz", s));
+  ASSERT_EQ(c.size(), 20u);
+  EXPECT_GT(c.offset.norm(), 1e6);
+  for (int i = 0; i < 20; ++i) {
+    const Eigen::Vector3d p = c.points[i].cast<double>() + c.offset;
+    EXPECT_NEAR(p.x(), 500123.1 + 0.001 * i, 1e-4);
+    EXPECT_NEAR(p.y(), 5000456.789, 1e-4);
+    EXPECT_NEAR(p.z(), 312.001, 1e-4);
+  }
+}
+
+}  // namespace
+}  // namespace scan2bim
