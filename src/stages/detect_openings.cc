@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "internal/openings_raster.h"
+#include "internal/parallel_for.h"
 #include "scan2bim/core/error.h"
 
 namespace scan2bim {
@@ -223,7 +224,7 @@ std::vector<Opening> DetectOpenings(const WorkingCloud& cloud, const std::vector
     }
   };
   const size_t n_threads =
-      std::min<size_t>(walls.size(), std::max(1u, std::thread::hardware_concurrency()));
+      std::min<size_t>(walls.size(), internal::WorkerThreads());
   std::vector<std::thread> pool;
   std::vector<std::exception_ptr> failed(n_threads);
   for (size_t t = 0; t < n_threads; ++t)

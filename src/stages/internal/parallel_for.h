@@ -2,15 +2,28 @@
 #pragma once
 
 #include <algorithm>
+#include <cstdlib>
 #include <thread>
 #include <vector>
 
 namespace scan2bim::internal {
 
+// Worker threads of the stages: the cores, or $SCAN2BIM_THREADS when set (the
+// determinism test compares 1, 2 and 3; results must not depend on it).
+inline size_t WorkerThreads() {
+  static const size_t n = [] {
+    const char* env = std::getenv("SCAN2BIM_THREADS");
+    const int given = env ? std::atoi(env) : 0;
+    return given > 0 ? static_cast<size_t>(given)
+                     : static_cast<size_t>(std::max(1u, std::thread::hardware_concurrency()));
+  }();
+  return n;
+}
+
 // Runs f(begin, end) over [0, n) on the machine's cores in contiguous chunks.
 template <class F>
 void ParallelFor(size_t n, F&& f) {
-  size_t threads = std::max(1u, std::thread::hardware_concurrency());
+  const size_t threads = WorkerThreads();
   if (n < 20000 || threads == 1) {
     f(size_t(0), n);
     return;
