@@ -110,8 +110,10 @@ int RunRegister(const Args& args) {
     const PointCloud merged = ComposeSweep(caps, sweep);
     tr["frame"] = "0/0 capture, optical (x right, y down, z forward)";
     tr["options"] = OptionsToJson(sweep);
+    AtomicFileGroup outputs;  // both files or neither, even when interrupted
     WriteJson(out + "/transforms.json", tr);
     WritePointCloudPly(out + "/merged.ply", merged);
+    outputs.Commit();
     if (GetLogLevel() != LogLevel::kQuiet)
       std::cout << caps.size() << " captures, " << merged.size() << " points -> " << out << "\n";
     return 0;
@@ -142,14 +144,18 @@ int RunRegister(const Args& args) {
       {"inputs", inputs}, {"frame", inputs[0]}, {"transforms", nlohmann::json::array()}};
   for (const auto& T : r.transforms) tj["transforms"].push_back(RowMajor(T));
   rj["transforms"] = tj["transforms"];
+  AtomicFileGroup outputs;  // every file or none, even when interrupted
   WriteJson(out + "/registration.json", rj);
-  for (const PairResult& p : r.pairs)
-    if (!p.ok)
-      throw Error("register", inputs[p.source],
-                  "registration failed: " + p.reason + " (see " + out + "/registration.json)");
+  for (const PairResult& p : r.pairs) {
+    if (p.ok) continue;
+    outputs.Commit();  // the report of the failure is kept
+    throw Error("register", inputs[p.source],
+                "registration failed: " + p.reason + " (see " + out + "/registration.json)");
+  }
   WriteJson(out + "/transforms.json", tj);
   const PointCloud merged = MergeClouds(ptrs, r.transforms, reg.merge_voxel_m);
   WritePointCloudPly(out + "/merged.ply", merged);
+  outputs.Commit();
   if (GetLogLevel() != LogLevel::kQuiet)
     for (const PairResult& p : r.pairs)
       std::printf("input %d -> %s (%s): RMS %.4f m, overlap %.3f, confidence %.3f\n", p.source,

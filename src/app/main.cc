@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "scan2bim/core/atomic_file.h"
 #include "scan2bim/core/error.h"
 
 namespace {
@@ -49,6 +50,8 @@ int main(int argc, char** argv) {
     std::cout << "scan2bim " << SCAN2BIM_VERSION << "\n";
     return 0;
   }
+  // An interrupted command leaves no temporary files (batch adds its own handling).
+  scan2bim::RemoveTemporariesOnSignals();
   for (const Command& c : kCommands) {
     if (std::strcmp(argv[1], c.name) != 0) continue;
     try {

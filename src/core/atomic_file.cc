@@ -1,5 +1,6 @@
 #include "scan2bim/core/atomic_file.h"
 
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -13,11 +14,64 @@
 #include "scan2bim/core/error.h"
 
 namespace scan2bim {
+namespace {
+
+// Temporaries in flight, for the signal handler: fixed slots, because a
+// handler may not allocate or lock. A write that finds no free slot still
+// works; only its cleanup on a signal is lost.
+constexpr int kSlots = 64;
+constexpr size_t kPathMax = 4096;
+struct Slot {
+  std::atomic<bool> claimed{false};  // owned by a write
+  std::atomic<bool> ready{false};    // path complete: the handler may unlink it
+  char path[kPathMax];
+};
+Slot g_slots[kSlots];
+
+int Track(const std::string& tmp) {
+  if (tmp.size() >= kPathMax) return -1;
+  for (int i = 0; i < kSlots; ++i) {
+    bool expected = false;
+    if (g_slots[i].claimed.compare_exchange_strong(expected, true)) {
+      std::memcpy(g_slots[i].path, tmp.c_str(), tmp.size() + 1);
+      g_slots[i].ready.store(true);
+      return i;
+    }
+  }
+  return -1;
+}
+
+void Untrack(int slot) {
+  if (slot < 0) return;
+  g_slots[slot].ready.store(false);
+  g_slots[slot].claimed.store(false);
+}
+
+void OnStopSignal(int sig) {
+  for (Slot& s : g_slots)
+    if (s.ready.load()) unlink(s.path);
+  signal(sig, SIG_DFL);
+  raise(sig);
+}
+
+constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP};
+
+thread_local AtomicFileGroup* t_group = nullptr;
+
+}  // namespace
+
+void RemoveTemporariesOnSignals() {
+  struct sigaction sa {};
+  sa.sa_handler = OnStopSignal;
+  sigemptyset(&sa.sa_mask);
+  for (int sig : kStopSignals) sigaction(sig, &sa, nullptr);
+}
 
 void WriteFileAtomically(const std::string& path, const std::string& stage,
                          const std::function<void(std::ostream&)>& write) {
   static std::atomic<int> counter{0};
   std::string tmp = path + ".tmp." + std::to_string(getpid()) + "." + std::to_string(counter++);
+  const int slot = Track(tmp);
   try {
     {
       std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -26,12 +80,49 @@ void WriteFileAtomically(const std::string& path, const std::string& stage,
       out.flush();
       if (!out) throw Error(stage, path, "write failed (disk full?)");
     }
+    if (t_group) {
+      t_group->files_.emplace_back(tmp, path);
+      t_group->stage_ = stage;
+      if (slot >= 0) t_group->slots_.push_back(slot);
+      return;
+    }
     if (std::rename(tmp.c_str(), path.c_str()) != 0)
       throw Error(stage, path, std::string("cannot rename into place: ") + std::strerror(errno));
   } catch (...) {
     std::remove(tmp.c_str());
+    Untrack(slot);
     throw;
   }
+  Untrack(slot);
+}
+
+AtomicFileGroup::AtomicFileGroup() : outer_(t_group) { t_group = this; }
+
+AtomicFileGroup::~AtomicFileGroup() {
+  for (const auto& f : files_) std::remove(f.first.c_str());
+  for (int s : slots_) Untrack(s);
+  t_group = outer_;
+}
+
+void AtomicFileGroup::Commit() {
+  // Held back, a stop signal arrives after the last rename.
+  sigset_t block, old;
+  sigemptyset(&block);
+  for (int sig : kStopSignals) sigaddset(&block, sig);
+  pthread_sigmask(SIG_BLOCK, &block, &old);
+  std::string failed, why;
+  for (const auto& [tmp, target] : files_) {
+    if (failed.empty() && std::rename(tmp.c_str(), target.c_str()) != 0) {
+      failed = target;
+      why = std::strerror(errno);
+    }
+    if (!failed.empty()) std::remove(tmp.c_str());
+  }
+  files_.clear();
+  for (int s : slots_) Untrack(s);
+  slots_.clear();
+  pthread_sigmask(SIG_SETMASK, &old, nullptr);
+  if (!failed.empty()) throw Error(stage_, failed, "cannot rename into place: " + why);
 }
 
 void MakeDirectories(const std::string& path, const std::string& stage) {

@@ -132,6 +132,8 @@ void WriteOutputs(const std::string& out_dir, const PointCloud& input, const Con
   namespace fs = std::filesystem;
   Timer write_timer;
   MakeDirectories(out_dir, "write");
+  // All outputs or none: an error or a stop signal leaves no partial result.
+  AtomicFileGroup outputs;
   auto wants = [&](const std::string& f) {
     return ("," + options.output.formats + ",").find("," + f + ",") != std::string::npos;
   };
@@ -169,6 +171,7 @@ void WriteOutputs(const std::string& out_dir, const PointCloud& input, const Con
         MakeReport(input, result, options, {{"write", write_timer.Seconds()}}).dump(2) + "\n";
     WriteFileAtomically(target("report.json"), "write", [&](std::ostream& os) { os << text; });
   }
+  outputs.Commit();
 }
 
 ConvertResult ConvertFile(const std::string& input_path, const std::string& out_dir,

@@ -11,3 +11,5 @@ scan2bim_add_test(pipeline_degenerate_test degenerate_test.cc
   LIBS scan2bim_pipeline scan2bim_sim scan2bim_formats)
 scan2bim_add_test(pipeline_determinism_test determinism_test.cc
   LIBS scan2bim_pipeline scan2bim_sim scan2bim_formats)
+scan2bim_add_test(pipeline_interrupt_test interrupt_test.cc
+  LIBS scan2bim_pipeline scan2bim_sim scan2bim_formats)

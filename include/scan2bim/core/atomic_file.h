@@ -5,14 +5,43 @@
 #include <functional>
 #include <ostream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace scan2bim {
 
 // Calls write(stream) on a temporary file beside `path`, then renames it to
-// `path`. On any failure the temporary is removed and Error(stage, path, ...)
-// is thrown.
+// `path` (or, inside an AtomicFileGroup, leaves the rename to its Commit). On
+// any failure the temporary is removed and Error(stage, path, ...) is thrown.
 void WriteFileAtomically(const std::string& path, const std::string& stage,
                          const std::function<void(std::ostream&)>& write);
+
+// The files one command writes, published together: while a group lives, the
+// atomic writes of its thread stay under their temporary names; Commit()
+// renames them all with SIGINT, SIGTERM and SIGHUP held back, so an
+// interrupted command leaves every new output or none. A group destroyed
+// uncommitted (an error) removes its temporaries.
+class AtomicFileGroup {
+ public:
+  AtomicFileGroup();
+  ~AtomicFileGroup();
+  AtomicFileGroup(const AtomicFileGroup&) = delete;
+  AtomicFileGroup& operator=(const AtomicFileGroup&) = delete;
+  void Commit();
+
+ private:
+  friend void WriteFileAtomically(const std::string&, const std::string&,
+                                  const std::function<void(std::ostream&)>&);
+  std::string stage_;
+  std::vector<std::pair<std::string, std::string>> files_;  // temporary, target
+  std::vector<int> slots_;  // their entries for the signal handler
+  AtomicFileGroup* outer_;
+};
+
+// Makes SIGINT, SIGTERM and SIGHUP remove the temporary files being written
+// before the process dies of the signal (the CLI installs it once). SIGKILL
+// cannot be caught: its leftovers are named `<target>.tmp.<pid>.<n>`.
+void RemoveTemporariesOnSignals();
 
 // Creates a directory and its parents; throws Error on failure.
 void MakeDirectories(const std::string& path, const std::string& stage);
