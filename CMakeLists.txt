@@ -10,6 +10,8 @@ endif()
 
 option(SCAN2BIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 set(SCAN2BIM_WITH_FREENECT "AUTO" CACHE STRING "Kinect v1 capture via libfreenect: AUTO, ON, OFF")
+option(SCAN2BIM_SANITIZE "Build with AddressSanitizer and UBSan (scripts/test_sanitize.sh)" OFF)
+option(SCAN2BIM_FUZZ "Build the libFuzzer harnesses, clang only (scripts/fuzz.sh)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -27,6 +29,20 @@ find_package(Threads REQUIRED)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # CGAL asks for this to avoid its Boost-less fallback warnings in Release.
 add_compile_definitions(CGAL_DISABLE_ROUNDING_MATH_CHECK)
+if(SCAN2BIM_SANITIZE)
+  # Any finding aborts the test (no recovery), with usable stack traces.
+  set(SCAN2BIM_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
+      -fno-omit-frame-pointer)
+  add_compile_options(${SCAN2BIM_SANITIZE_FLAGS})
+  add_link_options(${SCAN2BIM_SANITIZE_FLAGS})
+endif()
+if(SCAN2BIM_FUZZ)
+  # Coverage for libFuzzer in every library; the harnesses add the fuzzer main.
+  set(SCAN2BIM_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+      -fno-omit-frame-pointer)
+  add_compile_options(${SCAN2BIM_FUZZ_FLAGS})
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 set(SCAN2BIM_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data/real" CACHE PATH
     "Real scans used by optional tests (also $SCAN2BIM_DATA)")
@@ -46,4 +62,7 @@ add_subdirectory(src/app)
 if(SCAN2BIM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SCAN2BIM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

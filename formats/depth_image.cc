@@ -23,34 +23,43 @@ std::string Lower(std::string s) {
   return s;
 }
 
+// The libpng calls, apart from every C++ object: a longjmp out of libpng
+// must not skip destructors (a vector of rows leaked on every corrupt file)
+// nor clobber locals. Returns nullptr or the error; *depth gets the bit depth.
+const char* DecodePng(png_structp png, png_infop info, FILE* fp, DepthImage* img,
+                      std::vector<png_bytep>* rows, int* depth) {
+  if (setjmp(png_jmpbuf(png))) return "corrupt or truncated PNG";
+  png_init_io(png, fp);
+  png_read_info(png, info);
+  *depth = png_get_bit_depth(png, info);
+  const int type = png_get_color_type(png, info);
+  if (*depth != 16 || (type != PNG_COLOR_TYPE_GRAY && type != PNG_COLOR_TYPE_GRAY_ALPHA))
+    return "not a 16-bit greyscale PNG";
+  if (type == PNG_COLOR_TYPE_GRAY_ALPHA) png_set_strip_alpha(png);
+  png_set_swap(png);  // PNG is big-endian; rows arrive in host order (little-endian x86)
+  img->width = static_cast<int>(png_get_image_width(png, info));
+  img->height = static_cast<int>(png_get_image_height(png, info));
+  img->data.resize(static_cast<size_t>(img->width) * img->height);
+  rows->resize(img->height);
+  for (int y = 0; y < img->height; ++y)
+    (*rows)[y] = reinterpret_cast<png_bytep>(&img->data[static_cast<size_t>(y) * img->width]);
+  png_read_image(png, rows->data());
+  return nullptr;
+}
+
 DepthImage ReadPng(const std::string& path) {
   FILE* fp = std::fopen(path.c_str(), "rb");
   if (!fp) throw Error("read", path, "cannot open the depth image");
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   DepthImage img;
-  std::string err;
-  if (!info) {
-    err = "out of memory";
-  } else if (setjmp(png_jmpbuf(png))) {
-    err = "corrupt or truncated PNG";
-  } else {
-    png_init_io(png, fp);
-    png_read_info(png, info);
-    const int depth = png_get_bit_depth(png, info), type = png_get_color_type(png, info);
-    if (depth != 16 || (type != PNG_COLOR_TYPE_GRAY && type != PNG_COLOR_TYPE_GRAY_ALPHA)) {
-      err = "not a 16-bit greyscale PNG (bit depth " + std::to_string(depth) + ")";
-    } else {
-      if (type == PNG_COLOR_TYPE_GRAY_ALPHA) png_set_strip_alpha(png);
-      png_set_swap(png);  // PNG is big-endian; rows arrive in host order (little-endian x86)
-      img.width = static_cast<int>(png_get_image_width(png, info));
-      img.height = static_cast<int>(png_get_image_height(png, info));
-      img.data.resize(static_cast<size_t>(img.width) * img.height);
-      std::vector<png_bytep> rows(img.height);
-      for (int y = 0; y < img.height; ++y)
-        rows[y] = reinterpret_cast<png_bytep>(&img.data[static_cast<size_t>(y) * img.width]);
-      png_read_image(png, rows.data());
-    }
+  std::vector<png_bytep> rows;
+  int depth = 0;
+  std::string err = !info ? "out of memory" : "";
+  if (info) {
+    const char* e = DecodePng(png, info, fp, &img, &rows, &depth);
+    if (e) err = e;
+    if (e && err.rfind("not a", 0) == 0) err += " (bit depth " + std::to_string(depth) + ")";
   }
   png_destroy_read_struct(&png, info ? &info : nullptr, nullptr);
   std::fclose(fp);
