@@ -39,6 +39,13 @@ const char* DecodePng(png_structp png, png_infop info, FILE* fp, DepthImage* img
   png_set_swap(png);  // PNG is big-endian; rows arrive in host order (little-endian x86)
   img->width = static_cast<int>(png_get_image_width(png, info));
   img->height = static_cast<int>(png_get_image_height(png, info));
+  // Deflate packs at most ~1032:1: a raster beyond that is a lying header.
+  const long at = std::ftell(fp);
+  std::fseek(fp, 0, SEEK_END);
+  const uint64_t file_size = static_cast<uint64_t>(std::ftell(fp));
+  std::fseek(fp, at, SEEK_SET);  // libpng reads on from here
+  const uint64_t need = static_cast<uint64_t>(img->width) * img->height * 2;
+  if (need > 1032 * file_size + 4096) return "PNG size exceeds its data";
   img->data.resize(static_cast<size_t>(img->width) * img->height);
   rows->resize(img->height);
   for (int y = 0; y < img->height; ++y)
@@ -135,10 +142,22 @@ DepthImage ReadPgm(const std::string& path) {
     throw Error("read", path, "not a binary PGM (P5)");
   if (maxval <= 255) throw Error("read", path, "8-bit PGM: a depth image needs 16 bits");
   in.get();  // the single whitespace before the raster
+  // The raster size is checked against the file before it is allocated (a
+  // header may promise 100000 x 100000).
+  const std::streamoff raster_at = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streamoff file_size = in.tellg();
+  in.seekg(raster_at);
+  const uint64_t need = static_cast<uint64_t>(w) * h * 2;
+  if (raster_at < 0 || static_cast<uint64_t>(file_size - raster_at) < need) {
+    throw Error("read", path,
+                "truncated PGM raster: " + std::to_string(w) + " x " + std::to_string(h) +
+                    " needs " + std::to_string(need) + " bytes");
+  }
   DepthImage img;
   img.width = w;
   img.height = h;
-  std::vector<uint8_t> raw(static_cast<size_t>(w) * h * 2);
+  std::vector<uint8_t> raw(need);
   in.read(reinterpret_cast<char*>(raw.data()), static_cast<std::streamsize>(raw.size()));
   if (static_cast<size_t>(in.gcount()) != raw.size())
     throw Error("read", path, "truncated PGM raster");

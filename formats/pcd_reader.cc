@@ -263,9 +263,12 @@ PointCloud ReadPcd(const MappedFile& f) {
   bool has[3] = {false, false, false};
   bool double_xyz = false;
   for (const auto& fd : h.fields) {
-    Column c = field_major
-                   ? Column{base + h.points * fd.offset, fd.size * fd.count, fd.scalar, false}
-                   : Column{base + fd.offset, h.record_bytes, fd.scalar, false};
+    // No points: no data either (a null base must not be offset).
+    const uint8_t* start = !base         ? nullptr
+                           : field_major ? base + h.points * fd.offset
+                                         : base + fd.offset;
+    Column c = field_major ? Column{start, fd.size * fd.count, fd.scalar, false}
+                           : Column{start, h.record_bytes, fd.scalar, false};
     const std::string& n = fd.name;
     if (fd.count != 1 || n == "_") continue;  // padding and arrays (e.g. FPFH histograms)
     int axis = n == "x" ? 0 : n == "y" ? 1 : n == "z" ? 2 : -1;

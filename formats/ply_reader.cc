@@ -243,7 +243,8 @@ PointCloud ReadPly(const MappedFile& f) {
   size_t offset = 0;
   for (const auto& p : ve.props) {
     if (p.is_list) continue;
-    Column c{rec.base + offset, rec.stride, p.type, rec.swap};
+    // No vertices: no records either (a null base must not be offset).
+    Column c{rec.base ? rec.base + offset : nullptr, rec.stride, p.type, rec.swap};
     offset += ScalarSize(p.type);
     const std::string& n = p.name;
     int axis = n == "x" ? 0 : n == "y" ? 1 : n == "z" ? 2 : -1;

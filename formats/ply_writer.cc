@@ -131,7 +131,8 @@ void WriteLabelsPly(
   bool doubles = false;
   for (const Eigen::Vector3d& p : points) doubles = doubles || p.cwiseAbs().maxCoeff() > 1e4;
   const std::string pos_type = doubles ? "double" : "float";
-  std::string h = "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(n) + "\n";
+  std::string h =
+      "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(n) + "\n";
   for (const char* axis : {"x", "y", "z"}) h += "property " + pos_type + " " + axis + "\n";
   for (const auto& [name, values] : fields) {
     if (!values || values->size() != n) {

@@ -7,9 +7,14 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_EACH=${1:-60}
 FUZZ_DIR=${FUZZ_DIR:-build-fuzz}
-CLANGXX=${CLANGXX:-$(command -v clang++ || command -v clang++-14)}
+CLANGXX=${CLANGXX:-$(command -v clang++-14 || command -v clang++)}
 JOBS=${JOBS:-$(nproc)}
 FUZZERS=(ply pcd xyz las tiff png pgm)
+# A cache from another compiler or without the option: CMake would drop the -D's.
+if ! grep -qs "SCAN2BIM_FUZZ:BOOL=ON" "$FUZZ_DIR/CMakeCache.txt" ||
+   ! grep -qs "CMAKE_CXX_COMPILER:[A-Z]*=$CLANGXX\$" "$FUZZ_DIR/CMakeCache.txt"; then
+  rm -rf "$FUZZ_DIR/CMakeCache.txt" "$FUZZ_DIR/CMakeFiles"
+fi
 cmake -S . -B "$FUZZ_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_COMPILER="$CLANGXX" -DSCAN2BIM_FUZZ=ON -DSCAN2BIM_BUILD_TESTS=OFF >/dev/null
 cmake --build "$FUZZ_DIR" -j "$JOBS" --target fuzz_make_seeds "${FUZZERS[@]/#/fuzz_}"

@@ -223,8 +223,7 @@ std::vector<Opening> DetectOpenings(const WorkingCloud& cloud, const std::vector
       per_wall[k].push_back({std::move(op), c.support, u, r.t, sigma});
     }
   };
-  const size_t n_threads =
-      std::min<size_t>(walls.size(), internal::WorkerThreads());
+  const size_t n_threads = std::min<size_t>(walls.size(), internal::WorkerThreads());
   std::vector<std::thread> pool;
   std::vector<std::exception_ptr> failed(n_threads);
   for (size_t t = 0; t < n_threads; ++t)

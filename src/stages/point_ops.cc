@@ -30,10 +30,10 @@ using Tree = Search::Tree;
 // points are all the same, or for the zero points of a depth camera). The tree
 // holds each distinct position once; a query expands positions into points.
 struct IndexedTree {
-  std::vector<Point3> pts;             // distinct positions
-  std::vector<std::size_t> group_of;   // input point -> its position
-  std::vector<std::size_t> first;      // CSR: points of position g are
-  std::vector<std::size_t> members;    //   members[first[g] .. first[g + 1])
+  std::vector<Point3> pts;            // distinct positions
+  std::vector<std::size_t> group_of;  // input point -> its position
+  std::vector<std::size_t> first;     // CSR: points of position g are
+  std::vector<std::size_t> members;   //   members[first[g] .. first[g + 1])
   IndexMap map;
   std::unique_ptr<Tree> tree;
   explicit IndexedTree(const std::vector<Eigen::Vector3f>& points) {

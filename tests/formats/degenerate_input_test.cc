@@ -8,6 +8,7 @@
 
 #include "format_test_util.h"
 #include "las_test_util.h"
+#include "scan2bim/formats/depth_image.h"
 #include "scan2bim/formats/read_cloud.h"
 #include "test_util.h"
 
@@ -87,8 +88,9 @@ TEST(formats_degenerate, NanAndInfPointsAreDropped) {
   EXPECT_NE(c.warnings[0].find("dropped 4"), std::string::npos) << c.warnings[0];
 
   Bytes b;
-  b.raw("ply\nformat binary_little_endian 1.0\nelement vertex 12\nproperty float x\n"
-        "property float y\nproperty float z\nend_header\n");
+  b.raw(
+      "ply\nformat binary_little_endian 1.0\nelement vertex 12\nproperty float x\n"
+      "property float y\nproperty float z\nend_header\n");
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();
   for (int i = 0; i < 12; ++i) b.le(i % 2 ? nan : inf).le(1.f).le(2.f);
@@ -98,8 +100,7 @@ TEST(formats_degenerate, NanAndInfPointsAreDropped) {
 TEST(formats_degenerate, GeoreferencedTextKeepsMillimetres) {
   // UTM-like coordinates: floats alone resolve 0.5 m at y = 5,000,000.
   std::string s;
-  for (int i = 0; i < 20; ++i)
-    s += "500123." + std::to_string(100 + i) + " 5000456.789 312.001\n";
+  for (int i = 0; i < 20; ++i) s += "500123." + std::to_string(100 + i) + " 5000456.789 312.001\n";
   PointCloud c = ReadPointCloud(WriteFile(Dir() + "/utm.xyz", s));
   ASSERT_EQ(c.size(), 20u);
   EXPECT_GT(c.offset.norm(), 1e6);
@@ -108,6 +109,41 @@ TEST(formats_degenerate, GeoreferencedTextKeepsMillimetres) {
     EXPECT_NEAR(p.x(), 500123.1 + 0.001 * i, 1e-4);
     EXPECT_NEAR(p.y(), 5000456.789, 1e-4);
     EXPECT_NEAR(p.z(), 312.001, 1e-4);
+  }
+}
+
+// Found by fuzz_ply / fuzz_pcd (UBSan: offset applied to the null data
+// pointer of a cloud without points); the sanitizer build checks these.
+TEST(formats_degenerate, ZeroPointHeaders) {
+  for (const char* format : {"binary_little_endian", "ascii"}) {
+    const std::string ply = "ply\nformat " + std::string(format) +
+                            " 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+                            "property float z\nend_header\n";
+    ExpectReadError(WriteFile(Dir() + "/zero_" + format + ".ply", ply), "no finite points");
+  }
+  for (const char* data : {"ascii", "binary", "binary_compressed"}) {
+    std::string pcd =
+        "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 0\nHEIGHT 1\n"
+        "POINTS 0\nDATA " +
+        std::string(data) + "\n";
+    if (std::string(data) == "binary_compressed")
+      pcd += Bytes().le(uint32_t{0}).le(uint32_t{0}).str();
+    ExpectReadError(WriteFile(Dir() + "/zero_" + data + ".pcd", pcd), "no finite points");
+  }
+}
+
+// Found by fuzz_pgm: a PGM header of 44445 x 44442 made the reader allocate
+// 4 GB before it looked at the file size.
+TEST(formats_degenerate, HugePgmHeader) {
+  std::string pgm = "P5 44445 44442 65535\n";
+  pgm += std::string(20, '\0');
+  const std::string path = WriteFile(Dir() + "/huge.pgm", pgm);
+  try {
+    ReadDepthImage(path);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_NE(e.cause().find("truncated PGM raster"), std::string::npos) << e.what();
   }
 }
 

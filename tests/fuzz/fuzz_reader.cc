@@ -1,6 +1,6 @@
 // libFuzzer harness for one reader (SCAN2BIM_FUZZ_FORMAT: ply, pcd, xyz, las,
-// or the depth images tiff, png, pgm) on arbitrary bytes: a reader may only throw scan2bim::Error; any
-// other exception, crash, leak or sanitizer report is a finding.
+// or the depth images tiff, png, pgm) on arbitrary bytes: a reader may only throw scan2bim::Error;
+// any other exception, crash, leak or sanitizer report is a finding.
 #include <unistd.h>
 
 #include <cstdint>

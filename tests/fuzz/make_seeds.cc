@@ -1,10 +1,10 @@
 // Writes small valid inputs for the fuzzers: make_seeds OUTDIR writes
 // OUTDIR/<fuzzer>/seed*.<ext> with the project's writers and the test builders.
+#include <lzf.h>
 #include <tiffio.h>
 
 #include <filesystem>
 #include <fstream>
-#include <lzf.h>
 
 #include "../formats/format_test_util.h"
 #include "../formats/las_test_util.h"
@@ -28,6 +28,7 @@ std::vector<Eigen::Vector3f> Points() {
 }
 
 void PlySeeds(const std::string& dir) {
+  fs::create_directories(dir);
   scan2bim::PointCloud c;
   c.points = Points();
   c.sensor_origins = {{1.f, 1.f, 1.f}};
@@ -35,10 +36,11 @@ void PlySeeds(const std::string& dir) {
   scan2bim::WritePointCloudPly(dir + "/seed_binary.ply", c);
   c.offset = {500000.0, 5000000.0, 10.0};
   scan2bim::WritePointCloudPly(dir + "/seed_double.ply", c);
-  std::string a = "ply\nformat ascii 1.0\ncomment x\nelement vertex 3\nproperty float x\n"
-                  "property float y\nproperty float z\nproperty uchar red\nelement face 1\n"
-                  "property list uchar int vertex_indices\nend_header\n"
-                  "0 0 0 255\n1 0 0 0\n0 1 0 9\n3 0 1 2\n";
+  std::string a =
+      "ply\nformat ascii 1.0\ncomment x\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nproperty uchar red\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n"
+      "0 0 0 255\n1 0 0 0\n0 1 0 9\n3 0 1 2\n";
   Put(dir + "/seed_ascii.ply", a);
 }
 

@@ -151,7 +151,8 @@ void ExpectSameWalls(const ConvertResult& a, const ConvertResult& b, const Eigen
   for (const auto& [s, e] : wa) {
     double best = 1e9;
     for (const auto& [s2, e2] : wb)
-      best = std::min(best, std::max((s * scale + shift - s2).norm(), (e * scale + shift - e2).norm()));
+      best = std::min(best,
+                      std::max((s * scale + shift - s2).norm(), (e * scale + shift - e2).norm()));
     EXPECT_LT(best, 0.02 * scale) << "wall " << s.transpose() << " -> " << e.transpose();
   }
 }

@@ -19,8 +19,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* const kOutputs[] = {"labels.ply", "model.obj", "model.mtl", "model.glb",
-                                "model.gltf", "model.om"};
+const char* const kOutputs[] = {"labels.ply", "model.obj",  "model.mtl",
+                                "model.glb",  "model.gltf", "model.om"};
 
 int RunCommand(const std::string& env_and_args, const std::string& log) {
   const std::string cmd = env_and_args + " > " + log + " 2>&1";
@@ -71,7 +71,8 @@ TEST(pipeline_determinism, SameOutputAcrossRunsAndThreadCounts) {
   std::map<std::string, std::map<std::string, std::string>> runs;
   for (const char* run : {"1", "2", "2b", "3"}) {
     const std::string threads(run, 1), out = dir + "/out" + run, log = out + ".log";
-    ASSERT_EQ(RunCommand("SCAN2BIM_THREADS=" + threads + " " + bin + " convert " + in + " -o " + out, log),
+    ASSERT_EQ(RunCommand(
+                  "SCAN2BIM_THREADS=" + threads + " " + bin + " convert " + in + " -o " + out, log),
               0)
         << Slurp(log);
     runs[run] = Fingerprint(out);

@@ -22,8 +22,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* const kOutputs[] = {"labels.ply", "model.obj", "model.mtl", "model.glb",
-                                "model.gltf", "model.om", "report.json"};
+const char* const kOutputs[] = {"labels.ply", "model.obj", "model.mtl",  "model.glb",
+                                "model.gltf", "model.om",  "report.json"};
 
 // The sample apartment at 0.5 degrees: about a million points, seconds to convert.
 const std::string& BigScan() {
@@ -82,7 +82,9 @@ bool ExpectCleanEnd(pid_t pid, int sig, const std::string& out, bool temporaries
   int present = 0;
   for (const char* f : kOutputs) present += fs::exists(out + "/" + f);
   EXPECT_EQ(present, stopped ? 0 : 7) << "partial result in " << out;
-  if (!temporaries_allowed) EXPECT_FALSE(HasTemporary(out)) << "temporary left in " << out;
+  if (!temporaries_allowed) {
+    EXPECT_FALSE(HasTemporary(out)) << "temporary left in " << out;
+  }
   return stopped;
 }
 

@@ -34,7 +34,7 @@ class AtomicFileGroup {
                                   const std::function<void(std::ostream&)>&);
   std::string stage_;
   std::vector<std::pair<std::string, std::string>> files_;  // temporary, target
-  std::vector<int> slots_;  // their entries for the signal handler
+  std::vector<int> slots_;                                  // signal-handler entries
   AtomicFileGroup* outer_;
 };
 
