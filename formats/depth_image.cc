@@ -23,34 +23,50 @@ std::string Lower(std::string s) {
   return s;
 }
 
+// The libpng calls, apart from every C++ object: a longjmp out of libpng
+// must not skip destructors (a vector of rows leaked on every corrupt file)
+// nor clobber locals. Returns nullptr or the error; *depth gets the bit depth.
+const char* DecodePng(png_structp png, png_infop info, FILE* fp, DepthImage* img,
+                      std::vector<png_bytep>* rows, int* depth) {
+  if (setjmp(png_jmpbuf(png))) return "corrupt or truncated PNG";
+  png_init_io(png, fp);
+  png_read_info(png, info);
+  *depth = png_get_bit_depth(png, info);
+  const int type = png_get_color_type(png, info);
+  if (*depth != 16 || (type != PNG_COLOR_TYPE_GRAY && type != PNG_COLOR_TYPE_GRAY_ALPHA))
+    return "not a 16-bit greyscale PNG";
+  if (type == PNG_COLOR_TYPE_GRAY_ALPHA) png_set_strip_alpha(png);
+  png_set_swap(png);  // PNG is big-endian; rows arrive in host order (little-endian x86)
+  img->width = static_cast<int>(png_get_image_width(png, info));
+  img->height = static_cast<int>(png_get_image_height(png, info));
+  // Deflate packs at most ~1032:1: a raster beyond that is a lying header.
+  const long at = std::ftell(fp);
+  std::fseek(fp, 0, SEEK_END);
+  const uint64_t file_size = static_cast<uint64_t>(std::ftell(fp));
+  std::fseek(fp, at, SEEK_SET);  // libpng reads on from here
+  const uint64_t need = static_cast<uint64_t>(img->width) * img->height * 2;
+  if (need > 1032 * file_size + 4096) return "PNG size exceeds its data";
+  img->data.resize(static_cast<size_t>(img->width) * img->height);
+  rows->resize(img->height);
+  for (int y = 0; y < img->height; ++y)
+    (*rows)[y] = reinterpret_cast<png_bytep>(&img->data[static_cast<size_t>(y) * img->width]);
+  png_read_image(png, rows->data());
+  return nullptr;
+}
+
 DepthImage ReadPng(const std::string& path) {
   FILE* fp = std::fopen(path.c_str(), "rb");
   if (!fp) throw Error("read", path, "cannot open the depth image");
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   DepthImage img;
-  std::string err;
-  if (!info) {
-    err = "out of memory";
-  } else if (setjmp(png_jmpbuf(png))) {
-    err = "corrupt or truncated PNG";
-  } else {
-    png_init_io(png, fp);
-    png_read_info(png, info);
-    const int depth = png_get_bit_depth(png, info), type = png_get_color_type(png, info);
-    if (depth != 16 || (type != PNG_COLOR_TYPE_GRAY && type != PNG_COLOR_TYPE_GRAY_ALPHA)) {
-      err = "not a 16-bit greyscale PNG (bit depth " + std::to_string(depth) + ")";
-    } else {
-      if (type == PNG_COLOR_TYPE_GRAY_ALPHA) png_set_strip_alpha(png);
-      png_set_swap(png);  // PNG is big-endian; rows arrive in host order (little-endian x86)
-      img.width = static_cast<int>(png_get_image_width(png, info));
-      img.height = static_cast<int>(png_get_image_height(png, info));
-      img.data.resize(static_cast<size_t>(img.width) * img.height);
-      std::vector<png_bytep> rows(img.height);
-      for (int y = 0; y < img.height; ++y)
-        rows[y] = reinterpret_cast<png_bytep>(&img.data[static_cast<size_t>(y) * img.width]);
-      png_read_image(png, rows.data());
-    }
+  std::vector<png_bytep> rows;
+  int depth = 0;
+  std::string err = !info ? "out of memory" : "";
+  if (info) {
+    const char* e = DecodePng(png, info, fp, &img, &rows, &depth);
+    if (e) err = e;
+    if (e && err.rfind("not a", 0) == 0) err += " (bit depth " + std::to_string(depth) + ")";
   }
   png_destroy_read_struct(&png, info ? &info : nullptr, nullptr);
   std::fclose(fp);
@@ -126,10 +142,22 @@ DepthImage ReadPgm(const std::string& path) {
     throw Error("read", path, "not a binary PGM (P5)");
   if (maxval <= 255) throw Error("read", path, "8-bit PGM: a depth image needs 16 bits");
   in.get();  // the single whitespace before the raster
+  // The raster size is checked against the file before it is allocated (a
+  // header may promise 100000 x 100000).
+  const std::streamoff raster_at = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streamoff file_size = in.tellg();
+  in.seekg(raster_at);
+  const uint64_t need = static_cast<uint64_t>(w) * h * 2;
+  if (raster_at < 0 || static_cast<uint64_t>(file_size - raster_at) < need) {
+    throw Error("read", path,
+                "truncated PGM raster: " + std::to_string(w) + " x " + std::to_string(h) +
+                    " needs " + std::to_string(need) + " bytes");
+  }
   DepthImage img;
   img.width = w;
   img.height = h;
-  std::vector<uint8_t> raw(static_cast<size_t>(w) * h * 2);
+  std::vector<uint8_t> raw(need);
   in.read(reinterpret_cast<char*>(raw.data()), static_cast<std::streamsize>(raw.size()));
   if (static_cast<size_t>(in.gcount()) != raw.size())
     throw Error("read", path, "truncated PGM raster");

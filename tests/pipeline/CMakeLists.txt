@@ -10,3 +10,9 @@ scan2bim_add_test(pipeline_closed_model_test closed_model_test.cc
 scan2bim_add_test(pipeline_ifc_export_test ifc_export_test.cc LIBS scan2bim_pipeline scan2bim_sim)
 scan2bim_add_test(pipeline_scan_formats_test scan_formats_test.cc
   LIBS scan2bim_pipeline scan2bim_sim scan2bim_formats)
+scan2bim_add_test(pipeline_degenerate_test degenerate_test.cc
+  LIBS scan2bim_pipeline scan2bim_sim scan2bim_formats)
+scan2bim_add_test(pipeline_determinism_test determinism_test.cc
+  LIBS scan2bim_pipeline scan2bim_sim scan2bim_formats)
+scan2bim_add_test(pipeline_interrupt_test interrupt_test.cc
+  LIBS scan2bim_pipeline scan2bim_sim scan2bim_formats)
