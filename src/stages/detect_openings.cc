@@ -39,7 +39,8 @@ void OpeningOptions::Check() const {
   if (!(door_min_height_m > 0 && door_max_height_m >= door_min_height_m) ||
       !(door_min_width_m > 0 && door_max_width_m >= door_min_width_m))
     throw Error("openings", "", "door size limits must satisfy 0 < min <= max");
-  if (!positive(window_min_width_m) || !positive(window_min_height_m))
+  if (!positive(window_min_width_m) || !positive(window_min_height_m) ||
+      !positive(window_min_top_m))
     throw Error("openings", "", "window minimum sizes must be > 0");
   for (double r : {opening_max_fill_ratio, opening_min_seen_ratio, opening_through_min_ratio,
                    door_leaf_min_seen_ratio, opening_enclosed_ratio, door_closed_min_ratio,

@@ -320,8 +320,9 @@ bool FitRect(const WallRaster& r, const Plane& wall, const CellRect& c, const Op
 
   const bool door = b <= o.door_floor_contact_m && h >= o.door_min_height_m &&
                     h <= o.door_max_height_m && w >= o.door_min_width_m && w <= o.door_max_width_m;
+  const double top_needed = std::min(0.5 * (ceiling_z - floor_z), o.window_min_top_m);
   const bool window = !door && b > o.door_floor_contact_m && w >= o.window_min_width_m &&
-                      h >= o.window_min_height_m && vt > 0.5 * (floor_z + ceiling_z);
+                      h >= o.window_min_height_m && vt - floor_z > top_needed;
   if (!door && !window) return false;
   Opening op;
   op.cls = door ? PointClass::kDoor : PointClass::kWindow;

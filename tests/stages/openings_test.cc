@@ -235,6 +235,27 @@ TEST(Openings, WindowAboveCabinetIsAWindow) {
   EXPECT_EQ(r.extra, 0);
 }
 
+// A 4.6 m high hall (a gable wall under a roof ridge is as tall) with a
+// window at the usual height: its top (2.0 m) is below mid-storey but well
+// above the floor, so it is a window (window_min_top_m), and nothing else is.
+TEST(Openings, WindowInATallRoomIsAWindow) {
+  sim::Scene s = testing::BoxRoom(5.0, 4.0, 4.6);
+  s.boxes.clear();
+  sim::SceneWindow win;
+  win.at = {2.5, 4.0};
+  win.width_m = 1.4, win.height_m = 1.1, win.sill_m = 0.9;
+  s.windows = {win};
+  s.stations[0].position = {2.5, 1.5, 1.4};
+  const SceneRun r = Simulated(s, "tls");
+  ASSERT_EQ(r.truth.size(), 2u);
+  const Opening* o = Found(r, 1);
+  ASSERT_NE(o, nullptr);
+  EXPECT_EQ(o->cls, PointClass::kWindow);
+  EXPECT_NEAR(o->width_m, 1.4, 0.05);
+  EXPECT_NEAR(o->center.z() + 0.5 * o->height_m, 2.0, 0.05);
+  EXPECT_EQ(r.extra, 0);
+}
+
 // At 0.8 degrees the corridor-end door (clutter hides both jambs) and the
 // door hidden by its own leaf are missed; nothing is invented.
 TEST(Openings, ApartmentCoarseNoFalseOpening) {

@@ -45,6 +45,7 @@ struct OpeningOptions {
   double door_closed_min_ratio = 0.5;     // share of the doorway covered by a leaf when closed
   double window_min_width_m = 0.3;        // paper 000 §4.4
   double window_min_height_m = 0.3;
+  double window_min_top_m = 1.5;  // a window's top reaches mid-storey or this far above the floor
   double window_bar_min_ratio = 0.6;  // a frame bar covers this share of the window height
   double window_mullion_max_m = 0.2;  // panes side by side this close are one window
   double window_pane_tol_m = 0.1;     // ... when their sills and heights agree this well
@@ -114,6 +115,9 @@ struct OpeningOptions {
       "a doorway this much covered by a leaf is a closed door");
     v("window_min_width_m", window_min_width_m, "narrowest window (metres)");
     v("window_min_height_m", window_min_height_m, "lowest window (metres)");
+    v("window_min_top_m", window_min_top_m,
+      "a window's top reaches half the storey height or this far above its floor, whichever is "
+      "lower: tall halls and gables under a sloped roof have windows at the usual height (metres)");
     v("window_mullion_max_m", window_mullion_max_m,
       "window panes side by side with a gap up to this are one window (metres)");
     v("window_pane_tol_m", window_pane_tol_m,
