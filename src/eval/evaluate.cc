@@ -42,9 +42,9 @@ Eigen::VectorXd Vec(const json& e, const char* key, int min_size, const std::str
                     const std::string& what) {
   auto it = e.find(key);
   if (it == e.end() || !it->is_array() || static_cast<int>(it->size()) < min_size)
-    throw Error("evaluate", source,
-                what + ": '" + key + "' must be an array of " + std::to_string(min_size) +
-                    " numbers");
+    throw Error(
+        "evaluate", source,
+        what + ": '" + key + "' must be an array of " + std::to_string(min_size) + " numbers");
   Eigen::VectorXd v(it->size());
   for (size_t i = 0; i < it->size(); ++i) {
     if (!(*it)[i].is_number())
@@ -66,12 +66,14 @@ void EvaluateOptions::Check() const {
   positive("wall-sample-step-m", wall_sample_step_m);
   positive("opening-max-center-dist-m", opening_max_center_dist_m);
   auto share = [](const char* name, double v) {
-    if (!(v >= 0 && v <= 1)) throw Error("evaluate", "", std::string("--") + name + " must be in [0, 1]");
+    if (!(v >= 0 && v <= 1))
+      throw Error("evaluate", "", std::string("--") + name + " must be in [0, 1]");
   };
   share("wall-match-min-overlap", wall_match_min_overlap);
   share("opening-min-iou", opening_min_iou);
   share("room-found-min-share", room_found_min_share);
-  if (!(opening_observed_min_density_per_m2 >= 0) || !std::isfinite(opening_observed_min_density_per_m2))
+  if (!(opening_observed_min_density_per_m2 >= 0) ||
+      !std::isfinite(opening_observed_min_density_per_m2))
     throw Error("evaluate", "", "--opening-observed-min-density-per-m2 must be >= 0");
   if (!(wall_match_max_angle_deg >= 0 && wall_match_max_angle_deg <= 90))
     throw Error("evaluate", "", "--wall-match-max-angle-deg must be in [0, 90]");
@@ -94,7 +96,8 @@ ModelElements ElementsFromJson(const json& j, const std::string& source) {
   std::map<std::string, Eigen::Vector2d> wall_axis, wall_index_axis;
   for (size_t i = 0; i < it->size(); ++i) {
     const json& e = (*it)[i];
-    if (!e.is_object()) throw Error("evaluate", source, "element " + std::to_string(i) + " is not an object");
+    if (!e.is_object())
+      throw Error("evaluate", source, "element " + std::to_string(i) + " is not an object");
     auto c = e.find("class");
     if (c == e.end() || !c->is_string()) continue;
     const std::string cls = c->get<std::string>();
@@ -109,9 +112,12 @@ ModelElements ElementsFromJson(const json& j, const std::string& source) {
       auto top = OptNumber(e, "top_z");
       auto height = OptNumber(e, "height");
       w.bottom_z = bottom.value_or(0.0);
-      if (top) w.top_z = *top;
-      else if (height) w.top_z = w.bottom_z + *height;
-      else w.top_z = w.bottom_z;  // unknown height
+      if (top)
+        w.top_z = *top;
+      else if (height)
+        w.top_z = w.bottom_z + *height;
+      else
+        w.top_z = w.bottom_z;  // unknown height
       w.thickness = OptNumber(e, "thickness");
       w.face_length = OptNumber(e, "face_length");
       Eigen::Vector2d d = w.end - w.start;
@@ -137,7 +143,8 @@ ModelElements ElementsFromJson(const json& j, const std::string& source) {
         p.o.center.z() = Number(e, "bottom", source, what) + p.o.height / 2;
       }
       auto h = e.find("host");
-      if (h != e.end() && !h->is_null()) p.host = h->is_string() ? h->get<std::string>() : h->dump();
+      if (h != e.end() && !h->is_null())
+        p.host = h->is_string() ? h->get<std::string>() : h->dump();
       openings.push_back(p);
     } else if (cls == "room") {
       ModelElements::Room r;
@@ -293,12 +300,12 @@ json RoomsJson(const RoomScores& s, const std::vector<int32_t>& pred_room,
   json truth_rooms = json::array(), pred_rooms = json::array(), columns = json::array(),
        matrix = json::array(), counts = json::array(), found = json::array();
   for (size_t t = 0; t < nt; ++t) {
-    truth_rooms.push_back({{"label", s.truth_ids[t]},
-                           {"name", name_of(t)},
-                           {"points", s.row_totals[t]},
-                           {"primary_pred", s.primary[t] >= 0 ? json(s.pred_ids[s.primary[t]])
-                                                              : json(nullptr)},
-                           {"found", bool(s.found[t])}});
+    truth_rooms.push_back(
+        {{"label", s.truth_ids[t]},
+         {"name", name_of(t)},
+         {"points", s.row_totals[t]},
+         {"primary_pred", s.primary[t] >= 0 ? json(s.pred_ids[s.primary[t]]) : json(nullptr)},
+         {"found", bool(s.found[t])}});
     columns.push_back(name_of(t));
     matrix.push_back(s.matrix[t]);
     counts.push_back(s.counts[t]);
@@ -314,24 +321,25 @@ json RoomsJson(const RoomScores& s, const std::vector<int32_t>& pred_room,
                           {"majority_truth", maj >= 0 ? json(s.truth_ids[maj]) : json(nullptr)},
                           {"primary", primary}});
   }
-  return {{"truth_count", nt},
-          {"pred_count", np},
-          {"found_count", s.found_count},
-          {"found", found},
-          {"correct_share", Opt(s.correct_share)},
-          {"majority_share", Opt(s.majority_share)},
-          {"over_segmentation_share", Opt(s.over_segmentation_share)},
-          {"unlabelled_share", Opt(s.unlabelled_share)},
-          {"columns", columns},
-          {"matrix", matrix},
-          {"matrix_layout",
-           "rows: truth rooms (points of each row sum to 1); columns: the primary predicted "
-           "segment of each truth room (the largest segment whose majority is that room), then "
-           "over_segmentation (every other predicted segment), then unlabelled (predicted -1)"},
-          {"counts", counts},
-          {"counts_layout", "rows truth rooms, columns pred_rooms in order, last column predicted -1"},
-          {"truth_rooms", truth_rooms},
-          {"pred_rooms", pred_rooms}};
+  return {
+      {"truth_count", nt},
+      {"pred_count", np},
+      {"found_count", s.found_count},
+      {"found", found},
+      {"correct_share", Opt(s.correct_share)},
+      {"majority_share", Opt(s.majority_share)},
+      {"over_segmentation_share", Opt(s.over_segmentation_share)},
+      {"unlabelled_share", Opt(s.unlabelled_share)},
+      {"columns", columns},
+      {"matrix", matrix},
+      {"matrix_layout",
+       "rows: truth rooms (points of each row sum to 1); columns: the primary predicted "
+       "segment of each truth room (the largest segment whose majority is that room), then "
+       "over_segmentation (every other predicted segment), then unlabelled (predicted -1)"},
+      {"counts", counts},
+      {"counts_layout", "rows truth rooms, columns pred_rooms in order, last column predicted -1"},
+      {"truth_rooms", truth_rooms},
+      {"pred_rooms", pred_rooms}};
 }
 
 }  // namespace
@@ -372,7 +380,8 @@ json Evaluate(const EvalInput& in, const EvaluateOptions& options) {
     if (!rp->room.empty() && !tp->room.empty()) {
       RoomScores rs = ScoreRooms(tp->room, rp->room, options.room_found_min_share);
       out["rooms"] = RoomsJson(rs, rp->room, in.truth_model ? &*in.truth_model : nullptr);
-      if (rs.truth_ids.empty()) warnings.push_back("rooms: the truth cloud labels no point with a room");
+      if (rs.truth_ids.empty())
+        warnings.push_back("rooms: the truth cloud labels no point with a room");
     } else {
       not_evaluated.push_back(std::string("rooms: no int 'room' field in ") +
                               (rp->room.empty() ? rp->source : tp->source));
@@ -387,10 +396,14 @@ json Evaluate(const EvalInput& in, const EvaluateOptions& options) {
   const ModelElements* rm = in.result_model ? &*in.result_model : nullptr;
   const ModelElements* tm = in.truth_model ? &*in.truth_model : nullptr;
   std::string missing_model;
-  if (!rm) missing_model = "no report.json in the result";
-  else if (!rm->has_elements) missing_model = "no 'elements' in " + rm->source;
-  else if (!tm) missing_model = "no truth JSON";
-  else if (!tm->has_elements) missing_model = "no 'elements' in " + tm->source;
+  if (!rm)
+    missing_model = "no report.json in the result";
+  else if (!rm->has_elements)
+    missing_model = "no 'elements' in " + rm->source;
+  else if (!tm)
+    missing_model = "no truth JSON";
+  else if (!tm->has_elements)
+    missing_model = "no 'elements' in " + tm->source;
   if (missing_model.empty()) {
     json op = json::object();
     auto score = [&](const std::vector<Opening>& truth, const std::vector<Opening>& pred) {
@@ -467,8 +480,8 @@ std::string FormatSummary(const json& ev) {
     for (const auto& n : pts["classes"]) {
       const json& k = pts["per_class"][n.get<std::string>()];
       std::snprintf(buf, sizeof buf, "  %-9s", n.get<std::string>().c_str());
-      os << buf << "    " << Pct(k["precision"]) << "  " << Pct(k["recall"]) << "  "
-         << Pct(k["f1"]) << "  " << Pct(k["iou"]) << "\n";
+      os << buf << "    " << Pct(k["precision"]) << "  " << Pct(k["recall"]) << "  " << Pct(k["f1"])
+         << "  " << Pct(k["iou"]) << "\n";
     }
   }
   const json& op = ev.value("openings", json());
@@ -482,10 +495,9 @@ std::string FormatSummary(const json& ev) {
       if (o.value("observed_count", json()).is_number())
         os << " (R " << Pct(o["recall_observed"]) << " of the " << o["observed_count"].get<int>()
            << " observed)";
-      os << " F1 "
-         << Pct(o["f1"]) << "; width error median " << Metres(o["median_abs_width_error_m"])
-         << " max " << Metres(o["max_abs_width_error_m"]) << ", height error median "
-         << Metres(o["median_abs_height_error_m"]) << " max "
+      os << " F1 " << Pct(o["f1"]) << "; width error median "
+         << Metres(o["median_abs_width_error_m"]) << " max " << Metres(o["max_abs_width_error_m"])
+         << ", height error median " << Metres(o["median_abs_height_error_m"]) << " max "
          << Metres(o["max_abs_height_error_m"]) << "\n";
     }
   }
@@ -498,8 +510,8 @@ std::string FormatSummary(const json& ev) {
     os << buf << "\n  buffer " << Metres(w["buffer_m"]) << ": completeness "
        << Pct(w["completeness"]) << ", correctness " << Pct(w["correctness"])
        << " (surface: " << Pct(w["completeness_area"]) << ", " << Pct(w["correctness_area"])
-       << ")\n  accuracy (median truth->model within " << Metres(w["cutoff_m"])
-       << ") " << Metres(w["accuracy_m"]) << ", median model->truth distance "
+       << ")\n  accuracy (median truth->model within " << Metres(w["cutoff_m"]) << ") "
+       << Metres(w["accuracy_m"]) << ", median model->truth distance "
        << Metres(w["median_distance_m"]) << "\n  matched walls: length error median "
        << Metres(w["median_abs_length_error_m"]) << ", height error median "
        << Metres(w["median_abs_height_error_m"]) << ", thickness error median "
@@ -510,9 +522,9 @@ std::string FormatSummary(const json& ev) {
     std::snprintf(buf, sizeof buf, "rooms: truth %d, predicted %d, found %d",
                   r["truth_count"].get<int>(), r["pred_count"].get<int>(),
                   r["found_count"].get<int>());
-    os << buf << "; points in the right room " << Pct(r["correct_share"])
-       << ", over-segmentation " << Pct(r["over_segmentation_share"]) << ", unlabelled "
-       << Pct(r["unlabelled_share"]) << "\n  row-normalised (rows truth):\n  " << std::string(14, ' ');
+    os << buf << "; points in the right room " << Pct(r["correct_share"]) << ", over-segmentation "
+       << Pct(r["over_segmentation_share"]) << ", unlabelled " << Pct(r["unlabelled_share"])
+       << "\n  row-normalised (rows truth):\n  " << std::string(14, ' ');
     for (const auto& c : r["columns"]) {
       std::string s = c.get<std::string>();
       if (s == "over_segmentation") s = "over-seg";

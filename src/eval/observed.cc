@@ -11,7 +11,7 @@ namespace {
 // Truth classes whose points make up an opening's surround (wall, door, window).
 bool FrameClass(int32_t c) { return c == 3 || c == 4 || c == 5; }
 
-constexpr double kBucketM = 1.0;  // xy buckets of the point index
+constexpr double kBucketM = 1.0;     // xy buckets of the point index
 constexpr double kFloorGapM = 0.05;  // strips start this far above the sill / threshold
 
 int64_t Key(int64_t i, int64_t j) { return (i << 32) ^ (j & 0xffffffff); }

@@ -79,8 +79,8 @@ std::vector<int> SlabFaces(const std::vector<Plane>& planes, const WorkingCloud&
       const double dz = planes[hi].centroid.z() - planes[lo].centroid.z();
       if (dz < kSlabMinM || dz > kSlabMaxM) continue;
       std::vector<int64_t> both;
-      std::set_intersection(cells[lo].begin(), cells[lo].end(), cells[hi].begin(),
-                            cells[hi].end(), std::back_inserter(both));
+      std::set_intersection(cells[lo].begin(), cells[lo].end(), cells[hi].begin(), cells[hi].end(),
+                            std::back_inserter(both));
       if (2 * both.size() >= cells[lo].size()) face[lo] = -1;
       if (2 * both.size() >= cells[hi].size()) face[hi] = 1;
     }
@@ -449,7 +449,6 @@ Levels GlobalLevels(const WorkingCloud& cloud, const std::vector<Plane>& planes)
   }
   return {*floor, *ceiling};
 }
-
 
 // Walls: vertical planes near a slab that reach the local ceiling and floor,
 // or the ceiling and most of the storey when clutter hides their foot (door

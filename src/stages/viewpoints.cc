@@ -162,10 +162,9 @@ std::vector<Eigen::Vector3f> ChooseViewpoints(const VoxelOccupancy& g,
         const Eigen::Vector3f d = p - v;
         const float len2 = d.squaredNorm();
         const Eigen::Vector3f dir = d / std::sqrt(len2);
-        sees[s] = !seen[s] && len2 < range2 &&
-                  std::abs(dir.dot(normals[sample[s]])) >= kMinCoverCos &&
-                  g.LineOfSight(v, p, EndSkip(dir, normals[sample[s]], g.voxel),
-                                normals[sample[s]]);
+        sees[s] =
+            !seen[s] && len2 < range2 && std::abs(dir.dot(normals[sample[s]])) >= kMinCoverCos &&
+            g.LineOfSight(v, p, EndSkip(dir, normals[sample[s]], g.voxel), normals[sample[s]]);
       }
     });
     const size_t gain = std::count(sees.begin(), sees.end(), 1);

@@ -54,7 +54,8 @@ int Read(const std::string& path) {
 int main(int argc, char** argv) {
   try {
     const std::string mode = argc > 1 ? argv[1] : "";
-    if (mode == "write" && argc >= 4) return Write(argv[2], std::atof(argv[3]), argc > 4 ? std::atoi(argv[4]) : 3);
+    if (mode == "write" && argc >= 4)
+      return Write(argv[2], std::atof(argv[3]), argc > 4 ? std::atoi(argv[4]) : 3);
     if (mode == "read" && argc == 3) return Read(argv[2]);
   } catch (const scan2bim::Error& e) {
     std::fprintf(stderr, "%s\n", e.what());

@@ -210,26 +210,40 @@ TEST(Openings, HiddenWindowCornerDoorAjarDoorNoCupboardDoor) {
 
 // A cabinet as high as the sill stands in front of the whole window and hides
 // the wall down to the floor: a window seen above furniture, not a doorway.
-TEST(Openings, WindowAboveCabinetIsAWindow) {
-  sim::Scene s = testing::BoxRoom(5.0, 4.0, 2.6);
+// A 5 x 4 room of the given height, one 1.4 x 1.1 m window (sill 0.9 m, top
+// 2.0 m) in its far wall, one station, no furniture.
+sim::Scene WindowRoom(double height_m) {
+  sim::Scene s = testing::BoxRoom(5.0, 4.0, height_m);
   s.boxes.clear();
   sim::SceneWindow win;
   win.at = {2.5, 4.0};
   win.width_m = 1.4, win.height_m = 1.1, win.sill_m = 0.9;
   s.windows = {win};
+  s.stations[0].position = {2.5, 1.5, 1.4};
+  return s;
+}
+
+// The room's window found with its width and top (truth 1 of the door and it).
+const Opening* ExpectWindow(const SceneRun& r) {
+  EXPECT_EQ(r.truth.size(), 2u);
+  const Opening* o = r.truth.size() == 2 ? Found(r, 1) : nullptr;
+  EXPECT_NE(o, nullptr);
+  if (!o) return nullptr;
+  EXPECT_EQ(o->cls, PointClass::kWindow);
+  EXPECT_NEAR(o->width_m, 1.4, 0.05);
+  EXPECT_NEAR(o->center.z() + 0.5 * o->height_m, 2.0, 0.05);
+  return o;
+}
+
+TEST(Openings, WindowAboveCabinetIsAWindow) {
+  sim::Scene s = WindowRoom(2.6);
   sim::SceneBox cabinet;
   cabinet.min = {1.5, 3.4, 0.0};
   cabinet.max = {3.5, 3.98, 1.2};
   s.boxes = {cabinet};
-  s.stations[0].position = {2.5, 1.5, 1.4};
   const SceneRun r = Simulated(s, "tls");
-  ASSERT_EQ(r.truth.size(), 2u);
-  const Opening* o = Found(r, 1);
+  const Opening* o = ExpectWindow(r);
   ASSERT_NE(o, nullptr);
-  EXPECT_EQ(o->cls, PointClass::kWindow);
-  EXPECT_NEAR(o->width_m, 1.4, 0.05);
-  const double top = o->center.z() + 0.5 * o->height_m;
-  EXPECT_NEAR(top, 2.0, 0.05);
   EXPECT_GE(o->bottom_m, 0.85);  // the sill is hidden: at most its upper bound
   EXPECT_LE(o->bottom_m, 1.3);
   EXPECT_EQ(r.extra, 0);
@@ -239,20 +253,8 @@ TEST(Openings, WindowAboveCabinetIsAWindow) {
 // window at the usual height: its top (2.0 m) is below mid-storey but well
 // above the floor, so it is a window (window_min_top_m), and nothing else is.
 TEST(Openings, WindowInATallRoomIsAWindow) {
-  sim::Scene s = testing::BoxRoom(5.0, 4.0, 4.6);
-  s.boxes.clear();
-  sim::SceneWindow win;
-  win.at = {2.5, 4.0};
-  win.width_m = 1.4, win.height_m = 1.1, win.sill_m = 0.9;
-  s.windows = {win};
-  s.stations[0].position = {2.5, 1.5, 1.4};
-  const SceneRun r = Simulated(s, "tls");
-  ASSERT_EQ(r.truth.size(), 2u);
-  const Opening* o = Found(r, 1);
-  ASSERT_NE(o, nullptr);
-  EXPECT_EQ(o->cls, PointClass::kWindow);
-  EXPECT_NEAR(o->width_m, 1.4, 0.05);
-  EXPECT_NEAR(o->center.z() + 0.5 * o->height_m, 2.0, 0.05);
+  const SceneRun r = Simulated(WindowRoom(4.6), "tls");
+  EXPECT_NE(ExpectWindow(r), nullptr);
   EXPECT_EQ(r.extra, 0);
 }
 

@@ -19,13 +19,12 @@ namespace scan2bim::eval {
 // without a wall axis get -1 (unknown: counted as observed).
 std::vector<double> OpeningRingDensity(const std::vector<Opening>& openings,
                                        const std::vector<Eigen::Vector3d>& points,
-                                       const std::vector<int32_t>& truth_class,
-                                       double ring_m = 0.5, double depth_m = 0.4);
+                                       const std::vector<int32_t>& truth_class, double ring_m = 0.5,
+                                       double depth_m = 0.4);
 
 // Recall over the openings whose ring density reaches `min_density_per_m2`
 // (unknown densities count as observed). Sets s->observed_count,
 // s->tp_observed, s->recall_observed and s->unobserved.
-void ScoreObserved(const std::vector<double>& density, double min_density_per_m2,
-                   OpeningScores* s);
+void ScoreObserved(const std::vector<double>& density, double min_density_per_m2, OpeningScores* s);
 
 }  // namespace scan2bim::eval
