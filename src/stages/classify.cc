@@ -54,6 +54,22 @@ constexpr int64_t kBesideCells = 2;
 // Two horizontal planes this far apart over one footprint are a slab's faces.
 constexpr double kSlabMinM = 0.1, kSlabMaxM = 0.6;
 
+// Plan cells (side `cell`) of a plane's inliers as sorted unique keys
+// (i << kCellShift) | j, so that neighbour cells differ by (di << kCellShift) + dj.
+constexpr int kCellShift = 22;
+std::vector<int64_t> PlanCells(const WorkingCloud& cloud, const Plane& p, double cell) {
+  std::vector<int64_t> cells;
+  cells.reserve(p.inliers.size());
+  for (int32_t k : p.inliers) {
+    const int64_t i = static_cast<int64_t>(std::floor(cloud.points[k].x() / cell)) + (1 << 20);
+    const int64_t j = static_cast<int64_t>(std::floor(cloud.points[k].y() / cell)) + (1 << 20);
+    cells.push_back((i << kCellShift) | j);
+  }
+  std::sort(cells.begin(), cells.end());
+  cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+  return cells;
+}
+
 // The two faces of a slab between storeys: a horizontal plane with another
 // one 0.1-0.6 m above it over most of its footprint is the slab's underside
 // (-1), the other its top (+1); 0 for the rest. Without sensor origins the
@@ -64,13 +80,7 @@ std::vector<int> SlabFaces(const std::vector<Plane>& planes, const WorkingCloud&
   for (size_t k = 0; k < planes.size(); ++k) {
     const Plane& p = planes[k];
     if (std::abs(p.normal.z()) < cos_h || p.area_m2 < min_area) continue;
-    for (int32_t i : p.inliers) {
-      int64_t a = static_cast<int64_t>(std::floor(cloud.points[i].x() / cell)) + (1 << 20);
-      int64_t b = static_cast<int64_t>(std::floor(cloud.points[i].y() / cell)) + (1 << 20);
-      cells[k].push_back((a << 22) | b);
-    }
-    std::sort(cells[k].begin(), cells[k].end());
-    cells[k].erase(std::unique(cells[k].begin(), cells[k].end()), cells[k].end());
+    cells[k] = PlanCells(cloud, p, cell);
   }
   std::vector<int> face(planes.size(), 0);
   for (size_t lo = 0; lo < planes.size(); ++lo)
@@ -315,18 +325,10 @@ Columns BuildColumns(const WorkingCloud& cloud, const std::vector<Plane>& planes
                      const std::vector<int>& facing, double cell) {
   Columns c;
   c.of_plane.resize(planes.size());
-  auto key = [cell](double x, double y) {
-    int64_t i = static_cast<int64_t>(std::floor(x / cell)) + (1 << 20);
-    int64_t j = static_cast<int64_t>(std::floor(y / cell)) + (1 << 20);
-    return (i << 22) | j;
-  };
   for (const Plane& p : planes) {
     if (!facing[p.id] || p.area_m2 < kMinColumnAreaM2) continue;
-    std::vector<int64_t>& cells = c.of_plane[p.id];
-    for (int32_t i : p.inliers) cells.push_back(key(cloud.points[i].x(), cloud.points[i].y()));
-    std::sort(cells.begin(), cells.end());
-    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
-    for (int64_t k : cells) c.cells[k].push_back({p.id, p.centroid.z(), facing[p.id]});
+    c.of_plane[p.id] = PlanCells(cloud, p, cell);
+    for (int64_t k : c.of_plane[p.id]) c.cells[k].push_back({p.id, p.centroid.z(), facing[p.id]});
   }
   for (auto& [k, v] : c.cells)
     std::sort(v.begin(), v.end(), [](const Surface& a, const Surface& b) { return a.z < b.z; });
@@ -366,7 +368,7 @@ void ClassifyFloors(const Columns& columns, const std::vector<int>& facing,
       bool found = false;
       for (int64_t di = -kBesideCells; di <= kBesideCells && !found; ++di)
         for (int64_t dj = -kBesideCells; dj <= kBesideCells && !found; ++dj)
-          found = std::binary_search(qc.begin(), qc.end(), c + (di << 22) + dj);
+          found = std::binary_search(qc.begin(), qc.end(), c + (di << kCellShift) + dj);
       near += found;
     }
     return near >= kBesideShare * static_cast<double>(columns.of_plane[p.id].size());
