@@ -406,16 +406,24 @@ json Evaluate(const EvalInput& in, const EvaluateOptions& options) {
     missing_model = "no 'elements' in " + tm->source;
   if (missing_model.empty()) {
     json op = json::object();
-    auto score = [&](const std::vector<Opening>& truth, const std::vector<Opening>& pred) {
+    // Ring densities of doors then windows, in one pass over the truth points.
+    std::vector<double> density;
+    if (tp && !tp->xyz.empty()) {
+      std::vector<Opening> all = tm->doors;
+      all.insert(all.end(), tm->windows.begin(), tm->windows.end());
+      density = OpeningRingDensity(all, tp->xyz, tp->cls);
+    }
+    auto score = [&](const std::vector<Opening>& truth, const std::vector<Opening>& pred,
+                     size_t first) {
       OpeningScores s =
           MatchOpenings(truth, pred, options.opening_min_iou, options.opening_max_center_dist_m);
-      if (tp && !tp->xyz.empty())
-        ScoreObserved(OpeningRingDensity(truth, tp->xyz, tp->cls),
+      if (!density.empty())
+        ScoreObserved({density.begin() + first, density.begin() + first + truth.size()},
                       options.opening_observed_min_density_per_m2, &s);
       return OpeningsJson(s, truth, pred);
     };
-    op["door"] = score(tm->doors, rm->doors);
-    op["window"] = score(tm->windows, rm->windows);
+    op["door"] = score(tm->doors, rm->doors, 0);
+    op["window"] = score(tm->windows, rm->windows, tm->doors.size());
     out["openings"] = op;
     WallScoreOptions wo;
     wo.buffer_m = options.wall_buffer_m;

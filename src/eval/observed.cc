@@ -4,12 +4,18 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "scan2bim/core/point_cloud.h"
+
 namespace scan2bim::eval {
 
 namespace {
 
-// Truth classes whose points make up an opening's surround (wall, door, window).
-bool FrameClass(int32_t c) { return c == 3 || c == 4 || c == 5; }
+// Truth classes whose points make up an opening's surround.
+bool FrameClass(int32_t c) {
+  return c == static_cast<int32_t>(PointClass::kWall) ||
+         c == static_cast<int32_t>(PointClass::kDoor) ||
+         c == static_cast<int32_t>(PointClass::kWindow);
+}
 
 constexpr double kBucketM = 1.0;     // xy buckets of the point index
 constexpr double kFloorGapM = 0.05;  // strips start this far above the sill / threshold
