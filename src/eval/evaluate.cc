@@ -281,8 +281,14 @@ json WallsJson(const WallScores& s, const std::vector<Wall>& truth, const std::v
           {"unmatched_pred", up}};
 }
 
+// Area of a room by its label (labels index the JSON's rooms in file order).
+std::optional<double> RoomArea(const ModelElements* m, int32_t label) {
+  if (!m || label < 0 || static_cast<size_t>(label) >= m->rooms.size()) return std::nullopt;
+  return m->rooms[label].area;
+}
+
 json RoomsJson(const RoomScores& s, const std::vector<int32_t>& pred_room,
-               const ModelElements* truth_model) {
+               const ModelElements* truth_model, const ModelElements* result_model) {
   const size_t nt = s.truth_ids.size(), np = s.pred_ids.size();
   auto name_of = [&](size_t t) {
     int32_t label = s.truth_ids[t];
@@ -299,13 +305,23 @@ json RoomsJson(const RoomScores& s, const std::vector<int32_t>& pred_room,
     if (p >= 0) ++pred_points[p];
   json truth_rooms = json::array(), pred_rooms = json::array(), columns = json::array(),
        matrix = json::array(), counts = json::array(), found = json::array();
+  std::vector<double> area_err;  // found rooms: |predicted - truth| / truth area
   for (size_t t = 0; t < nt; ++t) {
+    const std::optional<double> ta = RoomArea(truth_model, s.truth_ids[t]);
+    const std::optional<double> pa =
+        s.primary[t] >= 0 ? RoomArea(result_model, s.pred_ids[s.primary[t]]) : std::nullopt;
+    std::optional<double> rel;
+    if (ta && pa && *ta > 0) rel = (*pa - *ta) / *ta;
+    if (rel && s.found[t]) area_err.push_back(std::abs(*rel));
     truth_rooms.push_back(
         {{"label", s.truth_ids[t]},
          {"name", name_of(t)},
          {"points", s.row_totals[t]},
          {"primary_pred", s.primary[t] >= 0 ? json(s.pred_ids[s.primary[t]]) : json(nullptr)},
-         {"found", bool(s.found[t])}});
+         {"found", bool(s.found[t])},
+         {"area_m2", Opt(ta)},
+         {"primary_area_m2", Opt(pa)},
+         {"area_rel_error", Opt(rel)}});
     columns.push_back(name_of(t));
     matrix.push_back(s.matrix[t]);
     counts.push_back(s.counts[t]);
@@ -327,6 +343,7 @@ json RoomsJson(const RoomScores& s, const std::vector<int32_t>& pred_room,
       {"found_count", s.found_count},
       {"found", found},
       {"correct_share", Opt(s.correct_share)},
+      {"median_abs_area_rel_error", Opt(Median(area_err))},
       {"majority_share", Opt(s.majority_share)},
       {"over_segmentation_share", Opt(s.over_segmentation_share)},
       {"unlabelled_share", Opt(s.unlabelled_share)},
@@ -379,7 +396,8 @@ json Evaluate(const EvalInput& in, const EvaluateOptions& options) {
     }
     if (!rp->room.empty() && !tp->room.empty()) {
       RoomScores rs = ScoreRooms(tp->room, rp->room, options.room_found_min_share);
-      out["rooms"] = RoomsJson(rs, rp->room, in.truth_model ? &*in.truth_model : nullptr);
+      out["rooms"] = RoomsJson(rs, rp->room, in.truth_model ? &*in.truth_model : nullptr,
+                               in.result_model ? &*in.result_model : nullptr);
       if (rs.truth_ids.empty())
         warnings.push_back("rooms: the truth cloud labels no point with a room");
     } else {
@@ -532,6 +550,7 @@ std::string FormatSummary(const json& ev) {
                   r["found_count"].get<int>());
     os << buf << "; points in the right room " << Pct(r["correct_share"]) << ", over-segmentation "
        << Pct(r["over_segmentation_share"]) << ", unlabelled " << Pct(r["unlabelled_share"])
+       << ", area error (median over found rooms) " << Pct(r["median_abs_area_rel_error"])
        << "\n  row-normalised (rows truth):\n  " << std::string(14, ' ');
     for (const auto& c : r["columns"]) {
       std::string s = c.get<std::string>();

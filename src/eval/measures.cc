@@ -119,21 +119,40 @@ double PointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
 namespace {
 
 struct Sample {
-  Eigen::Vector2d pos;
-  double weight;  // length represented
+  Eigen::Vector2d pos, alt;  // a face position; alt: the opposite face's (pos when one face)
+  double weight;             // length represented
   int wall;
 };
 
-std::vector<Sample> SampleWalls(const std::vector<Wall>& walls, double step) {
+// Half the thickness of a wall compared by its faces, 0 when compared as a line.
+double HalfThickness(const Wall& w, bool faces) {
+  return faces && w.thickness && *w.thickness > 0 ? 0.5 * *w.thickness : 0.0;
+}
+
+Eigen::Vector2d Perp(const Wall& w) {
+  Eigen::Vector2d d = w.end - w.start;
+  return d.norm() > 0 ? Eigen::Vector2d(-d.y(), d.x()).normalized() : Eigen::Vector2d::Zero();
+}
+
+// Distance from p to the nearer face of w (its line when h == 0).
+double WallDistance(const Eigen::Vector2d& p, const Wall& w, double h) {
+  if (h <= 0) return PointSegmentDistance(p, w.start, w.end);
+  const Eigen::Vector2d o = h * Perp(w);
+  return std::min(PointSegmentDistance(p, w.start + o, w.end + o),
+                  PointSegmentDistance(p, w.start - o, w.end - o));
+}
+
+std::vector<Sample> SampleWalls(const std::vector<Wall>& walls, double step, bool faces) {
   std::vector<Sample> out;
   for (size_t w = 0; w < walls.size(); ++w) {
     double len = walls[w].Length();
     if (!(len > 0)) continue;
+    const Eigen::Vector2d o = HalfThickness(walls[w], faces) * Perp(walls[w]);
     int n = std::max(1, static_cast<int>(std::ceil(len / step - 1e-9)));
     for (int i = 0; i < n; ++i) {
       double t = (i + 0.5) / n;
-      out.push_back({walls[w].start + t * (walls[w].end - walls[w].start), len / n,
-                     static_cast<int>(w)});
+      const Eigen::Vector2d p = walls[w].start + t * (walls[w].end - walls[w].start);
+      out.push_back({p + o, p - o, len / n, static_cast<int>(w)});
     }
   }
   return out;
@@ -165,9 +184,9 @@ struct Coverage {
   std::vector<double> distances;  // per sample, to the nearest other wall
 };
 
-// Covers samples of `from` walls by `to` walls.
+// Covers samples of `from` walls by `to` walls (by their faces when to_faces).
 Coverage Cover(const std::vector<Wall>& from, const std::vector<Sample>& samples,
-               const std::vector<Wall>& to, double buffer) {
+               const std::vector<Wall>& to, bool to_faces, double buffer) {
   Coverage c;
   std::vector<std::pair<double, double>> iv;
   for (const Sample& s : samples) {
@@ -175,7 +194,8 @@ Coverage Cover(const std::vector<Wall>& from, const std::vector<Sample>& samples
     double dmin = std::numeric_limits<double>::infinity();
     iv.clear();
     for (const Wall& o : to) {
-      double d = PointSegmentDistance(s.pos, o.start, o.end);
+      const double h = HalfThickness(o, to_faces);
+      double d = std::min(WallDistance(s.pos, o, h), WallDistance(s.alt, o, h));
       dmin = std::min(dmin, d);
       if (d <= buffer) iv.emplace_back(std::max(w.bottom_z, o.bottom_z), std::min(w.top_z, o.top_z));
     }
@@ -202,10 +222,11 @@ WallScores ScoreWalls(const std::vector<Wall>& truth, const std::vector<Wall>& p
   WallScores s;
   s.truth_count = static_cast<int>(truth.size());
   s.pred_count = static_cast<int>(pred.size());
-  std::vector<Sample> ts = SampleWalls(truth, opt.sample_step_m);
-  std::vector<Sample> ps = SampleWalls(pred, opt.sample_step_m);
-  Coverage tc = Cover(truth, ts, pred, opt.buffer_m);
-  Coverage pc = Cover(pred, ps, truth, opt.buffer_m);
+  const bool faces = opt.pred_walls_are_axes;
+  std::vector<Sample> ts = SampleWalls(truth, opt.sample_step_m, false);
+  std::vector<Sample> ps = SampleWalls(pred, opt.sample_step_m, faces);
+  Coverage tc = Cover(truth, ts, pred, faces, opt.buffer_m);
+  Coverage pc = Cover(pred, ps, truth, false, opt.buffer_m);
   s.truth_length_m = tc.total_length;
   s.pred_length_m = pc.total_length;
   if (!truth.empty()) s.completeness = Ratio(tc.covered_length, tc.total_length);
@@ -232,7 +253,7 @@ WallScores ScoreWalls(const std::vector<Wall>& truth, const std::vector<Wall>& p
     std::map<std::pair<int, int>, std::pair<double, double>> acc;  // overlap, weighted distance
     for (const Sample& smp : ts)
       for (size_t p = 0; p < pred.size(); ++p) {
-        double d = PointSegmentDistance(smp.pos, pred[p].start, pred[p].end);
+        double d = WallDistance(smp.pos, pred[p], HalfThickness(pred[p], faces));
         if (d > opt.buffer_m) continue;
         auto& a = acc[{smp.wall, static_cast<int>(p)}];
         a.first += smp.weight;

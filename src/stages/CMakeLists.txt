@@ -25,6 +25,7 @@ add_library(scan2bim_stages STATIC
   sensor_origins.cc
   room_grid.cc
   room_footprint.cc
+  room_slab_zone.cc
   room_graph.cc
   viewpoints.cc
   voxel_occupancy.cc

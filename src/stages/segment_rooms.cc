@@ -12,6 +12,7 @@
 #include "internal/rooms_footprint.h"
 #include "internal/rooms_graph.h"
 #include "internal/rooms_grid.h"
+#include "internal/rooms_slab_zone.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
 
@@ -38,7 +39,8 @@ void RoomOptions::Check() const {
   if (!(room_min_contour_area_m2 >= 0) || !(room_min_area_m2 >= 0) || room_min_points < 0 ||
       !(room_merge_min_interface_m2 >= 0) || !(room_merge_free_area_m2 >= 0) ||
       !(room_wall_gap_m >= 0) || !(room_wall_margin_m >= 0) || !(room_probe_m >= 0) ||
-      !(room_door_probe_m >= 0) || !(room_simplify_m >= 0) || !(room_snap_m >= 0))
+      !(room_door_probe_m >= 0) || !(room_slab_close_m >= 0) || !(room_slab_margin_m >= 0) ||
+      !(room_simplify_m >= 0) || !(room_snap_m >= 0))
     fail("thresholds must be >= 0");
 }
 
@@ -192,6 +194,13 @@ RoomResult SegmentRooms(const WorkingCloud& cloud, const std::vector<Plane>& pla
     cells.insert(cells.end(), covered.begin(), covered.end());
     std::sort(cells.begin(), cells.end());
     cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    rooms::SlabZoneParams zone;
+    zone.floor_z = st.floor_z;
+    zone.ceiling_z = st.ceiling_z;
+    zone.cell_m = v;
+    zone.close_m = o.room_slab_close_m;
+    zone.margin_m = o.room_slab_margin_m;
+    if (o.room_bound_by_slabs) cells = rooms::KeepInSlabZone(cloud, planes, zone, std::move(cells));
     band_lo[s] = cell(st.floor_z) + (((cell(st.floor_z) + 0.5) * v > st.floor_z) ? 0 : 1);
     band_hi[s] = cell(st.ceiling_z) - (((cell(st.ceiling_z) + 0.5) * v < st.ceiling_z) ? 0 : 1);
     for (const auto& c : cells)

@@ -169,6 +169,27 @@ TEST(eval_walls, ShiftOutsideBufferScoresZero) {
   EXPECT_EQ(s.unmatched_pred, std::vector<int>{0});
 }
 
+TEST(eval_walls, PredictedAxisIsComparedByItsFaces) {
+  // Truth: the room-side face at y = 0 of a 30 cm wall; the model gives the
+  // wall's axis, 15 cm behind that face. Its faces lie at y = 0 and y = 0.3.
+  std::vector<Wall> truth = {MakeWall("t", 0, 0, 10, 0, 3.0, 0.30)};
+  std::vector<Wall> pred = {MakeWall("p", 0, 0.15, 10, 0.15, 3.0, 0.30)};
+  WallScores s = ScoreWalls(truth, pred, {});
+  EXPECT_DOUBLE_EQ(*s.completeness, 1.0);
+  EXPECT_DOUBLE_EQ(*s.correctness, 1.0);
+  EXPECT_NEAR(*s.accuracy_m, 0.0, 1e-9);
+  ASSERT_EQ(s.matches.size(), 1u);
+  EXPECT_NEAR(s.matches[0].mean_distance_m, 0.0, 1e-9);
+  // Compared as lines, the axis is 15 cm off: outside the 10 cm buffer.
+  WallScoreOptions lines;
+  lines.pred_walls_are_axes = false;
+  WallScores l = ScoreWalls(truth, pred, lines);
+  EXPECT_DOUBLE_EQ(*l.completeness, 0.0);
+  // A model wall without a thickness is compared as its line.
+  pred[0].thickness.reset();
+  EXPECT_DOUBLE_EQ(*ScoreWalls(truth, pred, {}).completeness, 0.0);
+}
+
 TEST(eval_walls, AlongShiftGivesPartialCoverage) {
   // Predicted wall slid 2 m along and 5 cm across: 8 m overlap, plus the
   // round end of the 10 cm buffer, sqrt(0.1^2 - 0.05^2) = 0.0866 m.

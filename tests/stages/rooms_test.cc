@@ -275,6 +275,62 @@ TEST(RoomsTest, SmallClutteredRoomIsKept) {
   ExpectRoomsFound(p, r, s);
 }
 
+// A 6 x 4 m room glazed floor to ceiling on one side, looking into a
+// walled courtyard: the rays through the glass reach the courtyard walls and
+// its ground 20 cm below the floor; their contour encloses open space under
+// no ceiling and over no floor of the storey.
+sim::Scene GlazedRoomOnACourtyard() {
+  sim::Scene s;
+  s.name = "glazed_courtyard";
+  sim::SceneRoom room;
+  room.name = "room";
+  room.polygon = {{0, 0}, {6, 0}, {6, 4}, {0, 4}};
+  s.rooms = {room};
+  sim::SceneWindow glazing;
+  glazing.at = {3.0, 4.0};
+  glazing.width_m = 5.0;
+  glazing.sill_m = 0.0;
+  glazing.height_m = 2.6;
+  glazing.frame_m = 0.0;
+  s.windows = {glazing};
+  auto box = [](Eigen::Vector3d lo, Eigen::Vector3d hi) {
+    sim::SceneBox b;
+    b.min = lo;
+    b.max = hi;
+    return b;
+  };
+  s.boxes = {box({-0.15, 4.2, 0}, {0.15, 9, 2.6}), box({5.85, 4.2, 0}, {6.15, 9, 2.6}),
+             box({-0.15, 8.7, 0}, {6.15, 9, 2.6})};
+  sim::SceneStation a;
+  a.position = {3.0, 1.5, 1.5};
+  s.stations = {a};
+  s.simulate = {{"tls_step_deg", 0.5}};
+  return s;
+}
+
+TEST(RoomsTest, GlazedRoomDoesNotTakeTheCourtyard) {
+  const Prepared& p = Simulated(GlazedRoomOnACourtyard());
+  RoomResult r = SegmentRooms(p.cloud, p.planes, {}, RoomOptions());
+  Score s = ScoreRooms(p, r);
+  Print("glazed room on a courtyard", p, r, s);
+  ASSERT_EQ(r.rooms.size(), 1u);
+  ExpectRoomsFound(p, r, s);
+  // The courtyard walls' points belong to no room.
+  size_t outside = 0, in_room = 0;
+  for (size_t i = 0; i < p.cloud.size(); ++i)
+    if (p.cloud.points[i].y() > 4.6) ++outside, in_room += r.point_room[i] >= 0;
+  ASSERT_GT(outside, 1000u);
+  EXPECT_LT(in_room, outside / 20) << in_room << " of " << outside << " courtyard points";
+  // Unbounded by the slab zone, the courtyard joins the room.
+  RoomOptions unbounded;
+  unbounded.room_bound_by_slabs = false;
+  RoomResult u = SegmentRooms(p.cloud, p.planes, {}, unbounded);
+  Print("unbounded", p, u, ScoreRooms(p, u));
+  double area = 0;
+  for (const Room& room : u.rooms) area += room.area_m2;
+  EXPECT_GT(area, 1.5 * 24.0);
+}
+
 // Real single-room scans: exactly one room each.
 void RealRoom(const std::string& relative) {
   std::string path = testing::RealData(relative);

@@ -79,6 +79,10 @@ struct WallScoreOptions {
   double sample_step_m = 0.02;    // spacing of the samples along each segment
   double match_min_overlap = 0.5;  // share of the shorter wall that must be covered
   double match_max_angle_deg = 20.0;
+  // Truth walls are the faces seen from the rooms (the simulator's truth); a
+  // predicted wall is the axis of a solid, so its two faces (axis +- thickness/2)
+  // are what is compared. Off: both sides compared as given.
+  bool pred_walls_are_axes = true;
 };
 
 // Distance from p to the segment [a, b] (a point when a == b).

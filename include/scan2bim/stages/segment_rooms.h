@@ -13,17 +13,20 @@
 namespace scan2bim {
 
 struct RoomOptions {
-  double room_voxel_m = 0.1;                 // empty-space voxel; thinner than the wall gaps
-  double room_se_m = 0.0;                    // erosion cube side; 0 = widest interior door
-  double room_default_door_width_m = 0.9;    // cube side when no doors are given
-  double room_small_se_ratio = 0.5;          // second pass cube (small rooms) / main cube
-  int room_connectivity = 26;                // 6, 18 or 26 neighbours
-  double room_contour_alpha_m = 0.75;        // alpha radius of the building contour
-  double room_min_contour_area_m2 = 2.0;     // smaller contour parts (outside surfaces) dropped
-  double room_min_storey_height_m = 1.8;     // floors closer in z are one storey
-  double room_min_area_m2 = 1.0;             // smaller rooms are dropped
-  int room_min_points = 50;                  // rooms must be seen: working points facing them
-  double room_min_height_ratio = 0.5;        // small-room core spans this share of the storey
+  double room_voxel_m = 0.1;               // empty-space voxel; thinner than the wall gaps
+  double room_se_m = 0.0;                  // erosion cube side; 0 = widest interior door
+  double room_default_door_width_m = 0.9;  // cube side when no doors are given
+  double room_small_se_ratio = 0.5;        // second pass cube (small rooms) / main cube
+  int room_connectivity = 26;              // 6, 18 or 26 neighbours
+  double room_contour_alpha_m = 0.75;      // alpha radius of the building contour
+  double room_min_contour_area_m2 = 2.0;   // smaller contour parts (outside surfaces) dropped
+  bool room_bound_by_slabs = true;        // rooms lie under a ceiling or over a floor of the storey
+  double room_slab_close_m = 1.5;         // ... whose coverage gaps up to 2x this are closed ...
+  double room_slab_margin_m = 0.1;        // ... and which is grown by this margin
+  double room_min_storey_height_m = 1.8;  // floors closer in z are one storey
+  double room_min_area_m2 = 1.0;          // smaller rooms are dropped
+  int room_min_points = 50;               // rooms must be seen: working points facing them
+  double room_min_height_ratio = 0.5;     // small-room core spans this share of the storey
   double room_merge_min_interface_m2 = 0.3;  // fragments touching over at least this area ...
   double room_merge_max_wall_ratio = 0.3;    // ... with at most this share of it on a wall merge
   double room_merge_free_area_m2 = 2.0;      // merge anyway: this much free is wider than a door
@@ -49,6 +52,13 @@ struct RoomOptions {
       "alpha radius of the building contour (metres)");
     v("room_min_contour_area_m2", room_min_contour_area_m2,
       "contour parts smaller than this are outside surfaces (m2)");
+    v("room_bound_by_slabs", room_bound_by_slabs,
+      "rooms lie under a ceiling or over a floor of their storey: rays through open sides and "
+      "glazing do not make room outside the building");
+    v("room_slab_close_m", room_slab_close_m,
+      "slab bound: floor/ceiling coverage gaps up to twice this are closed (metres)");
+    v("room_slab_margin_m", room_slab_margin_m,
+      "slab bound: the covered area is grown by this (metres)");
     v("room_min_storey_height_m", room_min_storey_height_m,
       "floor planes closer than this in z belong to one storey (metres)");
     v("room_min_area_m2", room_min_area_m2, "smallest room footprint (m2)");

@@ -1,0 +1,106 @@
+// Slab zone of the rooms stage: floor and ceiling coverage closed and grown
+// on a plan raster (see internal/rooms_slab_zone.h).
+#include <algorithm>
+#include <cmath>
+
+#include "internal/rooms_slab_zone.h"
+#include "internal/slab_raster.h"
+
+namespace scan2bim::rooms {
+
+namespace {
+
+using internal::Dilate;
+using internal::Grid;
+using internal::Mask;
+using internal::Not;
+
+constexpr double kLevelCos = 0.99;      // a plane this horizontal has one level
+constexpr double kSlabNormalCos = 0.8;  // sparse slab points: normals rough, but near vertical
+constexpr double kHighShare = 0.6;      // points above this share of the storey height are "above"
+
+bool OfStorey(const Plane& pl, const SlabZoneParams& p) {
+  if (pl.cls == PointClass::kFloor) return std::abs(pl.centroid.z() - p.floor_z) < p.level_tol_m;
+  if (pl.cls == PointClass::kCeiling)
+    return pl.centroid.z() > p.floor_z && pl.min.z() < p.ceiling_z + p.level_tol_m;
+  return false;
+}
+
+// Raster over the cells and the slab points, padded so that the closing's
+// erosion sees empty space beyond the data, not the raster edge.
+Grid RasterOver(const std::vector<Cell2>& cells, const std::vector<Cell2>& slab, int pad,
+                double cell_m) {
+  int lo_i = 1 << 30, lo_j = 1 << 30, hi_i = -(1 << 30), hi_j = -(1 << 30);
+  for (const auto* v : {&cells, &slab})
+    for (const Cell2& c : *v) {
+      lo_i = std::min(lo_i, c.first), hi_i = std::max(hi_i, c.first);
+      lo_j = std::min(lo_j, c.second), hi_j = std::max(hi_j, c.second);
+    }
+  Grid g;
+  g.cell = cell_m;
+  g.i0 = lo_i - pad;
+  g.j0 = lo_j - pad;
+  g.w = hi_i - lo_i + 1 + 2 * pad;
+  g.h = hi_j - lo_j + 1 + 2 * pad;
+  return g;
+}
+
+// Cells of the storey's floor and ceiling planes, of horizontal points at a
+// floor level, and of any point high in the storey that is not on a wall:
+// far from the sensor, at grazing incidence, slab points are too sparse to
+// join a plane, but above a room there is always something (ceiling, lights,
+// ducts); outside, where rays escaped through an opening, there is sky.
+std::vector<Cell2> SlabCells(const WorkingCloud& cloud, const std::vector<Plane>& planes,
+                             const SlabZoneParams& p) {
+  std::vector<Cell2> slab;
+  std::vector<float> floors;
+  std::vector<char> on_wall(cloud.size(), 0);
+  auto at = [&](const Eigen::Vector3f& q) {
+    return Cell2(int(std::floor(q.x() / p.cell_m)), int(std::floor(q.y() / p.cell_m)));
+  };
+  for (const Plane& pl : planes) {
+    if (pl.cls == PointClass::kWall)
+      for (int32_t i : pl.inliers) on_wall[i] = 1;
+    if (!OfStorey(pl, p)) continue;
+    for (int32_t i : pl.inliers) slab.push_back(at(cloud.points[i]));
+    if (pl.cls == PointClass::kFloor && std::abs(pl.normal.z()) > kLevelCos)
+      floors.push_back(pl.centroid.z());
+  }
+  if (slab.empty()) return slab;
+  std::sort(floors.begin(), floors.end());
+  const double high = p.floor_z + kHighShare * (p.ceiling_z - p.floor_z);
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3f& q = cloud.points[i];
+    if (on_wall[i]) continue;
+    if (q.z() > high && q.z() < p.ceiling_z + p.level_tol_m) {
+      slab.push_back(at(q));
+      continue;
+    }
+    // Wall feet lie at the floor level too: only horizontal points there.
+    if (i < cloud.normals.size() && std::abs(cloud.normals[i].z()) < kSlabNormalCos) continue;
+    auto it = std::lower_bound(floors.begin(), floors.end(), q.z() - p.point_tol_m);
+    if (it != floors.end() && *it <= q.z() + p.point_tol_m) slab.push_back(at(q));
+  }
+  return slab;
+}
+
+}  // namespace
+
+std::vector<Cell2> KeepInSlabZone(const WorkingCloud& cloud, const std::vector<Plane>& planes,
+                                  const SlabZoneParams& p, std::vector<Cell2> cells) {
+  const std::vector<Cell2> slab = SlabCells(cloud, planes, p);
+  if (slab.empty() || cells.empty()) return cells;
+  const int close = std::max(0, int(std::lround(p.close_m / p.cell_m)));
+  const int margin = std::max(0, int(std::lround(p.margin_m / p.cell_m)));
+  const Grid g = RasterOver(cells, slab, close + margin + 1, p.cell_m);
+  Mask m(g.size(), 0);
+  for (const Cell2& c : slab) m[g.Index(c.first, c.second)] = 1;
+  // Closing (dilate, then erode = dilate the complement), then the margin.
+  Mask zone = Dilate(g, Not(Dilate(g, Not(Dilate(g, m, close)), close)), margin);
+  cells.erase(std::remove_if(cells.begin(), cells.end(),
+                             [&](const Cell2& c) { return !zone[g.Index(c.first, c.second)]; }),
+              cells.end());
+  return cells;
+}
+
+}  // namespace scan2bim::rooms
