@@ -138,7 +138,8 @@ def get(d, *path):
     return d
 cols = ["points", "IoU floor", "IoU ceiling", "IoU wall", "doors P", "doors R", "doors R obs",
         "windows P", "windows R", "windows R obs",
-        "room pts right", "rooms found", "wall compl.", "wall corr.", "convert s", "peak RSS MB"]
+        "room pts right", "rooms found", "room area err", "wall compl.", "wall compl. obs", "wall corr.",
+        "convert s", "peak RSS MB"]
 rows, values = [], []
 for line in open(raw):
     scene, variant, ev, tf = line.rstrip("\n").split("\t")
@@ -155,7 +156,9 @@ for line in open(raw):
          "windows P": get(e, "openings", "window", "precision"), "windows R": get(e, "openings", "window", "recall"),
          "windows R obs": get(e, "openings", "window", "recall_observed"),
          "room pts right": get(e, "rooms", "correct_share"),
+         "room area err": get(e, "rooms", "median_abs_area_rel_error"),
          "wall compl.": get(e, "walls", "completeness"), "wall corr.": get(e, "walls", "correctness"),
+         "wall compl. obs": get(e, "walls", "completeness_observed"),
          "convert s": t, "peak RSS MB": rss}
     found, total = get(e, "rooms", "found_count"), get(e, "rooms", "truth_count")
     v["rooms found"] = found / total if found is not None and total else None
@@ -188,4 +191,6 @@ print(open(md).read())
 EOF
 echo "(doors / windows P: precision, with matched / truth count; R obs: recall over the openings the scan"
 echo " observed (>= 100 truth points per m2 on their surround, see evaluate), with matched / observed count; rooms found: truth rooms with >= 50% of their"
-echo " points in one predicted room / truth rooms seen; mean rooms found = mean share; table in $DIR/bench_ifc.md)"
+echo " points in one predicted room / truth rooms seen; mean rooms found = mean share; room area err: median"
+echo " |area - truth| / truth over the rooms found; wall compl. obs: completeness over the truth wall pieces"
+echo " with >= 25 truth points per m2; table in $DIR/bench_ifc.md)"

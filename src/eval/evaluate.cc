@@ -72,6 +72,8 @@ void EvaluateOptions::Check() const {
   share("wall-match-min-overlap", wall_match_min_overlap);
   share("opening-min-iou", opening_min_iou);
   share("room-found-min-share", room_found_min_share);
+  if (!(wall_observed_min_density_per_m2 >= 0) || !std::isfinite(wall_observed_min_density_per_m2))
+    throw Error("evaluate", "", "--wall-observed-min-density-per-m2 must be >= 0");
   if (!(opening_observed_min_density_per_m2 >= 0) ||
       !std::isfinite(opening_observed_min_density_per_m2))
     throw Error("evaluate", "", "--opening-observed-min-density-per-m2 must be >= 0");
@@ -264,6 +266,8 @@ json WallsJson(const WallScores& s, const std::vector<Wall>& truth, const std::v
           {"truth_length_m", s.truth_length_m},
           {"pred_length_m", s.pred_length_m},
           {"completeness", Opt(s.completeness)},
+          {"completeness_observed", Opt(s.completeness_observed)},
+          {"observed_length_m", s.observed_length_m},
           {"correctness", Opt(s.correctness)},
           {"completeness_area", Opt(s.completeness_area)},
           {"correctness_area", Opt(s.correctness_area)},
@@ -449,7 +453,14 @@ json Evaluate(const EvalInput& in, const EvaluateOptions& options) {
     wo.sample_step_m = options.wall_sample_step_m;
     wo.match_min_overlap = options.wall_match_min_overlap;
     wo.match_max_angle_deg = options.wall_match_max_angle_deg;
-    out["walls"] = WallsJson(ScoreWalls(tm->walls, rm->walls, wo), tm->walls, rm->walls, wo);
+    std::optional<WallObservation> seen;
+    if (tp && !tp->xyz.empty()) {
+      seen.emplace();
+      seen->observed = ObservedWallBins(tm->walls, tp->xyz, tp->cls,
+                                        options.wall_observed_min_density_per_m2, seen->bin_m);
+    }
+    out["walls"] = WallsJson(ScoreWalls(tm->walls, rm->walls, wo, seen ? &*seen : nullptr),
+                             tm->walls, rm->walls, wo);
     if (tm->walls.empty()) warnings.push_back("walls: the truth has no walls");
     if (rm->walls.empty()) warnings.push_back("walls: the result has no walls");
     out["model_rooms"] = {{"truth_count", tm->rooms.size()}, {"pred_count", rm->rooms.size()}};
@@ -536,7 +547,9 @@ std::string FormatSummary(const json& ev) {
     os << buf << "\n  buffer " << Metres(w["buffer_m"]) << ": completeness "
        << Pct(w["completeness"]) << ", correctness " << Pct(w["correctness"])
        << " (surface: " << Pct(w["completeness_area"]) << ", " << Pct(w["correctness_area"])
-       << ")\n  accuracy (median truth->model within " << Metres(w["cutoff_m"]) << ") "
+       << "); completeness " << Pct(w.value("completeness_observed", json())) << " of the observed "
+       << Metres(w.value("observed_length_m", json()))
+       << "\n  accuracy (median truth->model within " << Metres(w["cutoff_m"]) << ") "
        << Metres(w["accuracy_m"]) << ", median model->truth distance "
        << Metres(w["median_distance_m"]) << "\n  matched walls: length error median "
        << Metres(w["median_abs_length_error_m"]) << ", height error median "

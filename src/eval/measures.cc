@@ -215,10 +215,29 @@ double AngleBetweenDeg(const Wall& a, const Wall& b) {
   return std::acos(std::min(1.0, c)) * 180.0 / kPi;
 }
 
+// Covered share of the observed truth length (samples in observed pieces).
+void ScoreObservedLength(const std::vector<Wall>& truth, const std::vector<Sample>& ts,
+                         const Coverage& tc, double buffer, const WallObservation& obs,
+                         WallScores* s) {
+  double covered = 0;
+  for (size_t i = 0; i < ts.size(); ++i) {
+    const Wall& w = truth[ts[i].wall];
+    if (static_cast<size_t>(ts[i].wall) >= obs.observed.size()) continue;
+    const std::vector<char>& bins = obs.observed[ts[i].wall];
+    if (bins.empty()) continue;
+    const double t = (ts[i].pos - w.start).norm();
+    const size_t b = std::min(bins.size() - 1, static_cast<size_t>(t / obs.bin_m));
+    if (!bins[b]) continue;
+    s->observed_length_m += ts[i].weight;
+    if (tc.distances[i] <= buffer) covered += ts[i].weight;
+  }
+  if (s->observed_length_m > 0) s->completeness_observed = covered / s->observed_length_m;
+}
+
 }  // namespace
 
 WallScores ScoreWalls(const std::vector<Wall>& truth, const std::vector<Wall>& pred,
-                      const WallScoreOptions& opt) {
+                      const WallScoreOptions& opt, const WallObservation* observation) {
   WallScores s;
   s.truth_count = static_cast<int>(truth.size());
   s.pred_count = static_cast<int>(pred.size());
@@ -231,6 +250,7 @@ WallScores ScoreWalls(const std::vector<Wall>& truth, const std::vector<Wall>& p
   s.pred_length_m = pc.total_length;
   if (!truth.empty()) s.completeness = Ratio(tc.covered_length, tc.total_length);
   if (!pred.empty()) s.correctness = Ratio(pc.covered_length, pc.total_length);
+  if (observation) ScoreObservedLength(truth, ts, tc, opt.buffer_m, *observation, &s);
   bool heights = std::all_of(truth.begin(), truth.end(), [](const Wall& w) { return w.HasHeight(); }) &&
                  std::all_of(pred.begin(), pred.end(), [](const Wall& w) { return w.HasHeight(); });
   if (heights) {

@@ -22,19 +22,42 @@ constexpr double kFloorGapM = 0.05;  // strips start this far above the sill / t
 
 int64_t Key(int64_t i, int64_t j) { return (i << 32) ^ (j & 0xffffffff); }
 
+using Buckets = std::unordered_map<int64_t, std::vector<int32_t>>;
+
+Buckets BucketPoints(const std::vector<Eigen::Vector3d>& points,
+                     const std::vector<int32_t>& truth_class, bool (*keep)(int32_t)) {
+  Buckets buckets;
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (i < truth_class.size() && !keep(truth_class[i])) continue;
+    buckets[Key(static_cast<int64_t>(std::floor(points[i].x() / kBucketM)),
+                static_cast<int64_t>(std::floor(points[i].y() / kBucketM)))]
+        .push_back(static_cast<int32_t>(i));
+  }
+  return buckets;
+}
+
+// Calls f(index) for the points bucketed within `reach` of c (a superset).
+template <class F>
+void ForNear(const Buckets& buckets, const Eigen::Vector2d& c, double reach, F f) {
+  for (int64_t i = static_cast<int64_t>(std::floor((c.x() - reach) / kBucketM));
+       i <= static_cast<int64_t>(std::floor((c.x() + reach) / kBucketM)); ++i)
+    for (int64_t j = static_cast<int64_t>(std::floor((c.y() - reach) / kBucketM));
+         j <= static_cast<int64_t>(std::floor((c.y() + reach) / kBucketM)); ++j) {
+      auto it = buckets.find(Key(i, j));
+      if (it == buckets.end()) continue;
+      for (int32_t idx : it->second) f(idx);
+    }
+}
+
+bool WallClass(int32_t c) { return c == static_cast<int32_t>(PointClass::kWall); }
+
 }  // namespace
 
 std::vector<double> OpeningRingDensity(const std::vector<Opening>& openings,
                                        const std::vector<Eigen::Vector3d>& points,
                                        const std::vector<int32_t>& truth_class, double ring_m,
                                        double depth_m) {
-  std::unordered_map<int64_t, std::vector<int32_t>> buckets;
-  for (size_t i = 0; i < points.size(); ++i) {
-    if (i < truth_class.size() && !FrameClass(truth_class[i])) continue;
-    buckets[Key(static_cast<int64_t>(std::floor(points[i].x() / kBucketM)),
-                static_cast<int64_t>(std::floor(points[i].y() / kBucketM)))]
-        .push_back(static_cast<int32_t>(i));
-  }
+  const Buckets buckets = BucketPoints(points, truth_class, FrameClass);
   std::vector<double> density(openings.size(), -1.0);
   for (size_t k = 0; k < openings.size(); ++k) {
     const Opening& o = openings[k];
@@ -45,21 +68,14 @@ std::vector<double> OpeningRingDensity(const std::vector<Opening>& openings,
     const double reach = half_w + ring_m + depth_m;
     const Eigen::Vector2d c = o.center.head<2>();
     size_t count = 0;
-    for (int64_t i = static_cast<int64_t>(std::floor((c.x() - reach) / kBucketM));
-         i <= static_cast<int64_t>(std::floor((c.x() + reach) / kBucketM)); ++i)
-      for (int64_t j = static_cast<int64_t>(std::floor((c.y() - reach) / kBucketM));
-           j <= static_cast<int64_t>(std::floor((c.y() + reach) / kBucketM)); ++j) {
-        auto it = buckets.find(Key(i, j));
-        if (it == buckets.end()) continue;
-        for (int32_t idx : it->second) {
-          const Eigen::Vector3d& p = points[idx];
-          const Eigen::Vector2d d = p.head<2>() - c;
-          const double du = std::abs(d.dot(u)), dn = std::abs(d.dot(n));
-          if (dn > depth_m || du > half_w + ring_m || p.z() < z0 || p.z() > z1 + ring_m) continue;
-          if (du < half_w && p.z() < z1) continue;  // inside the opening itself
-          ++count;
-        }
-      }
+    ForNear(buckets, c, reach, [&](int32_t idx) {
+      const Eigen::Vector3d& p = points[idx];
+      const Eigen::Vector2d d = p.head<2>() - c;
+      const double du = std::abs(d.dot(u)), dn = std::abs(d.dot(n));
+      if (dn > depth_m || du > half_w + ring_m || p.z() < z0 || p.z() > z1 + ring_m) return;
+      if (du < half_w && p.z() < z1) return;  // inside the opening itself
+      ++count;
+    });
     const double area = 2 * ring_m * (z1 - z0) + (o.width + 2 * ring_m) * ring_m;
     density[k] = count / area;
   }
@@ -86,6 +102,39 @@ void ScoreObserved(const std::vector<double>& density, double min_density_per_m2
     s->recall_observed = static_cast<double>(s->tp_observed) / s->observed_count;
   else
     s->recall_observed.reset();
+}
+
+std::vector<std::vector<char>> ObservedWallBins(const std::vector<Wall>& walls,
+                                                const std::vector<Eigen::Vector3d>& points,
+                                                const std::vector<int32_t>& truth_class,
+                                                double min_density_per_m2, double bin_m,
+                                                double depth_m) {
+  const Buckets buckets = BucketPoints(points, truth_class, WallClass);
+  std::vector<std::vector<char>> out(walls.size());
+  for (size_t w = 0; w < walls.size(); ++w) {
+    const Wall& wall = walls[w];
+    const double len = wall.Length();
+    if (!(len > 0)) continue;
+    const Eigen::Vector2d u = (wall.end - wall.start) / len, n(-u.y(), u.x());
+    const int bins = std::max(1, static_cast<int>(std::ceil(len / bin_m)));
+    std::vector<int> count(bins, 0);
+    const Eigen::Vector2d c = 0.5 * (wall.start + wall.end);
+    ForNear(buckets, c, 0.5 * len + depth_m, [&](int32_t idx) {
+      const Eigen::Vector3d& p = points[idx];
+      const Eigen::Vector2d d = p.head<2>() - wall.start;
+      const double t = d.dot(u);
+      if (std::abs(d.dot(n)) > depth_m || t < 0 || t >= len) return;
+      if (wall.HasHeight() && (p.z() < wall.bottom_z || p.z() > wall.top_z)) return;
+      ++count[std::min(bins - 1, static_cast<int>(t / bin_m))];
+    });
+    const double height = wall.HasHeight() ? wall.Height() : 1.0;
+    out[w].resize(bins);
+    for (int b = 0; b < bins; ++b) {
+      const double piece = std::min(bin_m, len - b * bin_m);
+      out[w][b] = count[b] >= min_density_per_m2 * piece * height;
+    }
+  }
+  return out;
 }
 
 }  // namespace scan2bim::eval

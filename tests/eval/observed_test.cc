@@ -67,5 +67,42 @@ TEST(ObservedOpenings, RecallOverObservedOnly) {
   EXPECT_LT(OpeningRingDensity({no_axis}, pts, cls)[0], 0);
 }
 
+// A 10 m truth wall face seen only on its first 4 m (10 cm spacing); the
+// model found 3 m of it. Completeness 0.3 over the wall, 0.75 over what the
+// scan observed.
+TEST(ObservedWalls, CompletenessOverTheObservedPieces) {
+  Wall face;
+  face.id = "t";
+  face.start = {0, 0};
+  face.end = {10, 0};
+  face.bottom_z = 0;
+  face.top_z = 2.5;
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<int32_t> cls;
+  for (double x = 0.05; x < 4; x += 0.1)
+    for (double z = 0.05; z < 2.5; z += 0.1) {
+      pts.emplace_back(x, 0.01, z);
+      cls.push_back(3);
+      pts.emplace_back(x + 6, 0.3, z);  // furniture in front of the rest: not on the face
+      cls.push_back(0);
+    }
+  WallObservation obs;
+  obs.observed = ObservedWallBins({face}, pts, cls, 25.0, obs.bin_m);
+  ASSERT_EQ(obs.observed.size(), 1u);
+  ASSERT_EQ(obs.observed[0].size(), 40u);
+  int seen = 0;
+  for (char b : obs.observed[0]) seen += b;
+  EXPECT_EQ(seen, 16);
+  Wall model = face;
+  model.id = "p";
+  model.end = {3, 0};
+  WallScores s = ScoreWalls({face}, {model}, {}, &obs);
+  EXPECT_NEAR(*s.completeness, 0.3 + 0.01, 0.011);  // + the buffer's round end
+  EXPECT_NEAR(s.observed_length_m, 4.0, 1e-6);
+  EXPECT_NEAR(*s.completeness_observed, 0.75 + 0.025, 0.026);
+  // Without an observation there is no observed completeness.
+  EXPECT_FALSE(ScoreWalls({face}, {model}, {}).completeness_observed.has_value());
+}
+
 }  // namespace
 }  // namespace scan2bim::eval

@@ -22,6 +22,7 @@ struct EvaluateOptions {
   double opening_max_center_dist_m = 0.5;
   double room_found_min_share = 0.5;
   double opening_observed_min_density_per_m2 = 100;
+  double wall_observed_min_density_per_m2 = 25;
   template <class V>
   void Visit(V& v) {
     v("wall_buffer_m", wall_buffer_m,
@@ -40,6 +41,9 @@ struct EvaluateOptions {
     v("opening_observed_min_density_per_m2", opening_observed_min_density_per_m2,
       "doors/windows: truth points per m2 on an opening's surround for it to count as observed "
       "(100: 10 cm spacing)");
+    v("wall_observed_min_density_per_m2", wall_observed_min_density_per_m2,
+      "walls: truth wall points per m2 for a 25 cm piece of a truth wall to count as observed "
+      "(25: 20 cm spacing)");
     v("room_found_min_share", room_found_min_share,
       "rooms: share of a truth room's points its segment must hold to count as found");
   }

@@ -106,6 +106,9 @@ struct WallScores {
   // Plan (length-weighted) measures.
   std::optional<double> completeness;  // truth length within b of some predicted wall / truth length
   std::optional<double> correctness;   // predicted length within b of some truth wall / predicted length
+  // Completeness over the truth wall pieces the scan observed, and their length.
+  std::optional<double> completeness_observed;
+  double observed_length_m = 0.0;
   // Surface (length x height) measures, ISPRS style: a sample covers the part
   // of its height shared with walls within b. Null when some wall has no height.
   std::optional<double> completeness_area;
@@ -122,8 +125,16 @@ struct WallScores {
   std::optional<double> median_abs_thickness_error_m, max_abs_thickness_error_m;
 };
 
+// Which pieces of each truth wall the scan observed (eval/observed.h).
+struct WallObservation {
+  double bin_m = 0.25;                     // piece length along the wall
+  std::vector<std::vector<char>> observed;  // per truth wall, per piece
+};
+
+// With `observation`, also the completeness over the observed pieces.
 WallScores ScoreWalls(const std::vector<Wall>& truth, const std::vector<Wall>& pred,
-                      const WallScoreOptions& options);
+                      const WallScoreOptions& options,
+                      const WallObservation* observation = nullptr);
 
 // ---------------------------------------------------------------- openings
 

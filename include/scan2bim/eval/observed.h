@@ -27,4 +27,14 @@ std::vector<double> OpeningRingDensity(const std::vector<Opening>& openings,
 // s->tp_observed, s->recall_observed and s->unobserved.
 void ScoreObserved(const std::vector<double>& density, double min_density_per_m2, OpeningScores* s);
 
+// Per truth wall, which `bin_m` long pieces along it the scan observed: the
+// truth wall points within `depth_m` of the face line, between its bottom and
+// top, reach `min_density_per_m2` over the piece's face area. A wall beyond a
+// depth camera's 4.5 m range, or behind furniture, is not there to be found.
+std::vector<std::vector<char>> ObservedWallBins(const std::vector<Wall>& walls,
+                                                const std::vector<Eigen::Vector3d>& points,
+                                                const std::vector<int32_t>& truth_class,
+                                                double min_density_per_m2, double bin_m = 0.25,
+                                                double depth_m = 0.1);
+
 }  // namespace scan2bim::eval
