@@ -463,10 +463,12 @@ std::vector<int> ClassifyWalls(const ClassifyOptions& o, const Levels& global,
   std::vector<int> wall_ids;
   for (Plane& p : planes) {
     if (std::abs(p.normal.z()) > sin_v) continue;
-    std::optional<double> floor_z, ceiling_z;
+    std::optional<double> floor_z, ceiling_z, eaves_z;
     const double cx = p.centroid.x(), cy = p.centroid.y();
     for (const Plane& s : planes) {
       if (!Overlaps(p, s, kLevelSearchMarginM)) continue;
+      if (s.cls == PointClass::kCeiling && s.sloped)
+        eaves_z = std::min(eaves_z.value_or(s.min.z()), double(s.min.z()));
       const double sz = PlaneZAt(s, cx, cy, cos_h);
       if (s.cls == PointClass::kFloor && sz <= p.min.z() + kLevelSearchMarginZ)
         floor_z = std::max(floor_z.value_or(sz), sz);
@@ -488,9 +490,15 @@ std::vector<int> ClassifyWalls(const ClassifyOptions& o, const Levels& global,
     const bool bottom = p.min.z() <= p.level_floor_z + o.contact_m;
     const bool large =
         height >= o.min_wall_height_ratio * storey && p.area_m2 >= o.min_wall_area_m2;
-    if ((top && bottom) || (near_top && large)) {
+    // Under a roof the ceiling over a gable wall rises to the ridge, which a
+    // short-range sensor does not reach: rising from the floor past the eaves
+    // is what no furniture does.
+    const bool gable = bottom && large && eaves_z && p.max.z() >= *eaves_z + o.contact_m;
+    if ((top && bottom) || (near_top && large) || gable) {
       p.cls = PointClass::kWall;
-      p.reason = bottom ? "vertical, touches floor and ceiling" : "vertical, spans the storey";
+      p.reason = (top || near_top) ? (bottom ? "vertical, touches floor and ceiling"
+                                             : "vertical, spans the storey")
+                                   : "vertical, from the floor past the eaves of a sloped ceiling";
       wall_ids.push_back(p.id);
     }
   }

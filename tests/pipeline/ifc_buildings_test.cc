@@ -25,11 +25,13 @@ struct Scan {
 // A coarse TLS scan of the IFC building (PLY with origins and the same
 // points as bare x y z text), or an empty path when the scene is unavailable.
 Scan Simulated(const std::string& ifc, const std::string& storey, int max_stations,
-               const std::string& tag) {
+               const std::string& tag, const std::string& sensor = "tls") {
   std::string why;
   const std::string scene_path = testing::ExportedIfcScene(ifc, &why);
   if (scene_path.empty()) return {};
   sim::SimulateOptions so;
+  so.sensor = sensor;
+  so.kinect_pixel_stride = 8;
   so.tls_step_deg = 0.7;
   so.storey = storey;
   so.max_stations = max_stations;
@@ -68,6 +70,23 @@ TEST(IfcBuildings, OpenHouseSlopedRoofIsCeiling) {
     EXPECT_GT(Iou(ev, "wall"), 0.9) << input;
     EXPECT_GE(ev["rooms"]["correct_share"].get<double>(), 0.95) << input;
   }
+}
+
+// Kinect sweeps of the same house: the gable walls rise past the eaves to a
+// ridge beyond the sensor's 4.5 m range, and must still be walls.
+TEST(IfcBuildings, OpenHouseKinectGableWallsAreWalls) {
+  const Scan s = Simulated("IfcOpenHouse_IFC4.ifc", "", 2, "openhouse_kinect", "kinect");
+  if (s.ply.empty()) GTEST_SKIP() << "IFC scenes unavailable";
+  const nlohmann::json ev = ConvertAndEvaluate(s, s.xyz, "xyz");
+  const nlohmann::json& w = ev["walls"];
+  std::printf("kinect xyz: IoU floor %.3f ceiling %.3f wall %.3f, walls observed %.1f m, "
+              "completeness there %.3f\n",
+              Iou(ev, "floor"), Iou(ev, "ceiling"), Iou(ev, "wall"),
+              w["observed_length_m"].get<double>(), w["completeness_observed"].get<double>());
+  EXPECT_GT(Iou(ev, "wall"), 0.9);
+  EXPECT_GT(Iou(ev, "ceiling"), 0.9);
+  EXPECT_GT(w["completeness_observed"].get<double>(), 0.9);
+  EXPECT_GT(w["correctness"].get<double>(), 0.9);
 }
 
 // Six rooms of the office's ground floor scanned from one station each: a
