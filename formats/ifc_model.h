@@ -38,6 +38,8 @@ struct Writer {
   std::map<int, std::vector<int>> spaces;              // storey -> IfcSpace ids
   std::map<std::string, int> product, placement;       // element id -> product / its placement
   std::map<std::string, int> materials;                // element class -> IfcMaterial
+  // Element id per model object, by index ("" when not written: unhosted openings).
+  std::vector<std::string> wall_ids, slab_ids, opening_ids, room_ids;
 
   std::string Gid(const std::string& key) const { return Str(GlobalId(seed, key)); }
   int Point(const Eigen::Vector3d& p);
@@ -82,6 +84,9 @@ void WriteOpening(Writer* w, const BuildingModel& model, const Element& e, const
 void WriteSpace(Writer* w, const BuildingModel& model, const Element& e, const Room& room);
 // IfcRelConnectsPathElements between walls whose axis ends meet.
 void WriteWallJoins(Writer* w, const BuildingModel& model, const std::vector<Element>& elements);
+// IfcRelSpaceBoundary (first level) between each space and the walls, doors,
+// windows, floor slab and ceiling bounding it (ifc_boundaries.cc).
+void WriteSpaceBoundaries(Writer* w, const BuildingModel& model);
 // Containment and aggregation relations collected while writing products.
 void WriteSpatialRelations(Writer* w);
 

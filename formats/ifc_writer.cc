@@ -228,20 +228,26 @@ void WriteIfc(const std::string& path, const BuildingModel& model,
   ifc::WriteSpatialStructure(&w, model, elements, info.project_name);
   // Elements come in the model's order (ListElements): walls, slabs, hosted
   // openings, rooms; each is paired with its model object by position.
-  size_t wall = 0, slab = 0, opening = 0, room = 0;
+  size_t opening = 0;
+  w.opening_ids.resize(model.openings.size());
   for (const Element& e : elements) {
     if (e.cls == "wall") {
-      ifc::WriteWall(&w, model, e, model.walls.at(wall++));
+      w.wall_ids.push_back(e.id);
+      ifc::WriteWall(&w, model, e, model.walls.at(w.wall_ids.size() - 1));
     } else if (e.cls == "floor" || e.cls == "ceiling") {
-      ifc::WriteSlab(&w, model, e, model.slabs.at(slab++));
+      w.slab_ids.push_back(e.id);
+      ifc::WriteSlab(&w, model, e, model.slabs.at(w.slab_ids.size() - 1));
     } else if (e.cls == "door" || e.cls == "window") {
       while (model.openings.at(opening).host_wall < 0) ++opening;
+      w.opening_ids[opening] = e.id;
       ifc::WriteOpening(&w, model, e, model.openings.at(opening++));
     } else if (e.cls == "room") {
-      ifc::WriteSpace(&w, model, e, model.rooms.at(room++));
+      w.room_ids.push_back(e.id);
+      ifc::WriteSpace(&w, model, e, model.rooms.at(w.room_ids.size() - 1));
     }
   }
   ifc::WriteWallJoins(&w, model, elements);
+  ifc::WriteSpaceBoundaries(&w, model);
   ifc::WriteSpatialRelations(&w);
   WriteFileAtomically(path, "write", [&](std::ostream& os) {
     w.f.Write(os, std::filesystem::path(path).filename().string(),

@@ -2,8 +2,9 @@
 // Independent check of a model.ifc written by scan2bim, with web-ifc (pinned
 // in tools/node, see scripts/install-deps.sh; WEB_IFC_DIR overrides):
 // entity counts, the spatial tree, containment, voids / fills, geometry per
-// product (triangles and enclosed volume) and door / window sizes against
-// their base quantities. Prints JSON; exit 1 when a check fails, 3 when
+// product (triangles and enclosed volume), door / window sizes against their
+// base quantities, wall layer sets and joins, styles, quantity and evidence
+// sets per product, and the space boundaries (faces per space and class). Prints JSON; exit 1 when a check fails, 3 when
 // web-ifc is missing.
 // Usage: node scripts/check_ifc.mjs model.ifc
 import fs from 'fs';
@@ -16,8 +17,22 @@ const PRODUCTS = ['IFCWALL', 'IFCDOOR', 'IFCWINDOW', 'IFCSLAB', 'IFCCOVERING', '
 const COUNTED = ['IFCPROJECT', 'IFCSITE', 'IFCBUILDING', 'IFCBUILDINGSTOREY', ...PRODUCTS,
   'IFCOPENINGELEMENT', 'IFCRELVOIDSELEMENT', 'IFCRELFILLSELEMENT', 'IFCRELAGGREGATES',
   'IFCRELCONTAINEDINSPATIALSTRUCTURE', 'IFCRELCONNECTSPATHELEMENTS', 'IFCMATERIALLAYERSETUSAGE',
-  'IFCELEMENTQUANTITY', 'IFCPROPERTYSET', 'IFCSTYLEDITEM', 'IFCWALLSTANDARDCASE',
+  'IFCELEMENTQUANTITY', 'IFCPROPERTYSET', 'IFCSTYLEDITEM', 'IFCRELSPACEBOUNDARY', 'IFCWALLSTANDARDCASE',
   'IFCPRESENTATIONSTYLEASSIGNMENT'];
+const BOUNDING = ['IFCWALL', 'IFCDOOR', 'IFCWINDOW', 'IFCSLAB', 'IFCCOVERING'];
+const QTO = { IFCWALL: 'Qto_WallBaseQuantities', IFCDOOR: 'Qto_DoorBaseQuantities', IFCWINDOW: 'Qto_WindowBaseQuantities',
+  IFCSLAB: 'Qto_SlabBaseQuantities', IFCCOVERING: 'Qto_CoveringBaseQuantities', IFCSPACE: 'Qto_SpaceBaseQuantities' };
+const EVIDENCE_PSET = 'Scan2BIM_Detection';
+
+// Area of a closed 2D polyline (shoelace; the repeated last point adds nothing).
+function polylineArea(pts) {
+  let a2 = 0;
+  for (let k = 0; k < pts.length; ++k) {
+    const [x0, y0] = pts[k], [x1, y1] = pts[(k + 1) % pts.length];
+    a2 += x0 * y1 - x1 * y0;
+  }
+  return Math.abs(a2) / 2;
+}
 
 // Enclosed volume of triangle pieces (divergence theorem; closed meshes only).
 function volume(pieces) {
@@ -103,6 +118,66 @@ function main(file) {
       for (const e of refs(r.RelatedObjects)) (def.Quantities ? qto : psets).set(e, { name: ref(def.Name), values });
     }
 
+    // Materials: each wall's layer set usage, its total thickness.
+    const layerThickness = new Map();
+    for (const r of ids('IFCRELASSOCIATESMATERIAL').map(line)) {
+      const usage = line(ref(r.RelatingMaterial));
+      if (type(ref(r.RelatingMaterial)) !== 'IFCMATERIALLAYERSETUSAGE') continue;
+      const set = line(ref(usage.ForLayerSet));
+      const t = refs(set.MaterialLayers).map(line).reduce((s, l) => s + Number(ref(l.LayerThickness)), 0);
+      for (const e of refs(r.RelatedObjects)) layerThickness.set(e, t);
+    }
+    for (const e of ids('IFCWALL')) if (!layerThickness.has(e)) errors.push(`IFCWALL #${e} has no material layer set usage`);
+
+    // Wall joins: path connections between two walls, by their ends or path.
+    const joins = new Map();
+    const CONNECTION = ['ATSTART', 'ATEND', 'ATPATH', 'NOTDEFINED'];
+    for (const r of ids('IFCRELCONNECTSPATHELEMENTS').map(line)) {
+      const a = ref(r.RelatingElement), b = ref(r.RelatedElement);
+      if (type(a) !== 'IFCWALL' || type(b) !== 'IFCWALL') errors.push(`path connection #${r.expressID} joins no two walls`);
+      for (const c of [ref(r.RelatingConnectionType), ref(r.RelatedConnectionType)])
+        if (!CONNECTION.includes(c)) errors.push(`path connection #${r.expressID}: type ${c}`);
+      for (const e of [a, b]) joins.set(e, (joins.get(e) || 0) + 1);
+    }
+
+    // Styles: every representation item of a product's shape is styled.
+    const styled = new Set(ids('IFCSTYLEDITEM').map((s) => ref(line(s).Item)));
+    const unstyledItems = (e) => {
+      const shape = ref(line(e).Representation);
+      if (!shape) return 0;
+      let n = 0;
+      for (const rep of refs(line(shape).Representations).map(line))
+        if (ref(rep.RepresentationIdentifier) === 'Body') n += refs(rep.Items).filter((i) => !styled.has(i)).length;
+      return n;
+    };
+
+    // Space boundaries: a space against a bounding element, with a face
+    // (IfcCurveBoundedPlane: outer area less the holes), summed per space and class.
+    const boundaries = new Map();
+    for (const r of ids('IFCRELSPACEBOUNDARY').map(line)) {
+      const space = ref(r.RelatingSpace), el = ref(r.RelatedBuildingElement);
+      const et = el ? type(el) : null;
+      if (type(space) !== 'IFCSPACE') errors.push(`space boundary #${r.expressID}: relating #${space} is no space`);
+      if (!BOUNDING.includes(et)) errors.push(`space boundary #${r.expressID}: bounds ${et}`);
+      let area = 0;
+      const geom = ref(r.ConnectionGeometry);
+      if (geom) {
+        const surf = ref(line(geom).SurfaceOnRelatingElement);
+        if (type(surf) === 'IFCCURVEBOUNDEDPLANE') {
+          const s = line(surf);
+          const ring = (c) => refs(line(c).Points).map((p) => refs(line(p).Coordinates).map(Number));
+          area = polylineArea(ring(ref(s.OuterBoundary))) - refs(s.InnerBoundaries).reduce((a, c) => a + polylineArea(ring(c)), 0);
+        }
+      }
+      if (!(area > 0)) errors.push(`space boundary #${r.expressID} has no face`);
+      if (!boundaries.has(space)) boundaries.set(space, { by_class: {}, elements: [] });
+      const b = boundaries.get(space);
+      const c = (b.by_class[et] ??= { count: 0, area: 0 });
+      c.count += 1;
+      c.area += area;
+      if (el) b.elements.push(ref(line(el).Name));
+    }
+
     // Geometry: products web-ifc streams, plus the spaces (streamed on request).
     const meshes = streamAll(api, id);
     for (const [e, p] of streamIds(api, id, ids('IFCSPACE'))) meshes.set(e, p);
@@ -125,7 +200,18 @@ function main(file) {
           if (Math.abs(out.overall_width - out.qto.Width) > 1e-3 || Math.abs(out.overall_height - out.qto.Height) > 1e-3)
             errors.push(`${t} ${out.name}: overall size differs from its quantities`);
         }
-        if (t === 'IFCSPACE') out.long_name = ref(l.LongName);
+        if (out.qto_name !== QTO[t]) errors.push(`${t} ${out.name}: quantities ${out.qto_name}`);
+        if (psets.get(e)?.name !== EVIDENCE_PSET) errors.push(`${t} ${out.name}: no ${EVIDENCE_PSET}`);
+        out.unstyled_items = unstyledItems(e);
+        if (out.unstyled_items) errors.push(`${t} ${out.name}: ${out.unstyled_items} body items without a style`);
+        if (t === 'IFCWALL') {
+          out.layer_thickness = layerThickness.get(e) ?? null;
+          out.joins = joins.get(e) || 0;
+        }
+        if (t === 'IFCSPACE') {
+          out.long_name = ref(l.LongName);
+          out.boundaries = boundaries.get(e) ?? { by_class: {}, elements: [] };
+        }
         elements.push(out);
       }
     const storeys = ids('IFCBUILDINGSTOREY').map((s) => ({ name: ref(line(s).Name), elevation: Number(ref(line(s).Elevation)),

@@ -160,6 +160,9 @@ TEST(formats_ifc_writer, BoxModelHasTheSpatialTreeElementsAndRelations) {
       {"IFCRELCONNECTSPATHELEMENTS", 4},  // the four corners
       {"IFCELEMENTQUANTITY", 9},
       {"IFCPROPERTYSET", 9},
+      // First-level space boundaries: four walls, the door, the window, floor, ceiling.
+      {"IFCRELSPACEBOUNDARY", 8},
+      {"IFCCURVEBOUNDEDPLANE", 8},
       {"IFCGEOMETRICREPRESENTATIONSUBCONTEXT", 2},
       {"IFCPRESENTATIONSTYLEASSIGNMENT", 0}};
   for (const auto& [entity, n] : expected) EXPECT_EQ(Count(text, entity), n) << entity;
@@ -171,6 +174,11 @@ TEST(formats_ifc_writer, BoxModelHasTheSpatialTreeElementsAndRelations) {
   EXPECT_NE(text.find("IFCLABEL('closed')"), std::string::npos);
   EXPECT_NE(text.find("'K\\X2\\00FC\\X0\\che'"), std::string::npos);  // the room's LongName
   EXPECT_NE(text.find("'Axis','Curve2D'"), std::string::npos);
+  // The faces of the two walls with an opening have it as a hole; the others none.
+  const std::regex holed("IFCCURVEBOUNDEDPLANE\\(#\\d+,#\\d+,\\(#\\d+\\)\\);");
+  EXPECT_EQ(
+      std::distance(std::sregex_iterator(text.begin(), text.end(), holed), std::sregex_iterator()),
+      2);
   // GlobalIds are unique.
   std::set<std::string> ids;
   const std::regex gid("\\(('[0-9A-Za-z_$]{22}'),\\$,");

@@ -1,6 +1,7 @@
 // model.ifc of a converted simulated apartment, read back by an independent
 // reader: scripts/check_ifc.mjs with web-ifc. Entity counts equal the
-// model's, quantities and web-ifc's triangulated volumes equal report.json.
+// model's, quantities, layer thicknesses and web-ifc's triangulated volumes
+// equal report.json; space boundaries cover each room's floor and ceiling.
 // Skipped without node or web-ifc (tools/node, scripts/install-deps.sh; or
 // WEB_IFC_DIR).
 #include <gtest/gtest.h>
@@ -98,6 +99,7 @@ TEST(pipeline_ifc_export, ApartmentIfcLoadsInWebIfcWithTheReportsCountsAndSizes)
   // Every product: its quantities are the report's dimensions (1 mm), and
   // web-ifc's triangulated volume is the report's within 1 %.
   const double kMm = 1e-3;
+  int walls_joined = 0;
   for (const json& el : check["elements"]) {
     const std::string name = el["name"], type = el["type"];
     ASSERT_TRUE(by_id.count(name)) << name;
@@ -110,6 +112,8 @@ TEST(pipeline_ifc_export, ApartmentIfcLoadsInWebIfcWithTheReportsCountsAndSizes)
       EXPECT_NEAR(q["Length"].get<double>(), L, kMm) << name;
       EXPECT_NEAR(q["Height"].get<double>(), H, kMm) << name;
       EXPECT_NEAR(q["Width"].get<double>(), T, kMm) << name;
+      EXPECT_NEAR(el["layer_thickness"].get<double>(), T, kMm) << name;
+      walls_joined += el["joins"].get<int>() > 0;
       expected_volume = (L * H - e["opening_area"].get<double>()) * T;
     } else if (type == "IFCDOOR" || type == "IFCWINDOW") {
       EXPECT_NEAR(el["overall_width"].get<double>(), e["width"].get<double>(), kMm) << name;
@@ -120,6 +124,21 @@ TEST(pipeline_ifc_export, ApartmentIfcLoadsInWebIfcWithTheReportsCountsAndSizes)
       EXPECT_NEAR(q["GrossFloorArea"].get<double>(), e["area"].get<double>(), kMm) << name;
       EXPECT_NEAR(q["Height"].get<double>(), e["height"].get<double>(), kMm) << name;
       expected_volume = e["volume"];
+      // Space boundaries: floor and ceiling faces are the footprint, at
+      // least three walls, and every door the report gives the room.
+      const json& b = el["boundaries"]["by_class"];
+      EXPECT_NEAR(b["IFCSLAB"]["area"].get<double>(), e["area"].get<double>(), kMm) << name;
+      EXPECT_NEAR(b["IFCCOVERING"]["area"].get<double>(), e["area"].get<double>(), kMm) << name;
+      EXPECT_GE(b["IFCWALL"]["count"].get<int>(), 3) << name;
+      const json& bounded_by = el["boundaries"]["elements"];
+      for (const json& d : e["doors"])
+        EXPECT_NE(std::find(bounded_by.begin(), bounded_by.end(), d), bounded_by.end())
+            << name << " " << d;
+      std::printf("%s: %.2f m2, boundaries:", name.c_str(), e["area"].get<double>());
+      for (const auto& [cls, v] : b.items())
+        std::printf(" %s %d (%.2f m2)", cls.c_str(), v["count"].get<int>(),
+                    v["area"].get<double>());
+      std::printf("\n");
     } else if (type == "IFCSLAB") {
       EXPECT_NEAR(q["GrossArea"].get<double>(), e["area"].get<double>(), kMm) << name;
       expected_volume = e["area"].get<double>() * e["thickness"].get<double>();
@@ -128,6 +147,9 @@ TEST(pipeline_ifc_export, ApartmentIfcLoadsInWebIfcWithTheReportsCountsAndSizes)
       EXPECT_NEAR(el["volume"].get<double>(), expected_volume, 0.01 * expected_volume) << name;
     }
   }
+  // Every wall of the apartment's closed rooms meets another at an end.
+  EXPECT_EQ(walls_joined, count("wall"));
+  EXPECT_GE(c["IFCRELSPACEBOUNDARY"].get<int>(), 5 * count("room"));
 }
 
 std::vector<json> OfClass(const json& report, const std::string& cls) {
