@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# IFC round trip on the IFC buildings of ../shared/data/ifc, per storey with
+# rooms: source IFC -> scene (scripts/ifc_to_scene.mjs) -> simulated TLS scan
+# -> convert (A: model.ifc) -> scene imported from A's model.ifc -> simulated
+# scan -> convert (B). Both model.ifc files are read by scripts/check_ifc.mjs
+# (web-ifc); scripts/ifc_round_trip_compare.py compares B with A (same counts,
+# dimensions within TOL_M: walls, doors, windows, rooms) and A with the source
+# scene. Prints one row per scene; JSON per scene under $DIR.
+#
+#   scripts/ifc_round_trip.sh [NAME...]    (NAME: IFC file stem, default all)
+#
+# TLS_STEP (default 0.5 deg), MAX_STATIONS (8), TOL_M (0.02); data and
+# results in ${RT_DIR:-/tmp/scan2bim-ifc-round-trip}; IFC_DIR, SCAN2BIM as in
+# scripts/bench_ifc.sh.
+set -uo pipefail
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$ROOT"
+BIN=${SCAN2BIM:-build/src/app/scan2bim}
+DIR=${RT_DIR:-/tmp/scan2bim-ifc-round-trip}
+IFC_DIR=${IFC_DIR:-${SCAN2BIM_DATA:+$SCAN2BIM_DATA/../ifc}}
+IFC_DIR=${IFC_DIR:-$ROOT/../shared/data/ifc}
+TLS_STEP=${TLS_STEP:-0.5} MAX_STATIONS=${MAX_STATIONS:-8} TOL_M=${TOL_M:-0.02}
+PY=/usr/bin/python3
+die() { echo "ifc_round_trip.sh: $*" >&2; exit 1; }
+[ -x "$BIN" ] || die "scan2bim binary not found: $BIN"
+command -v node > /dev/null || die "node is required"
+[ -d tools/node/node_modules/web-ifc ] || die "web-ifc is not installed in tools/node (scripts/install-deps.sh)"
+[ -d "$IFC_DIR" ] || die "no IFC directory $IFC_DIR"
+NAMES=("$@")
+if [ ${#NAMES[@]} -eq 0 ]; then for f in "$IFC_DIR"/*.ifc; do NAMES+=("$(basename "$f" .ifc)"); done; fi
+mkdir -p "$DIR"
+
+# scan SCENE OUT [--storey N]: TLS scan of the scene, converted into OUT (model.ifc, report.json, check.json).
+scan_convert() {
+    local scene=$1 out=$2; shift 2
+    rm -rf "$out"; mkdir -p "$out"
+    "$BIN" simulate "$scene" -o "$out.ply" --seed 1 -q --tls-step-deg "$TLS_STEP" \
+        --max-stations "$MAX_STATIONS" "$@" > "$out.sim.log" 2>&1 || { echo "   simulate failed ($out.sim.log)"; return 1; }
+    "$BIN" convert "$out.ply" -o "$out" -q --formats ifc,json > "$out.log" 2>&1 || { echo "   convert failed ($out.log)"; return 1; }
+    node scripts/check_ifc.mjs "$out/model.ifc" > "$out/check.json" 2> "$out/check.log"
+    echo "   $(basename "$out"): web-ifc check exit $? ($out/check.json)"
+}
+
+ROWS=$DIR/rows.tsv
+: > "$ROWS"
+for name in "${NAMES[@]}"; do
+    ifc=$IFC_DIR/$name.ifc
+    src=$DIR/$name.scene.json
+    if [ ! -s "$src" ] || [ "$ifc" -nt "$src" ]; then
+        node scripts/ifc_to_scene.mjs "$ifc" -o "$src" 2> "$DIR/$name.export.log" || { echo "== $name: export failed"; continue; }
+    fi
+    mapfile -t storeys < <($PY -c "import json,sys; print('\n'.join(map(str, sorted({r['storey'] for r in json.load(open(sys.argv[1]))['rooms'] if r['storey'] >= 0}))))" "$src")
+    for s in "${storeys[@]}"; do
+        d=$DIR/$name/s$s
+        mkdir -p "$d"
+        echo "== $name storey $s"
+        scan_convert "$src" "$d/a" --storey "$s" || continue
+        node scripts/ifc_to_scene.mjs "$d/a/model.ifc" -o "$d/a.scene.json" 2> "$d/a.import.log" || { echo "   import of A failed"; continue; }
+        scan_convert "$d/a.scene.json" "$d/b" || continue
+        $PY scripts/ifc_round_trip_compare.py "$src" "$s" "$d/a" "$d/b" "$TOL_M" > "$d/compare.json" || { echo "   compare failed"; continue; }
+        printf '%s\t%s\t%s\n' "$name" "$s" "$d/compare.json" >> "$ROWS"
+    done
+done
+
+$PY - "$ROWS" "$TOL_M" <<'EOF'
+import json, sys
+rows, tol = sys.argv[1], float(sys.argv[2])
+def frac(s): return f"{s['within']}/{s['n']}" + (f" ({s['max_dev_m']:.3f})" if s['max_dev_m'] is not None else "")
+print(f"Round trip B vs A, within {tol * 100:.0f} cm: k/n (largest deviation m); counts A->B w/d/win/room; A vs source IFC")
+print("| scene | web-ifc errors A/B | counts A -> B | walls | doors | windows | rooms | src rooms matched | src rooms within | src doors | src windows | wall thickness | floor m2 A / src |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+for line in open(rows):
+    name, s, path = line.rstrip("\n").split("\t")
+    c = json.load(open(path))
+    rt, vs = c["round_trip"], c["vs_source"]
+    cnt = rt["counts"]
+    counts = "/".join(str(cnt[k][0]) for k in ("wall", "door", "window", "room")) + " -> " + \
+             "/".join(str(cnt[k][1]) for k in ("wall", "door", "window", "room"))
+    sm, vm = rt["summary"], vs["summary"]
+    print(f"| {name} s{s} | {c['web_ifc']['a']['errors']}/{c['web_ifc']['b']['errors']} | {counts} | "
+          f"{frac(sm['walls'])} | {frac(sm['doors'])} | {frac(sm['windows'])} | {frac(sm['rooms'])} | "
+          f"{vm['rooms']['matched']}/{vm['rooms']['source']} | {frac(vm['rooms'])} | "
+          f"{frac(vm['doors'])} of {vm['doors']['source']} | {frac(vm['windows'])} of {vm['windows']['source']} | "
+          f"{frac(vm['wall_thickness'])} | {vm['floor_area'][0]:.1f} / {vm['floor_area'][1]:.1f} |")
+EOF

@@ -1,0 +1,242 @@
+#!/usr/bin/env python3
+"""Compares the conversions of scripts/ifc_round_trip.sh for one scene.
+
+  ifc_round_trip_compare.py SOURCE_SCENE STOREY A_DIR B_DIR TOL_M > compare.json
+
+A_DIR: convert of the scan of the source IFC scene (storey STOREY); B_DIR:
+convert of the scan of the scene imported from A_DIR/model.ifc. Both dirs hold
+report.json and check.json (scripts/check_ifc.mjs). Prints JSON: the
+round trip (B against A: counts, and per wall / door / window / room the
+largest dimension difference, within TOL_M or not) and A against the source
+IFC scene (rooms, doors, windows, wall thickness and height).
+Coordinates are compared in the input (IFC) frame.
+"""
+import json
+import sys
+
+import numpy as np
+
+
+def load(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+class Frame:
+    def __init__(self, report):
+        f = report["frame"]
+        self.r = np.array(f["rotation_to_working"])
+        self.t = np.array(f.get("translation_to_working_m", [0, 0, 0]))
+        self.s = f.get("scale_to_m", 1.0)
+
+    def to_input(self, p):
+        return self.r.T @ ((np.asarray(p, float) - self.t) / self.s)
+
+    def poly(self, pts, z):
+        return [self.to_input([x, y, z])[:2] for x, y in pts]
+
+
+def inside(poly, p):
+    x, y, c = p[0], p[1], False
+    for k in range(len(poly)):
+        (x0, y0), (x1, y1) = poly[k], poly[k - 1]
+        if (y0 > y) != (y1 > y) and x < x0 + (y - y0) * (x1 - x0) / (y1 - y0):
+            c = not c
+    return c
+
+
+def interior_point(poly):
+    """A point inside the polygon: its centroid, else the inside grid point nearest to it."""
+    a = np.array(poly, float)
+    c = a.mean(axis=0)
+    if inside(poly, c):
+        return c
+    lo, hi = a.min(axis=0), a.max(axis=0)
+    best = None
+    for x in np.linspace(lo[0], hi[0], 41):
+        for y in np.linspace(lo[1], hi[1], 41):
+            if inside(poly, (x, y)) and (best is None or np.linalg.norm((x, y) - c) < np.linalg.norm(best - c)):
+                best = np.array((x, y))
+    return best if best is not None else c
+
+
+def bbox(poly):
+    a = np.array(poly, float)
+    return a.max(axis=0) - a.min(axis=0)
+
+
+def elements(report, cls):
+    return [e for e in report["elements"] if e["class"] == cls]
+
+
+def rooms_of(report):
+    fr = Frame(report)
+    out = []
+    for e in elements(report, "room"):
+        poly = fr.poly(e["polygon"], e["floor_z"])
+        out.append({"id": e["id"], "poly": poly, "area": e["area"], "height": e["height"],
+                    "at": interior_point(poly)})
+    return out
+
+
+def walls_of(report):
+    fr = Frame(report)
+    out = []
+    for e in elements(report, "wall"):
+        a, b = (fr.to_input([x, y, e["bottom_z"]])[:2] for x, y in e["axis_xy"])
+        out.append({"id": e["id"], "mid": 0.5 * (a + b), "length": e["length"],
+                    "thickness": e["thickness"], "height": e["height"]})
+    return out
+
+
+def openings_of(report, cls):
+    return [{"id": e["id"], "at": np.array(e["center"], float), "width": e["width"],
+             "height": e["height"]} for e in elements(report, cls)]
+
+
+def nearest(items, p, key="at"):
+    if not items:
+        return None, float("inf")
+    d = [np.linalg.norm(np.asarray(x[key])[:len(p)] - p[:len(np.asarray(x[key]))]) for x in items]
+    k = int(np.argmin(d))
+    return items[k], d[k]
+
+
+def summary(devs, tol):
+    """Per-item worst deviation list -> counts within tol and the largest."""
+    devs = [d for d in devs if d is not None]
+    return {"n": len(devs), "within": int(sum(d <= tol for d in devs)),
+            "max_dev_m": round(max(devs), 4) if devs else None}
+
+
+def round_trip(a, b, tol):
+    """B against A: counts; per element the largest difference of its dimensions
+    (walls: length, thickness, height; doors, windows: width, height; rooms:
+    footprint box and height) and the offset of its position."""
+    counts = {c: [a["element_counts"].get(c, 0), b["element_counts"].get(c, 0)]
+              for c in ("wall", "door", "window", "room", "floor", "ceiling")}
+    wa, wb = walls_of(a), walls_of(b)
+    mids = np.array([w["mid"] for w in wa]) if wa else np.zeros((0, 2))
+    lo, hi = (mids.min(axis=0) - 0.5, mids.max(axis=0) + 0.5) if wa else (0, 0)
+    # The IFC scenes' simulator puts an outside world around the building:
+    # only walls within the original's extent count.
+    wb = [w for w in wb if np.all(w["mid"] >= lo) and np.all(w["mid"] <= hi)]
+    counts["wall"][1] = len(wb)
+    out = {"counts": counts, "walls": [], "doors": [], "windows": [], "rooms": []}
+    for w in wa:
+        m, d = nearest(wb, w["mid"], "mid")
+        dev = None if m is None else max(abs(m[f] - w[f]) for f in ("length", "thickness", "height"))
+        out["walls"].append({"id": w["id"], "match": m and m["id"], "dev_m": dev, "offset_m": d})
+    for cls in ("door", "window"):
+        ob = openings_of(b, cls)
+        for o in openings_of(a, cls):
+            m, d = nearest(ob, o["at"])
+            dev = None if m is None or d > 0.5 else max(abs(m["width"] - o["width"]), abs(m["height"] - o["height"]))
+            out[cls + "s"].append({"id": o["id"], "match": m and m["id"], "dev_m": dev, "offset_m": d})
+    rb = rooms_of(b)
+    for r in rooms_of(a):
+        m = next((x for x in rb if inside(x["poly"], r["at"])), None)
+        entry = {"id": r["id"], "area": round(r["area"], 3), "match": m and m["id"], "dev_m": None}
+        if m:
+            dims = np.abs(bbox(m["poly"]) - bbox(r["poly"]))
+            entry.update(match_area=round(m["area"], 3), dev_m=float(max(dims.max(), abs(m["height"] - r["height"]))))
+            entry["shared_with"] = [x["id"] for x in rooms_of(a) if x["id"] != r["id"] and inside(m["poly"], x["at"])]
+        out["rooms"].append(entry)
+    out["summary"] = {k: summary([x["dev_m"] for x in out[k]], tol) for k in ("walls", "doors", "windows", "rooms")}
+    for k in ("walls", "doors", "windows"):
+        offsets = [x["offset_m"] for x in out[k] if x["dev_m"] is not None]
+        out["summary"][k]["max_offset_m"] = round(max(offsets), 4) if offsets else None
+    return out
+
+
+def scene_walls(scene, storey):
+    """Per source wall product: its triangles' axis-aligned box (x, y, z)."""
+    v = np.array(scene["vertices"], float).reshape(-1, 3)
+    t = np.array(scene["triangles"], int).reshape(-1, 3)
+    prod = np.array(scene["triangle_product"], int)
+    boxes = []
+    for k, p in enumerate(scene["products"]):
+        if p.get("role") != "wall" or p.get("storey") != storey:
+            continue
+        pts = v[t[prod == k].ravel()]
+        if len(pts):
+            boxes.append((p["name"], pts.min(axis=0), pts.max(axis=0)))
+    return boxes
+
+
+def against_source(scene, storey, a, tol):
+    """A against the source IFC scene's rooms, doors, windows and walls."""
+    src_rooms = [r for r in scene["rooms"] if r["storey"] == storey]
+    ra = rooms_of(a)
+    rooms = []
+    for r in src_rooms:
+        at = interior_point(r["polygon"])
+        m = next((x for x in ra if inside(x["poly"], at)), None)
+        entry = {"name": r.get("long_name") or r["name"], "area": round(r["area"], 3), "match": m and m["id"]}
+        if m:
+            dims = np.abs(bbox(m["poly"]) - bbox(r["polygon"]))
+            h = r["ceiling_z"] - r["floor_z"]
+            entry.update(match_area=round(m["area"], 3), dev_m=float(max(dims.max(), abs(m["height"] - h))))
+        rooms.append(entry)
+    merged = {}
+    for e in rooms:
+        if e["match"]:
+            merged.setdefault(e["match"], []).append(e["name"])
+    out = {"rooms": rooms, "merged": {k: v for k, v in merged.items() if len(v) > 1}}
+    for cls in ("door", "window"):
+        oa = openings_of(a, cls)
+        lst = []
+        for o in scene[cls + "s"]:
+            if o["storey"] != storey:
+                continue
+            m, d = nearest(oa, np.array(o["center"], float))
+            entry = {"width": round(o["overall_width"], 3), "height": round(o["overall_height"], 3),
+                     "match": None, "dev_m": None}
+            if m and d <= 0.5:
+                entry.update(match=m["id"], dev_m=float(max(abs(m["width"] - o["overall_width"]),
+                                                            abs(m["height"] - o["overall_height"]))))
+            lst.append(entry)
+        out[cls + "s"] = lst
+    boxes = scene_walls(scene, storey)
+    walls = []
+    for w in walls_of(a):
+        hits = [(n, lo, hi) for n, lo, hi in boxes
+                if np.all(w["mid"] >= lo[:2] - 0.05) and np.all(w["mid"] <= hi[:2] + 0.05)]
+        if not hits:
+            walls.append({"id": w["id"], "match": None})
+            continue
+        n, lo, hi = min(hits, key=lambda h: np.prod(h[2][:2] - h[1][:2]))
+        size = hi - lo
+        thick = float(min(size[0], size[1]))  # axis-aligned walls only
+        walls.append({"id": w["id"], "match": n, "thickness": round(w["thickness"], 3),
+                      "source_thickness": round(thick, 3), "height": round(w["height"], 3),
+                      "source_height": round(float(size[2]), 3),
+                      "dev_thickness_m": abs(w["thickness"] - thick)})
+    out["walls"] = walls
+    out["summary"] = {
+        "rooms": summary([e.get("dev_m") for e in rooms], tol) | {"matched": sum(bool(e["match"]) for e in rooms),
+                                                                  "source": len(rooms)},
+        "doors": summary([e["dev_m"] for e in out["doors"]], tol) | {"source": len(out["doors"])},
+        "windows": summary([e["dev_m"] for e in out["windows"]], tol) | {"source": len(out["windows"])},
+        "wall_thickness": summary([e.get("dev_thickness_m") for e in walls], tol),
+        "floor_area": [round(sum(e["area"] for e in elements(a, "floor")), 3),
+                       round(sum(r["area"] for r in src_rooms), 3)],
+    }
+    return out
+
+
+def main():
+    scene_path, storey, a_dir, b_dir, tol = sys.argv[1:6]
+    storey, tol = int(storey), float(tol)
+    scene = load(scene_path)
+    a, b = load(a_dir + "/report.json"), load(b_dir + "/report.json")
+    checks = {k: load(d + "/check.json") for k, d in (("a", a_dir), ("b", b_dir))}
+    out = {"tolerance_m": tol,
+           "web_ifc": {k: {"errors": len(c["errors"]), "counts": c["counts"]} for k, c in checks.items()},
+           "round_trip": round_trip(a, b, tol), "vs_source": against_source(scene, storey, a, tol)}
+    json.dump(out, sys.stdout, indent=1, default=float)
+    print()
+
+
+if __name__ == "__main__":
+    main()
