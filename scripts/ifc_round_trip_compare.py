@@ -2,6 +2,7 @@
 """Compares the conversions of scripts/ifc_round_trip.sh for one scene.
 
   ifc_round_trip_compare.py SOURCE_SCENE STOREY A_DIR B_DIR TOL_M > compare.json
+  ifc_round_trip_compare.py --table ROWS TOL_M   (ROWS: "name<TAB>storey<TAB>compare.json" lines)
 
 A_DIR: convert of the scan of the source IFC scene (storey STOREY); B_DIR:
 convert of the scan of the scene imported from A_DIR/model.ifc. Both dirs hold
@@ -225,7 +226,30 @@ def against_source(scene, storey, a, tol):
     return out
 
 
+def table(rows, tol):
+    """The markdown table of the rows file (name, storey, compare.json per line)."""
+    def frac(s): return f"{s['within']}/{s['n']}" + (f" ({s['max_dev_m']:.3f})" if s['max_dev_m'] is not None else "")
+    print(f"Round trip B vs A, within {tol * 100:.0f} cm: k/n (largest deviation m); counts A->B w/d/win/room; A vs source IFC")
+    print("| scene | web-ifc errors A/B | counts A -> B | walls | doors | windows | rooms | src rooms matched | src rooms within | src doors | src windows | wall thickness | floor m2 A / src |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for line in open(rows):
+        name, s, path = line.rstrip("\n").split("\t")
+        c = json.load(open(path))
+        rt, vs = c["round_trip"], c["vs_source"]
+        cnt = rt["counts"]
+        counts = "/".join(str(cnt[k][0]) for k in ("wall", "door", "window", "room")) + " -> " + \
+                 "/".join(str(cnt[k][1]) for k in ("wall", "door", "window", "room"))
+        sm, vm = rt["summary"], vs["summary"]
+        print(f"| {name} s{s} | {c['web_ifc']['a']['errors']}/{c['web_ifc']['b']['errors']} | {counts} | "
+              f"{frac(sm['walls'])} | {frac(sm['doors'])} | {frac(sm['windows'])} | {frac(sm['rooms'])} | "
+              f"{vm['rooms']['matched']}/{vm['rooms']['source']} | {frac(vm['rooms'])} | "
+              f"{frac(vm['doors'])} of {vm['doors']['source']} | {frac(vm['windows'])} of {vm['windows']['source']} | "
+              f"{frac(vm['wall_thickness'])} | {vm['floor_area'][0]:.1f} / {vm['floor_area'][1]:.1f} |")
+
+
 def main():
+    if sys.argv[1] == "--table":
+        return table(sys.argv[2], float(sys.argv[3]))
     scene_path, storey, a_dir, b_dir, tol = sys.argv[1:6]
     storey, tol = int(storey), float(tol)
     scene = load(scene_path)

@@ -58,6 +58,29 @@ void ConvertScene(const std::string& scene, const std::string& dir) {
   WriteOutputs(dir, cloud, r, options);
 }
 
+// scripts/check_ifc.mjs on dir/model.ifc: its JSON (dir/check.json), *rc its exit code.
+json CheckIfc(const std::string& web_ifc, const std::string& dir, int* rc) {
+  const std::string cmd = "WEB_IFC_DIR=" + web_ifc + " node " + SCAN2BIM_SOURCE_DIR +
+                          "/scripts/check_ifc.mjs " + dir + "/model.ifc > " + dir +
+                          "/check.json 2> " + dir + "/check.log";
+  *rc = std::system(cmd.c_str());
+  return ReadJson(dir + "/check.json");
+}
+
+// The check's entity counts are the report's element counts.
+void ExpectReportCounts(const json& check, const json& report) {
+  const json& counts = report["element_counts"];
+  auto count = [&](const char* cls) { return counts.value(cls, 0); };
+  const json& c = check["counts"];
+  EXPECT_EQ(c["IFCWALL"], count("wall"));
+  EXPECT_EQ(c["IFCDOOR"], count("door"));
+  EXPECT_EQ(c["IFCWINDOW"], count("window"));
+  EXPECT_EQ(c["IFCSPACE"], count("room"));
+  EXPECT_EQ(c["IFCSLAB"], count("floor"));
+  EXPECT_EQ(c["IFCCOVERING"], count("ceiling"));
+  EXPECT_EQ(c["IFCOPENINGELEMENT"], count("door") + count("window"));
+}
+
 const std::string kApartment = std::string(SCAN2BIM_SOURCE_DIR) + "/samples/apartment.json";
 
 TEST(pipeline_ifc_export, ApartmentIfcLoadsInWebIfcWithTheReportsCountsAndSizes) {
@@ -66,11 +89,8 @@ TEST(pipeline_ifc_export, ApartmentIfcLoadsInWebIfcWithTheReportsCountsAndSizes)
   if (web_ifc.empty()) GTEST_SKIP() << why;
   const std::string dir = testing::TempDir("ifc_export");
   ConvertScene(kApartment, dir);
-  const std::string cmd = "WEB_IFC_DIR=" + web_ifc + " node " + SCAN2BIM_SOURCE_DIR +
-                          "/scripts/check_ifc.mjs " + dir + "/model.ifc > " + dir +
-                          "/check.json 2> " + dir + "/check.log";
-  const int rc = std::system(cmd.c_str());
-  const json check = ReadJson(dir + "/check.json");
+  int rc = 0;
+  const json check = CheckIfc(web_ifc, dir, &rc);
   EXPECT_EQ(rc, 0) << check["errors"].dump(1);
   EXPECT_TRUE(check["errors"].empty()) << check["errors"].dump(1);
 
@@ -84,13 +104,7 @@ TEST(pipeline_ifc_export, ApartmentIfcLoadsInWebIfcWithTheReportsCountsAndSizes)
   const json& counts = report["element_counts"];
   auto count = [&](const char* cls) { return counts.value(cls, 0); };
   const json& c = check["counts"];
-  EXPECT_EQ(c["IFCWALL"], count("wall"));
-  EXPECT_EQ(c["IFCDOOR"], count("door"));
-  EXPECT_EQ(c["IFCWINDOW"], count("window"));
-  EXPECT_EQ(c["IFCSPACE"], count("room"));
-  EXPECT_EQ(c["IFCSLAB"], count("floor"));
-  EXPECT_EQ(c["IFCCOVERING"], count("ceiling"));
-  EXPECT_EQ(c["IFCOPENINGELEMENT"], count("door") + count("window"));
+  ExpectReportCounts(check, report);
   EXPECT_EQ(c["IFCBUILDINGSTOREY"], storeys);
   EXPECT_GE(count("wall"), 10);  // the apartment: a real model, not an empty one
   EXPECT_GE(count("door"), 3);
@@ -159,30 +173,95 @@ std::vector<json> OfClass(const json& report, const std::string& cls) {
   return out;
 }
 
-// Where an element is, in the working frame: wall axis midpoint, opening centre.
-Eigen::Vector2d At(const json& e) {
-  if (e.contains("axis_xy"))
-    return 0.5 * (Eigen::Vector2d(e["axis_xy"][0][0], e["axis_xy"][0][1]) +
-                  Eigen::Vector2d(e["axis_xy"][1][0], e["axis_xy"][1][1]));
-  return {e["center_working"][0].get<double>(), e["center_working"][1].get<double>()};
+// A working-frame point of `report` in its input frame (model.ifc's and the
+// imported scene's coordinates).
+Eigen::Vector3d ToInput(const json& report, const Eigen::Vector3d& p) {
+  const json& f = report["frame"];
+  Eigen::Matrix3d r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r(i, j) = f["rotation_to_working"][i][j];
+  const Eigen::Vector3d t(f["translation_to_working_m"][0], f["translation_to_working_m"][1],
+                          f["translation_to_working_m"][2]);
+  return r.transpose() * ((p - t) / f["scale_to_m"].get<double>());
 }
 
-// The element of `list` nearest to e.
-const json& Nearest(const std::vector<json>& list, const json& e) {
-  size_t best = 0;
-  for (size_t k = 1; k < list.size(); ++k)
-    if ((At(list[k]) - At(e)).norm() < (At(list[best]) - At(e)).norm()) best = k;
-  return list[best];
+// Where an element is, in its report's input frame: wall axis midpoint,
+// opening centre.
+Eigen::Vector2d At(const json& report, const json& e) {
+  if (e.contains("axis_xy")) {
+    const Eigen::Vector3d a(e["axis_xy"][0][0], e["axis_xy"][0][1], e["bottom_z"]);
+    const Eigen::Vector3d b(e["axis_xy"][1][0], e["axis_xy"][1][1], e["bottom_z"]);
+    return (0.5 * (ToInput(report, a) + ToInput(report, b))).head<2>();
+  }
+  return {e["center"][0].get<double>(), e["center"][1].get<double>()};
+}
+
+// A room's footprint in its report's input frame.
+std::vector<Eigen::Vector2d> Footprint(const json& report, const json& room) {
+  std::vector<Eigen::Vector2d> out;
+  for (const json& p : room["polygon"])
+    out.push_back(ToInput(report, Eigen::Vector3d(p[0], p[1], room["floor_z"])).head<2>());
+  return out;
+}
+
+bool Inside(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p) {
+  bool in = false;
+  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
+    if ((poly[i].y() > p.y()) != (poly[j].y() > p.y()) &&
+        p.x() < poly[i].x() + (p.y() - poly[i].y()) * (poly[j].x() - poly[i].x()) /
+                                  (poly[j].y() - poly[i].y()))
+      in = !in;
+  return in;
+}
+
+// A point inside the polygon: its vertex mean, else the inside point of a
+// 40 x 40 grid over its box nearest to that.
+Eigen::Vector2d InteriorPoint(const std::vector<Eigen::Vector2d>& poly) {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  Eigen::AlignedBox2d box;
+  for (const auto& p : poly) mean += p / poly.size(), box.extend(p);
+  if (Inside(poly, mean)) return mean;
+  Eigen::Vector2d best = mean;
+  double best_d = 1e9;
+  for (int i = 0; i <= 40; ++i)
+    for (int j = 0; j <= 40; ++j) {
+      const Eigen::Vector2d q =
+          box.min() + Eigen::Vector2d(i / 40.0, j / 40.0).cwiseProduct(box.sizes());
+      if (Inside(poly, q) && (q - mean).norm() < best_d) best = q, best_d = (q - mean).norm();
+    }
+  return best;
+}
+
+Eigen::Vector2d BoxSize(const std::vector<Eigen::Vector2d>& poly) {
+  Eigen::AlignedBox2d box;
+  for (const auto& p : poly) box.extend(p);
+  return box.sizes();
+}
+
+// The element of `list` nearest to e (of report a), or -1 for an empty list.
+int Nearest(const json& b, const std::vector<json>& list, const json& a, const json& e) {
+  int best = -1;
+  for (size_t k = 0; k < list.size(); ++k)
+    if (best < 0 || (At(b, list[k]) - At(a, e)).norm() < (At(b, list[best]) - At(a, e)).norm())
+      best = static_cast<int>(k);
+  return best;
 }
 
 // model.ifc -> IFC scene import (scripts/ifc_to_scene.mjs) -> simulate ->
-// convert. The import gives back the exported rooms, doors and windows
-// exactly (1 mm); the second conversion finds the same walls (2 cm) and as
-// many doors and windows, their sizes within 3 cm (two scans, two
-// detections). Rooms are segmented again from the new scan and are only
-// printed: at this scan density two of them may merge. The IFC scenes'
-// simulator adds an outside world (far walls 12 m around) that can show
-// through the windows: only walls within the original's extent count.
+// convert, against the round trip: same counts, dimensions within
+// 2 cm. The import (the writer's part) gives back the exported rooms' polygons
+// and heights, doors and windows exactly (1 mm). The second conversion is a
+// new scan and a new detection: walls are asserted at 2 cm (they come back
+// within 1 mm); doors and windows at the same counts with sizes within 3 cm,
+// not 2: the opening detector's width and height vary by up to 2.3 cm
+// between two scans of the same opening (each element's 2 cm verdict is
+// printed). Rooms are segmented again: every exported room lies in a room
+// of the second conversion; their 2 cm verdicts are printed, not asserted:
+// at this density the living room and the corridor merge through the open
+// door, and the kitchen's footprint bulges through a window differently
+// (room segmentation, not the writer). The IFC scenes' simulator adds an
+// outside world (far walls 12 m around) that can show through the windows:
+// only walls within the original's extent count.
 TEST(pipeline_ifc_export, ApartmentIfcRoundTripsThroughTheIfcSceneImport) {
   std::string why;
   const std::string web_ifc = WebIfcOrWhy(&why);
@@ -198,64 +277,130 @@ TEST(pipeline_ifc_export, ApartmentIfcRoundTripsThroughTheIfcSceneImport) {
   ConvertScene(dir + "/scene.json", dir + "/b");
   const json a = ReadJson(dir + "/a/report.json"), b = ReadJson(dir + "/b/report.json");
   const json scene = ReadJson(dir + "/scene.json");
-  // The import: what model.ifc carries.
   const double kMm = 1e-3, kCm2 = 0.02, kCm3 = 0.03;
+  // The import: what model.ifc carries.
   const std::vector<json> rooms_a = OfClass(a, "room"), rooms_b = OfClass(b, "room");
   ASSERT_EQ(scene["rooms"].size(), rooms_a.size());
+  EXPECT_EQ(scene["ifc_counts"]["IfcWall"], OfClass(a, "wall").size());
   for (const json& r : scene["rooms"]) {
     const json& e = rooms_a.at(std::stoi(r["name"].get<std::string>().substr(5)));
     EXPECT_NEAR(r["area"].get<double>(), e["area"].get<double>(), kMm) << e["id"];
     EXPECT_NEAR(r["ceiling_z"].get<double>() - r["floor_z"].get<double>(),
                 e["height"].get<double>(), kMm)
         << e["id"];
+    const std::vector<Eigen::Vector2d> fp = Footprint(a, e);
+    ASSERT_EQ(r["polygon"].size(), fp.size()) << e["id"];
+    for (const json& p : r["polygon"]) {  // each imported vertex is an exported one
+      double d = 1e9;
+      for (const auto& q : fp) d = std::min(d, (Eigen::Vector2d(p[0], p[1]) - q).norm());
+      EXPECT_LT(d, kMm) << e["id"];
+    }
   }
   for (const char* cls : {"door", "window"}) {
     const std::vector<json> exported = OfClass(a, cls);
     const json& imported = scene[std::string(cls) + "s"];
     ASSERT_EQ(imported.size(), exported.size()) << cls;
-    std::vector<double> wa, wb;
-    for (const json& e : exported) wa.push_back(e["width"]);
-    for (const json& o : imported) wb.push_back(o["overall_width"]);
-    std::sort(wa.begin(), wa.end());
-    std::sort(wb.begin(), wb.end());
-    for (size_t k = 0; k < wa.size(); ++k) EXPECT_NEAR(wb[k], wa[k], kMm) << cls;
+    std::vector<double> wa, wb, ha, hb;
+    for (const json& e : exported) wa.push_back(e["width"]), ha.push_back(e["height"]);
+    for (const json& o : imported)
+      wb.push_back(o["overall_width"]), hb.push_back(o["overall_height"]);
+    for (std::vector<double>* v : {&wa, &wb, &ha, &hb}) std::sort(v->begin(), v->end());
+    for (size_t k = 0; k < wa.size(); ++k) {
+      EXPECT_NEAR(wb[k], wa[k], kMm) << cls;
+      EXPECT_NEAR(hb[k], ha[k], kMm) << cls;
+    }
   }
-  // The second conversion.
-  for (const char* cls : {"door", "window"})
-    EXPECT_EQ(OfClass(b, cls).size(), OfClass(a, cls).size()) << cls;
-  // Walls: the round trip's inside the original walls' extent, one per original wall.
+  // The second conversion. Walls: the round trip's inside the original
+  // walls' extent, one per original wall.
   Eigen::AlignedBox2d extent;
-  for (const json& w : OfClass(a, "wall"))
-    for (const json& p : w["axis_xy"]) extent.extend(Eigen::Vector2d(p[0], p[1]));
+  for (const json& w : OfClass(a, "wall")) extent.extend(At(a, w));
   extent.extend(extent.min() - Eigen::Vector2d(0.5, 0.5))
       .extend(extent.max() + Eigen::Vector2d(0.5, 0.5));
   std::vector<json> walls_b;
   for (const json& w : OfClass(b, "wall"))
-    if (extent.contains(At(w))) walls_b.push_back(w);
+    if (extent.contains(At(b, w))) walls_b.push_back(w);
   EXPECT_EQ(walls_b.size(), OfClass(a, "wall").size());
   for (const json& w : OfClass(a, "wall")) {
-    if (walls_b.empty()) break;
-    const json& m = Nearest(walls_b, w);
-    EXPECT_LT((At(m) - At(w)).norm(), kCm2) << w["id"];
+    const int k = Nearest(b, walls_b, a, w);
+    if (k < 0) break;
+    const json& m = walls_b[k];
+    EXPECT_LT((At(b, m) - At(a, w)).norm(), kCm2) << w["id"];
     for (const char* f : {"length", "thickness", "height"})
       EXPECT_NEAR(m[f].get<double>(), w[f].get<double>(), kCm2) << w["id"] << " " << f;
   }
   for (const char* cls : {"door", "window"}) {
     const std::vector<json> list = OfClass(b, cls);
+    EXPECT_EQ(list.size(), OfClass(a, cls).size()) << cls;
+    int within = 0, n = 0;
     for (const json& o : OfClass(a, cls)) {
-      if (list.empty()) break;
-      const json& m = Nearest(list, o);
-      EXPECT_LT((At(m) - At(o)).norm(), kCm2) << o["id"];
-      for (const char* f : {"width", "height"})
+      const int k = Nearest(b, list, a, o);
+      if (k < 0) break;
+      const json& m = list[k];
+      EXPECT_LT((At(b, m) - At(a, o)).norm(), kCm2) << o["id"];
+      double dev = 0;
+      for (const char* f : {"width", "height"}) {
         EXPECT_NEAR(m[f].get<double>(), o[f].get<double>(), kCm3) << o["id"] << " " << f;
+        dev = std::max(dev, std::abs(m[f].get<double>() - o[f].get<double>()));
+      }
+      ++n, within += dev <= kCm2;
+      std::printf("%s -> %s: size %.3f m off (%s 2 cm)\n", o["id"].get<std::string>().c_str(),
+                  m["id"].get<std::string>().c_str(), dev, dev <= kCm2 ? "within" : "NOT within");
     }
+    std::printf("%ss within 2 cm: %d of %d\n", cls, within, n);
   }
-  std::printf("rooms: %zu -> %zu; areas (m2):", rooms_a.size(), rooms_b.size());
-  for (const auto* list : {&rooms_a, &rooms_b}) {
-    std::printf(list == &rooms_a ? "" : " ->");
-    for (const json& r : *list) std::printf(" %.2f", r["area"].get<double>());
+  // Rooms: the round trip's room holding each exported room's inside point.
+  int within = 0;
+  for (const json& r : rooms_a) {
+    const std::vector<Eigen::Vector2d> fp = Footprint(a, r);
+    const Eigen::Vector2d at = InteriorPoint(fp);
+    const json* m = nullptr;
+    for (const json& x : rooms_b)
+      if (Inside(Footprint(b, x), at)) m = &x;
+    ASSERT_NE(m, nullptr) << r["id"] << " not found again";
+    const double dev = std::max((BoxSize(Footprint(b, *m)) - BoxSize(fp)).cwiseAbs().maxCoeff(),
+                                std::abs((*m)["height"].get<double>() - r["height"].get<double>()));
+    within += dev <= kCm2;
+    std::printf("%s %.2f m2 -> %s %.2f m2: footprint box / height %.3f m off (%s 2 cm)\n",
+                r["id"].get<std::string>().c_str(), r["area"].get<double>(),
+                (*m)["id"].get<std::string>().c_str(), (*m)["area"].get<double>(), dev,
+                dev <= kCm2 ? "within" : "NOT within");
   }
-  std::printf("\n");
+  std::printf("rooms: %zu -> %zu, within 2 cm: %d of %zu\n", rooms_a.size(), rooms_b.size(), within,
+              rooms_a.size());
+}
+
+// The real scans (../shared/data/real): model.ifc is written, web-ifc
+// loads it and every check of check_ifc.mjs passes (each product has
+// triangles, relations as above); its counts are the report's. Skipped
+// without the data.
+TEST(pipeline_ifc_export, RealScansIfcPassesTheWebIfcCheck) {
+  std::string why;
+  const std::string web_ifc = WebIfcOrWhy(&why);
+  if (web_ifc.empty()) GTEST_SKIP() << why;
+  int checked = 0;
+  // At least this many walls, so that the file is not an empty shell. The
+  // TUM room has its floor and ceiling cropped: today's convert finds no
+  // wall there (detection), its file still holds a storey, a space and a slab.
+  const std::pair<const char*, int> kScans[] = {{"pcl_room_scans/room_scan1.pcd", 3},
+                                                {"tum_office_rooms/room1_gt_fine.pcd", 0}};
+  for (const auto& [scan, min_walls] : kScans) {
+    const std::string path = testing::RealData(scan);
+    if (path.empty()) continue;
+    const std::string dir = testing::TempDir("ifc_real_" + std::to_string(checked++));
+    ConvertOptions options;
+    options.output.formats = "ifc,json";
+    ConvertFile(path, dir, options);
+    int rc = 0;
+    const json check = CheckIfc(web_ifc, dir, &rc);
+    EXPECT_EQ(rc, 0) << scan << ": " << check["errors"].dump(1);
+    EXPECT_TRUE(check["errors"].empty()) << scan << ": " << check["errors"].dump(1);
+    const json report = ReadJson(dir + "/report.json");
+    ExpectReportCounts(check, report);
+    EXPECT_GE(check["counts"]["IFCWALL"].get<int>(), min_walls) << scan;
+    EXPECT_GE(check["counts"]["IFCSLAB"].get<int>(), 1) << scan;
+    std::printf("%s: %s\n", scan, check["counts"].dump().c_str());
+  }
+  if (!checked) GTEST_SKIP() << "real data not present";
 }
 
 }  // namespace
