@@ -61,6 +61,47 @@ def interior_point(poly):
     return best if best is not None else c
 
 
+def inside_many(poly, pts):
+    """Point-in-polygon of an (n, 2) array (even-odd rule)."""
+    a = np.array(poly, float)
+    x, y = pts[:, 0:1], pts[:, 1:2]
+    x0, y0 = a[:, 0][None, :], a[:, 1][None, :]
+    x1, y1 = np.roll(a[:, 0], 1)[None, :], np.roll(a[:, 1], 1)[None, :]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cross = ((y0 > y) != (y1 > y)) & (x < x0 + (y - y0) * (x1 - x0) / (y1 - y0))
+    return cross.sum(axis=1) % 2 == 1
+
+
+def grid(poly, step=0.1):
+    """Sample points inside the polygon, on a step-m grid (at most ~40k)."""
+    a = np.array(poly, float)
+    lo, hi = a.min(axis=0), a.max(axis=0)
+    step = max(step, float(np.sqrt(np.prod(hi - lo) / 40000.0)))
+    xs, ys = np.arange(lo[0] + step / 2, hi[0], step), np.arange(lo[1] + step / 2, hi[1], step)
+    pts = np.array(np.meshgrid(xs, ys)).reshape(2, -1).T
+    return pts[inside_many(poly, pts)] if len(pts) else pts
+
+
+def best_overlap(poly, candidates):
+    """The candidate room sharing most of poly's area: (room, share of poly, IoU)."""
+    pts = grid(poly)
+    best, share = None, 0.0
+    for c in candidates:
+        f = float(inside_many(c["poly"], pts).mean()) if len(pts) else 0.0
+        if f > share:
+            best, share = c, f
+    if best is None:
+        return None, 0.0, 0.0
+    a1, a2 = abs(area(poly)), abs(area(best["poly"]))
+    inter = share * a1
+    return best, share, inter / max(a1 + a2 - inter, 1e-9)
+
+
+def area(poly):
+    a = np.array(poly, float)
+    return 0.5 * float(np.dot(a[:, 0], np.roll(a[:, 1], -1)) - np.dot(a[:, 1], np.roll(a[:, 0], -1)))
+
+
 def bbox(poly):
     a = np.array(poly, float)
     return a.max(axis=0) - a.min(axis=0)
@@ -86,7 +127,8 @@ def walls_of(report):
     for e in elements(report, "wall"):
         a, b = (fr.to_input([x, y, e["bottom_z"]])[:2] for x, y in e["axis_xy"])
         out.append({"id": e["id"], "mid": 0.5 * (a + b), "length": e["length"],
-                    "thickness": e["thickness"], "height": e["height"]})
+                    "thickness": e["thickness"], "height": e["height"],
+                    "measured": e.get("thickness_measured", False)})
     return out
 
 
@@ -136,14 +178,16 @@ def round_trip(a, b, tol):
             out[cls + "s"].append({"id": o["id"], "match": m and m["id"], "dev_m": dev, "offset_m": d})
     rb = rooms_of(b)
     for r in rooms_of(a):
-        m = next((x for x in rb if inside(x["poly"], r["at"])), None)
-        entry = {"id": r["id"], "area": round(r["area"], 3), "match": m and m["id"], "dev_m": None}
+        m, share, iou = best_overlap(r["poly"], rb)
+        entry = {"id": r["id"], "area": round(r["area"], 3), "match": m and m["id"], "dev_m": None,
+                 "share": round(share, 3), "iou": round(iou, 3)}
         if m:
             dims = np.abs(bbox(m["poly"]) - bbox(r["poly"]))
             entry.update(match_area=round(m["area"], 3), dev_m=float(max(dims.max(), abs(m["height"] - r["height"]))))
             entry["shared_with"] = [x["id"] for x in rooms_of(a) if x["id"] != r["id"] and inside(m["poly"], x["at"])]
         out["rooms"].append(entry)
     out["summary"] = {k: summary([x["dev_m"] for x in out[k]], tol) for k in ("walls", "doors", "windows", "rooms")}
+    out["summary"]["rooms"]["mean_iou"] = round(float(np.mean([x["iou"] for x in out["rooms"]])), 3) if out["rooms"] else None
     for k in ("walls", "doors", "windows"):
         offsets = [x["offset_m"] for x in out[k] if x["dev_m"] is not None]
         out["summary"][k]["max_offset_m"] = round(max(offsets), 4) if offsets else None
@@ -165,15 +209,29 @@ def scene_walls(scene, storey):
     return boxes
 
 
-def against_source(scene, storey, a, tol):
-    """A against the source IFC scene's rooms, doors, windows and walls."""
-    src_rooms = [r for r in scene["rooms"] if r["storey"] == storey]
+def near_polygon(poly, p, d):
+    """p inside poly or within d of its edges."""
+    if inside(poly, p):
+        return True
+    for k in range(len(poly)):
+        a, b = np.array(poly[k - 1], float), np.array(poly[k], float)
+        t = np.clip(np.dot(p - a, b - a) / max(np.dot(b - a, b - a), 1e-12), 0, 1)
+        if np.linalg.norm(a + t * (b - a) - p) <= d:
+            return True
+    return False
+
+
+def against_source(scene, storey, a, tol, scanned):
+    """A against the source IFC scene's scanned rooms (indices in `scanned`) and
+    the doors and windows on their outline (within 0.5 m), and the walls."""
+    src_rooms = [r for k, r in enumerate(scene["rooms"]) if r["storey"] == storey and k in scanned]
     ra = rooms_of(a)
     rooms = []
     for r in src_rooms:
-        at = interior_point(r["polygon"])
-        m = next((x for x in ra if inside(x["poly"], at)), None)
-        entry = {"name": r.get("long_name") or r["name"], "area": round(r["area"], 3), "match": m and m["id"]}
+        m, share, iou = best_overlap(r["polygon"], ra)
+        m = m if share >= 0.5 else None  # the room found: most of its floor in one room
+        entry = {"name": r.get("long_name") or r["name"], "area": round(r["area"], 3), "match": m and m["id"],
+                 "share": round(share, 3), "iou": round(iou, 3)}
         if m:
             dims = np.abs(bbox(m["poly"]) - bbox(r["polygon"]))
             h = r["ceiling_z"] - r["floor_z"]
@@ -188,7 +246,8 @@ def against_source(scene, storey, a, tol):
         oa = openings_of(a, cls)
         lst = []
         for o in scene[cls + "s"]:
-            if o["storey"] != storey:
+            c = np.array(o["center"][:2], float)
+            if o["storey"] != storey or not any(near_polygon(r["polygon"], c, 0.5) for r in src_rooms):
                 continue
             m, d = nearest(oa, np.array(o["center"], float))
             entry = {"width": round(o["overall_width"], 3), "height": round(o["overall_height"], 3),
@@ -212,14 +271,16 @@ def against_source(scene, storey, a, tol):
         walls.append({"id": w["id"], "match": n, "thickness": round(w["thickness"], 3),
                       "source_thickness": round(thick, 3), "height": round(w["height"], 3),
                       "source_height": round(float(size[2]), 3),
-                      "dev_thickness_m": abs(w["thickness"] - thick)})
+                      "measured": w["measured"], "dev_thickness_m": abs(w["thickness"] - thick)})
     out["walls"] = walls
     out["summary"] = {
-        "rooms": summary([e.get("dev_m") for e in rooms], tol) | {"matched": sum(bool(e["match"]) for e in rooms),
-                                                                  "source": len(rooms)},
+        "rooms": summary([e.get("dev_m") for e in rooms], tol) | {
+            "matched": sum(bool(e["match"]) for e in rooms), "source": len(rooms),
+            "mean_iou": round(float(np.mean([e["iou"] for e in rooms])), 3) if rooms else None},
         "doors": summary([e["dev_m"] for e in out["doors"]], tol) | {"source": len(out["doors"])},
         "windows": summary([e["dev_m"] for e in out["windows"]], tol) | {"source": len(out["windows"])},
-        "wall_thickness": summary([e.get("dev_thickness_m") for e in walls], tol),
+        # Only measured thicknesses (both faces seen); the others are the default.
+        "wall_thickness": summary([e.get("dev_thickness_m") for e in walls if e.get("measured")], tol),
         "floor_area": [round(sum(e["area"] for e in elements(a, "floor")), 3),
                        round(sum(r["area"] for r in src_rooms), 3)],
     }
@@ -230,8 +291,8 @@ def table(rows, tol):
     """The markdown table of the rows file (name, storey, compare.json per line)."""
     def frac(s): return f"{s['within']}/{s['n']}" + (f" ({s['max_dev_m']:.3f})" if s['max_dev_m'] is not None else "")
     print(f"Round trip B vs A, within {tol * 100:.0f} cm: k/n (largest deviation m); counts A->B w/d/win/room; A vs source IFC")
-    print("| scene | web-ifc errors A/B | counts A -> B | walls | doors | windows | rooms | src rooms matched | src rooms within | src doors | src windows | wall thickness | floor m2 A / src |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| scene | web-ifc errors A/B | boundaries A/B | counts A -> B | walls | doors | windows | rooms (IoU) | src rooms found (IoU) | src rooms within | src doors | src windows | measured wall thickness | floor m2 A / src rooms |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for line in open(rows):
         name, s, path = line.rstrip("\n").split("\t")
         c = json.load(open(path))
@@ -240,9 +301,11 @@ def table(rows, tol):
         counts = "/".join(str(cnt[k][0]) for k in ("wall", "door", "window", "room")) + " -> " + \
                  "/".join(str(cnt[k][1]) for k in ("wall", "door", "window", "room"))
         sm, vm = rt["summary"], vs["summary"]
-        print(f"| {name} s{s} | {c['web_ifc']['a']['errors']}/{c['web_ifc']['b']['errors']} | {counts} | "
-              f"{frac(sm['walls'])} | {frac(sm['doors'])} | {frac(sm['windows'])} | {frac(sm['rooms'])} | "
-              f"{vm['rooms']['matched']}/{vm['rooms']['source']} | {frac(vm['rooms'])} | "
+        wi = c["web_ifc"]
+        print(f"| {name} s{s} | {wi['a']['errors']}/{wi['b']['errors']} | "
+              f"{wi['a']['counts'].get('IFCRELSPACEBOUNDARY', 0)}/{wi['b']['counts'].get('IFCRELSPACEBOUNDARY', 0)} | {counts} | "
+              f"{frac(sm['walls'])} | {frac(sm['doors'])} | {frac(sm['windows'])} | {frac(sm['rooms'])} ({sm['rooms']['mean_iou']}) | "
+              f"{vm['rooms']['matched']}/{vm['rooms']['source']} ({vm['rooms']['mean_iou']}) | {frac(vm['rooms'])} | "
               f"{frac(vm['doors'])} of {vm['doors']['source']} | {frac(vm['windows'])} of {vm['windows']['source']} | "
               f"{frac(vm['wall_thickness'])} | {vm['floor_area'][0]:.1f} / {vm['floor_area'][1]:.1f} |")
 
@@ -257,7 +320,13 @@ def main():
     checks = {k: load(d + "/check.json") for k, d in (("a", a_dir), ("b", b_dir))}
     out = {"tolerance_m": tol,
            "web_ifc": {k: {"errors": len(c["errors"]), "counts": c["counts"]} for k, c in checks.items()},
-           "round_trip": round_trip(a, b, tol), "vs_source": against_source(scene, storey, a, tol)}
+           "round_trip": round_trip(a, b, tol)}
+    # The scanned source rooms: those of the storey holding one of A's stations
+    # (simulate's truth beside A).
+    stations = [st["position"][:2] for st in load(a_dir + ".truth.json")["stations"]]
+    scanned = {k for k, r in enumerate(scene["rooms"])
+               if r["storey"] == storey and any(inside(r["polygon"], p) for p in stations)}
+    out["vs_source"] = against_source(scene, storey, a, tol, scanned)
     json.dump(out, sys.stdout, indent=1, default=float)
     print()
 
