@@ -181,6 +181,12 @@ function main(file) {
     // Geometry: products web-ifc streams, plus the spaces (streamed on request).
     const meshes = streamAll(api, id);
     for (const [e, p] of streamIds(api, id, ids('IFCSPACE'))) meshes.set(e, p);
+    // GlobalIds unique over every rooted entity (products, relations, sets),
+    // read from the file's text: an entity whose first attribute is a 22-character string.
+    const rooted = [...fs.readFileSync(file, 'latin1').matchAll(/^#\d+=IFC\w+\('([0-9A-Za-z_$]{22})',/gm)].map((m) => m[1]);
+    const rootedIds = new Set(rooted);
+    if (rootedIds.size !== rooted.length) errors.push(`${rooted.length - rootedIds.size} duplicate GlobalIds among ${rooted.length} rooted entities`);
+    counts.rooted = rooted.length;
     const globalIds = new Set();
     const elements = [];
     for (const t of PRODUCTS)
