@@ -153,14 +153,13 @@ void OpeningBoundaries(Writer* w, const BuildingModel& m, const Stretch& st, dou
 }  // namespace
 
 void WriteSpaceBoundaries(Writer* w, const BuildingModel& m) {
+  // The sides of each wall (bit 1: its normal's, bit 2: the other) with a room.
   std::vector<std::vector<Stretch>> stretches(m.rooms.size());
-  std::vector<std::vector<int>> wall_rooms(m.walls.size());
+  std::vector<int> wall_sides(m.walls.size(), 0);
   for (size_t r = 0; r < m.rooms.size(); ++r) {
     stretches[r] = WallStretches(m, m.rooms[r]);
-    for (const Stretch& st : stretches[r]) {
-      auto& list = wall_rooms[st.wall];
-      if (std::find(list.begin(), list.end(), int(r)) == list.end()) list.push_back(int(r));
-    }
+    for (const Stretch& st : stretches[r])
+      wall_sides[st.wall] |= Outward(st).head<2>().dot(m.walls[st.wall].normal) < 0 ? 1 : 2;
   }
   for (size_t r = 0; r < m.rooms.size(); ++r) {
     const Room& room = m.rooms[r];
@@ -171,9 +170,9 @@ void WriteSpaceBoundaries(Writer* w, const BuildingModel& m) {
     for (size_t k = 0; k < stretches[r].size(); ++k) {
       const Stretch& st = stretches[r][k];
       const Wall& wall = m.walls[st.wall];
-      // A wall between two detected rooms is internal; one with a single
-      // room may face outside or an unscanned room.
-      const char* internal = wall_rooms[st.wall].size() >= 2 ? ".INTERNAL." : ".NOTDEFINED.";
+      // A wall with detected rooms on both sides is internal; one with rooms
+      // on one side may face outside or an unscanned room.
+      const char* internal = wall_sides[st.wall] == 3 ? ".INTERNAL." : ".NOTDEFINED.";
       const double z0 = std::max(wall.bottom_z - room.floor_z, 0.0);
       const double z1 = std::min(wall.top_z - room.floor_z, h);
       Face face;

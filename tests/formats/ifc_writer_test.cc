@@ -204,5 +204,51 @@ TEST(formats_ifc_writer, SameInputGivesTheSameBytesAnotherChecksumOtherIds) {
   EXPECT_EQ(a.size(), c.size());  // only the GlobalIds differ
 }
 
+// Two rooms side by side (4 m and 3 m by 3 m, 2.5 m high) in a ring of
+// 0.1 m walls with one wall between them; footprints at the wall faces.
+BuildingModel TwoRoomModel() {
+  BuildingModel m;
+  auto wall = [&](Eigen::Vector2d a, Eigen::Vector2d b) {
+    Wall w;
+    w.start = a;
+    w.end = b;
+    w.top_z = 2.5;
+    w.thickness_m = 0.1;
+    w.normal = Eigen::Vector2d(-(b - a).y(), (b - a).x()).normalized();
+    m.walls.push_back(w);
+  };
+  wall({0, 0}, {7, 0});
+  wall({7, 0}, {7, 3});
+  wall({7, 3}, {0, 3});
+  wall({0, 3}, {0, 0});
+  wall({4, 0}, {4, 3});
+  for (const auto& [x0, x1] : {std::pair{0.05, 3.95}, std::pair{4.05, 6.95}}) {
+    Room r;
+    r.footprint = {{x0, 0.05}, {x1, 0.05}, {x1, 2.95}, {x0, 2.95}};
+    r.ceiling_z = 2.5;
+    r.area_m2 = (x1 - x0) * 2.9;
+    m.rooms.push_back(r);
+  }
+  return m;
+}
+
+// Boundaries per room: its four walls (the long ones clipped to the room),
+// the wall between the rooms internal from both sides, the others not known.
+TEST(formats_ifc_writer, SpaceBoundariesOfTwoRoomsShareTheirWall) {
+  const std::string dir = testing::TempDir("ifc_writer_rooms");
+  const BuildingModel m = TwoRoomModel();
+  WriteIfc(dir + "/model.ifc", m, ListElements(m), {"fnv1a64:2", "rooms"});
+  const std::string text = Slurp(dir + "/model.ifc");
+  EXPECT_EQ(Count(text, "IFCRELSPACEBOUNDARY"), 8u);
+  const std::regex internal("IFCRELSPACEBOUNDARY\\([^;]*,\\.PHYSICAL\\.,\\.INTERNAL\\.\\);");
+  EXPECT_EQ(std::distance(std::sregex_iterator(text.begin(), text.end(), internal),
+                          std::sregex_iterator()),
+            2);
+  // The first room's face on the long south wall: 3.9 m (not the wall's 7 m) by 2.5 m.
+  EXPECT_NE(text.find("IFCCARTESIANPOINT((3.9,0.))"), std::string::npos);
+  EXPECT_NE(text.find("IFCCARTESIANPOINT((3.9,2.5))"), std::string::npos);
+  EXPECT_EQ(text.find("IFCCARTESIANPOINT((7.,2.5))"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace scan2bim
