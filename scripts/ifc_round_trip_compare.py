@@ -291,8 +291,8 @@ def table(rows, tol):
     """The markdown table of the rows file (name, storey, compare.json per line)."""
     def frac(s): return f"{s['within']}/{s['n']}" + (f" ({s['max_dev_m']:.3f})" if s['max_dev_m'] is not None else "")
     print(f"Round trip B vs A, within {tol * 100:.0f} cm: k/n (largest deviation m); counts A->B w/d/win/room; A vs source IFC")
-    print("| scene | web-ifc errors A/B | boundaries A/B | counts A -> B | walls | doors | windows | rooms (IoU) | src rooms found (IoU) | src rooms within | src doors | src windows | measured wall thickness | floor m2 A / src rooms |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| scene | web-ifc errors A/B | web-ifc volumes within 1% of report A, B | boundaries A/B | counts A -> B | walls | doors | windows | rooms (IoU) | src rooms found (IoU) | src rooms within | src doors | src windows | measured wall thickness | floor m2 A / src rooms |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for line in open(rows):
         name, s, path = line.rstrip("\n").split("\t")
         c = json.load(open(path))
@@ -302,12 +302,46 @@ def table(rows, tol):
                  "/".join(str(cnt[k][1]) for k in ("wall", "door", "window", "room"))
         sm, vm = rt["summary"], vs["summary"]
         wi = c["web_ifc"]
-        print(f"| {name} s{s} | {wi['a']['errors']}/{wi['b']['errors']} | "
+        def vols(r):
+            return f"{sum(v['within_1pct'] for k, v in r.items() if k.startswith('IFC'))}/" \
+                   f"{sum(v['n'] for k, v in r.items() if k.startswith('IFC'))}"
+        vr = c.get("vs_report", {})
+        vcell = f"{vols(vr['a'])}, {vols(vr['b'])}" if vr else "-"
+        print(f"| {name} s{s} | {wi['a']['errors']}/{wi['b']['errors']} | {vcell} | "
               f"{wi['a']['counts'].get('IFCRELSPACEBOUNDARY', 0)}/{wi['b']['counts'].get('IFCRELSPACEBOUNDARY', 0)} | {counts} | "
               f"{frac(sm['walls'])} | {frac(sm['doors'])} | {frac(sm['windows'])} | {frac(sm['rooms'])} ({sm['rooms']['mean_iou']}) | "
               f"{vm['rooms']['matched']}/{vm['rooms']['source']} ({vm['rooms']['mean_iou']}) | {frac(vm['rooms'])} | "
               f"{frac(vm['doors'])} of {vm['doors']['source']} | {frac(vm['windows'])} of {vm['windows']['source']} | "
               f"{frac(vm['wall_thickness'])} | {vm['floor_area'][0]:.1f} / {vm['floor_area'][1]:.1f} |")
+
+
+def against_report(report, check):
+    """web-ifc's reading of model.ifc against report.json: triangulated volume
+    per wall / slab / space within 1 %, door and window overall sizes (m)."""
+    by_id = {e["id"]: e for e in report["elements"]}
+    vol = {"IFCWALL": [], "IFCSLAB": [], "IFCSPACE": []}
+    size_dev = []
+    for el in check["elements"]:
+        e = by_id.get(el["name"])
+        if e is None:
+            continue
+        t = el["type"]
+        if t == "IFCWALL":
+            want = (e["length"] * e["height"] - e["opening_area"]) * e["thickness"]
+        elif t == "IFCSLAB":
+            want = e["area"] * e["thickness"]
+        elif t == "IFCSPACE":
+            want = e["volume"]
+        else:
+            if t in ("IFCDOOR", "IFCWINDOW"):
+                size_dev.append(max(abs(el["overall_width"] - e["width"]), abs(el["overall_height"] - e["height"])))
+            continue
+        if want > 0:
+            vol[t].append(abs(el["volume"] - want) / want)
+    out = {t: {"n": len(v), "within_1pct": sum(x <= 0.01 for x in v), "max_rel": round(max(v), 5) if v else None}
+           for t, v in vol.items()}
+    out["opening_size_max_dev_m"] = round(max(size_dev), 6) if size_dev else None
+    return out
 
 
 def main():
@@ -320,7 +354,8 @@ def main():
     checks = {k: load(d + "/check.json") for k, d in (("a", a_dir), ("b", b_dir))}
     out = {"tolerance_m": tol,
            "web_ifc": {k: {"errors": len(c["errors"]), "counts": c["counts"]} for k, c in checks.items()},
-           "round_trip": round_trip(a, b, tol)}
+           "round_trip": round_trip(a, b, tol),
+           "vs_report": {"a": against_report(a, checks["a"]), "b": against_report(b, checks["b"])}}
     # The scanned source rooms: those of the storey holding one of A's stations
     # (simulate's truth beside A).
     stations = [st["position"][:2] for st in load(a_dir + ".truth.json")["stations"]]
