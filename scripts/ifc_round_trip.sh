@@ -9,7 +9,8 @@
 #
 #   scripts/ifc_round_trip.sh [NAME...]    (NAME: IFC file stem, default all)
 #
-# TLS_STEP (default 0.5 deg), MAX_STATIONS (8), TOL_M (0.02); data and
+# TLS_STEP (default 0.5 deg), MAX_STATIONS (8, for the source scan; B has
+# one station per room of A), TOL_M (0.02); data and
 # results in ${RT_DIR:-/tmp/scan2bim-ifc-round-trip}; IFC_DIR, SCAN2BIM as in
 # scripts/bench_ifc.sh.
 set -uo pipefail
@@ -30,12 +31,14 @@ NAMES=("$@")
 if [ ${#NAMES[@]} -eq 0 ]; then for f in "$IFC_DIR"/*.ifc; do NAMES+=("$(basename "$f" .ifc)"); done; fi
 mkdir -p "$DIR"
 
-# scan SCENE OUT [--storey N]: TLS scan of the scene, converted into OUT (model.ifc, report.json, check.json).
+# scan_convert SCENE OUT MAX_STATIONS [--storey N]: TLS scan of the scene (at
+# most MAX_STATIONS stations, 0: all), converted into OUT (model.ifc,
+# report.json, check.json).
 scan_convert() {
-    local scene=$1 out=$2; shift 2
+    local scene=$1 out=$2 max=$3; shift 3
     rm -rf "$out"; mkdir -p "$out"
     "$BIN" simulate "$scene" -o "$out.ply" --seed 1 -q --tls-step-deg "$TLS_STEP" \
-        --max-stations "$MAX_STATIONS" "$@" > "$out.sim.log" 2>&1 || { echo "   simulate failed ($out.sim.log)"; return 1; }
+        --max-stations "$max" "$@" > "$out.sim.log" 2>&1 || { echo "   simulate failed ($out.sim.log)"; return 1; }
     "$BIN" convert "$out.ply" -o "$out" -q --formats ifc,json > "$out.log" 2>&1 || { echo "   convert failed ($out.log)"; return 1; }
     node scripts/check_ifc.mjs "$out/model.ifc" > "$out/check.json" 2> "$out/check.log"
     echo "   $(basename "$out"): web-ifc check exit $? ($out/check.json)"
@@ -54,9 +57,10 @@ for name in "${NAMES[@]}"; do
         d=$DIR/$name/s$s
         mkdir -p "$d"
         echo "== $name storey $s"
-        scan_convert "$src" "$d/a" --storey "$s" || continue
+        scan_convert "$src" "$d/a" "$MAX_STATIONS" --storey "$s" || continue
         node scripts/ifc_to_scene.mjs "$d/a/model.ifc" -o "$d/a.scene.json" 2> "$d/a.import.log" || { echo "   import of A failed"; continue; }
-        scan_convert "$d/a.scene.json" "$d/b" || continue
+        # B: one station in every room of A (each exported IfcSpace).
+        scan_convert "$d/a.scene.json" "$d/b" 0 || continue
         $PY scripts/ifc_round_trip_compare.py "$src" "$s" "$d/a" "$d/b" "$TOL_M" > "$d/compare.json" || { echo "   compare failed"; continue; }
         printf '%s\t%s\t%s\n' "$name" "$s" "$d/compare.json" >> "$ROWS"
     done

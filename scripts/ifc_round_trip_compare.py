@@ -146,10 +146,11 @@ def nearest(items, p, key="at"):
 
 
 def summary(devs, tol):
-    """Per-item worst deviation list -> counts within tol and the largest."""
-    devs = [d for d in devs if d is not None]
-    return {"n": len(devs), "within": int(sum(d <= tol for d in devs)),
-            "max_dev_m": round(max(devs), 4) if devs else None}
+    """Per-item worst deviation list (None: not found) -> how many, how many
+    found and within tol, the largest deviation of those found."""
+    found = [d for d in devs if d is not None]
+    return {"n": len(devs), "found": len(found), "within": int(sum(d <= tol for d in found)),
+            "max_dev_m": round(max(found), 4) if found else None}
 
 
 def round_trip(a, b, tol):
@@ -275,10 +276,9 @@ def against_source(scene, storey, a, tol, scanned):
     out["walls"] = walls
     out["summary"] = {
         "rooms": summary([e.get("dev_m") for e in rooms], tol) | {
-            "matched": sum(bool(e["match"]) for e in rooms), "source": len(rooms),
             "mean_iou": round(float(np.mean([e["iou"] for e in rooms])), 3) if rooms else None},
-        "doors": summary([e["dev_m"] for e in out["doors"]], tol) | {"source": len(out["doors"])},
-        "windows": summary([e["dev_m"] for e in out["windows"]], tol) | {"source": len(out["windows"])},
+        "doors": summary([e["dev_m"] for e in out["doors"]], tol),
+        "windows": summary([e["dev_m"] for e in out["windows"]], tol),
         # Only measured thicknesses (both faces seen); the others are the default.
         "wall_thickness": summary([e.get("dev_thickness_m") for e in walls if e.get("measured")], tol),
         "floor_area": [round(sum(e["area"] for e in elements(a, "floor")), 3),
@@ -289,10 +289,10 @@ def against_source(scene, storey, a, tol, scanned):
 
 def table(rows, tol):
     """The markdown table of the rows file (name, storey, compare.json per line)."""
-    def frac(s): return f"{s['within']}/{s['n']}" + (f" ({s['max_dev_m']:.3f})" if s['max_dev_m'] is not None else "")
-    print(f"Round trip B vs A, within {tol * 100:.0f} cm: k/n (largest deviation m); counts A->B w/d/win/room; A vs source IFC")
-    print("| scene | web-ifc errors A/B | web-ifc volumes within 1% of report A, B | boundaries A/B | counts A -> B | walls | doors | windows | rooms (IoU) | src rooms found (IoU) | src rooms within | src doors | src windows | measured wall thickness | floor m2 A / src rooms |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    def frac(s): return f"{s['within']}/{s['found']}/{s['n']}" + (f" ({s['max_dev_m']:.3f})" if s['max_dev_m'] is not None else "")
+    print(f"within {tol * 100:.0f} cm / found / all (largest deviation of the found, m); counts A -> B: walls/doors/windows/rooms")
+    print("| scene | web-ifc errors A/B | web-ifc volumes within 1% of report A, B | boundaries A/B | counts A -> B | walls | doors | windows | rooms (IoU) | src rooms (IoU) | src doors | src windows | measured wall thickness | floor m2 A / src rooms |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for line in open(rows):
         name, s, path = line.rstrip("\n").split("\t")
         c = json.load(open(path))
@@ -310,8 +310,8 @@ def table(rows, tol):
         print(f"| {name} s{s} | {wi['a']['errors']}/{wi['b']['errors']} | {vcell} | "
               f"{wi['a']['counts'].get('IFCRELSPACEBOUNDARY', 0)}/{wi['b']['counts'].get('IFCRELSPACEBOUNDARY', 0)} | {counts} | "
               f"{frac(sm['walls'])} | {frac(sm['doors'])} | {frac(sm['windows'])} | {frac(sm['rooms'])} ({sm['rooms']['mean_iou']}) | "
-              f"{vm['rooms']['matched']}/{vm['rooms']['source']} ({vm['rooms']['mean_iou']}) | {frac(vm['rooms'])} | "
-              f"{frac(vm['doors'])} of {vm['doors']['source']} | {frac(vm['windows'])} of {vm['windows']['source']} | "
+              f"{frac(vm['rooms'])} ({vm['rooms']['mean_iou']}) | "
+              f"{frac(vm['doors'])} | {frac(vm['windows'])} | "
               f"{frac(vm['wall_thickness'])} | {vm['floor_area'][0]:.1f} / {vm['floor_area'][1]:.1f} |")
 
 
