@@ -130,7 +130,7 @@ void Boundary(Writer* w, const std::string& key, int space, int element, const F
 // The openings of the stretch's wall inside it: a hole in the wall face and
 // a boundary of their own with their door or window.
 void OpeningBoundaries(Writer* w, const BuildingModel& m, const Stretch& st, double floor_z,
-                       double z0, double z1, int space, const std::string& room_key,
+                       double z0, double z1, int space, const std::string& stretch_key,
                        const char* internal, Face* wall_face) {
   const Wall& wall = m.walls[st.wall];
   for (size_t k = 0; k < m.openings.size(); ++k) {
@@ -146,7 +146,7 @@ void OpeningBoundaries(Writer* w, const BuildingModel& m, const Stretch& st, dou
     f.normal = Outward(st);
     wall_face->holes.emplace_back(f.outer.rbegin(), f.outer.rend());  // holes run clockwise
     const std::string& id = w->opening_ids[k];
-    Boundary(w, room_key + ":" + id, space, w->product.at(id), f, internal);
+    Boundary(w, stretch_key + ":" + id, space, w->product.at(id), f, internal);
   }
 }
 
@@ -178,10 +178,12 @@ void WriteSpaceBoundaries(Writer* w, const BuildingModel& m) {
       Face face;
       face.outer = Rect(st, st.s0, st.s1, z0, z1);
       face.normal = Outward(st);
-      OpeningBoundaries(w, m, st, room.floor_z, z0, z1, space, key, internal, &face);
+      // A wall may bound the room along several footprint edges, an
+      // opening be in more than one of them: the keys hold the edge.
       const std::string& wall_id = w->wall_ids.at(st.wall);
-      Boundary(w, key + ":" + wall_id + ":" + std::to_string(k), space, w->product.at(wall_id),
-               face, internal);
+      const std::string stretch_key = key + ":" + wall_id + ":" + std::to_string(k);
+      OpeningBoundaries(w, m, st, room.floor_z, z0, z1, space, stretch_key, internal, &face);
+      Boundary(w, stretch_key, space, w->product.at(wall_id), face, internal);
     }
     // Floor and ceiling: the footprint at the space's bottom and top.
     for (size_t s = 0; s < m.slabs.size(); ++s) {

@@ -225,29 +225,45 @@ BuildingModel TwoRoomModel() {
   for (const auto& [x0, x1] : {std::pair{0.05, 3.95}, std::pair{4.05, 6.95}}) {
     Room r;
     r.footprint = {{x0, 0.05}, {x1, 0.05}, {x1, 2.95}, {x0, 2.95}};
+    // The first room's south edge in two at x = 2, where a door stands.
+    if (x0 < 1) r.footprint.insert(r.footprint.begin() + 1, Eigen::Vector2d(2.0, 0.05));
     r.ceiling_z = 2.5;
     r.area_m2 = (x1 - x0) * 2.9;
     m.rooms.push_back(r);
   }
+  Opening door;
+  door.host_wall = 0;
+  door.center = {2.0, 0.0, 1.0};
+  door.width_m = 0.9;
+  door.height_m = 2.0;
+  m.openings.push_back(door);
   return m;
 }
 
-// Boundaries per room: its four walls (the long ones clipped to the room),
-// the wall between the rooms internal from both sides, the others not known.
+// Boundaries per room: its walls (the long ones clipped to the room; the
+// south wall twice in the first room, along both halves of its split edge),
+// the door once per half, the wall between the rooms internal from both
+// sides, the others not known. GlobalIds stay unique.
 TEST(formats_ifc_writer, SpaceBoundariesOfTwoRoomsShareTheirWall) {
   const std::string dir = testing::TempDir("ifc_writer_rooms");
   const BuildingModel m = TwoRoomModel();
   WriteIfc(dir + "/model.ifc", m, ListElements(m), {"fnv1a64:2", "rooms"});
   const std::string text = Slurp(dir + "/model.ifc");
-  EXPECT_EQ(Count(text, "IFCRELSPACEBOUNDARY"), 8u);
+  EXPECT_EQ(Count(text, "IFCRELSPACEBOUNDARY"), 11u);
   const std::regex internal("IFCRELSPACEBOUNDARY\\([^;]*,\\.PHYSICAL\\.,\\.INTERNAL\\.\\);");
   EXPECT_EQ(std::distance(std::sregex_iterator(text.begin(), text.end(), internal),
                           std::sregex_iterator()),
             2);
-  // The first room's face on the long south wall: 3.9 m (not the wall's 7 m) by 2.5 m.
-  EXPECT_NE(text.find("IFCCARTESIANPOINT((3.9,0.))"), std::string::npos);
-  EXPECT_NE(text.find("IFCCARTESIANPOINT((3.9,2.5))"), std::string::npos);
+  // The second room's face on the long south wall: 2.9 m (not the wall's 7 m) by 2.5 m.
+  EXPECT_NE(text.find("IFCCARTESIANPOINT((2.9,0.))"), std::string::npos);
+  EXPECT_NE(text.find("IFCCARTESIANPOINT((2.9,2.5))"), std::string::npos);
   EXPECT_EQ(text.find("IFCCARTESIANPOINT((7.,2.5))"), std::string::npos);
+  std::set<std::string> ids;
+  size_t rooted = 0;
+  const std::regex gid("=IFC\\w+\\(('[0-9A-Za-z_$]{22}'),");
+  for (std::sregex_iterator it(text.begin(), text.end(), gid), end; it != end; ++it, ++rooted)
+    ids.insert((*it)[1]);
+  EXPECT_EQ(ids.size(), rooted);
 }
 
 }  // namespace
