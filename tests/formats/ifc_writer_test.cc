@@ -160,6 +160,9 @@ TEST(formats_ifc_writer, BoxModelHasTheSpatialTreeElementsAndRelations) {
       {"IFCRELCONNECTSPATHELEMENTS", 4},  // the four corners
       {"IFCELEMENTQUANTITY", 9},
       {"IFCPROPERTYSET", 9},
+      // First-level space boundaries: four walls, the door, the window, floor, ceiling.
+      {"IFCRELSPACEBOUNDARY", 8},
+      {"IFCCURVEBOUNDEDPLANE", 8},
       {"IFCGEOMETRICREPRESENTATIONSUBCONTEXT", 2},
       {"IFCPRESENTATIONSTYLEASSIGNMENT", 0}};
   for (const auto& [entity, n] : expected) EXPECT_EQ(Count(text, entity), n) << entity;
@@ -171,6 +174,11 @@ TEST(formats_ifc_writer, BoxModelHasTheSpatialTreeElementsAndRelations) {
   EXPECT_NE(text.find("IFCLABEL('closed')"), std::string::npos);
   EXPECT_NE(text.find("'K\\X2\\00FC\\X0\\che'"), std::string::npos);  // the room's LongName
   EXPECT_NE(text.find("'Axis','Curve2D'"), std::string::npos);
+  // The faces of the two walls with an opening have it as a hole; the others none.
+  const std::regex holed("IFCCURVEBOUNDEDPLANE\\(#\\d+,#\\d+,\\(#\\d+\\)\\);");
+  EXPECT_EQ(
+      std::distance(std::sregex_iterator(text.begin(), text.end(), holed), std::sregex_iterator()),
+      2);
   // GlobalIds are unique.
   std::set<std::string> ids;
   const std::regex gid("\\(('[0-9A-Za-z_$]{22}'),\\$,");
@@ -194,6 +202,68 @@ TEST(formats_ifc_writer, SameInputGivesTheSameBytesAnotherChecksumOtherIds) {
   EXPECT_TRUE(a == b);
   EXPECT_FALSE(a == c);
   EXPECT_EQ(a.size(), c.size());  // only the GlobalIds differ
+}
+
+// Two rooms side by side (4 m and 3 m by 3 m, 2.5 m high) in a ring of
+// 0.1 m walls with one wall between them; footprints at the wall faces.
+BuildingModel TwoRoomModel() {
+  BuildingModel m;
+  auto wall = [&](Eigen::Vector2d a, Eigen::Vector2d b) {
+    Wall w;
+    w.start = a;
+    w.end = b;
+    w.top_z = 2.5;
+    w.thickness_m = 0.1;
+    w.normal = Eigen::Vector2d(-(b - a).y(), (b - a).x()).normalized();
+    m.walls.push_back(w);
+  };
+  wall({0, 0}, {7, 0});
+  wall({7, 0}, {7, 3});
+  wall({7, 3}, {0, 3});
+  wall({0, 3}, {0, 0});
+  wall({4, 0}, {4, 3});
+  for (const auto& [x0, x1] : {std::pair{0.05, 3.95}, std::pair{4.05, 6.95}}) {
+    Room r;
+    r.footprint = {{x0, 0.05}, {x1, 0.05}, {x1, 2.95}, {x0, 2.95}};
+    // The first room's south edge in two at x = 2, where a door stands.
+    if (x0 < 1) r.footprint.insert(r.footprint.begin() + 1, Eigen::Vector2d(2.0, 0.05));
+    r.ceiling_z = 2.5;
+    r.area_m2 = (x1 - x0) * 2.9;
+    m.rooms.push_back(r);
+  }
+  Opening door;
+  door.host_wall = 0;
+  door.center = {2.0, 0.0, 1.0};
+  door.width_m = 0.9;
+  door.height_m = 2.0;
+  m.openings.push_back(door);
+  return m;
+}
+
+// Boundaries per room: its walls (the long ones clipped to the room; the
+// south wall twice in the first room, along both halves of its split edge),
+// the door once per half, the wall between the rooms internal from both
+// sides, the others not known. GlobalIds stay unique.
+TEST(formats_ifc_writer, SpaceBoundariesOfTwoRoomsShareTheirWall) {
+  const std::string dir = testing::TempDir("ifc_writer_rooms");
+  const BuildingModel m = TwoRoomModel();
+  WriteIfc(dir + "/model.ifc", m, ListElements(m), {"fnv1a64:2", "rooms"});
+  const std::string text = Slurp(dir + "/model.ifc");
+  EXPECT_EQ(Count(text, "IFCRELSPACEBOUNDARY"), 11u);
+  const std::regex internal("IFCRELSPACEBOUNDARY\\([^;]*,\\.PHYSICAL\\.,\\.INTERNAL\\.\\);");
+  EXPECT_EQ(std::distance(std::sregex_iterator(text.begin(), text.end(), internal),
+                          std::sregex_iterator()),
+            2);
+  // The second room's face on the long south wall: 2.9 m (not the wall's 7 m) by 2.5 m.
+  EXPECT_NE(text.find("IFCCARTESIANPOINT((2.9,0.))"), std::string::npos);
+  EXPECT_NE(text.find("IFCCARTESIANPOINT((2.9,2.5))"), std::string::npos);
+  EXPECT_EQ(text.find("IFCCARTESIANPOINT((7.,2.5))"), std::string::npos);
+  std::set<std::string> ids;
+  size_t rooted = 0;
+  const std::regex gid("=IFC\\w+\\(('[0-9A-Za-z_$]{22}'),");
+  for (std::sregex_iterator it(text.begin(), text.end(), gid), end; it != end; ++it, ++rooted)
+    ids.insert((*it)[1]);
+  EXPECT_EQ(ids.size(), rooted);
 }
 
 }  // namespace
