@@ -1,40 +1,51 @@
 // libFuzzer harness for one reader (SCAN2BIM_FUZZ_FORMAT: ply, pcd, xyz, las,
-// or the depth images tiff, png, pgm) on arbitrary bytes: a reader may only throw scan2bim::Error;
-// any other exception, crash, leak or sanitizer report is a finding.
-#include <unistd.h>
-
+// e57, ptx, or the depth images tiff, png, pgm) on arbitrary bytes: a reader may
+// only throw scan2bim::Error; any other exception, crash, leak or sanitizer
+// report is a finding.
 #include <cstdint>
-#include <cstdio>
 #include <string>
+#include <vector>
 
+#include "formats/e57_test_writer.h"
+#include "fuzz/fuzz_input.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/formats/depth_image.h"
 #include "scan2bim/formats/read_cloud.h"
 
 namespace {
 
-// The readers map files: each input goes through one per-process file.
-const std::string& InputPath() {
-  static const std::string path =
-      "/tmp/scan2bim_fuzz_" + std::to_string(getpid()) + "." SCAN2BIM_FUZZ_FORMAT;
-  return path;
+constexpr size_t kE57Page = 1024, kE57Payload = 1020;
+
+// E57 pages end in a CRC-32C of their payload: a mutated byte would almost
+// always stop at the checksum, so the harness re-seals every whole page and
+// the mutations reach the header, XML and binary sections behind it.
+std::vector<uint8_t> SealE57Pages(const uint8_t* data, size_t size) {
+  std::vector<uint8_t> out(data, data + size);
+  for (size_t at = 0; at + kE57Page <= out.size(); at += kE57Page) {
+    const uint32_t c = scan2bim::testing::TestCrc32c(out.data() + at, kE57Payload);
+    for (int b = 0; b < 4; ++b) out[at + kE57Payload + b] = uint8_t(c >> (8 * (3 - b)));
+  }
+  return out;
 }
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  FILE* f = std::fopen(InputPath().c_str(), "wb");
-  if (!f) return 0;
-  std::fwrite(data, 1, size, f);
-  std::fclose(f);
   const std::string format = SCAN2BIM_FUZZ_FORMAT;
+  const std::string& path = scan2bim::fuzz::InputPath(SCAN2BIM_FUZZ_FORMAT);
+  if (format == "e57") {
+    const std::vector<uint8_t> sealed = SealE57Pages(data, size);
+    if (!scan2bim::fuzz::WriteInput(path, sealed.data(), sealed.size())) return 0;
+  } else if (!scan2bim::fuzz::WriteInput(path, data, size)) {
+    return 0;
+  }
   try {
     if (format == "tiff" || format == "png" || format == "pgm") {
-      scan2bim::ReadDepthImage(InputPath());
+      scan2bim::ReadDepthImage(path);
     } else {
       scan2bim::ReadOptions options;
       options.format = format;
-      scan2bim::ReadPointCloud(InputPath(), options);
+      scan2bim::ReadPointCloud(path, options);
     }
   } catch (const scan2bim::Error&) {
     // The documented failure: a clear error naming the file.

@@ -6,8 +6,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "../formats/format_test_util.h"
-#include "../formats/las_test_util.h"
+#include "formats/e57_test_writer.h"
+#include "formats/format_test_util.h"
+#include "formats/las_test_util.h"
 #include "scan2bim/formats/depth_image.h"
 #include "scan2bim/formats/write_ply.h"
 
@@ -69,6 +70,59 @@ void TextSeeds(const std::string& dir) {
   Put(dir + "/seed_plain.xyz", "0 0 0\n1 0 0\n0 1 0\n1 1 1\n");
   Put(dir + "/seed_header.xyz", "//X,Y,Z,R,G,B,label\n0,0,0,1,2,3,4\n1,0,0,5,6,7,8\n");
   Put(dir + "/seed_pts.xyz", "2\n0.5 0.5 0.5 10 1 2 3\n1.5 0.5 0.5 20 4 5 6\n");
+  Put(dir + "/seed_tabs.txt", "x\ty\tz\tintensity\n0\t0\t0\t0.5\n1\t0\t0\t0.25\n");
+  Put(dir + "/seed_semicolon.csv", "X;Y;Z\n500000.125;5000000.25;10\n500001;5000000;11\n");
+}
+
+// Two scans: Cartesian scaled integers with colour and invalid states, and
+// spherical doubles without a pose; one packet per scan and several packets.
+void E57Seeds(const std::string& dir) {
+  using scan2bim::testing::E57TestScan;
+  std::vector<double> x, y, z, range, az, el;
+  std::vector<int64_t> red, state;
+  for (const auto& p : Points()) {
+    x.push_back(p.x());
+    y.push_back(p.y());
+    z.push_back(p.z());
+    range.push_back(1.0 + p.norm());
+    az.push_back(0.1 * p.x());
+    el.push_back(0.05 * p.y());
+    red.push_back(int64_t(p.z() * 100) % 256);
+    state.push_back(red.size() % 5 == 0 ? 1 : 0);
+  }
+  E57TestScan a, b;
+  a.name = "cartesian";
+  a.translation = {1, 2, 3};
+  a.fields = {scan2bim::testing::ScaledField("cartesianX", x, 1e-3, -10000, 10000),
+              scan2bim::testing::ScaledField("cartesianY", y, 1e-3, -10000, 10000),
+              scan2bim::testing::FloatField("cartesianZ", z, true),
+              scan2bim::testing::IntegerField("colorRed", red, 0, 255),
+              scan2bim::testing::IntegerField("cartesianInvalidState", state, 0, 2)};
+  b.name = "spherical";
+  b.pose = false;
+  b.fields = {scan2bim::testing::FloatField("sphericalRange", range, false),
+              scan2bim::testing::FloatField("sphericalAzimuth", az, false),
+              scan2bim::testing::FloatField("sphericalElevation", el, false)};
+  fs::create_directories(dir);
+  scan2bim::testing::E57TestWriter().Write(dir + "/seed.e57", {a, b});
+  scan2bim::testing::E57TestWriter(24).Write(dir + "/seed_packets.e57", {a});
+}
+
+// One 4-column scan with a no-return, one 7-column (RGB) scan.
+void PtxSeeds(const std::string& dir) {
+  scan2bim::testing::PtxTestScan a, b;
+  for (const auto& p : Points()) {
+    a.local.push_back(p.cast<double>());
+    a.intensity.push_back(0.5f);
+  }
+  a.local[3].setZero();
+  a.columns = 4;
+  a.rows = 3;
+  b = a;
+  b.position = {2, 0, 1};
+  b.rgb.assign(b.local.size(), {10, 20, 30});
+  fs::create_directories(dir);
+  scan2bim::testing::WritePtx(dir + "/seed.ptx", {a, b});
 }
 
 void LasSeeds(const std::string& dir) {
@@ -113,5 +167,7 @@ int main(int argc, char** argv) {
   TextSeeds(out + "/xyz");
   LasSeeds(out + "/las");
   DepthSeeds(out);
+  E57Seeds(out + "/e57");
+  PtxSeeds(out + "/ptx");
   return 0;
 }
