@@ -9,6 +9,7 @@ PACKAGES=(
   libopenmesh-dev libtinygltf-dev libfreenect-dev libfreenect-bin
   libyaml-cpp-dev libpng-dev libtiff-dev libexpat1-dev
   python3-numpy python3-pil assimp-utils
+  clang-14 libclang-rt-14-dev  # libFuzzer harnesses (scripts/fuzz.sh)
 )
 # Node.js for the glTF validator: the machine's own when present, else Debian's.
 command -v npm > /dev/null 2>&1 || PACKAGES+=(nodejs npm)

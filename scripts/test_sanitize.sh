@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Builds the whole suite with AddressSanitizer + UBSan into build-asan/ and runs it.
+# Builds the suite with AddressSanitizer + UBSan into build-asan/ and runs it.
 # Any finding aborts the test that hit it. Usage: scripts/test_sanitize.sh [ctest args]
-# BUILD_DIR (default build-asan) and JOBS override.
+# BUILD_DIR (default build-asan) and JOBS override; SANITIZE_MODULES="formats
+# stages ..." builds and runs only those test modules.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR=${BUILD_DIR:-build-asan}
@@ -10,14 +11,28 @@ start=$(date +%s)
 # -O1: the usual sanitizer level; the CGAL units compile far faster than at -O3.
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSCAN2BIM_SANITIZE=ON \
   -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" >/dev/null
-cmake --build "$BUILD_DIR" -j "$JOBS"
+targets=() ctest_filter=()
+if [ -n "${SANITIZE_MODULES:-}" ]; then
+  modules=$(echo "$SANITIZE_MODULES" | tr ' ,' '||')
+  mapfile -t targets < <(ninja -C "$BUILD_DIR" -t targets all |
+    grep -oE "^($modules)_[a-z0-9_]+_test:" | tr -d ':' | sort -u)
+  # The CLI tests (sim, pipeline, batch) run the scan2bim binary.
+  [[ "$modules" =~ sim|pipeline|batch ]] && targets+=(scan2bim)
+  # Test binaries left unbuilt register a *_NOT_BUILT placeholder test.
+  ctest_filter=(-E _NOT_BUILT)
+  echo "sanitizer suite: modules $SANITIZE_MODULES (${#targets[@]} targets)"
+fi
+cmake --build "$BUILD_DIR" -j "$JOBS" ${targets[@]:+--target "${targets[@]}"}
 built=$(date +%s)
 # Leaks are findings too; halt_on_error keeps UBSan reports fatal as well.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 status=0
-ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" "$@" || status=$?
+log="$BUILD_DIR/ctest_sanitize.log"
+ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" ${ctest_filter[@]:+"${ctest_filter[@]}"} "$@" \
+  2>&1 | tee "$log" || status=$?
+summary=$(grep -E "tests passed|tests failed" "$log" | tail -1 || true)
 end=$(date +%s)
-echo "sanitizer suite: $([ $status -eq 0 ] && echo passed || echo FAILED)," \
+echo "sanitizer suite: $([ $status -eq 0 ] && echo passed || echo FAILED) (${summary:-no tests})," \
   "build $((built - start)) s, tests $((end - built)) s"
 exit $status
