@@ -165,8 +165,11 @@ class PtxParser {
     HeaderLine(3, pos, "scanner position");
     for (int a = 0; a < 3; ++a) HeaderLine(3, axes + 3 * a, "scanner axis");
     for (int r = 0; r < 4; ++r) HeaderLine(4, m + 4 * r, "4x4 transform row");
-    // Every point line has at least "0 0 0 0" and a newline: 8 bytes.
-    if (cols != 0 && rows > file_.size() / 8 / cols + 1) {
+    // Every point line has at least "0 0 0 0" and a newline: 8 bytes. Exact,
+    // without overflow: one huge column count with one row must fail here,
+    // not in Reserve() (the fuzzer's std::bad_alloc).
+    const uint64_t most_points = file_.size() / 8;
+    if (cols != 0 && (cols > most_points || rows > most_points / cols)) {
       Fail(lines_.line_number(), "header says " + std::to_string(cols) + " x " +
                                      std::to_string(rows) + " points, more than the file holds");
     }

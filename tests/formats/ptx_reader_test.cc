@@ -72,6 +72,17 @@ TEST(PtxBadInput, TruncatedHeader) {
   ExpectReadError(WriteFile(dir + "/c.ptx", "two\n2\n"), "PTX line 1: expected the column count");
 }
 
+// Found by fuzz_ptx: 10^12 columns in one row passed the size check (it allowed
+// one row more than fits) and Reserve() threw std::bad_alloc instead of an Error.
+TEST(PtxBadInput, HugeColumnCountInOneRow) {
+  const std::string dir = TempDir("ptx_bad_columns");
+  for (const char* cols : {"1000000000000\n1\n", "18446744073709551615\n1\n", "300\n1\n"})
+    ExpectReadError(WriteFile(dir + "/c.ptx", std::string(cols) + std::string(kHeader).substr(4) +
+                                                  "1 0 0 0\n"),
+                    "more than the file holds");
+  std::filesystem::remove_all(dir);
+}
+
 TEST(PtxBadInput, LyingCountsAndBadPoints) {
   const std::string dir = TempDir("ptx_bad_count");
   ExpectReadError(WriteFile(dir + "/l.ptx", std::string("100000\n100000\n") +
