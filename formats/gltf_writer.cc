@@ -106,10 +106,11 @@ int MaterialFor(tinygltf::Model* m, std::map<std::string, int>* mats, const std:
 }  // namespace
 
 void WriteGltf(const std::string& path, const std::vector<Element>& elements,
-               const Eigen::Matrix3d& to_output, bool binary) {
+               const Eigen::Matrix3d& to_output, bool binary, const nlohmann::json& frame) {
   tinygltf::Model m;
   m.asset.version = "2.0";
   m.asset.generator = std::string("scan2bim ") + SCAN2BIM_VERSION;
+  if (!frame.is_null()) m.asset.extras = ToValue(nlohmann::json{{"scan2bim_frame", frame}});
   m.buffers.resize(1);
   m.extensionsUsed = {"EXT_mesh_features", "EXT_structural_metadata"};
   std::map<std::string, int> materials;

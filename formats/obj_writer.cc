@@ -9,7 +9,7 @@
 namespace scan2bim {
 
 void WriteObj(const std::string& path, const std::vector<Element>& elements,
-              const Eigen::Matrix3d& to_output) {
+              const Eigen::Matrix3d& to_output, const Eigen::Vector3d& origin_m) {
   namespace fs = std::filesystem;
   const std::string mtl_name = fs::path(path).stem().string() + ".mtl";
   const std::string mtl_path = (fs::path(path).parent_path() / mtl_name).string();
@@ -28,9 +28,11 @@ void WriteObj(const std::string& path, const std::vector<Element>& elements,
   });
   WriteFileAtomically(path, "write", [&](std::ostream& os) {
     os << "# scan2bim building model: one group per element, metres\n";
-    os << "mtllib " << mtl_name << "\n";
-    size_t base = 1;  // OBJ indices are 1-based and global
     char buf[128];
+    std::snprintf(buf, sizeof buf, "# model_origin_m %.4f %.4f %.4f\n", origin_m.x(), origin_m.y(),
+                  origin_m.z());
+    os << buf << "mtllib " << mtl_name << "\n";
+    size_t base = 1;  // OBJ indices are 1-based and global
     for (const Element& e : elements) {
       if (e.mesh.empty()) continue;
       os << "o " << e.id << "\ng " << e.id << "\nusemtl " << e.cls << "\n";

@@ -67,6 +67,22 @@ void LabelInputPoints(const PointCloud& input, const WorkingCloud& cloud,
   }
 }
 
+// glTF vertices are the working frame, y-up; this records the way back to the
+// input's coordinates (as report.json's frame).
+nlohmann::json GltfFrame(const Frame& f) {
+  auto vec = [](const Eigen::Vector3d& v) { return nlohmann::json{v.x(), v.y(), v.z()}; };
+  nlohmann::json rot = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) rot.push_back({f.rotation(i, 0), f.rotation(i, 1), f.rotation(i, 2)});
+  return {{"vertices",
+           "working frame (x, z, -y): working = scale_to_m * rotation_to_working * "
+           "input + translation_to_working_m"},
+          {"units", f.units},
+          {"scale_to_m", f.scale},
+          {"rotation_to_working", rot},
+          {"translation_to_working_m", vec(f.translation)},
+          {"model_origin_m", vec(f.ModelOriginM())}};
+}
+
 }  // namespace
 
 ConvertResult Convert(const PointCloud& input, const ConvertOptions& options) {
@@ -168,10 +184,12 @@ void WriteOutputs(const std::string& out_dir, const PointCloud& input, const Con
     const Eigen::Matrix3d to_input_axes = result.model.frame.rotation.transpose();
     Eigen::Matrix3d z_to_y;
     z_to_y << 1, 0, 0, 0, 0, 1, 0, -1, 0;
-    if (wants("obj")) WriteObj(target("model.obj"), elements, to_input_axes);
+    const Frame& frame = result.model.frame;
+    if (wants("obj")) WriteObj(target("model.obj"), elements, to_input_axes, frame.ModelOriginM());
     if (wants("om")) WriteOpenMesh(target("model.om"), elements, to_input_axes);
-    if (wants("glb")) WriteGltf(target("model.glb"), elements, z_to_y, true);
-    if (wants("gltf")) WriteGltf(target("model.gltf"), elements, z_to_y, false);
+    const nlohmann::json gltf_frame = GltfFrame(frame);
+    if (wants("glb")) WriteGltf(target("model.glb"), elements, z_to_y, true, gltf_frame);
+    if (wants("gltf")) WriteGltf(target("model.gltf"), elements, z_to_y, false, gltf_frame);
     if (wants("ifc")) {
       // GlobalIds follow the input's content (its path when converted in memory).
       IfcExportInfo info;

@@ -27,6 +27,11 @@ struct Frame {
   Eigen::Vector3d FromWorking(const Eigen::Vector3d& q) const {
     return rotation.transpose() * ((q - translation) / scale);
   }
+  // The origin of the model files that keep the input's axes (model.obj,
+  // model.om, the IFC site of a z-up scan) in the input's coordinates, metres:
+  // scale * p_file = rotation^T * p_working + ModelOriginM(). Zero unless the
+  // reader kept a georeferenced offset (PointCloud::offset).
+  Eigen::Vector3d ModelOriginM() const { return -(rotation.transpose() * translation); }
   // Directions (normals) are rotated only.
   Eigen::Vector3d DirToFile(const Eigen::Vector3d& d) const { return rotation.transpose() * d; }
 };
