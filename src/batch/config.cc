@@ -85,6 +85,13 @@ nlohmann::json Scalar(const YAML::Node& node, const std::string& name,
   throw Error("options", source, "wrong type for option '" + name + "'");
 }
 
+// An option or section name: YAML allows sequences and maps as keys ("? [a]"),
+// whose as<std::string>() throws YAML::BadConversion (found by fuzz_config_yaml).
+std::string KeyName(const YAML::Node& key, const std::string& source) {
+  if (!key.IsScalar()) throw Error("options", source, "option names must be plain words");
+  return key.as<std::string>();
+}
+
 nlohmann::json YamlToJson(const std::string& text, const std::string& source,
                           ConvertOptions* options) {
   YAML::Node root;
@@ -98,11 +105,11 @@ nlohmann::json YamlToJson(const std::string& text, const std::string& source,
   auto kinds = OptionKinds(options);
   nlohmann::json j = nlohmann::json::object();
   for (const auto& kv : root) {
-    std::string key = kv.first.as<std::string>();
+    std::string key = KeyName(kv.first, source);
     if (kv.second.IsMap()) {  // a stage section
       nlohmann::json& section = j[key] = nlohmann::json::object();
       for (const auto& inner : kv.second) {
-        std::string name = inner.first.as<std::string>();
+        std::string name = KeyName(inner.first, source);
         section[name] = Scalar(inner.second, name, kinds, source);
       }
     } else {

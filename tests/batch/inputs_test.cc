@@ -111,6 +111,26 @@ TEST(batch_config, JsonAndYamlConfigs) {
   EXPECT_NO_THROW(LoadConvertConfig(dir + "/empty.yaml", &o));
 }
 
+// Found by fuzz_config_yaml: a complex key ("? name" followed by a sequence or
+// map) threw YAML::BadConversion out of LoadConvertConfig instead of an Error.
+TEST(batch_config, YamlComplexKeysAreAnError) {
+  if (!YamlConfigSupported()) GTEST_SKIP() << "built without yaml-cpp";
+  std::string dir = testing::TempDir("batch_config_keys");
+  ConvertOptions o;
+  for (const char* text : {"classify:\n  contact_m: 0.1\n? [max_gap_m]\n: 1\n",
+                           "classify:\n  ? {a: 1}\n  : 2\n", "[voxel_size_m]: 0.1\n"}) {
+    WriteText(dir + "/k.yaml", text);
+    try {
+      LoadConvertConfig(dir + "/k.yaml", &o);
+      ADD_FAILURE() << "no error for: " << text;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("option names must be plain words"), std::string::npos)
+          << e.what();
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(batch_config, OptionFlagsCoverEveryOptionExactly) {
   ConvertOptions o;
   o.preprocess.voxel_size_m = 0.1 + 0.2;  // not representable in few digits
