@@ -24,10 +24,12 @@ add_library(scan2bim_formats STATIC
   input_file.cc
   kinect_source.cc
   gltf_writer.cc
+  html_report.cc
   ifc_elements.cc
   ifc_step.cc
   ifc_writer.cc
   las_reader.cc
+  las_writer.cc
   mapped_file.cc
   obj_writer.cc
   openmesh_writer.cc
@@ -37,6 +39,8 @@ add_library(scan2bim_formats STATIC
   ply_reader.cc
   ply_writer.cc
   read_cloud.cc
+  svg_plan.cc
+  svg_util.cc
   text_scan.cc
   xyz_reader.cc
 )

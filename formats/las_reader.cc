@@ -62,6 +62,52 @@ bool LayoutOf(int format, RecordLayout* out) {
   return false;
 }
 
+// An integer Extra Bytes field (LASF_Spec record 4): read as an int field.
+struct ExtraField {
+  std::string name;
+  size_t offset = 0;  // in the record
+  int type = 0;       // Extra Bytes data type 1-6 (u8, i8, u16, i16, u32, i32)
+  size_t bytes = 0;
+};
+
+// The integer fields an Extra Bytes VLR describes after the format's bytes;
+// scaled fields and other types are stepped over.
+std::vector<ExtraField> ParseExtraBytes(const uint8_t* p, size_t len, size_t first) {
+  static const size_t kSize[] = {0, 1, 1, 2, 2, 4, 4, 8, 8, 4, 8};
+  std::vector<ExtraField> out;
+  size_t at = first;
+  for (size_t k = 0; k + 192 <= len; k += 192) {
+    const uint8_t* e = p + k;
+    const int type = e[2], options = e[3];
+    const size_t bytes = type == 0 ? options : type <= 10 ? kSize[type] : 0;
+    if (bytes == 0) break;  // arrays of the deprecated types: layout unknown
+    const bool scaled = (options & (1 << 3)) != 0;
+    if (type >= 1 && type <= 6 && !scaled)
+      out.push_back({std::string(reinterpret_cast<const char*>(e + 4),
+                                 strnlen(reinterpret_cast<const char*>(e + 4), 32)),
+                     at, type, bytes});
+    at += bytes;
+  }
+  return out;
+}
+
+int32_t LoadExtra(const uint8_t* r, int type) {
+  switch (type) {
+    case 1:
+      return r[0];
+    case 2:
+      return static_cast<int8_t>(r[0]);
+    case 3:
+      return LoadLE<uint16_t>(r);
+    case 4:
+      return LoadLE<int16_t>(r);
+    case 5:
+      return static_cast<int32_t>(LoadLE<uint32_t>(r));
+    default:
+      return LoadLE<int32_t>(r);
+  }
+}
+
 }  // namespace
 
 PointCloud ReadLas(const MappedFile& f) {
@@ -92,14 +138,19 @@ PointCloud ReadLas(const MappedFile& f) {
   }
   // LASzip marks compressed files with the top bits of the format and a VLR.
   if (format_byte & 0xC0) throw Error("read", path, kLazCause);
-  size_t vlr = header_size;
-  for (uint32_t i = 0; i < num_vlrs && vlr + 54 <= size && vlr + 54 <= point_offset; ++i) {
-    if (std::memcmp(d + vlr + 2, "laszip encoded", 14) == 0) throw Error("read", path, kLazCause);
-    vlr += 54 + LoadLE<uint16_t>(d + vlr + 52);
-  }
   RecordLayout layout;
   if (!LayoutOf(format_byte, &layout)) {
     throw Error("read", path, "unsupported LAS point data format " + std::to_string(format_byte));
+  }
+  std::vector<ExtraField> extra;
+  size_t vlr = header_size;
+  for (uint32_t i = 0; i < num_vlrs && vlr + 54 <= size && vlr + 54 <= point_offset; ++i) {
+    if (std::memcmp(d + vlr + 2, "laszip encoded", 14) == 0) throw Error("read", path, kLazCause);
+    const size_t len = LoadLE<uint16_t>(d + vlr + 52);
+    if (std::memcmp(d + vlr + 2, "LASF_Spec\0", 10) == 0 && LoadLE<uint16_t>(d + vlr + 18) == 4 &&
+        vlr + 54 + len <= point_offset)
+      extra = ParseExtraBytes(d + vlr + 54, len, layout.min_bytes);
+    vlr += 54 + len;
   }
   if (record_len < layout.min_bytes) {
     throw Error("read", path,
@@ -135,6 +186,9 @@ PointCloud ReadLas(const MappedFile& f) {
   if (layout.gps >= 0) cloud.fields.push_back("gps_time");
   if (layout.rgb >= 0) cloud.fields.insert(cloud.fields.end(), {"red", "green", "blue"});
   if (layout.nir >= 0) cloud.fields.push_back("nir");
+  // Extra Bytes that do not fit in the record are ignored.
+  while (!extra.empty() && extra.back().offset + extra.back().bytes > record_len) extra.pop_back();
+  for (const ExtraField& e : extra) cloud.fields.push_back(e.name);
 
   const uint8_t* rec = d + point_offset;
   // The offset keeps float positions precise; header bounds if sane, else the data's.
@@ -172,6 +226,11 @@ PointCloud ReadLas(const MappedFile& f) {
       for (int c = 0; c < 3; ++c)
         max_rgb = std::max(max_rgb, LoadLE<uint16_t>(r + layout.rgb + 2 * c));
     }
+  }
+  for (const ExtraField& e : extra) {
+    std::vector<int32_t>& v = cloud.int_fields[e.name];
+    v.resize(count);
+    for (uint64_t i = 0; i < count; ++i) v[i] = LoadExtra(rec + i * record_len + e.offset, e.type);
   }
   if (layout.rgb >= 0) {
     // The spec asks for 16-bit colours, but many writers store 8-bit values.

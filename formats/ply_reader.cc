@@ -212,6 +212,18 @@ bool ParseVectorComment(const std::string& c, const char* key, Eigen::Vector3d* 
   return static_cast<bool>(in >> (*v)[0] >> (*v)[1] >> (*v)[2]);
 }
 
+// CloudCompare's convention: an int property `scalar_<name>` (labels.ply's
+// scalar_class, scalar_room, scalar_element) is the field `<name>`, unless the
+// file also has a property `<name>`.
+std::string IntFieldName(const PlyElement& e, const std::string& n) {
+  const std::string prefix = "scalar_";
+  if (n.size() <= prefix.size() || n.compare(0, prefix.size(), prefix) != 0) return n;
+  const std::string bare = n.substr(prefix.size());
+  for (const auto& p : e.props)
+    if (p.name == bare) return n;
+  return bare;
+}
+
 }  // namespace
 
 PointCloud ReadPly(const MappedFile& f) {
@@ -266,7 +278,7 @@ PointCloud ReadPly(const MappedFile& f) {
     } else if (IsAny(n, {"intensity", "scalar_intensity", "scalar_Intensity"})) {
       map.intensity = c;
     } else if (IsIntegerType(p.type) && !IsAny(n, {"alpha", "a", "diffuse_alpha"})) {
-      map.ints.emplace_back(n, c);
+      map.ints.emplace_back(IntFieldName(ve, n), c);
     }
   }
 

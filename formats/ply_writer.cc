@@ -49,6 +49,10 @@ void WriteRecords(std::ostream& out, size_t n, size_t stride, Fill&& fill) {
   }
 }
 
+// labels.ply names its fields scalar_<name>: CloudCompare loads an int
+// property as a scalar field only with that prefix; ReadPly strips it again.
+constexpr const char* kLabelPrefix = "scalar_";
+
 }  // namespace
 
 void WritePointCloudPly(const std::string& path, const PointCloud& cloud) {
@@ -140,7 +144,7 @@ void WriteLabelsPly(
                   "label field '" + name + "' has " + std::to_string(values ? values->size() : 0) +
                       " values for " + std::to_string(n) + " points");
     }
-    h += "property int " + PlyName(name) + "\n";
+    h += "property int " + std::string(kLabelPrefix) + PlyName(name) + "\n";
   }
   h += "end_header\n";
   const size_t stride = (doubles ? 24 : 12) + 4 * fields.size();

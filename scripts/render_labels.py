@@ -64,7 +64,9 @@ def main():
     a = ap.parse_args()
     d = read_ply(a.ply)
     pts = np.stack([d["x"], d["y"], d["z"]], axis=1).astype(float)
-    cls = d["class"] if "class" in d.dtype.names else np.zeros(len(d), int)
+    # labels.ply names it scalar_class (CloudCompare's convention); older results: class.
+    name = next((n for n in ("scalar_class", "class") if n in d.dtype.names), None)
+    cls = d[name] if name else np.zeros(len(d), int)
     up = "xyz".index(a.axis[-1])
     if a.axis.startswith("-"):
         pts[:, up] *= -1

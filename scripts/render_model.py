@@ -73,7 +73,8 @@ def main():
         rot = np.array(fr["rotation_to_working"], float)
         xyz = np.stack([d["x"], d["y"], d["z"]], 1).astype(float)
         pts = fr.get("scale_to_m", 1.0) * (xyz @ rot.T)
-        cls = np.asarray(d["class"]) if "class" in d.dtype.names else np.zeros(len(d), int)
+        name = next((n for n in ("scalar_class", "class") if n in d.dtype.names), None)
+        cls = np.asarray(d[name]) if name else np.zeros(len(d), int)
         if walls:
             lo_z = min(w["bottom_z"] for w in walls) - 0.3
             hi_z = max(w["top_z"] for w in walls) + 0.3

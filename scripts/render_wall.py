@@ -40,7 +40,7 @@ def main():
     work = lambda p: (np.asarray(p, float) @ rot.T) * scale  # input frame -> working (m, z up)
     v = read_ply(os.path.join(a.result, "labels.ply"))
     pts = work(np.stack([v["x"], v["y"], v["z"]], 1))
-    cls = v["class"]
+    cls = v["scalar_class" if "scalar_class" in v.dtype.names else "class"]
     w = walls[a.wall]
     p0, p1 = work(w["start"])[:2], work(w["end"])[:2]
     length = np.linalg.norm(p1 - p0)

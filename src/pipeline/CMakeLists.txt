@@ -3,5 +3,6 @@ add_library(scan2bim_pipeline STATIC
   convert_options.cc
   elements.cc
   report.cc
+  views.cc
 )
 target_link_libraries(scan2bim_pipeline PUBLIC scan2bim_stages scan2bim_formats scan2bim_core)

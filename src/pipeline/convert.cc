@@ -9,9 +9,12 @@
 #include "scan2bim/core/log.h"
 #include "scan2bim/formats/read_cloud.h"
 #include "scan2bim/formats/write_ifc.h"
+#include "scan2bim/formats/write_las.h"
 #include "scan2bim/formats/write_model.h"
+#include "scan2bim/formats/write_plan.h"
 #include "scan2bim/formats/write_ply.h"
 #include "scan2bim/pipeline/elements.h"
+#include "views.h"
 
 namespace scan2bim {
 namespace {
@@ -151,19 +154,28 @@ void WriteOutputs(const std::string& out_dir, const PointCloud& input, const Con
       throw Error("write", path, "refusing to overwrite the input file");
     return path;
   };
-  if (wants("ply")) {
+  if (wants("ply") || wants("las")) {
     std::vector<Eigen::Vector3d> pts(input.size());
     for (size_t i = 0; i < input.size(); ++i)
       pts[i] = input.points[i].cast<double>() + input.offset;
-    WriteLabelsPly(target("labels.ply"), pts,
-                   {{"class", &result.point_class},
-                    {"room", &result.point_room},
-                    {"element", &result.point_element}});
+    if (wants("ply"))
+      WriteLabelsPly(target("labels.ply"), pts,
+                     {{"class", &result.point_class},
+                      {"room", &result.point_room},
+                      {"element", &result.point_element}});
+    if (wants("las"))
+      WriteLabelsLas(target("labels.las"), pts, result.point_class,
+                     {{"room", &result.point_room}, {"element", &result.point_element}});
   }
-  const bool mesh_out =
-      wants("obj") || wants("glb") || wants("gltf") || wants("om") || wants("ifc");
+  const bool mesh_out = wants("obj") || wants("glb") || wants("gltf") || wants("om") ||
+                        wants("ifc") || wants("svg") || wants("html");
+  std::vector<pipeline_internal::PlanFile> plans;
   if (mesh_out) {
     std::vector<Element> elements = ListElements(result.model);
+    if (wants("svg") || wants("html"))
+      plans = pipeline_internal::MakePlans(input, result, elements, options.output.plan_points);
+    if (wants("svg"))
+      for (const auto& p : plans) WriteTextFile(target(p.file_name), p.svg);
     // OBJ keeps the input's axes (in metres); glTF is y-up by its spec.
     const Eigen::Matrix3d to_input_axes = result.model.frame.rotation.transpose();
     Eigen::Matrix3d z_to_y;
@@ -180,12 +192,14 @@ void WriteOutputs(const std::string& out_dir, const PointCloud& input, const Con
       WriteIfc(target("model.ifc"), result.model, elements, info);
     }
   }
-  if (wants("json")) {
+  if (wants("json") || wants("html")) {
     // report.json comes last (batch runs take it as the completion mark) and
-    // records how long the other outputs took.
-    std::string text =
-        MakeReport(input, result, options, {{"write", write_timer.Seconds()}}).dump(2) + "\n";
-    WriteFileAtomically(target("report.json"), "write", [&](std::ostream& os) { os << text; });
+    // records how long the other outputs took; report.html shows the same data.
+    const nlohmann::json report =
+        MakeReport(input, result, options, {{"write", write_timer.Seconds()}});
+    if (wants("html"))
+      WriteTextFile(target("report.html"), ReportHtml(report, pipeline_internal::PlanPairs(plans)));
+    if (wants("json")) WriteTextFile(target("report.json"), report.dump(2) + "\n");
   }
   outputs.Commit();
 }

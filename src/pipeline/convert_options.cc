@@ -10,7 +10,8 @@ namespace scan2bim {
 void OutputOptions::Check() const {
   std::stringstream ss(formats);
   std::string f;
-  static const std::set<std::string> known = {"obj", "glb", "gltf", "om", "ifc", "ply", "json"};
+  static const std::set<std::string> known = {"obj", "glb", "gltf", "om",   "ifc",
+                                              "ply", "las", "svg",  "html", "json"};
   while (std::getline(ss, f, ',')) {
     if (!known.count(f))
       throw Error("output", "", "unknown output format '" + f + "' in --formats");

@@ -157,8 +157,21 @@ TEST(formats_ply, FloatColoursScalarIntensityAndScalarFields) {
   ASSERT_EQ(c.size(), 2u);
   EXPECT_EQ(c.colors[0], (std::array<uint8_t, 3>{255, 128, 0}));
   EXPECT_FLOAT_EQ(c.intensity[1], 7.5f);
-  EXPECT_EQ(c.int_fields.at("scalar_class"), (std::vector<int32_t>{3, 4}));
+  // CloudCompare's scalar_<name> is the field <name> (the labels.ply contract).
+  EXPECT_EQ(c.int_fields.at("class"), (std::vector<int32_t>{3, 4}));
   EXPECT_EQ(c.int_fields.count("scalar_dist"), 0u);  // float scalar fields are not kept
+}
+
+TEST(formats_ply, ScalarPrefixKeptWhenTheBareNameExists) {
+  std::string path = WriteFile(TempDir("ply_scalar_both") + "/c.ply",
+                               "ply\nformat ascii 1.0\nelement vertex 1\n"
+                               "property float x\nproperty float y\nproperty float z\n"
+                               "property int class\nproperty int scalar_class\n"
+                               "property int scalar_room\nend_header\n0 0 0 1 2 3\n");
+  PointCloud c = ReadPointCloud(path);
+  EXPECT_EQ(c.int_fields.at("class"), (std::vector<int32_t>{1}));
+  EXPECT_EQ(c.int_fields.at("scalar_class"), (std::vector<int32_t>{2}));
+  EXPECT_EQ(c.int_fields.at("room"), (std::vector<int32_t>{3}));
 }
 
 TEST(formats_ply, SixteenBitColoursScaled) {

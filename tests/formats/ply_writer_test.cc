@@ -102,7 +102,7 @@ TEST(formats_ply_writer, LabelsContract) {
   const std::string header =
       "ply\nformat binary_little_endian 1.0\nelement vertex 3\n"
       "property float x\nproperty float y\nproperty float z\n"
-      "property int class\nproperty int room\nend_header\n";
+      "property int scalar_class\nproperty int scalar_room\nend_header\n";
   ASSERT_EQ(all.substr(0, header.size()), header);
   EXPECT_EQ(all.size(), header.size() + 3 * 20);
   PointCloud r = ReadPointCloud(path);
@@ -110,7 +110,7 @@ TEST(formats_ply_writer, LabelsContract) {
   EXPECT_EQ(r.points[1], Eigen::Vector3f(-1, 0.25f, 8));
   EXPECT_EQ(r.int_fields.at("class"), cls);
   EXPECT_EQ(r.int_fields.at("room"), room);
-  EXPECT_EQ(r.fields, (std::vector<std::string>{"x", "y", "z", "class", "room"}));
+  EXPECT_EQ(r.fields, (std::vector<std::string>{"x", "y", "z", "scalar_class", "scalar_room"}));
   // No temporary files left beside it.
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);
 }

@@ -17,8 +17,9 @@ namespace scan2bim {
 void WritePointCloudPly(const std::string& path, const PointCloud& cloud);
 
 // The labels.ply contract: float x, y, z (double when a coordinate exceeds
-// 10 km: georeferenced input) then the named int fields, in the given order,
-// one vertex per point. Atomic.
+// 10 km: georeferenced input) then the named int fields as `int scalar_<name>`
+// (CloudCompare's scalar-field convention; ReadPly reads them back as <name>),
+// in the given order, one vertex per point. Atomic.
 void WriteLabelsPly(const std::string& path, const std::vector<Eigen::Vector3d>& points,
                     const std::vector<std::pair<std::string, const std::vector<int32_t>*>>& fields);
 

@@ -22,13 +22,18 @@
 namespace scan2bim {
 
 struct OutputOptions {
-  std::string formats = "obj,glb,gltf,om,ifc,ply,json";  // comma-separated outputs to write
+  // comma-separated outputs to write
+  std::string formats = "obj,glb,gltf,om,ifc,ply,las,svg,html,json";
+  bool plan_points = false;  // draw the labelled points faintly behind the SVG plans
   template <class V>
   void Visit(V& v) {
     v("formats", formats,
       "outputs, comma separated: obj (model.obj+mtl), glb, gltf (model.glb/.gltf), om "
-      "(model.om, OpenMesh with face properties), ifc (model.ifc, IFC4), ply (labels.ply), json "
+      "(model.om, OpenMesh with face properties), ifc (model.ifc, IFC4), ply (labels.ply), las "
+      "(labels.las, LAS 1.4), svg (floorplan_<storey>.svg), html (report.html), json "
       "(report.json)");
+    v("plan_points", plan_points,
+      "draw the labelled points (subsampled) faintly behind the floor plans");
   }
   void Check() const;
 };
