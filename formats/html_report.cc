@@ -14,7 +14,8 @@ const char* const kStyle =
     "h1{font-size:1.5em}h2{font-size:1.2em;margin-top:1.6em;border-bottom:1px solid #ccc}"
     "table{border-collapse:collapse;font-size:.85em;margin:.4em 0}"
     "th,td{border:1px solid #ccc;padding:2px 6px;text-align:left;vertical-align:top}"
-    "th{background:#eee}th.sort{cursor:pointer}th.sort:after{content:' \\2195';color:#999}"
+    "th{background:#eee;white-space:nowrap}th.sort{cursor:pointer}th.sort:after{content:' "
+    "\\2195';color:#999}"
     "td.n{text-align:right;font-variant-numeric:tabular-nums}"
     ".plan{border:1px solid #ccc;margin:.5em 0}.plan svg{width:100%;height:auto;display:block}"
     ".warn{color:#a00}.muted{color:#777}pre{font-size:.8em}";

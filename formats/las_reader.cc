@@ -146,7 +146,7 @@ PointCloud ReadLas(const MappedFile& f) {
   size_t vlr = header_size;
   for (uint32_t i = 0; i < num_vlrs && vlr + 54 <= size && vlr + 54 <= point_offset; ++i) {
     if (std::memcmp(d + vlr + 2, "laszip encoded", 14) == 0) throw Error("read", path, kLazCause);
-    const size_t len = LoadLE<uint16_t>(d + vlr + 52);
+    const size_t len = LoadLE<uint16_t>(d + vlr + 20);  // record length after the header
     if (std::memcmp(d + vlr + 2, "LASF_Spec\0", 10) == 0 && LoadLE<uint16_t>(d + vlr + 18) == 4 &&
         vlr + 54 + len <= point_offset)
       extra = ParseExtraBytes(d + vlr + 54, len, layout.min_bytes);

@@ -112,8 +112,7 @@ void DrawWall(const PlanWall& w, const std::vector<PlanOpening>& openings, std::
   }
   if (w.length > s) d += Rect(w, s, w.length);
   os << "<path class=\"wall\" data-id=\"" << EscapeXml(w.e->id) << "\" d=\"" << d
-     << "\" fill=\"#3a3a3a\" stroke=\"#111\" stroke-width=\"0.01\"><title>" << EscapeXml(w.e->id)
-     << "</title></path>\n";
+     << "\" fill=\"#3a3a3a\" stroke=\"none\"><title>" << EscapeXml(w.e->id) << "</title></path>\n";
 }
 
 std::string Line(const V2& p, const V2& q, const char* stroke, double width) {
@@ -289,10 +288,10 @@ std::string FloorPlanSvg(const std::vector<Element>& elements, const PlanStorey&
   for (const PlanOpening& o : openings) (o.e->cls == "door" ? DrawDoor : DrawWindow)(o, os);
   char title[96];
   std::snprintf(title, sizeof title, "Storey %d \xc2\xb7 elevation %+.2f m \xc2\xb7 1:50",
-                storey.index, storey.elevation_m);
+                storey.index, std::abs(storey.elevation_m) < 5e-3 ? 0.0 : storey.elevation_m);
   os << Text(V2(x0 + 0.3, y1 - 0.55), 0.3, title, " class=\"title\"", "start") << "\n";
   formats_internal::ScaleBar(V2(x0 + 0.3, y0 + 0.45), x1 - x0, os);
-  formats_internal::FrameAxes(V2(x1 - 0.9, y0 + 0.45), frame, os);
+  formats_internal::FrameAxes(V2(x1 - 1.4, y0 + 0.45), frame, os);
   os << "</svg>\n";
   return os.str();
 }

@@ -16,3 +16,5 @@ scan2bim_add_test(pipeline_determinism_test determinism_test.cc
   LIBS scan2bim_pipeline scan2bim_sim scan2bim_formats)
 scan2bim_add_test(pipeline_interrupt_test interrupt_test.cc
   LIBS scan2bim_pipeline scan2bim_sim scan2bim_formats)
+scan2bim_add_test(pipeline_plan_outputs_test plan_outputs_test.cc
+  LIBS scan2bim_pipeline scan2bim_sim scan2bim_formats)
