@@ -24,6 +24,7 @@ add_library(scan2bim_formats STATIC
   input_file.cc
   kinect_source.cc
   gltf_writer.cc
+  html_index.cc
   html_report.cc
   ifc_elements.cc
   ifc_step.cc

@@ -81,7 +81,7 @@ std::string Evidence(const json& e, const json& planes) {
                      " part(s), bottom " + Fixed(e.value("bottom", 0.0), 2) + " m");
   if (cls == "floor" || cls == "ceiling") {
     const int p = e.value("plane", -1);
-    return p < 0 ? "inferred (no plane)" : "plane " + std::to_string(p);
+    return p < 0 ? "its room's outline at the room's level" : "plane " + std::to_string(p);
   }
   if (cls == "room") return "doors: " + Join(e.value("doors", json::array()));
   return "";

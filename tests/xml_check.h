@@ -10,11 +10,36 @@
 
 namespace scan2bim::testing {
 
+// Attributes between `at` and the tag's end `e`: name="value" pairs (no '<'
+// in values), then an optional '/'. Not a regex: plan paths run to megabytes.
+inline std::string AttributeProblem(const std::string& s, size_t at, size_t e) {
+  auto space = [&] {
+    while (at < e && std::isspace(static_cast<unsigned char>(s[at]))) ++at;
+  };
+  for (space(); at < e; space()) {
+    if (s[at] == '/' && at + 1 == e) return "";
+    const size_t name = at;
+    while (at < e && (std::isalnum(static_cast<unsigned char>(s[at])) || s[at] == '-' ||
+                      s[at] == ':' || s[at] == '_' || s[at] == '.'))
+      ++at;
+    if (at == name) return "bad attribute name";
+    space();
+    if (at >= e || s[at] != '=') return "attribute without a value";
+    ++at;
+    space();
+    if (at >= e || s[at] != '"') return "unquoted attribute";
+    const size_t close = s.find('"', at + 1);
+    if (close == std::string::npos || close > e) return "unterminated attribute";
+    if (s.find('<', at) < close) return "'<' in an attribute";
+    at = close + 1;
+  }
+  return "";
+}
+
 // "" when well formed, else what is wrong and where. With html, void
 // elements (meta, br, ...) need no end tag and script / style hold raw text.
 inline std::string XmlProblem(const std::string& s, bool html = false) {
   static const std::set<std::string> kVoid = {"meta", "br", "hr", "img", "input", "link"};
-  static const std::regex kAttr(R"(^\s*([A-Za-z_:][-\w:.]*)\s*=\s*"[^"<]*"|^\s*$|^\s*/\s*$)");
   std::vector<std::string> open;
   size_t i = 0;
   auto where = [&](size_t at) { return " at byte " + std::to_string(at); };
@@ -57,14 +82,8 @@ inline std::string XmlProblem(const std::string& s, bool html = false) {
         i = e + 1;
         continue;
       }
-      std::string attrs = s.substr(name_end, e - name_end);
-      while (!attrs.empty()) {
-        std::smatch m;
-        if (!std::regex_search(attrs, m, kAttr))
-          return "bad attribute in <" + name + ">" + where(i);
-        if (m.length(0) == 0) break;
-        attrs = m.suffix();
-      }
+      const std::string bad = AttributeProblem(s, name_end, e);
+      if (!bad.empty()) return bad + " in <" + name + ">" + where(i);
       const bool self_closing = s[e - 1] == '/';
       i = e + 1;
       if (self_closing || (html && kVoid.count(name))) continue;

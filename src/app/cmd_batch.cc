@@ -7,12 +7,13 @@
 
 #include "cli_options.h"
 #include "commands.h"
+#include "convert_flags.h"
 #include "scan2bim/batch/config.h"
+#include "scan2bim/batch/index.h"
 #include "scan2bim/batch/inputs.h"
 #include "scan2bim/batch/progress.h"
 #include "scan2bim/batch/results.h"
 #include "scan2bim/batch/runner.h"
-#include "convert_flags.h"
 #include "scan2bim/batch/summary.h"
 #include "scan2bim/core/atomic_file.h"
 #include "scan2bim/core/error.h"
@@ -157,6 +158,8 @@ int RunBatch(const Args& args) {
   summary["summary_file"] = summary_file;
   WriteFileAtomically(summary_file, "batch",
                       [&](std::ostream& out) { out << summary.dump(2) << "\n"; });
+  // index.html beside the results: status, counts and plan thumbnails per input.
+  batch::WriteBatchIndex(summary, options.output + "/index.html");
   reporter.Summary(summary);
   LogInfo(batch::FormatSummary(summary));
   LogInfo("summary in " + summary_file);

@@ -1,6 +1,7 @@
 # scan2bim batch: inputs, resumable results, worker processes, summary.
 add_library(scan2bim_batch STATIC
   config.cc
+  index.cc
   inputs.cc
   results.cc
   progress.cc

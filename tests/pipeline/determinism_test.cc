@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -19,8 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* const kOutputs[] = {"labels.ply", "model.obj",  "model.mtl",
-                                "model.glb",  "model.gltf", "model.om"};
+const char* const kOutputs[] = {"labels.ply", "labels.las", "model.obj", "model.mtl",
+                                "model.glb",  "model.gltf", "model.om",  "floorplan_0.svg"};
 
 int RunCommand(const std::string& env_and_args, const std::string& log) {
   const std::string cmd = env_and_args + " > " + log + " 2>&1";
@@ -43,6 +44,11 @@ std::map<std::string, std::string> Fingerprint(const std::string& dir) {
   nlohmann::json report = nlohmann::json::parse(Slurp(dir + "/report.json"));
   report.erase("timings_s");
   f["report.json"] = report.dump();
+  // report.html without its timings table.
+  std::string html = Slurp(dir + "/report.html");
+  const size_t t0 = html.find("<h2 id=\"timings\">"), t1 = html.find("<h2 id=\"options\">");
+  if (t0 != std::string::npos && t1 > t0) html.erase(t0, t1 - t0);
+  f["report.html"] = html.empty() ? "missing" : std::to_string(std::hash<std::string>{}(html));
   return f;
 }
 

@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <iterator>
 #include <thread>
 
 #include "scan2bim/formats/write_ply.h"
@@ -22,8 +23,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* const kOutputs[] = {"labels.ply", "model.obj", "model.mtl",  "model.glb",
-                                "model.gltf", "model.om",  "report.json"};
+const char* const kOutputs[] = {"labels.ply",  "labels.las", "model.obj", "model.mtl",
+                                "model.glb",   "model.gltf", "model.om",  "floorplan_0.svg",
+                                "report.html", "report.json"};
 
 // The sample apartment at 0.5 degrees: about a million points, seconds to convert.
 const std::string& BigScan() {
@@ -81,7 +83,8 @@ bool ExpectCleanEnd(pid_t pid, int sig, const std::string& out, bool temporaries
   }
   int present = 0;
   for (const char* f : kOutputs) present += fs::exists(out + "/" + f);
-  EXPECT_EQ(present, stopped ? 0 : 7) << "partial result in " << out;
+  EXPECT_EQ(present, stopped ? 0 : static_cast<int>(std::size(kOutputs)))
+      << "partial result in " << out;
   if (!temporaries_allowed) {
     EXPECT_FALSE(HasTemporary(out)) << "temporary left in " << out;
   }

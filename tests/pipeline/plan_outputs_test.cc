@@ -31,7 +31,7 @@ std::string ReadText(const std::string& path) {
 }
 
 // Runs a shell command; returns its exit status and stdout + stderr.
-int Run(const std::string& cmd, std::string* out) {
+int RunShell(const std::string& cmd, std::string* out) {
   FILE* p = popen((cmd + " 2>&1").c_str(), "r");
   if (!p) return -1;
   char buf[4096];
@@ -41,7 +41,7 @@ int Run(const std::string& cmd, std::string* out) {
 
 bool OnPath(const std::string& tool) {
   std::string out;
-  return Run("command -v " + tool + " >/dev/null", &out) == 0;
+  return RunShell("command -v " + tool + " >/dev/null", &out) == 0;
 }
 
 bool Inside(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p) {
@@ -182,11 +182,11 @@ TEST_F(PlanOutputs, HtmlIsSelfContainedAndListsEveryElement) {
 TEST_F(PlanOutputs, HtmlOpensInHeadlessChromiumWithoutConsoleMessages) {
   if (!OnPath("chromium")) GTEST_SKIP() << "chromium is not installed";
   std::string out;
-  const int rc =
-      Run("timeout 120 chromium --headless --no-sandbox --disable-gpu "
-          "--enable-logging=stderr --dump-dom 'file://" +
-              fs::absolute(Out("report.html")).string() + "'",
-          &out);
+  const int rc = RunShell(
+      "timeout 120 chromium --headless --no-sandbox --disable-gpu "
+      "--enable-logging=stderr --dump-dom 'file://" +
+          fs::absolute(Out("report.html")).string() + "'",
+      &out);
   ASSERT_EQ(rc, 0) << out;
   EXPECT_NE(out.find("element-table"), std::string::npos);  // the DOM was dumped
   EXPECT_EQ(out.find(":CONSOLE"), std::string::npos) << out;
@@ -238,10 +238,10 @@ TEST_F(PlanOutputs, CloudCompareExportsTheLabelsAsScalarFields) {
   fs::create_directories(cc);
   fs::copy_file(Out("labels.ply"), cc + "/labels.ply", fs::copy_options::overwrite_existing);
   std::string out;
-  const int rc = Run("cd '" + cc +
-                         "' && timeout 300 xvfb-run -a CloudCompare -SILENT -O labels.ply "
-                         "-C_EXPORT_FMT ASC -ADD_HEADER -SAVE_CLOUDS",
-                     &out);
+  const int rc = RunShell("cd '" + cc +
+                              "' && timeout 300 xvfb-run -a CloudCompare -SILENT -O labels.ply "
+                              "-C_EXPORT_FMT ASC -ADD_HEADER -SAVE_CLOUDS",
+                          &out);
   ASSERT_EQ(rc, 0) << out;
   std::string asc;
   for (const auto& f : fs::directory_iterator(cc))

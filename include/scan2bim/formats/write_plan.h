@@ -49,6 +49,13 @@ std::string FloorPlanSvg(const std::vector<Element>& elements, const PlanStorey&
 std::string ReportHtml(const nlohmann::json& report,
                        const std::vector<std::pair<std::string, std::string>>& plans);
 
+// index.html of a batch run: one row per input with its status, reason,
+// element counts and links to its report and plan thumbnails. `entries` are
+// the batch summary's inputs, each with "link" (result directory relative to
+// the index), "element_counts" (object), "plans" (file names) and "report_html"
+// (bool) added when the result exists; `title` heads the page.
+std::string BatchIndexHtml(const nlohmann::json& entries, const std::string& title);
+
 // Escapes text for HTML / XML content and attribute values.
 std::string EscapeXml(const std::string& s);
 
