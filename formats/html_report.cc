@@ -20,7 +20,8 @@ const char* const kStyle =
     ".plan{border:1px solid #ccc;margin:.5em 0}.plan svg{width:100%;height:auto;display:block}"
     ".warn{color:#a00}.muted{color:#777}pre{font-size:.8em}";
 
-// Sorts a table by the clicked column: numbers by value (data-v), text otherwise.
+// Sorts a table by the clicked column: numbers by value (data-v), text
+// otherwise; empty number cells last in either direction.
 const char* const kScript =
     "document.querySelectorAll('table.sortable').forEach(function(t){"
     "t.querySelectorAll('th').forEach(function(th,i){th.classList.add('sort');"
@@ -28,10 +29,11 @@ const char* const kScript =
     "rows=Array.prototype.slice.call(b.rows),up=th.dataset.dir!=='up';th.dataset.dir=up?'up':'down'"
     ";"
     "function key(r){var c=r.cells[i];var v=c.getAttribute('data-v');"
-    "return v!==null&&v!==''?parseFloat(v):c.textContent;}"
-    "rows.sort(function(x,y){var a=key(x),c=key(y);var r=(typeof a==='number'&&typeof c==='number')"
-    "?a-c:String(a).localeCompare(String(c));return up?r:-r;});"
-    "rows.forEach(function(r){b.appendChild(r);});});});});";
+    "return v===null?c.textContent:v===''?null:parseFloat(v);}"
+    "rows.sort(function(x,y){var "
+    "a=key(x),c=key(y);if(a===null||c===null)return(a===null)-(c===null);"
+    "var r=(typeof a==='number'&&typeof c==='number')?a-c:String(a).localeCompare(String(c));"
+    "return up?r:-r;});rows.forEach(function(r){b.appendChild(r);});});});});";
 
 std::string Esc(const json& v) {
   if (v.is_null()) return "";
@@ -83,7 +85,10 @@ std::string Evidence(const json& e, const json& planes) {
     const int p = e.value("plane", -1);
     return p < 0 ? "its room's outline at the room's level" : "plane " + std::to_string(p);
   }
-  if (cls == "room") return "doors: " + Join(e.value("doors", json::array()));
+  if (cls == "room") {
+    const std::string doors = Join(e.value("doors", json::array()));
+    return "doors: " + (doors.empty() ? std::string("none") : doors);
+  }
   return "";
 }
 
@@ -148,8 +153,10 @@ void Warnings(const json& report, std::ostream& os) {
 }
 
 void KeyValues(const char* title, const char* anchor, const json& obj, std::ostream& os) {
+  bool sections = false;
+  for (const auto& v : obj) sections |= v.is_object();
   os << "<h2 id=\"" << anchor << "\">" << title << "</h2><table class=\"sortable\"><thead><tr>"
-     << "<th>section</th><th>name</th><th>value</th></tr></thead><tbody>\n";
+     << (sections ? "<th>section</th>" : "") << "<th>name</th><th>value</th></tr></thead><tbody>\n";
   for (auto it = obj.begin(); it != obj.end(); ++it) {
     if (it->is_object()) {
       for (auto jt = it->begin(); jt != it->end(); ++jt)
@@ -157,7 +164,7 @@ void KeyValues(const char* title, const char* anchor, const json& obj, std::ostr
            << Esc(*jt) << "</td></tr>\n";
     } else {
       const bool num = it->is_number();
-      os << "<tr><td></td><td>" << EscapeXml(it.key()) << "</td><td"
+      os << "<tr>" << (sections ? "<td></td>" : "") << "<td>" << EscapeXml(it.key()) << "</td><td"
          << (num ? " class=\"n\" data-v=\"" + Fixed(it->get<double>(), 6) + "\">" : ">")
          << (num ? Fixed(it->get<double>(), 3) : Esc(*it)) << "</td></tr>\n";
     }
