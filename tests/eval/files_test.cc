@@ -65,8 +65,8 @@ std::vector<Vertex> TruthVertices() {
 class eval_files : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = scan2bim::testing::TempDir(
-        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ =
+        scan2bim::testing::TempDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
     result_ = dir_ + "/result";
     fs::create_directories(result_);
     truth_ply_ = dir_ + "/scan.ply";
@@ -89,8 +89,7 @@ TEST_F(eval_files, ScoresAResultDirectoryAndWritesEvaluationJson) {
   labels[0].ints[0] = 3;
   labels[6].ints[1] = 7;
   labels[7].ints[1] = 7;
-  json report = {{"elements",
-                  json::parse(R"([
+  json report = {{"elements", json::parse(R"([
     {"id": 0, "class": "wall", "start": [0, 0.05], "end": [4, 0.05], "bottom_z": 0,
      "top_z": 2.5, "height": 2.5, "length": 4, "thickness": 0.2},
     {"id": 1, "class": "door", "host": 0, "center": [1.0, 0.05, 1.0], "width": 1.0,
@@ -134,6 +133,22 @@ TEST_F(eval_files, ScoresAResultDirectoryAndWritesEvaluationJson) {
   std::string out = dir_ + "/elsewhere.json";
   EvaluateFiles(result_, {truth_ply_, dir_ + "/scan.truth.json"}, {}, out);
   EXPECT_TRUE(fs::exists(out));
+}
+
+// labels.ply as convert writes it now (scalar_class, scalar_room: CloudCompare's
+// names) and as older results have it (class, room) score the same.
+TEST_F(eval_files, ReadsScalarPrefixedAndBareLabelNames) {
+  std::vector<Vertex> labels;
+  for (const Vertex& v : TruthVertices()) labels.push_back({v.x, v.y, v.z, {v.ints[0], v.ints[2]}});
+  labels[0].ints[0] = 3;
+  WritePly(result_ + "/labels.ply", {"scalar_class", "scalar_room"}, labels);
+  json prefixed = EvaluateFiles(result_, {truth_ply_}, {});
+  WritePly(result_ + "/labels.ply", {"class", "room"}, labels);
+  json bare = EvaluateFiles(result_, {truth_ply_}, {});
+  EXPECT_DOUBLE_EQ(prefixed["points"]["overall_accuracy"].get<double>(), 7.0 / 8);
+  EXPECT_EQ(prefixed["points"], bare["points"]);
+  EXPECT_EQ(prefixed["rooms"], bare["rooms"]);
+  EXPECT_DOUBLE_EQ(prefixed["rooms"]["correct_share"].get<double>(), 1.0);
 }
 
 TEST_F(eval_files, MismatchedPointCountsNameTheLabelsFile) {
@@ -211,8 +226,8 @@ TEST_F(eval_files, CommandLine) {
 
   labels.pop_back();
   WriteResult(labels, nullptr);
-  cmd = std::string("'") + SCAN2BIM_BINARY + "' evaluate '" + result_ + "' --truth '" +
-        truth_ply_ + "' > '" + dir_ + "/stderr.txt' 2>&1";
+  cmd = std::string("'") + SCAN2BIM_BINARY + "' evaluate '" + result_ + "' --truth '" + truth_ply_ +
+        "' > '" + dir_ + "/stderr.txt' 2>&1";
   EXPECT_NE(std::system(cmd.c_str()), 0);
   std::ifstream se(dir_ + "/stderr.txt");
   std::string err((std::istreambuf_iterator<char>(se)), std::istreambuf_iterator<char>());
