@@ -112,7 +112,7 @@ void DrawWall(const PlanWall& w, const std::vector<PlanOpening>& openings, std::
   }
   if (w.length > s) d += Rect(w, s, w.length);
   os << "<path class=\"wall\" data-id=\"" << EscapeXml(w.e->id) << "\" d=\"" << d
-     << "\" fill=\"#3a3a3a\" stroke=\"none\"><title>" << EscapeXml(w.e->id) << "</title></path>\n";
+     << "\" fill=\"#3a3a3a\" stroke=\"#3a3a3a\" stroke-width=\"0.01\"><title>" << EscapeXml(w.e->id) << "</title></path>\n";
 }
 
 std::string Line(const V2& p, const V2& q, const char* stroke, double width) {
@@ -229,6 +229,22 @@ void DrawPoints(const std::vector<PlanPoint>& points, const StoreyRange& r, size
   os << "</g>\n";
 }
 
+// The drawing's extent: wall solids and room outlines, with a margin.
+formats_internal::Bounds PlanBounds(const std::vector<PlanWall>& walls,
+                                    const std::vector<const Element*>& rooms) {
+  formats_internal::Bounds box;
+  for (const PlanWall& w : walls)
+    for (const V2& p : {w.a, w.b}) {
+      box.Add(p + w.n * w.thickness);
+      box.Add(p - w.n * w.thickness);
+    }
+  for (const Element* r : rooms)
+    for (const auto& p : r->props.at("polygon")) box.Add(XY(p));
+  if (box.empty()) box.Add(V2(0, 0)), box.Add(V2(1, 1));
+  box.Grow(kMarginM);
+  return box;
+}
+
 }  // namespace
 
 std::vector<PlanStorey> PlanStoreys(const std::vector<Element>& elements) {
@@ -266,16 +282,7 @@ std::string FloorPlanSvg(const std::vector<Element>& elements, const PlanStorey&
   for (const Element& e : elements)
     if (e.cls == "room" && e.storey == storey.index) rooms.push_back(&e);
 
-  formats_internal::Bounds box;
-  for (const PlanWall& w : walls)
-    for (const V2& p : {w.a, w.b}) {
-      box.Add(p + w.n * w.thickness);
-      box.Add(p - w.n * w.thickness);
-    }
-  for (const Element* r : rooms)
-    for (const auto& p : r->props.at("polygon")) box.Add(XY(p));
-  if (box.empty()) box.Add(V2(0, 0)), box.Add(V2(1, 1));
-  box.Grow(kMarginM);
+  const formats_internal::Bounds box = PlanBounds(walls, rooms);
   const double x0 = box.lo.x(), x1 = box.hi.x(), y0 = box.lo.y() - kFootBandM,
                y1 = box.hi.y() + kTitleBandM;
   std::ostringstream os;

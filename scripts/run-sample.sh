@@ -14,5 +14,5 @@ mkdir -p "$OUT"
 "$BIN" evaluate "$OUT/result" --truth "$OUT/scan.ply"
 echo
 echo "sample scan:   $OUT/scan.ply (ground truth: $OUT/scan.truth.json)"
-echo "conversion:    $OUT/result/ (model.obj + .mtl, model.glb, model.gltf, model.om, labels.ply, report.json)"
+echo "conversion:    $OUT/result/ (model.obj + .mtl, model.glb, model.gltf, model.om, model.ifc, labels.ply, labels.las, floorplan_0.svg, report.html, report.json)"
 echo "evaluation:    $OUT/result/evaluation.json"
