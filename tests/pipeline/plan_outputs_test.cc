@@ -54,20 +54,33 @@ bool Inside(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p) 
   return in;
 }
 
-// One conversion of the apartment (TLS 0.6 degrees) shared by the tests.
+// The apartment (TLS 0.6 degrees) converted once per build of this test:
+// ctest runs every test in its own process, and they all read one result
+// directory named by the executable's time, published by an atomic rename.
+std::string SharedConversion(const sim::Scene& scene) {
+  const auto built = fs::last_write_time("/proc/self/exe").time_since_epoch().count();
+  const fs::path dir =
+      fs::temp_directory_path() / ("scan2bim_plan_outputs_" + std::to_string(built));
+  if (fs::exists(dir / "out" / "report.json")) return dir.string();
+  const std::string tmp = testing::TempDir("plan_outputs");
+  sim::SimulateOptions so;
+  so.tls_step_deg = 0.6;
+  WritePointCloudPly(tmp + "/scan.ply", sim::Simulate(scene, so).cloud);
+  ConvertOptions o;
+  o.output.plan_points = true;
+  ConvertFile(tmp + "/scan.ply", tmp + "/out", o);
+  std::error_code ec;
+  fs::rename(tmp, dir, ec);  // fails when another test process published first
+  if (ec) fs::remove_all(tmp);
+  return dir.string();
+}
+
 class PlanOutputs : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new std::string(testing::TempDir("plan_outputs"));
     scene_ = new sim::Scene(
         sim::LoadScene(std::string(SCAN2BIM_SOURCE_DIR) + "/samples/apartment.json"));
-    sim::SimulateOptions so;
-    so.tls_step_deg = 0.6;
-    const std::string scan = *dir_ + "/scan.ply";
-    WritePointCloudPly(scan, sim::Simulate(*scene_, so).cloud);
-    ConvertOptions o;
-    o.output.plan_points = true;
-    ConvertFile(scan, *dir_ + "/out", o);
+    dir_ = new std::string(SharedConversion(*scene_));
     report_ = new json(json::parse(ReadText(*dir_ + "/out/report.json")));
   }
   static void TearDownTestSuite() {
@@ -234,8 +247,7 @@ TEST_F(PlanOutputs, LabelsPlyNamesItsFieldsForCloudCompare) {
 TEST_F(PlanOutputs, CloudCompareExportsTheLabelsAsScalarFields) {
   if (!OnPath("CloudCompare") || !OnPath("xvfb-run"))
     GTEST_SKIP() << "CloudCompare or xvfb-run is not installed";
-  const std::string cc = *dir_ + "/cc";
-  fs::create_directories(cc);
+  const std::string cc = testing::TempDir("plan_outputs_cc");
   fs::copy_file(Out("labels.ply"), cc + "/labels.ply", fs::copy_options::overwrite_existing);
   std::string out;
   const int rc = RunShell("cd '" + cc +
