@@ -17,7 +17,8 @@ const char* const kStyle =
     "th{background:#eee;white-space:nowrap}th.sort{cursor:pointer}th.sort:after{content:' "
     "\\2195';color:#999}"
     "td.n{text-align:right;font-variant-numeric:tabular-nums}"
-    ".plan{border:1px solid #ccc;margin:.5em 0}.plan svg{width:100%;height:auto;display:block}"
+    ".plan{border:1px solid #ccc;margin:.5em 0}.plan "
+    "svg{width:100%;height:auto;max-height:85vh;display:block}"
     ".warn{color:#a00}.muted{color:#777}pre{font-size:.8em}";
 
 // Sorts a table by the clicked column: numbers by value (data-v), text
