@@ -12,6 +12,7 @@ option(SCAN2BIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 set(SCAN2BIM_WITH_FREENECT "AUTO" CACHE STRING "Kinect v1 capture via libfreenect: AUTO, ON, OFF")
 option(SCAN2BIM_SANITIZE "Build with AddressSanitizer and UBSan (scripts/test_sanitize.sh)" OFF)
 option(SCAN2BIM_FUZZ "Build the libFuzzer harnesses, clang only (scripts/fuzz.sh)" OFF)
+option(SCAN2BIM_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -27,6 +28,9 @@ find_package(CGAL REQUIRED)
 find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(SCAN2BIM_WERROR)
+  add_compile_options(-Werror)
+endif()
 # CGAL asks for this to avoid its Boost-less fallback warnings in Release.
 add_compile_definitions(CGAL_DISABLE_ROUNDING_MATH_CHECK)
 if(SCAN2BIM_SANITIZE)
@@ -47,6 +51,11 @@ endif()
 set(SCAN2BIM_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data/real" CACHE PATH
     "Real scans used by optional tests (also $SCAN2BIM_DATA)")
 
+include(GNUInstallDirs)
+# include/scan2bim/version.h, from project()'s version.
+configure_file(include/scan2bim/version.h.in
+               ${PROJECT_BINARY_DIR}/include/scan2bim/version.h @ONLY)
+
 # Layers, bottom up: core -> formats -> sim, stages, eval, registration -> pipeline
 # -> batch -> app.
 add_subdirectory(src/core)
@@ -58,6 +67,8 @@ add_subdirectory(src/registration)
 add_subdirectory(src/pipeline)
 add_subdirectory(src/batch)
 add_subdirectory(src/app)
+
+include(cmake/install.cmake)
 
 if(SCAN2BIM_BUILD_TESTS)
   enable_testing()

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "scan2bim/version.h"
+
 namespace scan2bim::ifc {
 namespace {
 

@@ -12,4 +12,3 @@ add_executable(scan2bim
 target_link_libraries(scan2bim PRIVATE
   scan2bim_batch scan2bim_registration scan2bim_pipeline scan2bim_sim scan2bim_eval scan2bim_formats scan2bim_core
   Boost::program_options)
-install(TARGETS scan2bim RUNTIME DESTINATION bin)

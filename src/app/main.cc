@@ -5,6 +5,7 @@
 #include "commands.h"
 #include "scan2bim/core/atomic_file.h"
 #include "scan2bim/core/error.h"
+#include "scan2bim/version.h"
 
 namespace {
 
@@ -26,8 +27,7 @@ const Command kCommands[] = {
      scan2bim::app::RunRegister},
     {"capture", "capture a tilt sweep from a Kinect v1 (libfreenect) and register it",
      scan2bim::app::RunCapture},
-    {"batch", "convert many scans: parallel, resumable, with a summary",
-     scan2bim::app::RunBatch},
+    {"batch", "convert many scans: parallel, resumable, with a summary", scan2bim::app::RunBatch},
 };
 
 void PrintHelp() {

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "scan2bim/core/error.h"
+#include "scan2bim/version.h"
 
 namespace scan2bim::batch {
 namespace fs = std::filesystem;

@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "scan2bim/version.h"
+
 namespace scan2bim::batch {
 
 nlohmann::json MakeSummary(const std::vector<BatchJob>& jobs, const BatchRun& run,

@@ -4,6 +4,7 @@
 
 #include "scan2bim/pipeline/convert.h"
 #include "scan2bim/pipeline/elements.h"
+#include "scan2bim/version.h"
 
 namespace scan2bim {
 namespace {

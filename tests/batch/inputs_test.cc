@@ -11,6 +11,7 @@
 #include "scan2bim/batch/results.h"
 #include "scan2bim/batch/runner.h"
 #include "scan2bim/core/error.h"
+#include "scan2bim/version.h"
 #include "test_util.h"
 
 namespace scan2bim::batch {
