@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "kinect_test_util.h"
@@ -114,6 +115,87 @@ TEST(Planes, LaserScanIsNotWorse) {
   EXPECT_GE(now.wall, before.wall - 0.002);
   EXPECT_GE(now.floor, before.floor - 0.002);
   EXPECT_GE(now.ceiling, before.ceiling - 0.002);
+}
+
+struct TrueSurface {
+  const char* name;
+  Eigen::Vector3d normal;    // towards the station
+  double offset;             // normal . p on the surface
+  Eigen::Vector3d min, max;  // where it is (to count the working points on it)
+};
+
+// A 6 x 4.5 x 2.8 m room with a window and a table, one laser station:
+// exactly one plane per surface, normal within 0.2 deg, offset within 5 mm,
+// holding nearly all of the surface's working points.
+TEST(Planes, RoomSurfacesMatchTheTruth) {
+  const sim::Scene scene = sim::SceneFromJson(nlohmann::json::parse(R"({
+    "name": "planes", "wall_thickness_m": 0.2,
+    "rooms": [{"name": "r", "polygon": [[0, 0], [6, 0], [6, 4.5], [0, 4.5]],
+               "floor_z": 0.0, "ceiling_z": 2.8}],
+    "windows": [{"at": [6.0, 2.0], "width_m": 1.4, "height_m": 1.2, "sill_m": 0.9}],
+    "boxes": [{"name": "table", "min": [1.0, 3.0, 0.0], "max": [2.2, 3.8, 0.75]}],
+    "stations": [{"position": [3.3, 2.0, 1.5]}]})"));
+  sim::SimulateOptions tls;
+  tls.tls_step_deg = 0.4;
+  const PointCloud c = sim::Simulate(scene, tls).cloud;
+  const WorkingCloud wc = Preprocess(c, Frame(), PreprocessOptions());
+  const std::vector<Plane> planes = DetectPlanes(wc, PlaneOptions());
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(),
+                        z = Eigen::Vector3d::UnitZ();
+  const TrueSurface truth[] = {
+      {"floor", z, 0.0, {0, 0, 0}, {6, 4.5, 0}},
+      {"ceiling", -z, -2.8, {0, 0, 2.8}, {6, 4.5, 2.8}},
+      {"wall x=0", x, 0.0, {0, 0, 0}, {0, 4.5, 2.8}},
+      {"wall x=6", -x, -6.0, {6, 0, 0}, {6, 4.5, 2.8}},
+      {"wall y=0", y, 0.0, {0, 0, 0}, {6, 0, 2.8}},
+      {"wall y=4.5", -y, -4.5, {0, 4.5, 0}, {6, 4.5, 2.8}},
+      {"table top", z, 0.75, {1.0, 3.0, 0.75}, {2.2, 3.8, 0.75}},
+  };
+  const double cos_max = std::cos(0.2 * M_PI / 180);
+  std::vector<int> claimed(planes.size(), 0);
+  for (const TrueSurface& t : truth) {
+    // Working points within 2 cm of the surface, 5 cm inside its edges.
+    std::vector<uint8_t> on(wc.size(), 0);
+    size_t on_count = 0;
+    for (size_t i = 0; i < wc.size(); ++i) {
+      const Eigen::Vector3d q = wc.points[i].cast<double>();
+      const Eigen::Vector3d lo = t.min.array() + 0.05, hi = t.max.array() - 0.05;
+      bool inside = true;
+      for (int a = 0; a < 3; ++a)
+        if (std::abs(t.normal[a]) < 0.5) inside = inside && q[a] > lo[a] && q[a] < hi[a];
+      on[i] = inside && std::abs(t.normal.dot(q) - t.offset) < 0.02;
+      on_count += on[i];
+    }
+    int found = 0;
+    for (size_t k = 0; k < planes.size(); ++k) {
+      const Plane& p = planes[k];
+      if (p.normal.dot(t.normal) < cos_max || std::abs(p.offset - t.offset) > 0.005) continue;
+      if ((p.centroid.array() < t.min.array() - 0.1).any() ||
+          (p.centroid.array() > t.max.array() + 0.1).any())
+        continue;
+      ++found;
+      ++claimed[k];
+      size_t held = 0;
+      for (const auto* list : {&p.inliers, &p.band})
+        for (int32_t i : *list) held += on[i];
+      const double angle = std::acos(std::min(1.0, p.normal.dot(t.normal))) * 180 / M_PI;
+      std::printf(
+          "%-10s plane %d: %.3f deg, offset off by %.1f mm, rms %.1f mm, holds %zu of the %zu "
+          "points on it (%zu inliers)\n",
+          t.name, p.id, angle, 1000 * (p.offset - t.offset), 1000 * p.rms_m, held, on_count,
+          p.inliers.size());
+      EXPECT_GT(held, on_count * 98 / 100) << t.name;
+      EXPECT_LT(p.rms_m, 0.005) << t.name;
+    }
+    EXPECT_EQ(found, 1) << t.name;
+  }
+  // Everything else is small: window reveals, the table's sides.
+  for (size_t k = 0; k < planes.size(); ++k) {
+    if (!claimed[k]) {
+      EXPECT_LT(planes[k].area_m2, 1.0) << planes[k].id;
+    }
+  }
+  std::printf("%zu planes\n", planes.size());
 }
 
 TEST(Planes, OptionsCheck) {
