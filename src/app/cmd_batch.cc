@@ -1,18 +1,19 @@
 // scan2bim batch INPUT... [--manifest FILE] -o OUTROOT [options]
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <set>
 
 #include "cli_options.h"
 #include "commands.h"
+#include "convert_flags.h"
 #include "scan2bim/batch/config.h"
 #include "scan2bim/batch/inputs.h"
 #include "scan2bim/batch/progress.h"
 #include "scan2bim/batch/results.h"
 #include "scan2bim/batch/runner.h"
-#include "convert_flags.h"
 #include "scan2bim/batch/summary.h"
 #include "scan2bim/core/atomic_file.h"
 #include "scan2bim/core/error.h"
@@ -150,8 +151,12 @@ int RunBatch(const Args& args) {
           " jobs, results in " + options.output);
 
   batch::Reporter reporter(jobs.size(), isatty(fileno(stderr)), options.log_json);
-  // Workers run this very executable, whatever its path or name.
-  batch::BatchRun run = batch::RunJobs(jobs, options, "/proc/self/exe", &reporter);
+  // Workers run this very executable, whatever its path or name. Tests put a
+  // stand-in worker in SCAN2BIM_BATCH_WORKER (called as `WORKER convert INPUT
+  // -o TMP ...`, e.g. one that holds a job back) to stop a run at a known point.
+  const char* worker = std::getenv("SCAN2BIM_BATCH_WORKER");
+  batch::BatchRun run =
+      batch::RunJobs(jobs, options, worker && *worker ? worker : "/proc/self/exe", &reporter);
 
   nlohmann::json summary = batch::MakeSummary(jobs, run, options.output, root);
   summary["summary_file"] = summary_file;

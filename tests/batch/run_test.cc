@@ -1,16 +1,20 @@
 // End-to-end tests of `scan2bim batch` (the real executable) on simulated
 // scans and corrupt files: summary, resumption, --force, kill -9, SIGTERM.
+// No sleeps: runs are stopped at known points by stand-in workers that hold
+// jobs back, and followed through their --log-json events.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
-#include <thread>
 
 #include "scan2bim/batch/progress.h"
 #include "scan2bim/batch/runner.h"
@@ -91,11 +95,30 @@ struct Result {
   std::string out, err;
 };
 
-// Runs `scan2bim batch ARGS` in `cwd`.
-Result Batch(const std::string& cwd, const std::string& args) {
+// A stand-in worker for SCAN2BIM_BATCH_WORKER: the first `pass` workers run
+// the real conversion, every later one blocks on opening a FIFO that nobody
+// writes (until the batch kills it). A run held this way stops at a known
+// point without timing assumptions. Returns the script's path.
+std::string HoldingWorker(const std::string& dir, int pass) {
+  fs::create_directories(dir);
+  const std::string fifo = dir + "/never-written";
+  if (!fs::exists(fifo) && mkfifo(fifo.c_str(), 0600) != 0) ADD_FAILURE() << "mkfifo " << fifo;
+  std::string script = "#!/bin/sh\n";
+  // mkdir is atomic: exactly `pass` workers get a pass.
+  for (int i = 0; i < pass; ++i)
+    script += "mkdir '" + dir + "/pass" + std::to_string(i) + "' 2>/dev/null && exec '" +
+              SCAN2BIM_BINARY + "' \"$@\"\n";
+  script += "read line < '" + fifo + "'\nexit 1\n";
+  WriteText(dir + "/worker.sh", script);
+  fs::permissions(dir + "/worker.sh", fs::perms::owner_all);
+  return dir + "/worker.sh";
+}
+
+// Runs `scan2bim batch ARGS` in `cwd`, with a stand-in worker when given.
+Result Batch(const std::string& cwd, const std::string& args, const std::string& worker = "") {
   const std::string out = cwd + "/.stdout", err = cwd + "/.stderr";
-  std::string cmd =
-      "cd '" + cwd + "' && '" SCAN2BIM_BINARY "' batch " + args + " >'" + out + "' 2>'" + err + "'";
+  std::string cmd = "cd '" + cwd + "' && SCAN2BIM_BATCH_WORKER='" + worker +
+                    "' '" SCAN2BIM_BINARY "' batch " + args + " >'" + out + "' 2>'" + err + "'";
   int rc = std::system(cmd.c_str());
   Result r;
   r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
@@ -247,14 +270,18 @@ TEST_F(batch_run, ManifestWithPerInputFlagsAndYamlConfig) {
 
 TEST_F(batch_run, TimeoutFailsThatInputOnly) {
   const std::string& dir = *dir_;
-  Result r = Batch(dir, "data/good/room0.ply data/good/sub -o out5 --timeout-s 0.02 -j 1");
+  // Every worker is held back: both inputs time out however fast the machine is.
+  const std::string hold = HoldingWorker(dir + "/hold5", 0);
+  Result r = Batch(dir, "data/good/room0.ply data/good/sub -o out5 --timeout-s 0.1 -j 1", hold);
   EXPECT_EQ(r.status, 3) << r.err;
   json s = ReadJson(dir + "/out5/batch-summary.json");
   EXPECT_EQ(s["counts"]["failed"], 2) << s.dump(2);
-  EXPECT_NE(s["inputs"][0]["reason"].get<std::string>().find("timed out"), std::string::npos);
+  for (const json& e : s["inputs"])
+    EXPECT_NE(e["reason"].get<std::string>().find("timed out"), std::string::npos) << e;
   EXPECT_EQ(CheckNoPartialResults(dir + "/out5"), 0);
   r = Batch(dir, "data/good/room0.ply -o out5 --root data/good");
   EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(CheckNoPartialResults(dir + "/out5"), 1);
 }
 
 // The runner with a stand-in worker: a crash costs that input only.
@@ -286,13 +313,27 @@ TEST_F(batch_run, CrashingWorkerFailsThatInputOnly) {
   EXPECT_EQ(batch::ExitStatus(run), batch::kExitInputsFailed);
 }
 
-// Starts a batch as a child process; returns its pid.
-pid_t StartBatch(const std::string& cwd, const std::vector<std::string>& args) {
-  pid_t pid = fork();
-  if (pid == 0) {
+// A batch running as a child process (--log-json), held by a stand-in worker.
+struct RunningBatch {
+  pid_t pid = -1;
+  std::FILE* events = nullptr;  // the batch's stdout
+  int alive = -1;  // read end of a pipe whose write end only the batch and its workers hold
+};
+
+RunningBatch StartBatch(const std::string& cwd, const std::string& worker,
+                        const std::vector<std::string>& args) {
+  int events[2], alive[2];
+  if (pipe2(events, O_CLOEXEC) != 0 || pipe2(alive, O_CLOEXEC) != 0) return {};
+  RunningBatch b;
+  b.pid = fork();
+  if (b.pid == 0) {
     if (chdir(cwd.c_str()) != 0) _exit(120);
+    dup2(events[1], 1);
+    fcntl(alive[1], F_SETFD, 0);  // inherited by the batch and every worker
+    setenv("SCAN2BIM_BATCH_WORKER", worker.c_str(), 1);
     std::vector<std::string> all = {SCAN2BIM_BINARY, "batch"};
     all.insert(all.end(), args.begin(), args.end());
+    all.push_back("--log-json");  // last: it takes an optional value
     std::vector<char*> argv;
     for (auto& a : all) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -300,45 +341,56 @@ pid_t StartBatch(const std::string& cwd, const std::vector<std::string>& args) {
     execv(argv[0], argv.data());
     _exit(121);
   }
-  return pid;
+  close(events[1]);
+  close(alive[1]);
+  b.events = fdopen(events[0], "r");
+  b.alive = alive[0];
+  return b;
 }
 
-// Waits until `n` results are published under out_root (or 60 s pass).
-void WaitForResults(const std::string& out_root, int n) {
-  for (int i = 0; i < 3000; ++i) {
-    int found = 0;
-    std::error_code ec;
-    for (auto it = fs::recursive_directory_iterator(out_root, ec); !ec && it != fs::end(it);
-         it.increment(ec))
-      if (it->path().filename() == "report.json" &&
-          it->path().parent_path().filename().string()[0] != '.')
-        ++found;
-    if (found >= n) return;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+// Reads the batch's events until `n` inputs are done (their results are
+// published before the event); false if the batch ended first.
+bool WaitForDone(const RunningBatch& b, int n) {
+  char* line = nullptr;
+  size_t size = 0;
+  int done = 0;
+  while (done < n && getline(&line, &size, b.events) > 0)
+    done += json::parse(line)["event"] == "done";
+  free(line);
+  return done == n;
+}
+
+// Waits for the batch to exit and for every process it started to be gone
+// (the last holder of the lifetime pipe closes it); returns the wait status.
+int WaitForExit(RunningBatch* b) {
+  int status = 0;
+  waitpid(b->pid, &status, 0);
+  char c;
+  while (read(b->alive, &c, 1) > 0) {
   }
-  FAIL() << "no results appeared";
+  close(b->alive);
+  std::fclose(b->events);
+  return status;
 }
 
 TEST_F(batch_run, KillNineLeavesNoPartialResultAndRerunCompletes) {
   const std::string& dir = *dir_;
-  Data many = MakeData(dir + "/many", 6);
-  pid_t pid = StartBatch(dir, {"many/good", "-o", "out3", "-j", "2"});
-  ASSERT_GT(pid, 0);
-  WaitForResults(dir + "/out3", 1);
-  kill(pid, SIGKILL);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  if (!fs::exists(dir + "/many")) MakeData(dir + "/many", 6);
+  // Two conversions run, the next ones are held until the kill.
+  RunningBatch b =
+      StartBatch(dir, HoldingWorker(dir + "/hold3", 2), {"many/good", "-o", "out3", "-j", "2"});
+  ASSERT_GT(b.pid, 0);
+  ASSERT_TRUE(WaitForDone(b, 2));
+  kill(b.pid, SIGKILL);
+  const int status = WaitForExit(&b);  // the workers die with the batch
   EXPECT_TRUE(WIFSIGNALED(status));
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // workers die with the batch
-  int done = CheckNoPartialResults(dir + "/out3");
-  EXPECT_GE(done, 1);
-  EXPECT_LT(done, 6) << "the batch finished before it was killed";
+  EXPECT_EQ(CheckNoPartialResults(dir + "/out3"), 2);
 
   Result r = Batch(dir, "many/good -o out3 -j 2");
   ASSERT_EQ(r.status, 0) << r.err;
   json s = ReadJson(dir + "/out3/batch-summary.json");
-  EXPECT_EQ(s["counts"]["skipped"], done) << s.dump(2);
-  EXPECT_EQ(s["counts"]["converted"], 6 - done);
+  EXPECT_EQ(s["counts"]["skipped"], 2) << s.dump(2);
+  EXPECT_EQ(s["counts"]["converted"], 4);
   EXPECT_EQ(CheckNoPartialResults(dir + "/out3"), 6);
   for (auto it = fs::recursive_directory_iterator(dir + "/out3"); it != fs::end(it); ++it)
     EXPECT_EQ(it->path().string().find(".s2b-tmp."), std::string::npos) << "left: " << it->path();
@@ -347,20 +399,20 @@ TEST_F(batch_run, KillNineLeavesNoPartialResultAndRerunCompletes) {
 TEST_F(batch_run, SigtermStopsCleanlyWithSummary) {
   const std::string& dir = *dir_;
   if (!fs::exists(dir + "/many")) MakeData(dir + "/many", 6);
-  pid_t pid = StartBatch(dir, {"many/good", "-o", "out4", "-j", "1"});
-  ASSERT_GT(pid, 0);
-  WaitForResults(dir + "/out4", 1);
-  kill(pid, SIGTERM);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  RunningBatch b =
+      StartBatch(dir, HoldingWorker(dir + "/hold4", 1), {"many/good", "-o", "out4", "-j", "1"});
+  ASSERT_GT(b.pid, 0);
+  ASSERT_TRUE(WaitForDone(b, 1));
+  kill(b.pid, SIGTERM);
+  const int status = WaitForExit(&b);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
   json s = ReadJson(dir + "/out4/batch-summary.json");
   EXPECT_TRUE(s["interrupted"].get<bool>());
-  int done = s["counts"]["converted"];
-  EXPECT_GE(done, 1);
-  EXPECT_LT(done, 6);
-  EXPECT_EQ(CheckNoPartialResults(dir + "/out4"), done);
+  EXPECT_EQ(s["counts"]["converted"], 1) << s.dump(2);
+  EXPECT_EQ(s["counts"]["interrupted"], 1);  // the held worker, terminated
+  EXPECT_EQ(s["counts"]["not_started"], 4);
+  EXPECT_EQ(CheckNoPartialResults(dir + "/out4"), 1);
   for (auto it = fs::recursive_directory_iterator(dir + "/out4"); it != fs::end(it); ++it)
     EXPECT_EQ(it->path().string().find(".s2b-tmp."), std::string::npos) << "left: " << it->path();
 }
