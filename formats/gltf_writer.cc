@@ -10,6 +10,7 @@
 #include "scan2bim/core/atomic_file.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/formats/write_model.h"
+#include "scan2bim/version.h"
 
 namespace scan2bim {
 namespace {
@@ -168,10 +169,9 @@ void WriteGltf(const std::string& path, const std::vector<Element>& elements,
         for (int k = 0; k < 3; ++k) idx.push_back(static_cast<uint32_t>(t(k)));
       tinygltf::Primitive prim;
       prim.mode = TINYGLTF_MODE_TRIANGLES;
-      prim.attributes["POSITION"] =
-          AddAccessor(&m, AddView(&m, pos.data(), pos.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
-                      TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, e.mesh.vertices.size(),
-                      mn, mx);
+      prim.attributes["POSITION"] = AddAccessor(
+          &m, AddView(&m, pos.data(), pos.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
+          TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, e.mesh.vertices.size(), mn, mx);
       prim.attributes["_FEATURE_ID_0"] =
           AddAccessor(&m, AddView(&m, fid.data(), fid.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
                       TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, fid.size());
