@@ -15,14 +15,13 @@ std::string FlagName(const std::string& option_name) {
 }
 
 void AddCommonFlags(po::options_description* desc) {
-  desc->add_options()("help,h", "show this help")("verbose,v", "more messages")(
-      "quiet,q", "only errors");
+  desc->add_options()("help,h", "show this help")("verbose,v", "more messages")("quiet,q",
+                                                                                "only errors");
 }
 
 bool ParseCommandLine(const std::string& command, const std::string& usage,
                       const std::vector<std::string>& args, const po::options_description& desc,
-                      const po::positional_options_description& positional,
-                      po::variables_map* vm) {
+                      const po::positional_options_description& positional, po::variables_map* vm) {
   try {
     po::store(po::command_line_parser(args).options(desc).positional(positional).run(), *vm);
     if (vm->count("help")) {

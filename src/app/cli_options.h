@@ -23,19 +23,17 @@ class ProgramOptionsRegistrar {
   explicit ProgramOptionsRegistrar(po::options_description* desc) : desc_(desc) {}
   template <class T>
   void operator()(const char* name, T& value, const char* help) {
-    desc_->add_options()(FlagName(name).c_str(), po::value<T>(&value)->default_value(value),
-                         help);
+    desc_->add_options()(FlagName(name).c_str(), po::value<T>(&value)->default_value(value), help);
   }
   void operator()(const char* name, double& value, const char* help) {
     char text[32];
     std::snprintf(text, sizeof text, "%g", value);  // 0.003, not 0.0030000000000000001
-    desc_->add_options()(FlagName(name).c_str(), po::value<double>(&value)->default_value(value, text),
-                         help);
+    desc_->add_options()(FlagName(name).c_str(),
+                         po::value<double>(&value)->default_value(value, text), help);
   }
   void operator()(const char* name, bool& value, const char* help) {
     desc_->add_options()(FlagName(name).c_str(),
-                         po::value<bool>(&value)->default_value(value)->implicit_value(true),
-                         help);
+                         po::value<bool>(&value)->default_value(value)->implicit_value(true), help);
   }
 
  private:
@@ -58,7 +56,6 @@ void AddCommonFlags(po::options_description* desc);
 // Error("cli", "", cause) on bad flags.
 bool ParseCommandLine(const std::string& command, const std::string& usage,
                       const std::vector<std::string>& args, const po::options_description& desc,
-                      const po::positional_options_description& positional,
-                      po::variables_map* vm);
+                      const po::positional_options_description& positional, po::variables_map* vm);
 
 }  // namespace scan2bim::app

@@ -33,7 +33,8 @@ int RunConvert(const Args& args) {
   AddCommonFlags(&desc);
   desc.add_options()("input", po::value<std::string>(&input), "input point cloud")(
       "output,o", po::value<std::string>(&out_dir), "output directory")(
-      "config", po::value<std::vector<std::string>>(), "JSON or YAML file with options (flags override it)")(
+      "config", po::value<std::vector<std::string>>(),
+      "JSON or YAML file with options (flags override it)")(
       "print-options", "print the resolved options as JSON and exit");
   RegisterConvertOptions(&options, &desc);
   po::positional_options_description pos;
@@ -44,7 +45,8 @@ int RunConvert(const Args& args) {
     std::cout << options.ToJson().dump(2) << "\n";
     return 0;
   }
-  if (input.empty()) throw Error("convert", "", "no input file given (see scan2bim convert --help)");
+  if (input.empty())
+    throw Error("convert", "", "no input file given (see scan2bim convert --help)");
   if (out_dir.empty()) throw Error("convert", input, "no output directory given (-o OUTDIR)");
   ConvertResult r = ConvertFile(input, out_dir, options);
   size_t counts[kNumPointClasses] = {};

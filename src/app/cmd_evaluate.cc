@@ -28,12 +28,14 @@ int RunEvaluate(const Args& args) {
   po::positional_options_description positional;
   positional.add("result", 1);
   po::variables_map vm;
-  if (!ParseCommandLine("evaluate", "RESULT_DIR --truth SCAN.ply [--truth SCAN.truth.json] [-o FILE]",
-                        args, desc, positional, &vm))
+  if (!ParseCommandLine("evaluate",
+                        "RESULT_DIR --truth SCAN.ply [--truth SCAN.truth.json] [-o FILE]", args,
+                        desc, positional, &vm))
     return 0;
   if (result_dir.empty())
     throw Error("evaluate", "", "no result directory given (see scan2bim evaluate --help)");
-  if (truth.empty()) throw Error("evaluate", result_dir, "no ground truth given: use --truth SCAN.ply");
+  if (truth.empty())
+    throw Error("evaluate", result_dir, "no ground truth given: use --truth SCAN.ply");
   options.Check();
   if (out_path.empty()) out_path = (std::filesystem::path(result_dir) / "evaluation.json").string();
 

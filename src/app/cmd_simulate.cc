@@ -56,7 +56,8 @@ int RunSimulate(const Args& args) {
   po::variables_map vm;
   if (!ParseCommandLine("simulate", "SCENE.json -o OUT.ply [options]", args, desc, positional, &vm))
     return 0;
-  if (scene_path.empty()) throw Error("simulate", "", "no scene file given (see scan2bim simulate --help)");
+  if (scene_path.empty())
+    throw Error("simulate", "", "no scene file given (see scan2bim simulate --help)");
   if (out_path.empty()) throw Error("simulate", scene_path, "no output given: use -o OUT.ply");
 
   const sim::Scene scene = sim::LoadScene(scene_path);

@@ -75,7 +75,8 @@ void WriteFileAtomically(const std::string& path, const std::string& stage,
   try {
     {
       std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      if (!out) throw Error(stage, path, std::string("cannot create file: ") + std::strerror(errno));
+      if (!out)
+        throw Error(stage, path, std::string("cannot create file: ") + std::strerror(errno));
       write(out);
       out.flush();
       if (!out) throw Error(stage, path, "write failed (disk full?)");

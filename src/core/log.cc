@@ -19,8 +19,7 @@ void LogVerbose(const std::string& message) {
   if (g_level >= LogLevel::kVerbose) std::fprintf(stderr, "scan2bim: %s\n", message.c_str());
 }
 void LogWarning(const std::string& message) {
-  if (g_level >= LogLevel::kInfo)
-    std::fprintf(stderr, "scan2bim: warning: %s\n", message.c_str());
+  if (g_level >= LogLevel::kInfo) std::fprintf(stderr, "scan2bim: warning: %s\n", message.c_str());
 }
 
 Progress::Progress(std::string step, size_t total)
@@ -53,8 +52,7 @@ void Progress::Done() {
   if (done_) return;
   done_ = true;
   if (!printed_ || g_level < LogLevel::kInfo) return;
-  double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   std::fprintf(stderr, "%sscan2bim: %s done (%.1f s)\n", tty_ ? "\r\x1b[K" : "", step_.c_str(),
                elapsed);
 }

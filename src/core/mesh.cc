@@ -78,7 +78,7 @@ TriMesh PrismMesh(const std::vector<Eigen::Vector2d>& poly, double z0, double z1
   for (const auto& p : poly) m.vertices.emplace_back(p.x(), p.y(), z0);
   for (const auto& p : poly) m.vertices.emplace_back(p.x(), p.y(), z1);
   for (const auto& t : TriangulatePolygon(poly)) {
-    m.triangles.emplace_back(t.x(), t.z(), t.y());          // bottom, facing down
+    m.triangles.emplace_back(t.x(), t.z(), t.y());            // bottom, facing down
     m.triangles.push_back(t + Eigen::Vector3i::Constant(n));  // top, facing up
   }
   for (int i = 0; i < n; ++i) {
@@ -99,9 +99,9 @@ void ClassColor(const std::string& cls, double rgb[3]) {
   struct C {
     const char* name;
     double r, g, b;
-  } table[] = {{"wall", 0.85, 0.85, 0.80},  {"floor", 0.55, 0.45, 0.35},
+  } table[] = {{"wall", 0.85, 0.85, 0.80},    {"floor", 0.55, 0.45, 0.35},
                {"ceiling", 0.95, 0.95, 0.95}, {"door", 0.60, 0.35, 0.15},
-               {"window", 0.55, 0.80, 0.95}, {"room", 0.40, 0.70, 0.40}};
+               {"window", 0.55, 0.80, 0.95},  {"room", 0.40, 0.70, 0.40}};
   rgb[0] = rgb[1] = rgb[2] = 0.6;
   for (const C& c : table)
     if (cls == c.name) {

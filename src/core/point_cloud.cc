@@ -2,7 +2,8 @@
 
 namespace scan2bim {
 namespace {
-const char* const kNames[kNumPointClasses] = {"other", "floor", "ceiling", "wall", "door", "window"};
+const char* const kNames[kNumPointClasses] = {"other", "floor", "ceiling",
+                                              "wall",  "door",  "window"};
 }
 
 const char* PointClassName(PointClass c) {

@@ -1,10 +1,10 @@
 // OBJ and glTF writers: read back with tinygltf, validated by the Khronos
 // validator and loaded by assimp when those tools are installed.
 #include <gtest/gtest.h>
-#include <OpenMesh/Core/IO/MeshIO.hh>
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <tiny_gltf.h>
 
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -77,8 +77,8 @@ TEST(formats_model_writer, GltfRoundTripHasEveryElementWithExtras) {
     const auto& table = m.extensions.at("EXT_structural_metadata").Get("propertyTables").Get(0);
     EXPECT_EQ(table.Get("count").GetNumberAsInt(), 3);
     // z up (scan) -> y up (glTF): the wall's 2.5 m height is along +y.
-    const auto& pos = m.accessors[m.meshes[by_name["wall_000"]->mesh].primitives[0].attributes.at(
-        "POSITION")];
+    const auto& pos =
+        m.accessors[m.meshes[by_name["wall_000"]->mesh].primitives[0].attributes.at("POSITION")];
     EXPECT_NEAR(pos.maxValues[1], 2.5, 1e-6);
     std::string validator = ValidatorDir();
     if (!validator.empty()) {
@@ -87,7 +87,8 @@ TEST(formats_model_writer, GltfRoundTripHasEveryElementWithExtras) {
       EXPECT_EQ(std::system(cmd.c_str()), 0) << "glTF-Validator reported errors for " << path;
     }
   }
-  if (ValidatorDir().empty()) GTEST_SKIP() << "gltf-validator not installed (scripts/install-deps.sh)";
+  if (ValidatorDir().empty())
+    GTEST_SKIP() << "gltf-validator not installed (scripts/install-deps.sh)";
 }
 
 TEST(formats_model_writer, ObjHasOneGroupPerElementAndAMaterialPerClass) {
@@ -115,7 +116,8 @@ TEST(formats_model_writer, ObjHasOneGroupPerElementAndAMaterialPerClass) {
   ss << mtl.rdbuf();
   for (const char* c : {"newmtl wall", "newmtl door", "newmtl room"})
     EXPECT_NE(ss.str().find(c), std::string::npos) << c;
-  if (std::system("command -v assimp > /dev/null 2>&1") != 0) GTEST_SKIP() << "assimp not installed";
+  if (std::system("command -v assimp > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "assimp not installed";
   // An independent client loads both the OBJ and the GLB with one mesh per element.
   WriteGltf(dir + "/model.glb", elements, Eigen::Matrix3d::Identity(), true);
   for (const char* file : {"/model.obj", "/model.glb"}) {
