@@ -8,7 +8,7 @@ PACKAGES=(
   nlohmann-json3-dev liblzf-dev libtbb-dev libgtest-dev
   libopenmesh-dev libtinygltf-dev libfreenect-dev libfreenect-bin
   libyaml-cpp-dev libpng-dev libtiff-dev libexpat1-dev
-  python3-numpy python3-pil assimp-utils
+  python3-numpy python3-pil assimp-utils clang-format-14
 )
 # Node.js for the glTF validator: the machine's own when present, else Debian's.
 command -v npm > /dev/null 2>&1 || PACKAGES+=(nodejs npm)
