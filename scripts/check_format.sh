@@ -10,21 +10,19 @@ if ! "$CLANG_FORMAT" --version | grep -q 'version 14\.'; then
   echo "check_format: clang-format 14 needed, found: $("$CLANG_FORMAT" --version)" >&2
   exit 2
 fi
-fix=0
-[ "${1:-}" = --fix ] && fix=1
 pending=scripts/format-pending.txt
-bad=()
-skipped=0
-while IFS= read -r f; do
-  if [ -f "$pending" ] && grep -qxF "$f" "$pending"; then
-    skipped=$((skipped + 1))
-    continue
-  fi
-  if ! "$CLANG_FORMAT" --style=file --dry-run --Werror "$f" >/dev/null 2>&1; then
-    bad+=("$f")
-  fi
-done < <(git ls-files '*.cc' '*.h' '*.cpp' '*.hpp')
-if [ "${#bad[@]}" -gt 0 ] && [ "$fix" = 1 ]; then
+list_sources() {
+  git ls-files '*.cc' '*.h' '*.cpp' '*.hpp' 2>/dev/null ||
+    find . -path ./build -prune -o -path './build-*' -prune -o -path ./tools -prune -o \
+      \( -name '*.cc' -o -name '*.h' -o -name '*.cpp' -o -name '*.hpp' \) -print |
+    sed 's|^\./||' | sort
+}
+mapfile -t files < <(list_sources | grep -vxF -f <(grep -v '^#' "$pending" 2>/dev/null || true))
+skipped=$(grep -cv '^#' "$pending" 2>/dev/null || true)
+# One clang-format run; each unformatted file is named in its "error:" lines.
+mapfile -t bad < <("$CLANG_FORMAT" --style=file --dry-run --Werror "${files[@]}" 2>&1 |
+  sed -n 's/^\([^:]*\):[0-9]*:[0-9]*: error:.*/\1/p' | sort -u)
+if [ "${#bad[@]}" -gt 0 ] && [ "${1:-}" = --fix ]; then
   "$CLANG_FORMAT" --style=file -i "${bad[@]}"
   echo "check_format: formatted ${#bad[@]} files: ${bad[*]}"
   exit 0
@@ -34,4 +32,4 @@ if [ "${#bad[@]}" -gt 0 ]; then
   printf '  %s\n' "${bad[@]}" >&2
   exit 1
 fi
-echo "check_format: ok ($skipped files pending in $pending)"
+echo "check_format: ok, ${#files[@]} files (${skipped:-0} pending in $pending)"
