@@ -348,16 +348,20 @@ RunningBatch StartBatch(const std::string& cwd, const std::string& worker,
   return b;
 }
 
-// Reads the batch's events until `n` inputs are done (their results are
-// published before the event); false if the batch ended first.
-bool WaitForDone(const RunningBatch& b, int n) {
+// Reads the batch's events until `done` inputs are done (their results are
+// published before the event) and `started` workers were started; false if
+// the batch ended first.
+bool WaitForEvents(const RunningBatch& b, int done, int started) {
   char* line = nullptr;
   size_t size = 0;
-  int done = 0;
-  while (done < n && getline(&line, &size, b.events) > 0)
-    done += json::parse(line)["event"] == "done";
+  int d = 0, s = 0;
+  while ((d < done || s < started) && getline(&line, &size, b.events) > 0) {
+    const json event = json::parse(line);
+    d += event["event"] == "done";
+    s += event["event"] == "start";
+  }
   free(line);
-  return done == n;
+  return d >= done && s >= started;
 }
 
 // Waits for the batch to exit and for every process it started to be gone
@@ -380,7 +384,7 @@ TEST_F(batch_run, KillNineLeavesNoPartialResultAndRerunCompletes) {
   RunningBatch b =
       StartBatch(dir, HoldingWorker(dir + "/hold3", 2), {"many/good", "-o", "out3", "-j", "2"});
   ASSERT_GT(b.pid, 0);
-  ASSERT_TRUE(WaitForDone(b, 2));
+  ASSERT_TRUE(WaitForEvents(b, 2, 2));
   kill(b.pid, SIGKILL);
   const int status = WaitForExit(&b);  // the workers die with the batch
   EXPECT_TRUE(WIFSIGNALED(status));
@@ -402,7 +406,7 @@ TEST_F(batch_run, SigtermStopsCleanlyWithSummary) {
   RunningBatch b =
       StartBatch(dir, HoldingWorker(dir + "/hold4", 1), {"many/good", "-o", "out4", "-j", "1"});
   ASSERT_GT(b.pid, 0);
-  ASSERT_TRUE(WaitForDone(b, 1));
+  ASSERT_TRUE(WaitForEvents(b, 1, 2));  // the second one is held
   kill(b.pid, SIGTERM);
   const int status = WaitForExit(&b);
   ASSERT_TRUE(WIFEXITED(status));
