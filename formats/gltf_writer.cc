@@ -10,6 +10,7 @@
 #include "scan2bim/core/atomic_file.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/formats/write_model.h"
+#include "scan2bim/version.h"
 
 namespace scan2bim {
 namespace {

@@ -8,7 +8,7 @@ PACKAGES=(
   nlohmann-json3-dev liblzf-dev libtbb-dev libgtest-dev
   libopenmesh-dev libtinygltf-dev libfreenect-dev libfreenect-bin
   libyaml-cpp-dev libpng-dev libtiff-dev libexpat1-dev
-  python3-numpy python3-pil assimp-utils
+  python3-numpy python3-pil assimp-utils clang-format-14
   clang-14 libclang-rt-14-dev  # libFuzzer harnesses (scripts/fuzz.sh)
 )
 # Node.js for the glTF validator: the machine's own when present, else Debian's.
