@@ -182,9 +182,9 @@ void WriteSpatialStructure(Writer* w, const BuildingModel& model,
   // coordinates) when the input is z-up; otherwise it stays in the working
   // frame (IFC is z-up).
   const Eigen::Matrix3d to_input = model.frame.rotation.transpose();
-  int site_axes = model.frame.up_axis == "z" ? w->Axes(model.frame.ModelOriginM(), to_input.col(2),
-                                                       to_input.col(0))
-                                             : w->identity;
+  int site_axes = model.frame.up_axis == "z"
+                      ? w->Axes(model.frame.ModelOriginM(), to_input.col(2), to_input.col(0))
+                      : w->identity;
   int site_pl = w->Placement(0, site_axes);
   int site = f.Add("IFCSITE",
                    w->Gid("site") + ",$,'Site',$,$," + Ref(site_pl) + ",$,$,.ELEMENT.,$,$,$,$,$");

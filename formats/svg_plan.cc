@@ -112,7 +112,8 @@ void DrawWall(const PlanWall& w, const std::vector<PlanOpening>& openings, std::
   }
   if (w.length > s) d += Rect(w, s, w.length);
   os << "<path class=\"wall\" data-id=\"" << EscapeXml(w.e->id) << "\" d=\"" << d
-     << "\" fill=\"#3a3a3a\" stroke=\"#3a3a3a\" stroke-width=\"0.01\"><title>" << EscapeXml(w.e->id) << "</title></path>\n";
+     << "\" fill=\"#3a3a3a\" stroke=\"#3a3a3a\" stroke-width=\"0.01\"><title>" << EscapeXml(w.e->id)
+     << "</title></path>\n";
 }
 
 std::string Line(const V2& p, const V2& q, const char* stroke, double width) {

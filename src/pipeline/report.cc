@@ -55,7 +55,7 @@ nlohmann::json MakeReport(const PointCloud& input, const ConvertResult& r,
   for (int i = 0; i < 3; ++i) rot.push_back({f.rotation(i, 0), f.rotation(i, 1), f.rotation(i, 2)});
   fr["rotation_to_working"] = rot;
   fr["translation_to_working_m"] = Vec(f.translation);  // non-zero for georeferenced input
-  fr["model_origin_m"] = Vec(f.ModelOriginM());  // model.obj vertex + this = input position
+  fr["model_origin_m"] = Vec(f.ModelOriginM());         // model.obj vertex + this = input position
   fr["manhattan_found"] = f.manhattan_found;
   if (f.manhattan_found) fr["manhattan_deg"] = f.manhattan_deg;
   fr["median_spacing"] = r.frame.median_spacing;

@@ -77,9 +77,9 @@ TEST(PtxBadInput, TruncatedHeader) {
 TEST(PtxBadInput, HugeColumnCountInOneRow) {
   const std::string dir = TempDir("ptx_bad_columns");
   for (const char* cols : {"1000000000000\n1\n", "18446744073709551615\n1\n", "300\n1\n"})
-    ExpectReadError(WriteFile(dir + "/c.ptx", std::string(cols) + std::string(kHeader).substr(4) +
-                                                  "1 0 0 0\n"),
-                    "more than the file holds");
+    ExpectReadError(
+        WriteFile(dir + "/c.ptx", std::string(cols) + std::string(kHeader).substr(4) + "1 0 0 0\n"),
+        "more than the file holds");
   std::filesystem::remove_all(dir);
 }
 

@@ -79,10 +79,11 @@ TEST(IfcBuildings, OpenHouseKinectGableWallsAreWalls) {
   if (s.ply.empty()) GTEST_SKIP() << "IFC scenes unavailable";
   const nlohmann::json ev = ConvertAndEvaluate(s, s.xyz, "xyz");
   const nlohmann::json& w = ev["walls"];
-  std::printf("kinect xyz: IoU floor %.3f ceiling %.3f wall %.3f, walls observed %.1f m, "
-              "completeness there %.3f\n",
-              Iou(ev, "floor"), Iou(ev, "ceiling"), Iou(ev, "wall"),
-              w["observed_length_m"].get<double>(), w["completeness_observed"].get<double>());
+  std::printf(
+      "kinect xyz: IoU floor %.3f ceiling %.3f wall %.3f, walls observed %.1f m, "
+      "completeness there %.3f\n",
+      Iou(ev, "floor"), Iou(ev, "ceiling"), Iou(ev, "wall"), w["observed_length_m"].get<double>(),
+      w["completeness_observed"].get<double>());
   EXPECT_GT(Iou(ev, "wall"), 0.9);
   EXPECT_GT(Iou(ev, "ceiling"), 0.9);
   EXPECT_GT(w["completeness_observed"].get<double>(), 0.9);
