@@ -11,6 +11,7 @@
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/point_cloud.h"
 #include "scan2bim/formats/write_las.h"
+#include "scan2bim/version.h"
 
 namespace scan2bim {
 namespace {
