@@ -55,22 +55,7 @@ if [ ! -s "$json" ] || [ "$ifc" -nt "$json" ]; then
 fi
 
 # PLY -> "x y z" text (the same points in the same order, no origins).
-ply_to_xyz() {
-    $PY - "$1" "$2" <<'PYEOF'
-import sys, numpy as np
-src, dst = sys.argv[1:]
-f = open(src, "rb"); head = b""
-while not head.endswith(b"end_header\n"): head += f.read(1)
-types = {"float": "<f4", "double": "<f8", "int": "<i4", "uint": "<u4", "uchar": "u1", "short": "<i2"}
-props, n = [], 0
-for line in head.decode().splitlines():
-    w = line.split()
-    if w[:2] == ["element", "vertex"]: n = int(w[2])
-    elif w[:1] == ["property"]: props.append((w[2], types[w[1]]))
-a = np.frombuffer(f.read(n * np.dtype(props).itemsize), dtype=np.dtype(props), count=n)
-np.savetxt(dst, np.c_[a["x"], a["y"], a["z"]], fmt="%.4f")
-PYEOF
-}
+ply_to_xyz() { "$PY" scripts/ply_to_xyz.py "$1" "$2"; }
 
 to_count() { $PY -c 'import sys; s=sys.argv[1].lower(); m={"k":1e3,"m":1e6}.get(s[-1:],1); print(int(float(s.rstrip("km"))*m))' "$1"; }
 
