@@ -11,24 +11,9 @@ import sys
 
 import numpy as np
 
+from ply_to_xyz import read_ply
+
 CODES = {0: 1, 1: 64, 2: 65, 3: 66, 4: 67, 5: 68}  # scalar_class -> LAS Classification
-PLY_TYPES = {"float": "<f4", "double": "<f8", "int": "<i4", "uint": "<u4", "uchar": "u1"}
-
-
-def read_ply(path):
-    f = open(path, "rb")
-    head = b""
-    while not head.endswith(b"end_header\n"):
-        head += f.read(1)
-    props, n = [], 0
-    for line in head.decode().splitlines():
-        w = line.split()
-        if w[:2] == ["element", "vertex"]:
-            n = int(w[2])
-        elif w[:1] == ["property"]:
-            props.append((w[2], PLY_TYPES[w[1]]))
-    return np.frombuffer(f.read(n * np.dtype(props).itemsize), dtype=np.dtype(props), count=n)
-
 
 def main(outdir):
     b = open(f"{outdir}/labels.las", "rb").read()

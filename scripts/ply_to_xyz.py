@@ -13,13 +13,14 @@ TYPES = {"float": "<f4", "double": "<f8", "int": "<i4", "uint": "<u4", "uchar": 
          "short": "<i2"}
 
 
-def main(src, dst):
-    f = open(src, "rb")
+def read_ply(path):
+    """The vertices of a binary little-endian PLY as a numpy structured array."""
+    f = open(path, "rb")
     head = b""
     while not head.endswith(b"end_header\n"):
         c = f.read(1)
         if not c:
-            sys.exit(f"ply_to_xyz: {src}: no end_header")
+            sys.exit(f"ply_to_xyz: {path}: no end_header")
         head += c
     props, n = [], 0
     for line in head.decode().splitlines():
@@ -28,7 +29,11 @@ def main(src, dst):
             n = int(w[2])
         elif w[:1] == ["property"]:
             props.append((w[2], TYPES[w[1]]))
-    a = np.frombuffer(f.read(n * np.dtype(props).itemsize), dtype=np.dtype(props), count=n)
+    return np.frombuffer(f.read(n * np.dtype(props).itemsize), dtype=np.dtype(props), count=n)
+
+
+def main(src, dst):
+    a = read_ply(src)
     np.savetxt(dst, np.c_[a["x"], a["y"], a["z"]], fmt="%.4f")
 
 

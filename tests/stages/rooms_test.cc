@@ -58,6 +58,13 @@ sim::Scene Sample(const std::string& name) {
   return sim::LoadScene(std::string(SCAN2BIM_SOURCE_DIR) + "/samples/" + name);
 }
 
+sim::SceneBox Box(Eigen::Vector3d lo, Eigen::Vector3d hi) {
+  sim::SceneBox b;
+  b.min = lo;
+  b.max = hi;
+  return b;
+}
+
 // A 5 x 4 m room and a 1.6 x 1.5 m store full of shelves behind an 0.8 m door.
 sim::Scene SmallStore() {
   sim::Scene s;
@@ -72,14 +79,8 @@ sim::Scene SmallStore() {
   door.at = {5.0, 0.75};
   door.width_m = 0.8;
   s.doors = {door};
-  auto box = [](Eigen::Vector3d lo, Eigen::Vector3d hi) {
-    sim::SceneBox b;
-    b.min = lo;
-    b.max = hi;
-    return b;
-  };
-  s.boxes = {box({5.17, 0.02, 0}, {6.73, 0.35, 1.9}), box({6.35, 0.4, 0}, {6.73, 1.48, 1.6}),
-             box({5.6, 1.1, 0}, {6.3, 1.48, 0.9}), box({1, 1, 0}, {2.2, 1.8, 0.75})};
+  s.boxes = {Box({5.17, 0.02, 0}, {6.73, 0.35, 1.9}), Box({6.35, 0.4, 0}, {6.73, 1.48, 1.6}),
+             Box({5.6, 1.1, 0}, {6.3, 1.48, 0.9}), Box({1, 1, 0}, {2.2, 1.8, 0.75})};
   sim::SceneStation a, b;
   a.position = {2.5, 2.0, 1.5};
   b.position = {5.8, 0.75, 1.4};
@@ -293,14 +294,8 @@ sim::Scene GlazedRoomOnACourtyard() {
   glazing.height_m = 2.6;
   glazing.frame_m = 0.0;
   s.windows = {glazing};
-  auto box = [](Eigen::Vector3d lo, Eigen::Vector3d hi) {
-    sim::SceneBox b;
-    b.min = lo;
-    b.max = hi;
-    return b;
-  };
-  s.boxes = {box({-0.15, 4.2, 0}, {0.15, 9, 2.6}), box({5.85, 4.2, 0}, {6.15, 9, 2.6}),
-             box({-0.15, 8.7, 0}, {6.15, 9, 2.6})};
+  s.boxes = {Box({-0.15, 4.2, 0}, {0.15, 9, 2.6}), Box({5.85, 4.2, 0}, {6.15, 9, 2.6}),
+             Box({-0.15, 8.7, 0}, {6.15, 9, 2.6})};
   sim::SceneStation a;
   a.position = {3.0, 1.5, 1.5};
   s.stations = {a};
