@@ -38,9 +38,8 @@ constexpr double kEvidenceMargin = 0.5;
 Eigen::Vector3d AxisVector(const std::string& name) {
   double s = name[0] == '-' ? -1.0 : 1.0;
   char c = name.back();
-  return s * (c == 'x'   ? Eigen::Vector3d::UnitX()
-              : c == 'y' ? Eigen::Vector3d::UnitY()
-                         : Eigen::Vector3d::UnitZ());
+  return s * (c == 'x' ? Eigen::Vector3d::UnitX()
+                       : c == 'y' ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ());
 }
 
 std::string AxisName(const Eigen::Vector3d& d) {
@@ -114,8 +113,8 @@ std::string DetectUnits(double max_extent, double spacing, std::string* reason) 
   double best_score = 1e300;
   for (const U& u : units) {
     // Indoor scans span metres to a few hundred metres, sampled at mm to cm.
-    double score =
-        outside(max_extent * u.scale, 1.5, 300.0) + outside(spacing * u.scale, 0.0005, 0.08);
+    double score = outside(max_extent * u.scale, 1.5, 300.0) +
+                   outside(spacing * u.scale, 0.0005, 0.08);
     if (score < best_score - 1e-9) {
       best_score = score;
       best = u.name;
@@ -145,8 +144,7 @@ double ScanPatternOccupancy(const PointCloud& cloud, size_t stride,
     double n = v.norm();
     if (n < 0.3) continue;
     v /= n;
-    elev.push_back(
-        static_cast<int64_t>(std::floor(std::asin(std::clamp(d.dot(v), -1.0, 1.0)) / bin)));
+    elev.push_back(static_cast<int64_t>(std::floor(std::asin(std::clamp(d.dot(v), -1.0, 1.0)) / bin)));
     azim.push_back(static_cast<int64_t>(std::floor(std::atan2(b2.dot(v), b1.dot(v)) / bin)));
   }
   if (elev.size() < 2000) return 1.0;
@@ -156,17 +154,15 @@ double ScanPatternOccupancy(const PointCloud& cloud, size_t stride,
     size_t a = v->size() / 20, b = v->size() - 1 - v->size() / 20;
     int64_t span = (*v)[b] - (*v)[a] + 1;
     size_t used = std::unique(v->begin() + a, v->begin() + b + 1) - (v->begin() + a);
-    return std::min(1.0,
-                    static_cast<double>(used) / static_cast<double>(std::max<int64_t>(1, span)));
+    return std::min(1.0, static_cast<double>(used) / static_cast<double>(std::max<int64_t>(1, span)));
   };
   return std::min(occupancy(&elev), occupancy(&azim));
 }
 
 // The up axis from the scan pattern, when one dominant direction shows it
 // clearly; the sign is left to the caller.
-bool ScanPatternUp(const PointCloud& cloud, size_t stride,
-                   const std::vector<Eigen::Vector3f>& sample, const Direction dirs[3],
-                   Eigen::Vector3d* up, std::string* why) {
+bool ScanPatternUp(const PointCloud& cloud, size_t stride, const std::vector<Eigen::Vector3f>& sample,
+                   const Direction dirs[3], Eigen::Vector3d* up, std::string* why) {
   if (cloud.sensor_origins.empty()) return false;
   double q[3];
   for (int k = 0; k < 3; ++k)
@@ -326,8 +322,7 @@ FrameResult DetectFrame(const PointCloud& cloud, const FrameOptions& options) {
   for (size_t i = 0; i < cloud.size(); i += stride) sample.push_back(cloud.points[i]);
   CheckSpread(sample, cloud.source_path, cloud.size());
   // Spacing of a thinned surface sample grows with the square root of the thinning.
-  const internal::NeighborIndex index(sample);  // shared by the spacing and the normals
-  r.median_spacing = internal::MedianSpacing(index, sample, 20000) / std::sqrt(double(stride));
+  r.median_spacing = internal::MedianSpacing(sample, 20000) / std::sqrt(double(stride));
 
   double max_extent = 0;
   for (int a = 0; a < 3; ++a)
@@ -343,7 +338,7 @@ FrameResult DetectFrame(const PointCloud& cloud, const FrameOptions& options) {
 
   std::vector<Eigen::Vector3f> normals;
   std::vector<float> curvature;
-  internal::PcaNormals(index, sample, options.normal_k, &normals, &curvature);
+  internal::PcaNormals(sample, options.normal_k, &normals, &curvature);
   // Only flat neighbourhoods vote for directions.
   std::vector<Eigen::Vector3f> flat;
   for (size_t i = 0; i < normals.size(); ++i)
@@ -400,8 +395,8 @@ FrameResult DetectFrame(const PointCloud& cloud, const FrameOptions& options) {
   }
   f.up_in_file = up.normalized();
   f.up_axis = AxisName(f.up_in_file);
-  f.rotation =
-      Eigen::Quaterniond::FromTwoVectors(f.up_in_file, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  f.rotation = Eigen::Quaterniond::FromTwoVectors(f.up_in_file, Eigen::Vector3d::UnitZ())
+                   .toRotationMatrix();
   // The working cloud is float: georeferenced coordinates (the reader's offset)
   // are shifted to near zero, then the offset's height along the file's up
   // axis is put back, so heights stay those of the file (a tilt of 1e-4 would

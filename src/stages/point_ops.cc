@@ -11,7 +11,6 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <memory>
-#include <mutex>
 #include <tuple>
 
 namespace scan2bim::internal {
@@ -24,22 +23,20 @@ using Vector3 = Kernel::Vector_3;
 using IndexMap = CGAL::Pointer_property_map<Point3>::type;
 using Traits = CGAL::Search_traits_adapter<std::size_t, IndexMap, CGAL::Search_traits_3<Kernel>>;
 using Search = CGAL::Orthogonal_k_neighbor_search<Traits>;
-using KdTree = Search::Tree;
-
-}  // namespace
+using Tree = Search::Tree;
 
 // CGAL's sliding-midpoint split cannot separate coincident points: n copies of
 // one position build a tree n levels deep (a stack overflow for a cloud whose
 // points are all the same, or for the zero points of a depth camera). The tree
 // holds each distinct position once; a query expands positions into points.
-struct NeighborIndex::Tree {
+struct IndexedTree {
   std::vector<Point3> pts;            // distinct positions
   std::vector<std::size_t> group_of;  // input point -> its position
   std::vector<std::size_t> first;     // CSR: points of position g are
   std::vector<std::size_t> members;   //   members[first[g] .. first[g + 1])
   IndexMap map;
-  std::unique_ptr<KdTree> tree;
-  explicit Tree(const std::vector<Eigen::Vector3f>& points) {
+  std::unique_ptr<Tree> tree;
+  explicit IndexedTree(const std::vector<Eigen::Vector3f>& points) {
     std::vector<std::size_t> order(points.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
     auto key = [&](std::size_t i) {
@@ -62,7 +59,7 @@ struct NeighborIndex::Tree {
     std::vector<std::size_t> idx(pts.size());
     for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
     map = CGAL::make_property_map(pts);
-    tree = std::make_unique<KdTree>(idx.begin(), idx.end(), KdTree::Splitter(), Traits(map));
+    tree = std::make_unique<Tree>(idx.begin(), idx.end(), Tree::Splitter(), Traits(map));
     tree->build();
   }
   // The k nearest points to point i (i itself first), nearest first;
@@ -81,28 +78,27 @@ struct NeighborIndex::Tree {
   }
 };
 
-NeighborIndex::NeighborIndex(const std::vector<Eigen::Vector3f>& points)
-    : tree_(std::make_unique<Tree>(points)) {}
-NeighborIndex::~NeighborIndex() = default;
-size_t NeighborIndex::size() const { return tree_->group_of.size(); }
-void NeighborIndex::Knn(size_t i, int k, std::vector<size_t>* out) const {
-  if (!tree_->pts.empty())
-    tree_->Knn(i, k, out);
-  else
-    out->clear();
-}
+}  // namespace
 
-std::vector<int32_t> KnnTable(const NeighborIndex& index, int k) {
-  const size_t n = index.size();
-  std::vector<int32_t> table(n * static_cast<size_t>(k), -1);
-  ParallelFor(n, [&](size_t b, size_t e) {
+std::vector<float> MeanNeighborDistance(const std::vector<Eigen::Vector3f>& points, int k) {
+  std::vector<float> mean(points.size(), 0.f);
+  if (points.size() < 2) return mean;
+  IndexedTree tree(points);
+  ParallelFor(points.size(), [&](size_t b, size_t e) {
     std::vector<std::size_t> nb;
     for (size_t i = b; i < e; ++i) {
-      index.Knn(i, k, &nb);
-      std::copy(nb.begin(), nb.end(), table.begin() + i * k);
+      tree.Knn(i, k + 1, &nb);
+      double sum = 0;
+      int n = 0;
+      for (std::size_t j : nb) {
+        if (j == i) continue;
+        sum += (points[j] - points[i]).norm();
+        ++n;
+      }
+      mean[i] = n ? static_cast<float>(sum / n) : 0.f;
     }
   });
-  return table;
+  return mean;
 }
 
 namespace {
@@ -125,110 +121,37 @@ void Pca(const std::vector<Eigen::Vector3f>& points, const std::vector<std::size
   *middle_share = sum > 0 ? es.eigenvalues()(1) / sum : 0.0;
 }
 
-// Extra neighbours a kept-subset query asks for beyond k, so that a few
-// filtered-out points in the neighbourhood need no second query.
-constexpr int kKeptSlack = 4;
-
-// The kk nearest kept points to kept point m (m first), as KeptSubset says.
-void KeptKnn(const KeptSubset& s, const std::vector<int32_t>& remap, size_t m, int kk,
-             std::vector<std::size_t>* nb, std::vector<std::size_t>* raw) {
-  const std::size_t want = static_cast<std::size_t>(kk);
-  const std::size_t i = static_cast<std::size_t>((*s.kept)[m]);
-  nb->clear();
-  if (s.table && !s.table->empty()) {
-    const int32_t* row = s.table->data() + i * s.table_k;
-    bool whole_cloud = false;  // a short row holds every point
-    for (int c = 0; c < s.table_k && nb->size() < want; ++c) {
-      if (row[c] < 0) {
-        whole_cloud = true;
-        break;
-      }
-      if (remap[row[c]] >= 0) nb->push_back(static_cast<std::size_t>(remap[row[c]]));
-    }
-    if (nb->size() >= want || whole_cloud) return;
-  }
-  for (int q = kk + kKeptSlack;; q *= 2) {
-    s.index->Knn(i, q, raw);
-    nb->clear();
-    for (std::size_t j = 0; j < raw->size() && nb->size() < want; ++j)
-      if (remap[(*raw)[j]] >= 0) nb->push_back(static_cast<std::size_t>(remap[(*raw)[j]]));
-    if (nb->size() >= want || raw->size() < static_cast<std::size_t>(q)) return;
-  }
-}
-
-// PcaNormals with neighbourhoods from query(i, kk, &nb, &scratch). The
-// neighbour lists are gathered per chunk (no per-point vectors) and joined in
-// point order.
-template <class Query>
-void PcaNormalsWith(const std::vector<Eigen::Vector3f>& points, int k, const Query& query,
-                    std::vector<Eigen::Vector3f>* normals, std::vector<float>* curvature,
-                    std::vector<uint32_t>* offsets, std::vector<int32_t>* neighbors) {
-  const size_t n = points.size();
-  normals->assign(n, Eigen::Vector3f::UnitZ());
-  curvature->assign(n, 1.f);
-  if (offsets) offsets->assign(n + 1, 0);
-  std::mutex mutex;
-  std::vector<std::pair<size_t, std::vector<int32_t>>> parts;  // chunk begin, its lists
-  if (n >= 3) {
-    ParallelFor(n, [&](size_t b, size_t e) {
-      std::vector<std::size_t> nb, scratch;
-      std::vector<int32_t> part;
-      for (size_t i = b; i < e; ++i) {
-        double middle = 0;
-        for (int kk = k; kk <= 4 * k; kk *= 2) {
-          query(i, kk, &nb, &scratch);
-          if (nb.size() < 3) break;
-          Pca(points, nb, &(*normals)[i], &(*curvature)[i], &middle);
-          if (middle >= 0.02 || nb.size() < static_cast<size_t>(kk)) break;  // not a line
-        }
-        if (!offsets) continue;
-        (*offsets)[i + 1] = static_cast<uint32_t>(nb.size());
-        part.insert(part.end(), nb.begin(), nb.end());
-      }
-      std::lock_guard<std::mutex> lock(mutex);
-      parts.emplace_back(b, std::move(part));
-    });
-  }
-  if (!offsets) return;
-  for (size_t i = 0; i < n; ++i) (*offsets)[i + 1] += (*offsets)[i];
-  neighbors->resize(offsets->back());
-  for (auto& [b, part] : parts) {
-    std::copy(part.begin(), part.end(), neighbors->begin() + (*offsets)[b]);
-    std::vector<int32_t>().swap(part);
-  }
-}
-
 }  // namespace
 
 void PcaNormals(const std::vector<Eigen::Vector3f>& points, int k,
                 std::vector<Eigen::Vector3f>* normals, std::vector<float>* curvature,
                 std::vector<uint32_t>* offsets, std::vector<int32_t>* neighbors) {
-  if (points.size() < 3) {
-    PcaNormalsWith(
-        points, k, [](size_t, int, auto*, auto*) {}, normals, curvature, offsets, neighbors);
-    return;
+  const size_t n = points.size();
+  normals->assign(n, Eigen::Vector3f::UnitZ());
+  curvature->assign(n, 1.f);
+  std::vector<std::vector<int32_t>> lists(offsets ? n : 0);
+  if (n >= 3) {
+    IndexedTree tree(points);
+    ParallelFor(n, [&](size_t b, size_t e) {
+      std::vector<std::size_t> nb;
+      for (size_t i = b; i < e; ++i) {
+        double middle = 0;
+        for (int kk = k; kk <= 4 * k; kk *= 2) {
+          tree.Knn(i, kk, &nb);
+          if (nb.size() < 3) break;
+          Pca(points, nb, &(*normals)[i], &(*curvature)[i], &middle);
+          if (middle >= 0.02 || nb.size() < static_cast<size_t>(kk)) break;  // not a line
+        }
+        if (offsets) lists[i].assign(nb.begin(), nb.end());
+      }
+    });
   }
-  PcaNormals(NeighborIndex(points), points, k, normals, curvature, offsets, neighbors);
-}
-
-void PcaNormals(const NeighborIndex& index, const std::vector<Eigen::Vector3f>& points, int k,
-                std::vector<Eigen::Vector3f>* normals, std::vector<float>* curvature,
-                std::vector<uint32_t>* offsets, std::vector<int32_t>* neighbors) {
-  auto query = [&](size_t i, int kk, std::vector<std::size_t>* nb, std::vector<std::size_t>*) {
-    index.Knn(i, kk, nb);
-  };
-  PcaNormalsWith(points, k, query, normals, curvature, offsets, neighbors);
-}
-
-void PcaNormals(const KeptSubset& subset, const std::vector<Eigen::Vector3f>& points, int k,
-                std::vector<Eigen::Vector3f>* normals, std::vector<float>* curvature,
-                std::vector<uint32_t>* offsets, std::vector<int32_t>* neighbors) {
-  std::vector<int32_t> remap(subset.index->size(), -1);
-  for (size_t m = 0; m < subset.kept->size(); ++m) remap[(*subset.kept)[m]] = int32_t(m);
-  auto query = [&](size_t m, int kk, std::vector<std::size_t>* nb, std::vector<std::size_t>* raw) {
-    KeptKnn(subset, remap, m, kk, nb, raw);
-  };
-  PcaNormalsWith(points, k, query, normals, curvature, offsets, neighbors);
+  if (!offsets) return;
+  offsets->assign(n + 1, 0);
+  for (size_t i = 0; i < n; ++i) (*offsets)[i + 1] = (*offsets)[i] + lists[i].size();
+  neighbors->resize(offsets->back());
+  for (size_t i = 0; i < n; ++i)
+    std::copy(lists[i].begin(), lists[i].end(), neighbors->begin() + (*offsets)[i]);
 }
 
 bool OrientNormalsMst(const std::vector<Eigen::Vector3f>& points, int k,
@@ -252,15 +175,15 @@ bool OrientNormalsMst(const std::vector<Eigen::Vector3f>& points, int k,
   return unoriented == items.end();
 }
 
-double MedianSpacing(const NeighborIndex& index, const std::vector<Eigen::Vector3f>& points,
-                     size_t sample) {
+double MedianSpacing(const std::vector<Eigen::Vector3f>& points, size_t sample) {
   if (points.size() < 2) return 0.0;
+  IndexedTree tree(points);
   size_t stride = std::max<size_t>(1, points.size() / std::max<size_t>(1, sample));
   std::vector<double> d;
   std::vector<std::size_t> nb;
   for (size_t i = 0; i < points.size(); i += stride) {
     // Duplicated points (common in merged scans) are not the spacing.
-    index.Knn(i, 8, &nb);
+    tree.Knn(i, 8, &nb);
     for (std::size_t j : nb) {
       double dist = (points[j] - points[i]).norm();
       if (dist > 1e-9) {

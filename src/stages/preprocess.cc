@@ -39,9 +39,7 @@ void VoxelGrid(const PointCloud& in, const Frame& frame, double voxel, WorkingCl
     if ((i & 0xFFFFF) == 0) progress.Update(i);
     Eigen::Vector3d p = frame.ToWorking(in.points[i].cast<double>() + in.offset);
     // 21 bits per axis: +-20 km at 2 cm, far beyond one building.
-    auto key_of = [&](double x) {
-      return static_cast<uint64_t>(std::floor(x * inv) + (1 << 20)) & 0x1FFFFF;
-    };
+    auto key_of = [&](double x) { return static_cast<uint64_t>(std::floor(x * inv) + (1 << 20)) & 0x1FFFFF; };
     uint64_t key = key_of(p.x()) | (key_of(p.y()) << 21) | (key_of(p.z()) << 42);
     auto [it, inserted] = index.emplace(key, static_cast<int32_t>(cells.size()));
     if (inserted) {
@@ -60,40 +58,10 @@ void VoxelGrid(const PointCloud& in, const Frame& frame, double voxel, WorkingCl
     out->points[k] = (cells[k].sum / cells[k].count).cast<float>();
 }
 
-// Neighbours per voxel kept from the first query beyond what outlier removal
-// and normals need: a few outliers in a neighbourhood need no second query.
-constexpr int kTableSlack = 4;
-
-// Mean distance of each point to its k nearest neighbours (itself excluded),
-// from the first k + 1 entries of KnnTable rows of table_k.
-std::vector<float> MeanNeighborDistance(const std::vector<Eigen::Vector3f>& points,
-                                        const std::vector<int32_t>& table, int table_k, int k) {
-  std::vector<float> mean(points.size(), 0.f);
-  internal::ParallelFor(points.size(), [&](size_t b, size_t e) {
-    for (size_t i = b; i < e; ++i) {
-      const int32_t* row = table.data() + i * table_k;
-      double sum = 0;
-      int n = 0;
-      for (int c = 0; c <= k && c < table_k; ++c) {
-        const int32_t j = row[c];
-        if (j < 0 || size_t(j) == i) continue;
-        sum += (points[j] - points[i]).norm();
-        ++n;
-      }
-      mean[i] = n ? static_cast<float>(sum / n) : 0.f;
-    }
-  });
-  return mean;
-}
-
-// Statistical outlier removal on the voxel centroids (paper 000 §3.1);
-// returns the kept voxels' former indices.
-std::vector<int32_t> RemoveOutliers(int k, double std_ratio, const std::vector<int32_t>& table,
-                                    int table_k, WorkingCloud* cloud) {
-  std::vector<int32_t> kept_of(cloud->size());
-  for (size_t i = 0; i < kept_of.size(); ++i) kept_of[i] = int32_t(i);
-  if (k <= 0 || cloud->size() <= static_cast<size_t>(k) + 1) return kept_of;
-  std::vector<float> mean = MeanNeighborDistance(cloud->points, table, table_k, k);
+// Statistical outlier removal on the voxel centroids (paper 000 §3.1).
+void RemoveOutliers(int k, double std_ratio, WorkingCloud* cloud) {
+  if (k <= 0 || cloud->size() <= static_cast<size_t>(k) + 1) return;
+  std::vector<float> mean = internal::MeanNeighborDistance(cloud->points, k);
   double s = 0, ss = 0;
   for (float m : mean) {
     s += m;
@@ -107,7 +75,6 @@ std::vector<int32_t> RemoveOutliers(int k, double std_ratio, const std::vector<i
   for (size_t i = 0; i < cloud->size(); ++i) {
     if (mean[i] > limit) continue;
     remap[i] = static_cast<int32_t>(kept);
-    kept_of[kept] = int32_t(i);
     cloud->points[kept] = cloud->points[i];
     cloud->origin_index[kept] = cloud->origin_index[i];
     ++kept;
@@ -115,31 +82,8 @@ std::vector<int32_t> RemoveOutliers(int k, double std_ratio, const std::vector<i
   LogVerbose("preprocess: removed " + std::to_string(cloud->size() - kept) + " outliers");
   cloud->points.resize(kept);
   cloud->origin_index.resize(kept);
-  kept_of.resize(kept);
   for (int32_t& v : cloud->of_input)
     if (v >= 0) v = remap[v];
-  return kept_of;
-}
-
-// Outlier removal, then normals and their neighbourhoods, on one kd-tree over
-// the voxel centroids and one k-nearest query per voxel shared by both; the
-// normals' neighbourhoods skip the removed voxels, as if the tree had been
-// built on the kept ones.
-void OutliersAndNormals(const PreprocessOptions& options, const std::string& path,
-                        WorkingCloud* out) {
-  const internal::NeighborIndex index(out->points);
-  const int table_k = std::max(options.outlier_k + 1, options.normal_k + kTableSlack);
-  const std::vector<int32_t> table = internal::KnnTable(index, table_k);
-  const std::vector<int32_t> kept =
-      RemoveOutliers(options.outlier_k, options.outlier_std_ratio, table, table_k, out);
-  if (out->size() < 3)
-    throw Error("preprocess", path,
-                std::to_string(out->size()) + " voxels of " + std::to_string(options.voxel_size_m) +
-                    " m left after the voxel grid and outlier removal, at least 3 needed (is the "
-                    "cloud smaller than a few voxels, or in other units than detected?)");
-  internal::PcaNormals(internal::KeptSubset{&index, &kept, &table, table_k}, out->points,
-                       options.normal_k, &out->normals, &out->curvature, &out->neighbor_offsets,
-                       &out->neighbors);
 }
 
 // Normals towards the sensor (real or virtual) that saw each point; points
@@ -152,8 +96,7 @@ void OrientTowardsOrigins(WorkingCloud* cloud) {
   for (size_t i = 0; i < n; ++i) {
     const int32_t o = cloud->origin_index[i];
     if (o < 0) continue;
-    if (cloud->normals[i].dot(cloud->sensor_origins[o] - cloud->points[i]) < 0)
-      cloud->normals[i] *= -1.f;
+    if (cloud->normals[i].dot(cloud->sensor_origins[o] - cloud->points[i]) < 0) cloud->normals[i] *= -1.f;
     done[i] = 1;
     queue.push_back(int32_t(i));
   }
@@ -181,7 +124,15 @@ WorkingCloud Preprocess(const PointCloud& cloud, const Frame& frame,
   for (const auto& o : cloud.sensor_origins)
     out.sensor_origins.push_back(frame.ToWorking(o.cast<double>() + cloud.offset).cast<float>());
   VoxelGrid(cloud, frame, options.voxel_size_m, &out);
-  OutliersAndNormals(options, cloud.source_path, &out);
+  RemoveOutliers(options.outlier_k, options.outlier_std_ratio, &out);
+  if (out.size() < 3)
+    throw Error("preprocess", cloud.source_path,
+                std::to_string(out.size()) + " voxels of " + std::to_string(options.voxel_size_m) +
+                    " m left after the voxel grid and outlier removal, at least 3 needed (is the "
+                    "cloud smaller than a few voxels, or in other units than detected?)");
+  internal::PcaNormals(out.points, options.normal_k, &out.normals, &out.curvature,
+                       &out.neighbor_offsets, &out.neighbors);
+
   const bool any_origin = std::any_of(out.origin_index.begin(), out.origin_index.end(),
                                       [](int32_t o) { return o >= 0; });
   if (!any_origin && options.viewpoints.virtual_viewpoints) {

@@ -17,17 +17,6 @@ Voxel* VoxelGrid::Find(int i, int j, int k) {
   return &(*last_)[Local(i, j, k)];
 }
 
-Voxel* VoxelGrid::Find(int i, int j, int k, Cursor* cursor) const {
-  Key bk = Pack(i >> 3, j >> 3, k >> 3);
-  if (bk != cursor->key) {
-    auto it = index_.find(bk);
-    if (it == index_.end()) return nullptr;
-    cursor->key = bk;
-    cursor->block = blocks_[it->second]->data();
-  }
-  return cursor->block + Local(i, j, k);
-}
-
 Voxel& VoxelGrid::At(int i, int j, int k) {
   Key bk = Pack(i >> 3, j >> 3, k >> 3);
   auto it = index_.find(bk);

@@ -9,7 +9,6 @@
 #include <map>
 #include <set>
 
-#include "internal/parallel_for.h"
 #include "internal/rooms_footprint.h"
 #include "internal/rooms_graph.h"
 #include "internal/rooms_grid.h"
@@ -140,46 +139,6 @@ double Median(std::vector<double> z) {
   return z[z.size() / 2];
 }
 
-// Marks kSeen on the empty voxels that the lines of sight cross, in steps of
-// half a voxel. Virtual viewpoints: each point carves the lines of sight of
-// every viewpoint that sees it (view_offsets), real origins the one ray
-// measured. Points in parallel chunks; setting a bit does not depend on the
-// order, so the result is the same for any thread count.
-void CarveSeen(const WorkingCloud& cloud, double v, VoxelGrid* g) {
-  auto cell = [v](double x) { return int(std::floor(x / v)); };
-  const bool all_views = !cloud.view_offsets.empty();
-  internal::ParallelFor(cloud.size(), [&](size_t b, size_t e) {
-    VoxelGrid::Cursor cursor;
-    auto carve = [&](size_t i, int32_t oi) {
-      if (oi < 0 || oi >= int32_t(cloud.sensor_origins.size())) return;
-      const Eigen::Vector3d a = cloud.sensor_origins[oi].cast<double>();
-      const Eigen::Vector3d d = cloud.points[i].cast<double>() - a;
-      const double len = d.norm();
-      int last[3] = {0, 0, 0};
-      bool first = true;
-      for (double t = 0; t < len - 0.5 * v; t += 0.5 * v) {
-        Eigen::Vector3d q = a + (t / len) * d;
-        const int c[3] = {cell(q.x()), cell(q.y()), cell(q.z())};
-        if (!first && c[0] == last[0] && c[1] == last[1] && c[2] == last[2]) continue;
-        first = false;
-        last[0] = c[0], last[1] = c[1], last[2] = c[2];
-        rooms::Voxel* w = g->Find(c[0], c[1], c[2], &cursor);
-        if (!w || w->state != rooms::kEmpty) continue;
-        if (!(__atomic_load_n(&w->mask, __ATOMIC_RELAXED) & rooms::kSeen))
-          __atomic_fetch_or(&w->mask, uint8_t(rooms::kSeen), __ATOMIC_RELAXED);
-      }
-    };
-    for (size_t i = b; i < e; ++i) {
-      if (!all_views) {
-        carve(i, cloud.origin_index[i]);
-        continue;
-      }
-      for (uint32_t k = cloud.view_offsets[i]; k < cloud.view_offsets[i + 1]; ++k)
-        carve(i, cloud.views[k]);
-    }
-  });
-}
-
 }  // namespace
 
 RoomResult SegmentRooms(const WorkingCloud& cloud, const std::vector<Plane>& planes,
@@ -261,7 +220,28 @@ RoomResult SegmentRooms(const WorkingCloud& cloud, const std::vector<Plane>& pla
   for (size_t i = 0; i < cloud.size() && !origins; ++i)
     origins = cloud.origin_index.size() == cloud.size() && cloud.origin_index[i] >= 0;
   if (origins) {
-    CarveSeen(cloud, v, &g);
+    auto carve = [&](size_t i, int32_t oi) {
+      if (oi < 0 || oi >= int32_t(cloud.sensor_origins.size())) return;
+      const Eigen::Vector3d a = cloud.sensor_origins[oi].cast<double>();
+      const Eigen::Vector3d d = cloud.points[i].cast<double>() - a;
+      const double len = d.norm();
+      for (double t = 0; t < len - 0.5 * v; t += 0.5 * v) {
+        Eigen::Vector3d q = a + (t / len) * d;
+        rooms::Voxel* w = g.Find(cell(q.x()), cell(q.y()), cell(q.z()));
+        if (w && w->state == rooms::kEmpty) w->mask |= rooms::kSeen;
+      }
+    };
+    // Virtual viewpoints: each point carves the lines of sight of every
+    // viewpoint that sees it (view_offsets), real origins the one ray measured.
+    const bool all_views = !cloud.view_offsets.empty();
+    for (size_t i = 0; i < cloud.size(); ++i) {
+      if (!all_views) {
+        carve(i, cloud.origin_index[i]);
+        continue;
+      }
+      for (uint32_t k = cloud.view_offsets[i]; k < cloud.view_offsets[i + 1]; ++k)
+        carve(i, cloud.views[k]);
+    }
     size_t kept = 0;
     for (Key key : inside) {
       int i, j, k;

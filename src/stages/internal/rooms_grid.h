@@ -54,12 +54,6 @@ class VoxelGrid {
     return const_cast<VoxelGrid*>(this)->Find(i, j, k);
   }
   Voxel& At(int i, int j, int k);  // allocates the block when needed
-  // Find for concurrent readers: the block cache is the caller's, not the grid's.
-  struct Cursor {
-    Key key = -1;
-    Voxel* block = nullptr;
-  };
-  Voxel* Find(int i, int j, int k, Cursor* cursor) const;
   size_t blocks() const { return blocks_.size(); }
   size_t bytes() const { return blocks_.size() * (sizeof(Block) + 32); }
 
