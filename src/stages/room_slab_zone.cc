@@ -19,13 +19,6 @@ constexpr double kLevelCos = 0.99;      // a plane this horizontal has one level
 constexpr double kSlabNormalCos = 0.8;  // sparse slab points: normals rough, but near vertical
 constexpr double kHighShare = 0.6;      // points above this share of the storey height are "above"
 
-bool OfStorey(const Plane& pl, const SlabZoneParams& p) {
-  if (pl.cls == PointClass::kFloor) return std::abs(pl.centroid.z() - p.floor_z) < p.level_tol_m;
-  if (pl.cls == PointClass::kCeiling)
-    return pl.centroid.z() > p.floor_z && pl.min.z() < p.ceiling_z + p.level_tol_m;
-  return false;
-}
-
 // Raster over the cells and the slab points, padded so that the closing's
 // erosion sees empty space beyond the data, not the raster edge.
 Grid RasterOver(const std::vector<Cell2>& cells, const std::vector<Cell2>& slab, int pad,
@@ -61,7 +54,7 @@ std::vector<Cell2> SlabCells(const WorkingCloud& cloud, const std::vector<Plane>
   for (const Plane& pl : planes) {
     if (pl.cls == PointClass::kWall)
       for (int32_t i : pl.inliers) on_wall[i] = 1;
-    if (!OfStorey(pl, p)) continue;
+    if (!SlabOfStorey(pl, p.floor_z, p.ceiling_z, p.level_tol_m)) continue;
     for (int32_t i : pl.inliers) slab.push_back(at(cloud.points[i]));
     if (pl.cls == PointClass::kFloor && std::abs(pl.normal.z()) > kLevelCos)
       floors.push_back(pl.centroid.z());
@@ -85,6 +78,13 @@ std::vector<Cell2> SlabCells(const WorkingCloud& cloud, const std::vector<Plane>
 }
 
 }  // namespace
+
+bool SlabOfStorey(const Plane& pl, double floor_z, double ceiling_z, double tol_m) {
+  if (pl.cls == PointClass::kFloor) return std::abs(pl.centroid.z() - floor_z) < tol_m;
+  if (pl.cls == PointClass::kCeiling)
+    return pl.centroid.z() > floor_z && pl.min.z() < ceiling_z + tol_m;
+  return false;
+}
 
 std::vector<Cell2> KeepInSlabZone(const WorkingCloud& cloud, const std::vector<Plane>& planes,
                                   const SlabZoneParams& p, std::vector<Cell2> cells) {

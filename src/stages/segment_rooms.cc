@@ -116,12 +116,9 @@ std::vector<rooms::Cell2> SlabCoveredCells(const WorkingCloud& cloud,
     return rooms::Cell2(int(std::floor(p.x() / v)), int(std::floor(p.y() / v)));
   };
   for (const Plane& p : planes) {
-    const bool f =
-        p.cls == PointClass::kFloor && std::abs(p.centroid.z() - st.floor_z) < kSlabLevelTolM;
-    const bool c = p.cls == PointClass::kCeiling && p.centroid.z() > st.floor_z &&
-                   p.min.z() < st.ceiling_z + kSlabLevelTolM;
-    if (!f && !c) continue;
-    for (int32_t i : p.inliers) (f ? floor : ceiling).insert(at(cloud.points[i]));
+    if (!rooms::SlabOfStorey(p, st.floor_z, st.ceiling_z, kSlabLevelTolM)) continue;
+    for (int32_t i : p.inliers)
+      (p.cls == PointClass::kFloor ? floor : ceiling).insert(at(cloud.points[i]));
   }
   std::set<rooms::Cell2> both;
   for (const rooms::Cell2& c : floor)

@@ -21,6 +21,10 @@ struct SlabZoneParams {
   double margin_m = 0.1;      // then grown by this (a cell: coverage ends at cell edges)
 };
 
+// A floor plane within tol_m of the storey's floor level, or a ceiling plane
+// above that floor reaching down to at most tol_m above the storey's ceiling.
+bool SlabOfStorey(const Plane& plane, double floor_z, double ceiling_z, double tol_m);
+
 // Keeps the cells of `cells` (sorted) inside the slab zone; returns them
 // unchanged when the storey has no floor or ceiling plane to bound it.
 std::vector<Cell2> KeepInSlabZone(const WorkingCloud& cloud, const std::vector<Plane>& planes,
