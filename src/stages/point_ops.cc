@@ -101,9 +101,6 @@ std::vector<float> MeanNeighborDistance(const std::vector<Eigen::Vector3f>& poin
   return mean;
 }
 
-namespace {
-
-// PCA of a neighbourhood: normal, surface variation and line-likeness.
 void Pca(const std::vector<Eigen::Vector3f>& points, const std::vector<std::size_t>& nb,
          Eigen::Vector3f* normal, float* curvature, double* middle_share) {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
@@ -120,8 +117,6 @@ void Pca(const std::vector<Eigen::Vector3f>& points, const std::vector<std::size
   *curvature = sum > 0 ? static_cast<float>(es.eigenvalues()(0) / sum) : 1.f;
   *middle_share = sum > 0 ? es.eigenvalues()(1) / sum : 0.0;
 }
-
-}  // namespace
 
 void PcaNormals(const std::vector<Eigen::Vector3f>& points, int k,
                 std::vector<Eigen::Vector3f>* normals, std::vector<float>* curvature,

@@ -16,10 +16,19 @@ void PreprocessOptions::Check() const {
   if (outlier_k < 0) throw Error("preprocess", "", "outlier_k must be >= 0");
   if (!(outlier_std_ratio > 0)) throw Error("preprocess", "", "outlier_std_ratio must be > 0");
   if (normal_k < 3) throw Error("preprocess", "", "normal_k must be >= 3");
+  if (!(refit_min_curvature >= 0 && refit_min_curvature <= 1./3))
+    throw Error("preprocess", "", "refit_min_curvature must be in [0, 1/3]");
+  if (!(refit_max_ratio > 0 && refit_max_ratio <= 1))
+    throw Error("preprocess", "", "refit_max_ratio must be in (0, 1]");
   viewpoints.Check();
 }
 
 namespace {
+
+// A refit needs this many neighbours from the point's own sensor ...
+constexpr size_t kMinRefitPoints = 6;
+// ... that do not lie on a line (middle eigenvalue share, as in PcaNormals).
+constexpr double kMinPlaneMiddleShare = 0.02;
 
 // Voxel centroids with the map from every input point to its voxel. CGAL's
 // grid_simplify_point_set keeps one input point per cell but no such map,
@@ -86,6 +95,59 @@ void RemoveOutliers(int k, double std_ratio, WorkingCloud* cloud) {
     if (v >= 0) v = remap[v];
 }
 
+// Whether point j was seen from a sensor that saw point i: the same real
+// origin, or a shared virtual viewpoint.
+bool SeenFromSameSide(const WorkingCloud& c, size_t i, size_t j) {
+  if (c.view_offsets.size() != c.size() + 1) return c.origin_index[i] == c.origin_index[j];
+  for (uint32_t a = c.view_offsets[i]; a < c.view_offsets[i + 1]; ++a)
+    for (uint32_t b = c.view_offsets[j]; b < c.view_offsets[j + 1]; ++b)
+      if (c.views[a] == c.views[b]) return true;
+  return false;
+}
+
+// A thin wall scanned from both sides at coarse spacing (far range, fast
+// scans): the k nearest neighbours reach its other face, 7-12 cm away, the
+// PCA normal tilts into the wall and region growing loses both faces. Such a
+// curved estimate is refit over the neighbours seen from the point's own
+// sensor, one face only, and kept when clearly flatter. The neighbourhood
+// graph is kept: region growing's distance test separates the faces.
+// Virtual viewpoints see through such a wall more often (their visibility
+// test follows the normals), so without origins this helps less.
+void RefitTwoFacedNormals(const PreprocessOptions& o, WorkingCloud* cloud) {
+  const size_t n = cloud->size();
+  if (o.refit_min_curvature <= 0 || cloud->origin_index.size() != n ||
+      cloud->neighbor_offsets.size() != n + 1)
+    return;
+  std::vector<uint8_t> refit(n, 0);
+  internal::ParallelFor(n, [&](size_t b, size_t e) {
+    std::vector<std::size_t> own;
+    for (size_t i = b; i < e; ++i) {
+      if (cloud->curvature[i] < o.refit_min_curvature || cloud->origin_index[i] < 0) continue;
+      own.assign(1, i);
+      const uint32_t e0 = cloud->neighbor_offsets[i], e1 = cloud->neighbor_offsets[i + 1];
+      for (uint32_t k = e0; k < e1; ++k) {
+        const int32_t j = cloud->neighbors[k];
+        if (j >= 0 && size_t(j) != i && cloud->origin_index[j] >= 0 &&
+            SeenFromSameSide(*cloud, i, j))
+          own.push_back(size_t(j));
+      }
+      // Too few of its own, or all of them: nothing to separate.
+      if (own.size() < kMinRefitPoints || own.size() + 1 >= e1 - e0) continue;
+      Eigen::Vector3f normal;
+      float curvature;
+      double middle;
+      internal::Pca(cloud->points, own, &normal, &curvature, &middle);
+      if (middle < kMinPlaneMiddleShare || curvature > o.refit_max_ratio * cloud->curvature[i])
+        continue;
+      cloud->normals[i] = normal;
+      cloud->curvature[i] = curvature;
+      refit[i] = 1;
+    }
+  });
+  LogVerbose("preprocess: " + std::to_string(std::count(refit.begin(), refit.end(), 1)) +
+             " normals refit over their own sensor's neighbours");
+}
+
 // Normals towards the sensor (real or virtual) that saw each point; points
 // no sensor saw take the orientation of their oriented neighbours, spreading
 // breadth-first over the normals' neighbourhood graph.
@@ -146,6 +208,7 @@ WorkingCloud Preprocess(const PointCloud& cloud, const Frame& frame,
     }
   }
   if (any_origin || out.virtual_origins) {
+    RefitTwoFacedNormals(options, &out);
     OrientTowardsOrigins(&out);
   } else if (!internal::OrientNormalsMst(out.points, options.normal_k, &out.normals)) {
     LogVerbose("preprocess: some normals could not be oriented consistently");

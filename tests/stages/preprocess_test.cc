@@ -205,3 +205,60 @@ TEST(Preprocess, OptionsCheck) {
 
 }  // namespace
 }  // namespace scan2bim
+
+namespace scan2bim {
+namespace {
+
+// Two rooms either side of an 8 cm partition, scanned at 1 deg from a
+// station in each: the k nearest neighbours of a partition point reach the
+// other face. Share of the partition's working points whose normal lies
+// within 15 deg of the wall's normal (either sign).
+double PartitionNormalShare(bool origins, double refit_min_curvature) {
+  const sim::Scene scene = sim::SceneFromJson(nlohmann::json::parse(R"({
+    "name": "partition", "wall_thickness_m": 0.08,
+    "rooms": [{"name": "a", "polygon": [[0, 0], [4, 0], [4, 4], [0, 4]],
+               "floor_z": 0.0, "ceiling_z": 2.6},
+              {"name": "b", "polygon": [[4.08, 0], [8, 0], [8, 4], [4.08, 4]],
+               "floor_z": 0.0, "ceiling_z": 2.6}],
+    "stations": [{"position": [1.5, 2.0, 1.4]}, {"position": [6.5, 2.0, 1.4]}]})"));
+  sim::SimulateOptions so;
+  so.tls_step_deg = 1.0;
+  so.seed = 3;
+  PointCloud c = sim::Simulate(scene, so).cloud;
+  if (!origins) {
+    c.sensor_origins.clear();
+    c.origin_index.clear();
+  }
+  PreprocessOptions o;
+  o.refit_min_curvature = refit_min_curvature;
+  const WorkingCloud wc = Preprocess(c, Frame(), o);
+  size_t n = 0, good = 0;
+  for (size_t k = 0; k < wc.size(); ++k) {
+    const Eigen::Vector3f& p = wc.points[k];
+    if (p.x() < 3.98 || p.x() > 4.10 || p.y() < 0.3 || p.y() > 3.7 || p.z() < 0.3 || p.z() > 2.3)
+      continue;
+    ++n;
+    good += std::abs(wc.normals[k].x()) > std::cos(15 * M_PI / 180);
+  }
+  return n ? static_cast<double>(good) / n : 0.0;
+}
+
+TEST(Preprocess, ThinWallSeenFromBothSidesKeepsItsNormals) {
+  for (bool origins : {true, false}) {
+    const double off = PartitionNormalShare(origins, 0.0);
+    const double on = PartitionNormalShare(origins, PreprocessOptions().refit_min_curvature);
+    std::printf("%s origins: partition normals within 15 deg: %.3f without refit, %.3f with\n",
+                origins ? "with" : "without", off, on);
+    if (origins) {
+      EXPECT_GE(on, 0.9);
+      EXPECT_GT(on, off + 0.3);
+    } else {
+      // The virtual viewpoints see both faces through the thin wall (their
+      // visibility test follows the tilted normals): no gain, and no loss.
+      EXPECT_GE(on, off - 0.02);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace scan2bim

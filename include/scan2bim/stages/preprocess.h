@@ -13,6 +13,10 @@ struct PreprocessOptions {
   int outlier_k = 12;          // neighbours for statistical outlier removal (0 = off)
   double outlier_std_ratio = 3.0;  // remove points whose mean neighbour distance exceeds mean + ratio * std
   int normal_k = 16;           // neighbours for PCA normals
+  // A curved normal estimate whose neighbours were seen from other sensors
+  // (a thin wall's far face in a sparse scan) is refit over its own sensor's.
+  double refit_min_curvature = 0.05;  // surface variation that triggers the refit (0 = off)
+  double refit_max_ratio = 0.5;       // the refit is kept when this much flatter
   ViewpointOptions viewpoints;  // stand-in sensor origins for clouds without any
   template <class V>
   void Visit(V& v) {
@@ -21,6 +25,10 @@ struct PreprocessOptions {
     v("outlier_std_ratio", outlier_std_ratio,
       "outlier threshold: mean + ratio * std of the mean neighbour distance");
     v("normal_k", normal_k, "neighbours per normal estimate");
+    v("refit_min_curvature", refit_min_curvature,
+      "refit a normal this curved over the neighbours its own sensor saw (0 disables it)");
+    v("refit_max_ratio", refit_max_ratio,
+      "keep the refit normal when its surface variation is at most this share of the first");
     viewpoints.Visit(v);
   }
   void Check() const;

@@ -11,6 +11,11 @@ namespace scan2bim::internal {
 // Mean distance of each point to its k nearest neighbours (itself excluded).
 std::vector<float> MeanNeighborDistance(const std::vector<Eigen::Vector3f>& points, int k);
 
+// PCA of the neighbourhood `nb`: unit normal (unoriented), surface variation
+// lambda_min / sum and the middle eigenvalue's share (near 0 for a line).
+void Pca(const std::vector<Eigen::Vector3f>& points, const std::vector<std::size_t>& nb,
+         Eigen::Vector3f* normal, float* curvature, double* middle_share);
+
 // PCA normal (unit, unoriented) and surface variation
 // lambda_min / (lambda_0 + lambda_1 + lambda_2) of each point's k-neighbourhood.
 // Scanners that sample densely along scan lines but sparsely across them give
