@@ -5,10 +5,13 @@
 # bare "x y z" text, and Kinect room sweeps as "x y z" text; each converted
 # under /usr/bin/time -v and scored by `scan2bim evaluate`.
 #
-#   scripts/bench_ifc.sh [--quick] [NAME...]     (NAME: IFC file stem, default all)
+#   scripts/bench_ifc.sh [--quick] [--door-state open|closed|mixed] [NAME...]
+#                                  (NAME: IFC file stem, default all)
 #
 # Full: TLS 0.5 deg, at most 8 stations per scene; Kinect stride 4, 4 stations.
 # --quick: TLS 1 deg, 3 stations; Kinect stride 8, 2 stations (a few minutes).
+# --door-state: scan every door in that state (default: as the IFC model has
+# them, i.e. open); closed doors are scored like open ones (found or not).
 # Data and results go to ${BENCH_DIR:-/tmp/scan2bim-bench-ifc}; the table is
 # also written to $BENCH_DIR/bench_ifc.md. IFC_DIR overrides the models'
 # directory (default $SCAN2BIM_DATA/../ifc, else ../shared/data/ifc);
@@ -24,11 +27,15 @@ if [ -n "${IFC_DIR:-}" ]; then :
 elif [ -n "${SCAN2BIM_DATA:-}" ]; then IFC_DIR=$SCAN2BIM_DATA/../ifc
 else IFC_DIR=$ROOT/../shared/data/ifc; fi
 QUICK=0
+DOOR_STATE=
 NAMES=()
-for arg in "$@"; do
+while [ $# -gt 0 ]; do
+    arg=$1; shift
     case $arg in
         --quick) QUICK=1 ;;
-        -h|--help) sed -n '2,16s/^# \{0,1\}//p' "$0"; exit 0 ;;
+        --door-state) DOOR_STATE=${1:-}; shift
+            case $DOOR_STATE in open|closed|mixed) ;; *) echo "bench_ifc.sh: --door-state open|closed|mixed" >&2; exit 2 ;; esac ;;
+        -h|--help) sed -n '2,19s/^# \{0,1\}//p' "$0"; exit 0 ;;
         -*) echo "bench_ifc.sh: unknown option $arg" >&2; exit 2 ;;
         *) NAMES+=("$arg") ;;
     esac
@@ -96,6 +103,7 @@ for name in "${NAMES[@]}"; do
         d=$DIR/$name/s$idx
         mkdir -p "$d"
         sel=(--storey "$idx" --seed 1 -q)
+        [ -n "$DOOR_STATE" ] && sel+=(--door-state "$DOOR_STATE")
         echo "== $scene: simulating TLS ($TLS_STEP deg, <= $TLS_MAX stations) and Kinect (stride $KIN_STRIDE, <= $KIN_MAX) ..."
         "$BIN" simulate "$json" -o "$d/tls.ply" "${sel[@]}" --tls-step-deg "$TLS_STEP" --max-stations "$TLS_MAX" \
             || { echo "   simulate failed"; continue; }

@@ -20,6 +20,7 @@ add_library(scan2bim_stages STATIC
   detect_openings.cc
   opening_raster.cc
   opening_rules.cc
+  opening_trim.cc
   opening_shapes.cc
   segment_rooms.cc
   sensor_origins.cc

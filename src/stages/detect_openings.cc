@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "internal/openings_raster.h"
+#include "internal/openings_trim.h"
 #include "internal/parallel_for.h"
 #include "scan2bim/core/error.h"
 
@@ -18,7 +19,7 @@ void OpeningOptions::Check() const {
   if (!positive(opening_cell_m) || !positive(opening_alpha_radius_m) || !positive(door_leaf_cell_m))
     throw Error("openings", "", "cell sizes and the alpha radius must be > 0");
   if (!(door_leaf_hinge_m >= 0) || !(door_leaf_slack_m >= 0) || !(door_leaf_height_slack_m >= 0) ||
-      !(door_leaf_min_length_m >= 0))
+      !(door_leaf_min_length_m >= 0) || !(door_leaf_max_length_m > door_leaf_min_length_m))
     throw Error("openings", "", "door leaf tolerances must be >= 0");
   if (!(window_mullion_max_m >= 0) || !(window_pane_tol_m >= 0))
     throw Error("openings", "", "window_mullion_max_m and window_pane_tol_m must be >= 0");
@@ -34,6 +35,8 @@ void OpeningOptions::Check() const {
                 "opening_parallel_tol_deg in (0, 45)");
   if (!(opening_depth_max_m > opening_behind_min_m))
     throw Error("openings", "", "opening_depth_max_m must exceed opening_behind_min_m");
+  if (!(door_trim_min_m > 0) || !(door_trim_max_m >= 0))
+    throw Error("openings", "", "door_trim_min_m must be > 0 and door_trim_max_m >= 0");
   if (!(door_leaf_max_offset_m > door_leaf_min_offset_m && door_leaf_min_offset_m >= 0))
     throw Error("openings", "", "door leaf offsets must satisfy 0 <= min < max");
   if (!(door_min_height_m > 0 && door_max_height_m >= door_min_height_m) ||
@@ -55,6 +58,8 @@ using internal::CellRect;
 using internal::WallRaster;
 
 constexpr double kDeg = M_PI / 180.0;
+// Rows of the pier test between two windows (a few raster cells).
+constexpr double kPierRowM = 0.1;
 
 struct Found {
   Opening opening;
@@ -95,6 +100,36 @@ void MergeFaces(const Found& f, Found* g) {
   a.height_m = top - bot;
   a.bottom_m = bot - floor_z;
   AddInliers(b.inliers, &a);
+}
+
+// Wall face between two windows side by side (a pier, in line with the wall)
+// keeps them apart; a mullion is window frame, set back in the reveal. Pier:
+// face points of the host plane in at least opening_enclosed_ratio of the
+// 10 cm rows of the strip between the panes.
+bool PierBetween(const WorkingCloud& cloud, const std::vector<Plane>& planes, const Opening& a,
+                 const Opening& b, const OpeningOptions& o) {
+  const Plane* host = nullptr;
+  for (const Plane& p : planes)
+    if (p.id == a.host_plane) host = &p;
+  if (!host) return false;
+  Eigen::Vector2d dir = (b.center - a.center).head<2>();
+  const double dist = dir.norm();
+  dir /= dist;
+  const double u0 = dir.dot(a.center.head<2>()) + 0.5 * a.width_m;
+  const double u1 = dir.dot(a.center.head<2>()) + dist - 0.5 * b.width_m;
+  const double z0 = std::max(a.center.z() - 0.5 * a.height_m, b.center.z() - 0.5 * b.height_m);
+  const double z1 = std::min(a.center.z() + 0.5 * a.height_m, b.center.z() + 0.5 * b.height_m);
+  if (!(u1 > u0) || !(z1 > z0)) return false;
+  const int rows = std::max(1, static_cast<int>(std::floor((z1 - z0) / kPierRowM)));
+  std::vector<char> hit(rows, 0);
+  for (int32_t i : host->inliers) {
+    const Eigen::Vector3d p = cloud.points[i].cast<double>();
+    const double u = dir.dot(p.head<2>());
+    if (u < u0 || u > u1 || p.z() < z0 || p.z() >= z1) continue;
+    if (std::abs(host->Distance(p)) > o.opening_face_tol_m) continue;
+    hit[std::min(rows - 1, static_cast<int>((p.z() - z0) / kPierRowM))] = 1;
+  }
+  return std::count(hit.begin(), hit.end(), 1) >= o.opening_enclosed_ratio * rows;
 }
 
 // An open or ajar door's leaf stands in the room as its own small vertical
@@ -147,7 +182,8 @@ void AttachDoorLeaves(const std::vector<Plane>& planes, const OpeningOptions& o,
       // The hinge: one end of the leaf's trace near a jamb of the doorway.
       const Eigen::Vector2d a(p.min.x(), p.min.y()), b(p.max.x(), p.max.y());
       const double length = (b - a).norm();
-      if (length > o.door_max_width_m + o.door_leaf_slack_m || length < o.door_leaf_min_length_m)
+      if (length > o.door_leaf_max_length_m + o.door_leaf_slack_m ||
+          length < o.door_leaf_min_length_m)
         continue;
       for (const Eigen::Vector2d& end :
            {a, b, Eigen::Vector2d(a.x(), b.y()), Eigen::Vector2d(b.x(), a.y())}) {
@@ -212,17 +248,23 @@ std::vector<Opening> DetectOpenings(const WorkingCloud& cloud, const std::vector
     const Plane& w = *walls[k];
     std::vector<BandPoint> band;
     const WallRaster r = internal::BuildRaster(cloud, w, planes, plane_of, options, &band);
-    for (const CellRect& c : internal::Candidates(r, options)) {
-      Opening op;
-      std::array<double, 4> sigma;
-      if (!internal::FitOpening(r, w, c, options, &op, &sigma)) continue;
+    auto add = [&](Opening op, int64_t support, const std::array<double, 4>& sigma) {
       const double u = r.t.dot(op.center.head<2>());
       const double h0 = op.center.z() - 0.5 * op.height_m;
       for (const BandPoint& b : band)
         if (std::abs(b.u - u) <= 0.5 * op.width_m && b.v >= h0 && b.v <= h0 + op.height_m)
           op.inliers.push_back(b.index);
-      per_wall[k].push_back({std::move(op), c.support, u, r.t, sigma});
+      per_wall[k].push_back({std::move(op), support, u, r.t, sigma});
+    };
+    for (const CellRect& c : internal::Candidates(r, options)) {
+      Opening op;
+      std::array<double, 4> sigma;
+      if (internal::FitOpening(r, w, c, options, &op, &sigma)) add(std::move(op), c.support, sigma);
     }
+    // Trim edges are sharp: a cell's half as their uncertainty.
+    const double half = 0.5 * r.cell;
+    for (internal::TrimDoor& d : internal::TrimDoors(cloud, w, r, options))
+      add(std::move(d.opening), d.support, {half, half, half, half});
   };
   const size_t n_threads = std::min<size_t>(walls.size(), internal::WorkerThreads());
   std::vector<std::thread> pool;
@@ -282,7 +324,8 @@ std::vector<Opening> DetectOpenings(const WorkingCloud& cloud, const std::vector
       if (dist > 0 && gap <= options.window_mullion_max_m &&
           std::abs((a.center.z() - 0.5 * a.height_m) - (b.center.z() - 0.5 * b.height_m)) <=
               options.window_pane_tol_m &&
-          std::abs(a.height_m - b.height_m) <= options.window_pane_tol_m) {
+          std::abs(a.height_m - b.height_m) <= options.window_pane_tol_m &&
+          !PierBetween(cloud, planes, a, b, options)) {
         dir /= dist;
         const double lo = -0.5 * a.width_m, hi = dist + 0.5 * b.width_m;
         a.center.head<2>() += dir * (0.5 * (lo + hi));

@@ -1,7 +1,7 @@
 // Real architects' buildings (IFC models scanned by the simulator), converted
 // with and without sensor origins: the sloped roof of IfcOpenHouse is
 // ceiling, every scanned room of an Office_A storey and of the Revit house is
-// found. Skipped without node, web-ifc or ../shared/data/ifc.
+// found, and the house's closed doors. Skipped without node, web-ifc or ../shared/data/ifc.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -25,7 +25,8 @@ struct Scan {
 // A coarse TLS scan of the IFC building (PLY with origins and the same
 // points as bare x y z text), or an empty path when the scene is unavailable.
 Scan Simulated(const std::string& ifc, const std::string& storey, int max_stations,
-               const std::string& tag, const std::string& sensor = "tls") {
+               const std::string& tag, const std::string& sensor = "tls",
+               const std::string& door_state = "") {
   std::string why;
   const std::string scene_path = testing::ExportedIfcScene(ifc, &why);
   if (scene_path.empty()) return {};
@@ -35,6 +36,7 @@ Scan Simulated(const std::string& ifc, const std::string& storey, int max_statio
   so.tls_step_deg = 0.7;
   so.storey = storey;
   so.max_stations = max_stations;
+  so.door_state = door_state;
   sim::SimulateResult r = sim::Simulate(sim::LoadScene(scene_path), so);
   Scan s;
   s.dir = testing::TempDir("ifc_" + tag);
@@ -119,6 +121,25 @@ TEST(IfcBuildings, RevitHouseRoomsFound) {
     EXPECT_EQ(rooms["found_count"].get<int>(), 3) << input;
     EXPECT_GE(rooms["correct_share"].get<double>(), 0.93) << input;
     EXPECT_GT(Iou(ev, "ceiling"), 0.95) << input;
+  }
+}
+
+// The same house with every door closed: the exterior double door's leaf is
+// recessed 7 cm in a 29 cm wall, the two inner doors' leaves are flush with
+// one face and framed by a lining standing 1-3 cm proud of it (found by the
+// trim rule), recessed 9.5 cm on the other.
+TEST(IfcBuildings, RevitHouseClosedDoorsFound) {
+  const Scan s = Simulated("Ifc4_SampleHouse.ifc", "0", 0, "house_closed", "tls", "closed");
+  if (s.ply.empty()) GTEST_SKIP() << "IFC scenes unavailable";
+  for (const std::string& input : {s.ply, s.xyz}) {
+    const nlohmann::json ev = ConvertAndEvaluate(s, input, input == s.ply ? "ply" : "xyz");
+    const auto& d = ev["openings"]["door"];
+    std::printf("%s: closed doors %d of %d found, precision %.2f; IoU wall %.3f\n", input.c_str(),
+                d["tp"].get<int>(), d["truth_count"].get<int>(), d["precision"].get<double>(),
+                Iou(ev, "wall"));
+    EXPECT_EQ(d["tp"].get<int>(), 3) << input;
+    EXPECT_EQ(d["precision"].get<double>(), 1.0) << input;
+    EXPECT_GT(Iou(ev, "wall"), 0.9) << input;
   }
 }
 

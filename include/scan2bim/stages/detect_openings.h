@@ -32,7 +32,7 @@ struct OpeningOptions {
   double door_min_height_m = 1.8;          // paper 000 §4.3
   double door_max_height_m = 2.3;
   double door_min_width_m = 0.6;
-  double door_max_width_m = 1.2;          // paper: 1.0; real buildings have wider doors
+  double door_max_width_m = 2.0;          // paper: 1.0; double doors reach 1.6-2 m
   double door_floor_contact_m = 0.10;     // a doorway reaches the floor within this
   double door_leaf_min_offset_m = 0.01;   // closed leaf: recessed or protruding at least ...
   double door_leaf_max_offset_m = 0.15;   // ... and at most this
@@ -41,8 +41,11 @@ struct OpeningOptions {
   double door_leaf_slack_m = 0.10;        // an open leaf's extent may pass the doorway's by this
   double door_leaf_height_slack_m = 0.3;  // ... and its seen height fall short by this
   double door_leaf_min_length_m = 0.3;    // narrower vertical planes are no leaf
+  double door_leaf_max_length_m = 1.2;    // wider ones neither (a double door has two)
   double door_leaf_min_seen_ratio = 0.5;  // a leaf seen above clutter: this share of a door
   double door_closed_min_ratio = 0.5;     // share of the doorway covered by a leaf when closed
+  double door_trim_min_m = 0.008;         // flush closed door: its trim this proud ...
+  double door_trim_max_m = 0.05;          // ... and at most this (0 = no trim search)
   double window_min_width_m = 0.3;        // paper 000 §4.4
   double window_min_height_m = 0.3;
   double window_min_top_m = 1.5;  // a window's top reaches mid-storey or this far above the floor
@@ -106,6 +109,8 @@ struct OpeningOptions {
       "an open leaf's height and length may exceed the doorway's by this (metres)");
     v("door_leaf_height_slack_m", door_leaf_height_slack_m,
       "an open leaf's seen height may fall short of the lowest door by this (metres)");
+    v("door_leaf_max_length_m", door_leaf_max_length_m,
+      "vertical planes wider than this are no door leaf (metres)");
     v("door_leaf_min_length_m", door_leaf_min_length_m,
       "narrower vertical planes are no door leaf (metres)");
     v("door_leaf_min_seen_ratio", door_leaf_min_seen_ratio,
@@ -113,13 +118,19 @@ struct OpeningOptions {
       "door's height");
     v("door_closed_min_ratio", door_closed_min_ratio,
       "a doorway this much covered by a leaf is a closed door");
+    v("door_trim_min_m", door_trim_min_m,
+      "a closed door flush with the wall is found by its trim, standing at least this proud "
+      "of the face (metres)");
+    v("door_trim_max_m", door_trim_max_m,
+      "... and at most this; 0 disables the trim search (metres)");
     v("window_min_width_m", window_min_width_m, "narrowest window (metres)");
     v("window_min_height_m", window_min_height_m, "lowest window (metres)");
     v("window_min_top_m", window_min_top_m,
       "a window's top reaches half the storey height or this far above its floor, whichever is "
       "lower: tall halls and gables under a sloped roof have windows at the usual height (metres)");
     v("window_mullion_max_m", window_mullion_max_m,
-      "window panes side by side with a gap up to this are one window (metres)");
+      "window panes side by side with a gap up to this, and no wall face between, are one "
+      "window (metres)");
     v("window_pane_tol_m", window_pane_tol_m,
       "... when their sills and heights differ by at most this (metres)");
     v("window_bar_min_ratio", window_bar_min_ratio,

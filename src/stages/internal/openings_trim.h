@@ -1,0 +1,24 @@
+// Closed doors flush with the wall face, found by their trim (architrave or
+// lining): two jambs standing proud of the face from the floor to a door's
+// height, a door's width apart and joined by a head, the panel between
+// them not seen through.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "openings_raster.h"
+#include "scan2bim/stages/working_cloud.h"
+
+namespace scan2bim::internal {
+
+struct TrimDoor {
+  Opening opening;      // class door, state closed, on the host face
+  int64_t support = 0;  // trim cells of its jambs
+};
+
+// Doors of wall w from its trims, in the raster frame r (built by BuildRaster).
+std::vector<TrimDoor> TrimDoors(const WorkingCloud& cloud, const Plane& w, const WallRaster& r,
+                                const OpeningOptions& o);
+
+}  // namespace scan2bim::internal

@@ -1,0 +1,203 @@
+// Closed doors flush with the wall, seen by their trim. A flush leaf is wall
+// to every other rule (no gap, no ray through, no offset), but real doors and
+// the IFC models' door linings stand 1-4 cm proud of the face around it.
+#include <algorithm>
+#include <cmath>
+
+#include "internal/openings_trim.h"
+
+namespace scan2bim::internal {
+namespace {
+
+// A jamb column is trim in this share of its known cells up to its top ...
+constexpr double kJambShare = 0.5;
+// ... bridging at most this many non-trim cells in a row ...
+constexpr int kJambMaxMiss = 3;
+// ... and starts within this many cells of the floor (skirting, floor noise).
+constexpr int kJambFootCells = 3;
+// Trim strips are at most this wide (an architrave: 5-10 cm).
+constexpr double kMaxJambWidthM = 0.2;
+// The panel between the jambs: seen over this share of its cells ...
+constexpr double kPanelMinSeen = 0.5;
+// ... trim (proud) in less than this share (else a board, a cupboard front) ...
+constexpr double kPanelMaxProud = 0.5;
+// ... and seen through in less than this share (else an open doorway).
+constexpr double kPanelMaxThrough = 0.1;
+// A head trim row: this share of the panel's columns proud, within this
+// many rows below the jambs' top.
+constexpr double kHeadShare = 0.4;
+constexpr int kHeadSearchCells = 6;
+
+// A cell is trim when this share of its points stands proud.
+constexpr double kProudShare = 0.4;
+
+struct Jamb {
+  int iu0, iu1;  // columns, inclusive
+  double top;    // height of the trim's top above the raster floor (m)
+  int64_t cells;
+};
+
+float Median(std::vector<float>* v) {
+  std::nth_element(v->begin(), v->begin() + v->size() / 2, v->end());
+  return (*v)[v->size() / 2];
+}
+
+// Per raster cell: 1 trim (proud of the face), 0 face or recessed, -1 no point.
+std::vector<int8_t> ProudCells(const WorkingCloud& cloud, const Plane& w, const WallRaster& r,
+                               const OpeningOptions& o) {
+  std::vector<float> all;
+  for (int32_t i : w.inliers)
+    all.push_back(static_cast<float>(w.Distance(cloud.points[i].cast<double>())));
+  std::vector<int8_t> proud(static_cast<size_t>(r.nu) * r.nv, -1);
+  if (all.empty()) return proud;
+  const double face = Median(&all);
+  // Noisy faces (depth cameras) need a trim clearly above their spread.
+  const double lo = std::max(o.door_trim_min_m, 2.0 * w.noise_sigma_m);
+  if (!(lo < o.door_trim_max_m)) return proud;
+  std::vector<std::vector<float>> d(proud.size());
+  for (const auto* set : {&w.inliers, &w.band})
+    for (int32_t i : *set) {
+      const Eigen::Vector3d p = cloud.points[i].cast<double>();
+      int iu, iv;
+      if (!r.Cell(r.t.dot(p.head<2>()), p.z(), &iu, &iv)) continue;
+      d[r.Index(iu, iv)].push_back(static_cast<float>(w.Distance(p) - face));
+    }
+  // A share, not the median: a trim narrower than a cell straddles two.
+  for (size_t k = 0; k < d.size(); ++k) {
+    if (d[k].empty()) continue;
+    const auto in = std::count_if(d[k].begin(), d[k].end(),
+                                  [&](float x) { return x >= lo && x <= o.door_trim_max_m; });
+    proud[k] = in >= kProudShare * d[k].size();
+  }
+  return proud;
+}
+
+// Height (above the raster floor) to which column iu is trim from the floor,
+// bridging a few non-trim cells (noise, a hinge), or 0 when it is none.
+double ColumnTop(const std::vector<int8_t>& proud, const WallRaster& r, int iu) {
+  int known = 0, trim = 0, miss = 0, top = -1, trim_at_top = 0, known_at_top = 0;
+  for (int iv = 0; iv < r.nv; ++iv) {
+    const int8_t c = proud[r.Index(iu, iv)];
+    if (c < 0) continue;
+    ++known;
+    if (c == 1) {
+      if (top < 0 && iv > kJambFootCells) return 0;  // trim starting off the floor
+      ++trim;
+      top = iv, miss = 0, trim_at_top = trim, known_at_top = known;
+    } else if (top >= 0 && ++miss > kJambMaxMiss) {
+      break;
+    }
+  }
+  if (top < 0 || trim_at_top < kJambShare * known_at_top) return 0;
+  return r.cell * (top + 1);
+}
+
+// Jambs: runs of columns trim from the floor to a door's height. A trim about
+// a cell wide, sampled by scan lines about a cell apart, falls alternately in
+// two columns: each column is tested together with its right neighbour.
+std::vector<Jamb> FindJambs(const std::vector<int8_t>& cells, const WallRaster& r,
+                            const OpeningOptions& o) {
+  std::vector<int8_t> proud(cells.size(), -1);
+  for (int iv = 0; iv < r.nv; ++iv)
+    for (int iu = 0; iu + 1 < r.nu; ++iu) {
+      const int8_t a = cells[r.Index(iu, iv)], b = cells[r.Index(iu + 1, iv)];
+      proud[r.Index(iu, iv)] = std::max(a, b);
+    }
+  std::vector<Jamb> jambs;
+  const double lo = o.door_min_height_m - o.door_leaf_height_slack_m;
+  const double hi = o.door_max_height_m + r.cell;
+  const int max_cols = static_cast<int>(std::floor(kMaxJambWidthM / r.cell));
+  for (int iu = 0; iu < r.nu;) {
+    const double top = ColumnTop(proud, r, iu);
+    if (top < lo || top > hi) {
+      ++iu;
+      continue;
+    }
+    Jamb j{iu, iu, top, 0};
+    std::vector<double> tops = {top};
+    while (j.iu1 + 1 < r.nu) {
+      const double t = ColumnTop(proud, r, j.iu1 + 1);
+      if (t < lo || t > hi) break;
+      ++j.iu1;
+      tops.push_back(t);
+    }
+    iu = j.iu1 + 1;
+    j.iu1 = std::min(j.iu1 + 1, r.nu - 1);       // the last pair's right column
+    if (j.iu1 - j.iu0 + 1 > max_cols) continue;  // a wide proud band: no trim
+    std::sort(tops.begin(), tops.end());
+    j.top = tops[tops.size() / 2];
+    for (int c = j.iu0; c <= j.iu1; ++c)
+      for (int iv = 0; iv < r.nv; ++iv) j.cells += cells[r.Index(c, iv)] == 1;
+    jambs.push_back(j);
+  }
+  return jambs;
+}
+
+// The door between two jambs, if the panel between them is a closed leaf.
+bool DoorBetween(const std::vector<int8_t>& proud, const WallRaster& r, const Plane& w,
+                 const Jamb& a, const Jamb& b, const OpeningOptions& o, TrimDoor* out) {
+  const int c0 = a.iu1 + 1, c1 = b.iu0 - 1;
+  const double width = r.cell * (c1 - c0 + 1);
+  if (c1 < c0 || width < o.door_min_width_m || width > o.door_max_width_m) return false;
+  // The jambs' tops may differ (one seen sparsely); the head decides.
+  const int top_row = static_cast<int>(std::floor(std::max(a.top, b.top) / r.cell)) - 1;
+  int cells = 0, seen = 0, trim = 0, through = 0;
+  for (int iv = 0; iv <= top_row; ++iv)
+    for (int iu = c0; iu <= c1; ++iu) {
+      const int i = r.Index(iu, iv);
+      ++cells;
+      seen += proud[i] >= 0;
+      trim += proud[i] == 1;
+      through += r.through[i] > 0;
+    }
+  if (cells == 0 || seen < kPanelMinSeen * cells || trim >= kPanelMaxProud * seen ||
+      through >= kPanelMaxThrough * cells)
+    return false;
+  // The head trim joins the jambs (two jambs of neighbouring doors have
+  // none between them); its lower edge is the doorway's top.
+  double height = -1;
+  for (int iv = std::max(0, top_row - kHeadSearchCells); iv <= top_row + 1 && iv < r.nv; ++iv) {
+    int row = 0;
+    for (int iu = c0; iu <= c1; ++iu) row += proud[r.Index(iu, iv)] == 1;
+    if (row >= kHeadShare * (c1 - c0 + 1)) {
+      height = r.cell * iv;
+      break;
+    }
+  }
+  if (height < o.door_min_height_m || height > o.door_max_height_m) return false;
+  double floor_z, ceiling_z;
+  r.StoreyAt(r.floor_z, r.floor_z + height, o.door_floor_contact_m, &floor_z, &ceiling_z);
+  Opening& op = out->opening;
+  op.cls = PointClass::kDoor;
+  op.state = "closed";
+  op.host_plane = w.id;
+  op.width_m = width;
+  op.height_m = height;
+  op.bottom_m = r.floor_z - floor_z;
+  op.center = r.ToWorld(r.U(c0) + 0.5 * width, r.floor_z + 0.5 * height);
+  op.parts = 1;
+  out->support = a.cells + b.cells;
+  return true;
+}
+
+}  // namespace
+
+std::vector<TrimDoor> TrimDoors(const WorkingCloud& cloud, const Plane& w, const WallRaster& r,
+                                const OpeningOptions& o) {
+  std::vector<TrimDoor> out;
+  if (!(o.door_trim_max_m > 0) || r.nu < 3 || r.nv < 3) return out;
+  const std::vector<int8_t> proud = ProudCells(cloud, w, r, o);
+  const std::vector<Jamb> jambs = FindJambs(proud, r, o);
+  // Each jamb pairs with the nearest one to its right that closes a door.
+  for (size_t i = 0; i + 1 < jambs.size(); ++i)
+    for (size_t j = i + 1; j < jambs.size(); ++j) {
+      TrimDoor d;
+      if (!DoorBetween(proud, r, w, jambs[i], jambs[j], o, &d)) continue;
+      out.push_back(std::move(d));
+      i = j;  // its right jamb is taken: the next door starts after it
+      break;
+    }
+  return out;
+}
+
+}  // namespace scan2bim::internal
