@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "internal/rooms_footprint.h"
@@ -15,6 +16,7 @@
 #include "internal/rooms_slab_zone.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
+#include "scan2bim/core/math.h"
 
 namespace scan2bim {
 
@@ -50,11 +52,13 @@ using rooms::Key;
 using rooms::Pack;
 using rooms::Unpack;
 using rooms::VoxelGrid;
-constexpr double kDeg = M_PI / 180.0;
 
 struct Storey {
   double floor_z = 0, ceiling_z = 0;
+  int band_lo = 0, band_hi = -1;  // voxel layers (k) of the storey's empty space
 };
+
+int CellOf(double x, double v) { return int(std::floor(x / v)); }
 
 // A floor plane belongs to a storey whose floor level is this close (metres).
 constexpr double kSlabLevelTolM = 0.3;
@@ -91,17 +95,27 @@ std::vector<Storey> FindStoreys(const WorkingCloud& cloud, const std::vector<Pla
   if (storeys.empty()) storeys.push_back({zmin, zmax});
   for (size_t s = 0; s < storeys.size(); ++s) {
     const double top = s + 1 < storeys.size() ? storeys[s + 1].floor_z : zmax + o.room_voxel_m;
-    double ceiling = -1e300;
+    std::optional<double> ceiling;
     for (const Plane* c : ceilings) {
       // A sloped ceiling (roof underside) bounds its storey at its top.
       const double z = c->sloped ? c->max.z() : c->centroid.z();
-      if (z > storeys[s].floor_z + o.room_voxel_m && z < top) ceiling = std::max(ceiling, z);
+      if (z > storeys[s].floor_z + o.room_voxel_m && z < top)
+        ceiling = std::max(ceiling.value_or(z), z);
     }
-    if (ceiling == -1e300) {  // no ceiling plane: the highest point of the storey
-      for (const auto& p : cloud.points)
-        if (p.z() > storeys[s].floor_z && p.z() < top) ceiling = std::max<double>(ceiling, p.z());
+    if (!ceiling) {  // no ceiling plane: the highest point of the storey
+      for (const auto& p : cloud.points) {
+        const double z = p.z();
+        if (z > storeys[s].floor_z && z < top) ceiling = std::max(ceiling.value_or(z), z);
+      }
     }
-    storeys[s].ceiling_z = ceiling == -1e300 ? top : ceiling;
+    storeys[s].ceiling_z = ceiling.value_or(top);
+  }
+  // The voxel layers whose centres lie strictly between floor and ceiling.
+  const double v = o.room_voxel_m;
+  for (Storey& st : storeys) {
+    const int f = CellOf(st.floor_z, v), c = CellOf(st.ceiling_z, v);
+    st.band_lo = f + (((f + 0.5) * v > st.floor_z) ? 0 : 1);
+    st.band_hi = c - (((c + 0.5) * v < st.ceiling_z) ? 0 : 1);
   }
   return storeys;
 }
@@ -113,7 +127,7 @@ std::vector<rooms::Cell2> SlabCoveredCells(const WorkingCloud& cloud,
                                            double v) {
   std::set<rooms::Cell2> floor, ceiling;
   auto at = [v](const Eigen::Vector3f& p) {
-    return rooms::Cell2(int(std::floor(p.x() / v)), int(std::floor(p.y() / v)));
+    return rooms::Cell2(CellOf(p.x(), v), CellOf(p.y(), v));
   };
   for (const Plane& p : planes) {
     if (!rooms::SlabOfStorey(p, st.floor_z, st.ceiling_z, kSlabLevelTolM)) continue;
@@ -130,199 +144,218 @@ std::vector<rooms::Cell2> SlabCoveredCells(const WorkingCloud& cloud,
   return {both.begin(), both.end()};
 }
 
-double Median(std::vector<double> z) {
-  if (z.empty()) return std::nan("");
-  std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
-  return z[z.size() / 2];
-}
-
-}  // namespace
-
-RoomResult SegmentRooms(const WorkingCloud& cloud, const std::vector<Plane>& planes,
-                        const std::vector<Opening>& doors, const RoomOptions& o) {
-  o.Check();
-  RoomResult result;
-  result.point_room.assign(cloud.size(), -1);
-  if (cloud.size() == 0) return result;
-  const double v = o.room_voxel_m;
-  auto cell = [v](double x) { return int(std::floor(x / v)); };
-  const std::vector<Storey> storeys = FindStoreys(cloud, planes, o);
-  result.storeys = int(storeys.size());
-
-  // Occupied voxels.
-  VoxelGrid g;
+// Marks the voxels holding points occupied; their keys, sorted.
+std::vector<Key> MarkOccupied(const WorkingCloud& cloud, double v, VoxelGrid* g) {
   std::vector<Key> occupied;
   for (const auto& p : cloud.points) {
-    rooms::Voxel& w = g.At(cell(p.x()), cell(p.y()), cell(p.z()));
+    const int i = CellOf(p.x(), v), j = CellOf(p.y(), v), k = CellOf(p.z(), v);
+    rooms::Voxel& w = g->At(i, j, k);
     if (w.state == rooms::kOccupied) continue;
     w.state = rooms::kOccupied;
-    occupied.push_back(Pack(cell(p.x()), cell(p.y()), cell(p.z())));
+    occupied.push_back(Pack(i, j, k));
   }
   std::sort(occupied.begin(), occupied.end());
+  return occupied;
+}
 
-  // Empty voxels inside the building contour of each storey and its band.
+// Plan cells inside the building on storey st: within the contour of its
+// occupied columns (their bounding box when no contour closes) or covered by
+// its slabs, and within the slab zone when the options ask for it.
+std::vector<rooms::Cell2> StoreyCells(const WorkingCloud& cloud, const std::vector<Plane>& planes,
+                                      const std::vector<Key>& occupied, const Storey& st,
+                                      const RoomOptions& o) {
+  const double v = o.room_voxel_m;
+  std::vector<rooms::Cell2> occ2;
+  for (Key key : occupied) {
+    int i, j, k;
+    Unpack(key, &i, &j, &k);
+    double zc = (k + 0.5) * v;  // floor and ceiling layers cover everything: skip them
+    if (zc > st.floor_z + v && zc < st.ceiling_z - v) occ2.emplace_back(i, j);
+  }
+  std::sort(occ2.begin(), occ2.end());
+  occ2.erase(std::unique(occ2.begin(), occ2.end()), occ2.end());
+  auto cells = rooms::BuildingCells(occ2, v, o.room_contour_alpha_m, o.room_min_contour_area_m2);
+  if (cells.empty() && !occ2.empty()) {  // no closed contour (cropped scan): its bounding box
+    rooms::Cell2 lo = occ2.front(), hi = occ2.front();
+    for (const auto& c : occ2) {
+      lo = {std::min(lo.first, c.first), std::min(lo.second, c.second)};
+      hi = {std::max(hi.first, c.first), std::max(hi.second, c.second)};
+    }
+    for (int i = lo.first; i <= hi.first; ++i)
+      for (int j = lo.second; j <= hi.second; ++j) cells.emplace_back(i, j);
+  }
+  // A partial scan's rooms open onto unscanned space through their doors,
+  // so the contour leaks: cells under a ceiling and over a floor of this
+  // storey are inside whatever the contour says.
+  const std::vector<rooms::Cell2> covered = SlabCoveredCells(cloud, planes, st, v);
+  cells.insert(cells.end(), covered.begin(), covered.end());
+  std::sort(cells.begin(), cells.end());
+  cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+  if (!o.room_bound_by_slabs) return cells;
+  rooms::SlabZoneParams zone;
+  zone.floor_z = st.floor_z;
+  zone.ceiling_z = st.ceiling_z;
+  zone.cell_m = v;
+  zone.close_m = o.room_slab_close_m;
+  zone.margin_m = o.room_slab_margin_m;
+  return rooms::KeepInSlabZone(cloud, planes, zone, std::move(cells));
+}
+
+// Marks the empty voxels of each storey's band over its inside cells; their keys.
+std::vector<Key> MarkInside(const WorkingCloud& cloud, const std::vector<Plane>& planes,
+                            const std::vector<Storey>& storeys, const std::vector<Key>& occupied,
+                            const RoomOptions& o, VoxelGrid* g) {
   std::vector<Key> inside;
-  std::vector<int> band_lo(storeys.size()), band_hi(storeys.size());
-  for (size_t s = 0; s < storeys.size(); ++s) {
-    const Storey& st = storeys[s];
-    std::vector<rooms::Cell2> occ2;
-    for (Key key : occupied) {
-      int i, j, k;
-      Unpack(key, &i, &j, &k);
-      double zc = (k + 0.5) * v;  // floor and ceiling layers cover everything: skip them
-      if (zc > st.floor_z + v && zc < st.ceiling_z - v) occ2.emplace_back(i, j);
-    }
-    std::sort(occ2.begin(), occ2.end());
-    occ2.erase(std::unique(occ2.begin(), occ2.end()), occ2.end());
-    auto cells = rooms::BuildingCells(occ2, v, o.room_contour_alpha_m, o.room_min_contour_area_m2);
-    if (cells.empty() && !occ2.empty()) {  // no closed contour (cropped scan): its bounding box
-      rooms::Cell2 lo = occ2.front(), hi = occ2.front();
-      for (const auto& c : occ2) {
-        lo = {std::min(lo.first, c.first), std::min(lo.second, c.second)};
-        hi = {std::max(hi.first, c.first), std::max(hi.second, c.second)};
-      }
-      for (int i = lo.first; i <= hi.first; ++i)
-        for (int j = lo.second; j <= hi.second; ++j) cells.emplace_back(i, j);
-    }
-    // A partial scan's rooms open onto unscanned space through their doors,
-    // so the contour leaks: cells under a ceiling and over a floor of this
-    // storey are inside whatever the contour says.
-    const std::vector<rooms::Cell2> covered = SlabCoveredCells(cloud, planes, st, v);
-    cells.insert(cells.end(), covered.begin(), covered.end());
-    std::sort(cells.begin(), cells.end());
-    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
-    rooms::SlabZoneParams zone;
-    zone.floor_z = st.floor_z;
-    zone.ceiling_z = st.ceiling_z;
-    zone.cell_m = v;
-    zone.close_m = o.room_slab_close_m;
-    zone.margin_m = o.room_slab_margin_m;
-    if (o.room_bound_by_slabs) cells = rooms::KeepInSlabZone(cloud, planes, zone, std::move(cells));
-    band_lo[s] = cell(st.floor_z) + (((cell(st.floor_z) + 0.5) * v > st.floor_z) ? 0 : 1);
-    band_hi[s] = cell(st.ceiling_z) - (((cell(st.ceiling_z) + 0.5) * v < st.ceiling_z) ? 0 : 1);
-    for (const auto& c : cells)
-      for (int k = band_lo[s]; k <= band_hi[s]; ++k) {
-        rooms::Voxel& w = g.At(c.first, c.second, k);
+  for (const Storey& st : storeys)
+    for (const auto& c : StoreyCells(cloud, planes, occupied, st, o))
+      for (int k = st.band_lo; k <= st.band_hi; ++k) {
+        rooms::Voxel& w = g->At(c.first, c.second, k);
         if (w.state != rooms::kOutside) continue;
         w.state = rooms::kEmpty;
         w.mask = rooms::kInside;
         inside.push_back(Pack(c.first, c.second, k));
       }
-  }
-  // With sensor origins, empty means observed empty: voxels no ray crossed
-  // (shadows, walls hidden behind furniture or a door leaf) would otherwise
-  // join rooms through unseen wall segments.
-  std::vector<Key> unseen;
+  return inside;
+}
+
+bool HasOrigins(const WorkingCloud& cloud) {
   bool origins = false;
   for (size_t i = 0; i < cloud.size() && !origins; ++i)
     origins = cloud.origin_index.size() == cloud.size() && cloud.origin_index[i] >= 0;
-  if (origins) {
-    auto carve = [&](size_t i, int32_t oi) {
-      if (oi < 0 || oi >= int32_t(cloud.sensor_origins.size())) return;
-      const Eigen::Vector3d a = cloud.sensor_origins[oi].cast<double>();
-      const Eigen::Vector3d d = cloud.points[i].cast<double>() - a;
-      const double len = d.norm();
-      for (double t = 0; t < len - 0.5 * v; t += 0.5 * v) {
-        Eigen::Vector3d q = a + (t / len) * d;
-        rooms::Voxel* w = g.Find(cell(q.x()), cell(q.y()), cell(q.z()));
-        if (w && w->state == rooms::kEmpty) w->mask |= rooms::kSeen;
-      }
-    };
-    // Virtual viewpoints: each point carves the lines of sight of every
-    // viewpoint that sees it (view_offsets), real origins the one ray measured.
-    const bool all_views = !cloud.view_offsets.empty();
-    for (size_t i = 0; i < cloud.size(); ++i) {
-      if (!all_views) {
-        carve(i, cloud.origin_index[i]);
-        continue;
-      }
-      for (uint32_t k = cloud.view_offsets[i]; k < cloud.view_offsets[i + 1]; ++k)
-        carve(i, cloud.views[k]);
-    }
-    size_t kept = 0;
-    for (Key key : inside) {
-      int i, j, k;
-      Unpack(key, &i, &j, &k);
-      rooms::Voxel* w = g.Find(i, j, k);
-      if (w->mask & rooms::kSeen) {
-        inside[kept++] = key;
-      } else {
-        w->mask = rooms::kUnseen;
-        unseen.push_back(key);
-      }
-    }
-    inside.resize(kept);
-  }
-  auto voxel_at = [&](const Eigen::Vector3d& q) {
-    return g.Find(cell(q.x()), cell(q.y()), cell(q.z()));
-  };
+  return origins;
+}
 
-  // Structuring element: as wide as the widest interior door (both sides
-  // inside the building), else the default door width.
+// Marks the empty voxels on the line of sight from origin oi to point i seen.
+void CarveRay(const WorkingCloud& cloud, size_t i, int32_t oi, double v, VoxelGrid* g) {
+  if (oi < 0 || oi >= int32_t(cloud.sensor_origins.size())) return;
+  const Eigen::Vector3d a = cloud.sensor_origins[oi].cast<double>();
+  const Eigen::Vector3d d = cloud.points[i].cast<double>() - a;
+  const double len = d.norm();
+  for (double t = 0; t < len - 0.5 * v; t += 0.5 * v) {
+    Eigen::Vector3d q = a + (t / len) * d;
+    rooms::Voxel* w = g->Find(CellOf(q.x(), v), CellOf(q.y(), v), CellOf(q.z(), v));
+    if (w && w->state == rooms::kEmpty) w->mask |= rooms::kSeen;
+  }
+}
+
+// With sensor origins, empty means observed empty: voxels no ray crossed
+// (shadows, walls hidden behind furniture or a door leaf) would otherwise
+// join rooms through unseen wall segments. Moves them from *inside to the
+// returned list, marked unseen.
+std::vector<Key> SplitUnseen(const WorkingCloud& cloud, double v, VoxelGrid* g,
+                             std::vector<Key>* inside) {
+  // Virtual viewpoints: each point carves the lines of sight of every
+  // viewpoint that sees it (view_offsets), real origins the one ray measured.
+  const bool all_views = !cloud.view_offsets.empty();
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    if (!all_views) {
+      CarveRay(cloud, i, cloud.origin_index[i], v, g);
+      continue;
+    }
+    for (uint32_t k = cloud.view_offsets[i]; k < cloud.view_offsets[i + 1]; ++k)
+      CarveRay(cloud, i, cloud.views[k], v, g);
+  }
+  std::vector<Key> unseen;
+  size_t kept = 0;
+  for (Key key : *inside) {
+    int i, j, k;
+    Unpack(key, &i, &j, &k);
+    rooms::Voxel* w = g->Find(i, j, k);
+    if (w->mask & rooms::kSeen) {
+      (*inside)[kept++] = key;
+    } else {
+      w->mask = rooms::kUnseen;
+      unseen.push_back(key);
+    }
+  }
+  inside->resize(kept);
+  return unseen;
+}
+
+// Structuring element: as wide as the widest interior door (both sides
+// inside the building), else the widest door, else the default door width.
+double StructuringElementM(const VoxelGrid& g, const std::vector<Plane>& planes,
+                           const std::vector<Opening>& doors, const RoomOptions& o) {
+  double se = o.room_se_m, widest_any = 0;
+  if (se > 0) return se;
+  const double v = o.room_voxel_m;
+  auto inside_at = [&](const Eigen::Vector3d& q) {
+    const rooms::Voxel* w = g.Find(CellOf(q.x(), v), CellOf(q.y(), v), CellOf(q.z(), v));
+    return w && w->state != rooms::kOutside;
+  };
   std::map<int, const Plane*> plane_by_id;
   for (const Plane& p : planes) plane_by_id[p.id] = &p;
-  double se = o.room_se_m, widest_any = 0;
-  if (se <= 0) {
-    for (const Opening& d : doors) {
-      widest_any = std::max(widest_any, d.width_m);
-      auto it = plane_by_id.find(d.host_plane);
-      if (it == plane_by_id.end()) continue;
-      Eigen::Vector3d n(it->second->normal.x(), it->second->normal.y(), 0);
-      if (n.norm() == 0) continue;
-      n.normalize();
-      const rooms::Voxel* a = voxel_at(d.center + o.room_door_probe_m * n);
-      const rooms::Voxel* b = voxel_at(d.center - o.room_door_probe_m * n);
-      bool in_a = a && a->state != rooms::kOutside, in_b = b && b->state != rooms::kOutside;
-      if (in_a && in_b) se = std::max(se, d.width_m);
-    }
-    if (se <= 0) se = widest_any > 0 ? widest_any : o.room_default_door_width_m;
+  for (const Opening& d : doors) {
+    widest_any = std::max(widest_any, d.width_m);
+    auto it = plane_by_id.find(d.host_plane);
+    if (it == plane_by_id.end()) continue;
+    Eigen::Vector3d n(it->second->normal.x(), it->second->normal.y(), 0);
+    if (n.norm() == 0) continue;
+    n.normalize();
+    const bool in_a = inside_at(d.center + o.room_door_probe_m * n);
+    const bool in_b = inside_at(d.center - o.room_door_probe_m * n);
+    if (in_a && in_b) se = std::max(se, d.width_m);
   }
-  result.se_m = se;
-  const int r = std::max(1, int(std::floor(se / (2 * v))));
-  const int r2 = std::max(1, int(std::floor(r * o.room_small_se_ratio)));
+  if (se <= 0) se = widest_any > 0 ? widest_any : o.room_default_door_width_m;
+  return se;
+}
 
-  // Erosion, cores, growth back (paper 002 §3.3-3.5).
-  const int conn = o.room_connectivity;
-  rooms::Erode(&g, inside, rooms::kInside, rooms::kCore, r);
-  int labels = rooms::LabelComponents(&g, inside, rooms::kCore, conn, 0);
-  const int first_pass = labels;
-  rooms::Grow(&g, inside, rooms::kInside, conn, r);
-  // Small rooms: the erosion may leave no core in a small cluttered room; a
-  // smaller cube finds it in what is left, if it spans most of the storey.
+struct CoreLabels {
+  int first_pass = 0;  // labels of the door-wide cube's cores: [0, first_pass)
+  int count = 0;       // then the small rooms' cores: [first_pass, count)
+};
+
+// Unlabels the small-room cores [first_pass, labels) that, grown back by r2,
+// would span less than room_min_height_ratio of their storey's height.
+void DropLowCores(const std::vector<Key>& inside, const std::vector<Storey>& storeys,
+                  const CoreLabels& labels, int r2, const RoomOptions& o, VoxelGrid* g) {
+  const int first_pass = labels.first_pass, n = labels.count;
+  std::vector<int> zlo(n, 1 << 30), zhi(n, -(1 << 30));
   for (Key key : inside) {
     int i, j, k;
     Unpack(key, &i, &j, &k);
-    rooms::Voxel* w = g.Find(i, j, k);
+    int l = g->Find(i, j, k)->label;
+    if (l >= first_pass) zlo[l] = std::min(zlo[l], k), zhi[l] = std::max(zhi[l], k);
+  }
+  std::vector<char> low(n, 0);
+  for (int l = first_pass; l < n; ++l)
+    for (const Storey& st : storeys)
+      if (zlo[l] >= st.band_lo && zlo[l] <= st.band_hi)
+        low[l] =
+            zhi[l] - zlo[l] + 1 + 2 * r2 < o.room_min_height_ratio * (st.band_hi - st.band_lo + 1);
+  for (Key key : inside) {
+    int i, j, k;
+    Unpack(key, &i, &j, &k);
+    rooms::Voxel* w = g->Find(i, j, k);
+    if (w->label >= first_pass && low[w->label]) w->label = -1;
+  }
+}
+
+// Erosion by a cube of half side r, cores, growth back (paper 002 §3.3-3.5).
+// Small rooms: the erosion may leave no core in a small cluttered room; a
+// smaller cube (r2) finds it in what is left, if it spans most of the storey.
+CoreLabels LabelCores(const std::vector<Key>& inside, const std::vector<Storey>& storeys, int r,
+                      int r2, const RoomOptions& o, VoxelGrid* g) {
+  const int conn = o.room_connectivity;
+  CoreLabels labels;
+  rooms::Erode(g, inside, rooms::kInside, rooms::kCore, r);
+  labels.first_pass = rooms::LabelComponents(g, inside, rooms::kCore, conn, 0);
+  rooms::Grow(g, inside, rooms::kInside, conn, r);
+  for (Key key : inside) {
+    int i, j, k;
+    Unpack(key, &i, &j, &k);
+    rooms::Voxel* w = g->Find(i, j, k);
     if (w->label < 0) w->mask |= rooms::kLeft;
   }
-  rooms::Erode(&g, inside, rooms::kLeft, rooms::kCore2, r2);
-  labels = rooms::LabelComponents(&g, inside, rooms::kCore2, conn, labels);
-  {
-    std::vector<int> zlo(labels, 1 << 30), zhi(labels, -(1 << 30));
-    for (Key key : inside) {
-      int i, j, k;
-      Unpack(key, &i, &j, &k);
-      int l = g.Find(i, j, k)->label;
-      if (l >= first_pass) zlo[l] = std::min(zlo[l], k), zhi[l] = std::max(zhi[l], k);
-    }
-    std::vector<char> low(labels, 0);
-    for (int l = first_pass; l < labels; ++l)
-      for (size_t s = 0; s < storeys.size(); ++s)
-        if (zlo[l] >= band_lo[s] && zlo[l] <= band_hi[s])
-          low[l] = zhi[l] - zlo[l] + 1 + 2 * r2 <
-                   o.room_min_height_ratio * (band_hi[s] - band_lo[s] + 1);
-    for (Key key : inside) {
-      int i, j, k;
-      Unpack(key, &i, &j, &k);
-      rooms::Voxel* w = g.Find(i, j, k);
-      if (w->label >= first_pass && low[w->label]) w->label = -1;
-    }
-  }
-  rooms::Grow(&g, inside, rooms::kLeft, conn, r2);
+  rooms::Erode(g, inside, rooms::kLeft, rooms::kCore2, r2);
+  labels.count = rooms::LabelComponents(g, inside, rooms::kCore2, conn, labels.first_pass);
+  DropLowCores(inside, storeys, labels, r2, o, g);
+  rooms::Grow(g, inside, rooms::kLeft, conn, r2);
+  return labels;
+}
 
-  // What is left fills from the nearest label, first without crossing a
-  // wall's thickness, so that a room does not flood its neighbour's corners
-  // through a doorway; the doorways last.
+// The wall planes as plan lines, with the tolerances of the rooms options.
+rooms::WallTest WallLines(const std::vector<Plane>& planes, const RoomOptions& o) {
   rooms::WallTest walls;
   walls.gap_m = o.room_wall_gap_m;
   walls.margin_m = o.room_wall_margin_m;
@@ -338,11 +371,20 @@ RoomResult SegmentRooms(const WorkingCloud& cloud, const std::vector<Plane>& pla
     w.hi = p.max.head<2>();
     walls.walls.push_back(w);
   }
+  return walls;
+}
+
+// What is left fills from the nearest label, first without crossing a
+// wall's thickness, so that a room does not flood its neighbour's corners
+// through a doorway; the doorways last.
+void FillFromNearest(const rooms::WallTest& walls, const std::vector<Key>& inside,
+                     const RoomOptions& o, VoxelGrid* g) {
+  const double v = o.room_voxel_m;
   for (Key key : inside) {
     int i, j, k;
     Unpack(key, &i, &j, &k);
     const Eigen::Vector2d c((i + 0.5) * v, (j + 0.5) * v);
-    rooms::Voxel* w = g.Find(i, j, k);
+    rooms::Voxel* w = g->Find(i, j, k);
     for (const rooms::WallLine& wall : walls.walls) {
       const double ahead = wall.n.dot(c) - wall.d;  // > 0 on the room side of the face
       if (ahead > 0.5 * v || ahead < -o.room_wall_gap_m) continue;
@@ -353,20 +395,25 @@ RoomResult SegmentRooms(const WorkingCloud& cloud, const std::vector<Plane>& pla
       break;
     }
   }
-  rooms::Grow(&g, inside, rooms::kInside, conn, -1, rooms::kTemp1);
-  rooms::Grow(&g, inside, rooms::kInside, conn, -1);
+  rooms::Grow(g, inside, rooms::kInside, o.room_connectivity, -1, rooms::kTemp1);
+  rooms::Grow(g, inside, rooms::kInside, o.room_connectivity, -1);
+}
 
-  // Merge fragments touching over a wide interface that is not a doorway.
-  auto interfaces = rooms::FindInterfaces(g, inside, v, walls);
+// Merges the fragments touching over a wide interface that is not a
+// doorway, relabelling the voxels by group; returns the number of groups.
+int MergeTouching(const rooms::WallTest& walls, const std::vector<Key>& inside,
+                  const CoreLabels& labels, const RoomOptions& o, VoxelGrid* g) {
+  const double v = o.room_voxel_m;
+  auto interfaces = rooms::FindInterfaces(*g, inside, v, walls);
   std::vector<int> merged =
-      rooms::MergeFragments(labels, interfaces, v, o.room_merge_min_interface_m2,
+      rooms::MergeFragments(labels.count, interfaces, v, o.room_merge_min_interface_m2,
                             o.room_merge_max_wall_ratio, o.room_merge_free_area_m2);
   for (const auto& f : interfaces)
     LogVerbose("rooms: labels " + std::to_string(f.a) + "-" + std::to_string(f.b) + ": " +
                std::to_string(f.faces) + " faces, " + std::to_string(f.wall_faces) +
                " in walls -> " + (merged[f.a] == merged[f.b] ? "merged" : "kept"));
-  LogVerbose("rooms: " + std::to_string(first_pass) + " cores, " +
-             std::to_string(labels - first_pass) + " small-room cores, " +
+  LogVerbose("rooms: " + std::to_string(labels.first_pass) + " cores, " +
+             std::to_string(labels.count - labels.first_pass) + " small-room cores, " +
              std::to_string(inside.size()) + " inside voxels, " +
              std::to_string(walls.walls.size()) + " walls");
   int groups = 0;
@@ -374,73 +421,98 @@ RoomResult SegmentRooms(const WorkingCloud& cloud, const std::vector<Plane>& pla
   for (Key key : inside) {
     int i, j, k;
     Unpack(key, &i, &j, &k);
-    rooms::Voxel* w = g.Find(i, j, k);
+    rooms::Voxel* w = g->Find(i, j, k);
     if (w->label >= 0) w->label = merged[w->label];
   }
+  return groups;
+}
 
-  // Unseen space joins the room next to it only now, so that it neither
-  // erodes nor links rooms through unobserved wall segments.
-  if (!unseen.empty()) {
-    std::vector<Key> all(inside);
-    all.insert(all.end(), unseen.begin(), unseen.end());
-    rooms::Grow(&g, all, rooms::kUnseen, conn, r);
-    inside.swap(all);
-  }
+// The voxel groups that become rooms.
+struct Groups {
+  std::vector<std::set<rooms::Cell2>> cells;  // observed plan cells per group
+  std::vector<int> storey_of;                 // storey per group
+  std::vector<int> room_of;                   // room index per group, -1: dropped
+  int rooms = 0;
+};
 
-  // Keep the groups that were seen (points face them) and are large enough.
+// Keeps the groups that were seen (points face them) and are large enough,
+// relabelling the voxels by room.
+Groups KeepRooms(const WorkingCloud& cloud, const std::vector<Key>& inside,
+                 const std::vector<Storey>& storeys, int groups, const RoomOptions& o,
+                 VoxelGrid* g) {
+  const double v = o.room_voxel_m;
   std::vector<char> by_probe;
-  std::vector<int32_t> point_label = rooms::LabelPoints(cloud, g, v, o.room_probe_m, &by_probe);
+  std::vector<int32_t> point_label = rooms::LabelPoints(cloud, *g, v, o.room_probe_m, &by_probe);
   std::vector<int> support(groups, 0);
   for (size_t i = 0; i < cloud.size(); ++i)
     if (by_probe[i] && point_label[i] >= 0) ++support[point_label[i]];
-  std::vector<std::set<rooms::Cell2>> cells(groups);
-  std::vector<int> storey_of(groups, 0);
+  Groups out;
+  out.cells.resize(groups);
+  out.storey_of.assign(groups, 0);
   for (Key key : inside) {
     int i, j, k;
     Unpack(key, &i, &j, &k);
-    const rooms::Voxel* w = g.Find(i, j, k);
+    const rooms::Voxel* w = g->Find(i, j, k);
     const int l = w->label;
     if (l < 0) continue;
-    if (!(w->mask & rooms::kUnseen)) cells[l].insert({i, j});  // footprints: observed space
+    if (!(w->mask & rooms::kUnseen)) out.cells[l].insert({i, j});  // footprints: observed space
     for (size_t s = 0; s < storeys.size(); ++s)
-      if (k >= band_lo[s] && k <= band_hi[s]) storey_of[l] = int(s);
+      if (k >= storeys[s].band_lo && k <= storeys[s].band_hi) out.storey_of[l] = int(s);
   }
-  std::vector<int> room_of(groups, -1);
-  int rooms_n = 0;
+  out.room_of.assign(groups, -1);
   for (int l = 0; l < groups; ++l)
-    if (support[l] >= o.room_min_points && cells[l].size() * v * v >= o.room_min_area_m2)
-      room_of[l] = rooms_n++;
+    if (support[l] >= o.room_min_points && out.cells[l].size() * v * v >= o.room_min_area_m2)
+      out.room_of[l] = out.rooms++;
   for (Key key : inside) {
     int i, j, k;
     Unpack(key, &i, &j, &k);
-    rooms::Voxel* w = g.Find(i, j, k);
-    if (w->label >= 0) w->label = room_of[w->label];
+    rooms::Voxel* w = g->Find(i, j, k);
+    if (w->label >= 0) w->label = out.room_of[w->label];
   }
-  result.point_room = rooms::LabelPoints(cloud, g, v, o.room_probe_m, &by_probe);
+  return out;
+}
 
-  // Rooms: footprint from the room's columns, heights from its floor and
-  // ceiling points (storey band when a plane is missing).
+// Heights of the floor and ceiling plane points of each room.
+struct SlabHeights {
+  std::vector<std::vector<double>> floor_z, ceiling_z;
+};
+
+SlabHeights RoomSlabHeights(const WorkingCloud& cloud, const std::vector<Plane>& planes,
+                            const std::vector<int32_t>& point_room, int rooms_n) {
   std::vector<PointClass> cls_of(cloud.size(), PointClass::kOther);
   for (const Plane& p : planes)
     if (p.cls == PointClass::kFloor || p.cls == PointClass::kCeiling)
       for (int32_t i : p.inliers) cls_of[i] = p.cls;
-  std::vector<std::vector<double>> floor_z(rooms_n), ceiling_z(rooms_n);
+  SlabHeights h;
+  h.floor_z.resize(rooms_n);
+  h.ceiling_z.resize(rooms_n);
   for (size_t i = 0; i < cloud.size(); ++i) {
-    int rm = result.point_room[i];
+    int rm = point_room[i];
     if (rm < 0) continue;
-    if (cls_of[i] == PointClass::kFloor) floor_z[rm].push_back(cloud.points[i].z());
-    if (cls_of[i] == PointClass::kCeiling) ceiling_z[rm].push_back(cloud.points[i].z());
+    if (cls_of[i] == PointClass::kFloor) h.floor_z[rm].push_back(cloud.points[i].z());
+    if (cls_of[i] == PointClass::kCeiling) h.ceiling_z[rm].push_back(cloud.points[i].z());
   }
+  return h;
+}
+
+// Rooms: footprint from the room's columns, heights from its floor and
+// ceiling points (storey band when a plane is missing).
+std::vector<Room> DescribeRooms(const WorkingCloud& cloud, const std::vector<Plane>& planes,
+                                const std::vector<int32_t>& point_room,
+                                const std::vector<Storey>& storeys, const Groups& groups,
+                                const rooms::WallTest& walls, const RoomOptions& o) {
+  const double v = o.room_voxel_m;
+  const SlabHeights heights = RoomSlabHeights(cloud, planes, point_room, groups.rooms);
   const double cos_snap = std::cos(o.room_snap_angle_deg * kDeg);
-  result.rooms.resize(rooms_n);
-  for (int l = 0; l < groups; ++l) {
-    const int rm = room_of[l];
+  std::vector<Room> out(groups.rooms);
+  for (size_t l = 0; l < groups.room_of.size(); ++l) {
+    const int rm = groups.room_of[l];
     if (rm < 0) continue;
-    Room& room = result.rooms[rm];
+    Room& room = out[rm];
     char name[32];
     std::snprintf(name, sizeof(name), "room_%02d", rm);
     room.name = name;
-    auto outline = rooms::OutlineOfCells({cells[l].begin(), cells[l].end()}, v);
+    auto outline = rooms::OutlineOfCells({groups.cells[l].begin(), groups.cells[l].end()}, v);
     outline = rooms::SimplifyClosed(outline, o.room_simplify_m);
     auto snapped = rooms::SnapEdges(outline, walls.walls, o.room_snap_m, cos_snap,
                                     o.room_wall_margin_m, 0.5 * v);
@@ -448,30 +520,77 @@ RoomResult SegmentRooms(const WorkingCloud& cloud, const std::vector<Plane>& pla
     if (rooms::SignedArea(snapped) > 0.5 * rooms::SignedArea(outline)) outline = snapped;
     room.footprint = rooms::CleanPolygon(outline);
     room.area_m2 = rooms::SignedArea(outline);
-    const Storey& st = storeys[storey_of[l]];
-    double f = Median(floor_z[rm]), c = Median(ceiling_z[rm]);
-    room.floor_z = std::isnan(f) ? st.floor_z : f;
-    room.ceiling_z = std::isnan(c) ? st.ceiling_z : c;
+    const Storey& st = storeys[groups.storey_of[l]];
+    room.floor_z = Median(heights.floor_z[rm]).value_or(st.floor_z);
+    room.ceiling_z = Median(heights.ceiling_z[rm]).value_or(st.ceiling_z);
     room.volume_m3 = room.area_m2 * (room.ceiling_z - room.floor_z);
   }
+  return out;
+}
 
-  // Adjacency: through the doors when known, else through open passages.
-  std::vector<int> identity(rooms_n);
-  for (int i = 0; i < rooms_n; ++i) identity[i] = i;
+// Adjacency: through the doors when known, else through open passages.
+std::vector<RoomAdjacency> Adjacency(const VoxelGrid& g, const std::vector<Key>& inside,
+                                     const rooms::WallTest& walls, const std::vector<Plane>& planes,
+                                     const std::vector<Opening>& doors, const RoomOptions& o,
+                                     std::vector<Room>* rooms_out) {
+  const double v = o.room_voxel_m;
   if (!doors.empty()) {
-    result.adjacency =
-        rooms::DoorAdjacency(g, v, identity, doors, planes, o.room_door_probe_m, &result.rooms);
-  } else {
-    for (const auto& f : rooms::FindInterfaces(g, inside, v, walls)) {
-      if (f.faces * v * v < o.room_merge_min_interface_m2) continue;
-      RoomAdjacency e;
-      e.a = f.a;
-      e.b = f.b;
-      result.adjacency.push_back(e);
-    }
+    std::vector<int> identity(rooms_out->size());
+    for (size_t i = 0; i < identity.size(); ++i) identity[i] = int(i);
+    return rooms::DoorAdjacency(g, v, identity, doors, planes, o.room_door_probe_m, rooms_out);
   }
-  LogVerbose("rooms: " + std::to_string(rooms_n) + " rooms in " + std::to_string(storeys.size()) +
-             " storeys, cube " + std::to_string(se) + " m, grid " +
+  std::vector<RoomAdjacency> out;
+  for (const auto& f : rooms::FindInterfaces(g, inside, v, walls)) {
+    if (f.faces * v * v < o.room_merge_min_interface_m2) continue;
+    RoomAdjacency e;
+    e.a = f.a;
+    e.b = f.b;
+    out.push_back(e);
+  }
+  return out;
+}
+
+}  // namespace
+
+RoomResult SegmentRooms(const WorkingCloud& cloud, const std::vector<Plane>& planes,
+                        const std::vector<Opening>& doors, const RoomOptions& o) {
+  o.Check();
+  RoomResult result;
+  result.point_room.assign(cloud.size(), -1);
+  if (cloud.size() == 0) return result;
+  const double v = o.room_voxel_m;
+  const std::vector<Storey> storeys = FindStoreys(cloud, planes, o);
+  result.storeys = int(storeys.size());
+
+  VoxelGrid g;
+  const std::vector<Key> occupied = MarkOccupied(cloud, v, &g);
+  std::vector<Key> inside = MarkInside(cloud, planes, storeys, occupied, o, &g);
+  std::vector<Key> unseen;
+  if (HasOrigins(cloud)) unseen = SplitUnseen(cloud, v, &g, &inside);
+
+  const double se = StructuringElementM(g, planes, doors, o);
+  result.se_m = se;
+  const int r = std::max(1, int(std::floor(se / (2 * v))));
+  const int r2 = std::max(1, int(std::floor(r * o.room_small_se_ratio)));
+  const CoreLabels labels = LabelCores(inside, storeys, r, r2, o, &g);
+  const rooms::WallTest walls = WallLines(planes, o);
+  FillFromNearest(walls, inside, o, &g);
+  const int groups = MergeTouching(walls, inside, labels, o, &g);
+
+  // Unseen space joins the room next to it only now, so that it neither
+  // erodes nor links rooms through unobserved wall segments.
+  if (!unseen.empty()) {
+    inside.insert(inside.end(), unseen.begin(), unseen.end());
+    rooms::Grow(&g, inside, rooms::kUnseen, o.room_connectivity, r);
+  }
+
+  const Groups kept = KeepRooms(cloud, inside, storeys, groups, o, &g);
+  std::vector<char> by_probe;
+  result.point_room = rooms::LabelPoints(cloud, g, v, o.room_probe_m, &by_probe);
+  result.rooms = DescribeRooms(cloud, planes, result.point_room, storeys, kept, walls, o);
+  result.adjacency = Adjacency(g, inside, walls, planes, doors, o, &result.rooms);
+  LogVerbose("rooms: " + std::to_string(kept.rooms) + " rooms in " +
+             std::to_string(storeys.size()) + " storeys, cube " + std::to_string(se) + " m, grid " +
              std::to_string(g.bytes() >> 20) + " MB");
   return result;
 }
