@@ -2,14 +2,17 @@
 // evidence through and in front of the face, leaf, frame and edge points.
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 
 #include "internal/openings_raster.h"
 #include "internal/openings_shapes.h"
+#include "scan2bim/core/math.h"
 
 namespace scan2bim::internal {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Auto range noise of depth cameras, the planes stage's value (Kinect v1 disparity steps).
 constexpr double kDepthCameraNoisePerM2 = 0.003;
@@ -25,30 +28,35 @@ bool Beside(const Plane& s, const Plane& w, double margin) {
 
 // Floor and ceiling under the wall: the nearest horizontal slabs whose extent
 // reaches the wall's (as classify does), else the wall's own extent.
+// The highest floor below mid and the lowest ceiling above it among the
+// planes `use` accepts, if any.
+struct Levels {
+  std::optional<double> floor_z, ceiling_z;
+};
+template <typename Use>
+Levels NearestLevels(const std::vector<Plane>& planes, double mid, Use use) {
+  Levels l;
+  for (const Plane& s : planes) {
+    if (!use(s)) continue;
+    const double z = s.centroid.z();
+    if (s.cls == PointClass::kFloor && z < mid) l.floor_z = std::max(l.floor_z.value_or(z), z);
+    if (s.cls == PointClass::kCeiling && z > mid)
+      l.ceiling_z = std::min(l.ceiling_z.value_or(z), z);
+  }
+  return l;
+}
+
 void StoreyOf(const Plane& w, const std::vector<Plane>& planes, double margin, double* floor_z,
               double* ceiling_z) {
-  *floor_z = -1e300;
-  *ceiling_z = 1e300;
   const double mid = 0.5 * (w.min.z() + w.max.z());
-  for (const Plane& s : planes) {
-    if (s.cls != PointClass::kFloor && s.cls != PointClass::kCeiling) continue;
-    if (!Beside(s, w, margin)) continue;
-    const double z = s.centroid.z();
-    if (s.cls == PointClass::kFloor && z < mid) *floor_z = std::max(*floor_z, z);
-    if (s.cls == PointClass::kCeiling && z > mid) *ceiling_z = std::min(*ceiling_z, z);
-  }
+  const Levels over = NearestLevels(planes, mid, [&](const Plane& s) {
+    return (s.cls == PointClass::kFloor || s.cls == PointClass::kCeiling) && Beside(s, w, margin);
+  });
   // No slab over the wall (seen beside it only): the nearest levels of the
   // whole scan below and above its middle, else the wall's own extent.
-  double f = -1e300, c = 1e300;
-  for (const Plane& s : planes) {
-    const double z = s.centroid.z();
-    if (s.cls == PointClass::kFloor && z < mid) f = std::max(f, z);
-    if (s.cls == PointClass::kCeiling && z > mid) c = std::min(c, z);
-  }
-  if (*floor_z < -1e299) *floor_z = f;
-  if (*ceiling_z > 1e299) *ceiling_z = c;
-  if (*floor_z < -1e299) *floor_z = w.min.z();
-  if (*ceiling_z > 1e299) *ceiling_z = w.max.z();
+  const Levels any = NearestLevels(planes, mid, [](const Plane&) { return true; });
+  *floor_z = over.floor_z ? *over.floor_z : any.floor_z.value_or(w.min.z());
+  *ceiling_z = over.ceiling_z ? *over.ceiling_z : any.ceiling_z.value_or(w.max.z());
 }
 
 // Extends [u0, u1] to the corners with the walls that reach this wall's line
@@ -61,7 +69,7 @@ void ExtendToCorners(const WorkingCloud& cloud, const Plane& w, const std::vecto
     nq.normalize();
     if (std::abs(nq.dot(r->n)) > std::cos(o.opening_parallel_tol_deg * kDeg)) continue;
     // q must end at this wall's line from the room side (a corner), not cross it.
-    double lo = 1e300;
+    double lo = kInf;
     for (int32_t i : q.inliers) {
       Eigen::Vector2d xy(cloud.points[i].x(), cloud.points[i].y());
       lo = std::min(lo, r->n.dot(xy) - r->offset_h);
@@ -155,13 +163,10 @@ void RasterizeGaps(const std::vector<Ring2>& rings, double v_lo, double v_hi, Wa
   }
 }
 
-}  // namespace
-
-// Builds the raster of one wall: alpha-shape gaps, ray evidence, leaf and
-// frame points. `band` gets the points within the wall depth (for inliers).
-WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vector<Plane>& planes,
-                       const std::vector<int>& plane_of, const OpeningOptions& o,
-                       std::vector<BandPoint>* band) {
+// The wall's frame (u along the face, v = z), its storey levels, its extent
+// to the corners, and the raster's layers sized and zeroed.
+WallRaster EmptyRaster(const WorkingCloud& cloud, const Plane& w, const std::vector<Plane>& planes,
+                       const OpeningOptions& o) {
   WallRaster r;
   r.cell = o.opening_cell_m;
   r.n = Eigen::Vector2d(w.normal.x(), w.normal.y()).normalized();
@@ -177,8 +182,8 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
   }
   r.floors.push_back(r.floor_z);
   r.ceilings.push_back(r.ceiling_z);
-  double u1 = -1e300;
-  r.u0 = 1e300;
+  double u1 = -kInf;
+  r.u0 = kInf;
   for (int32_t i : w.inliers) {
     const double u = r.t.dot(D(cloud.points[i]).head<2>());
     r.u0 = std::min(r.u0, u);
@@ -193,75 +198,127 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
   r.through_by.assign(cells, 0);
   r.shadow_by.assign(cells, 0);
   r.gap.assign(cells, 0);
+  return r;
+}
 
-  const std::vector<char> merged_leaf = MergedLeafPoints(cloud, w, r, o);
-  // Window frames and reveals a few cm behind the face can be merged into the
-  // wall plane (coplanar merge): inliers off the face by more than the
-  // tolerance or 3 robust sigmas of the face's own spread are not wall.
+// The wall's own points (wall_uv, wall counts). Window frames and reveals a
+// few cm behind the face can be merged into the wall plane (coplanar merge):
+// inliers off the face by more than the tolerance or 3 robust sigmas of the
+// face's own spread are not wall, nor are leaves merged into it.
+void AddWallPoints(const WorkingCloud& cloud, const Plane& w, const std::vector<char>& merged_leaf,
+                   const OpeningOptions& o, WallRaster* r) {
   std::vector<double> d;
   for (size_t k = 0; k < w.inliers.size(); ++k)
     if (!merged_leaf[k]) d.push_back(w.Distance(D(cloud.points[w.inliers[k]])));
   double face = 0, tol = o.opening_face_tol_m;
   if (!d.empty()) {
-    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-    face = d[d.size() / 2];
+    face = NthSmallest(&d, d.size() / 2);
     for (double& x : d) x = std::abs(x - face);
-    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-    tol = std::max(tol, 3 * 1.4826 * d[d.size() / 2]);
+    tol = std::max(tol, 3 * 1.4826 * NthSmallest(&d, d.size() / 2));
   }
   for (size_t k = 0; k < w.inliers.size(); ++k) {
     if (merged_leaf[k]) continue;
     const Eigen::Vector3d p = D(cloud.points[w.inliers[k]]);
     if (std::abs(w.Distance(p) - face) > tol) continue;
-    const Eigen::Vector2d uv(r.t.dot(p.head<2>()), p.z());
-    r.wall_uv.push_back(uv);
+    const Eigen::Vector2d uv(r->t.dot(p.head<2>()), p.z());
+    r->wall_uv.push_back(uv);
     int iu, iv;
-    if (r.Cell(uv.x(), uv.y(), &iu, &iv)) ++r.wall[r.Index(iu, iv)];
+    if (r->Cell(uv.x(), uv.y(), &iu, &iv)) ++r->wall[r->Index(iu, iv)];
   }
-  const double noise = o.opening_range_noise_per_m2 >= 0 ? o.opening_range_noise_per_m2
-                       : cloud.depth_camera              ? kDepthCameraNoisePerM2
-                                                         : 0.0;
-  // Walls cast no shadow: the other face of this wall (seen from the next
-  // room) and the walls meeting it, behind which its part lies in another
-  // room. Shadows are furniture, clutter and leaves, which may hide openings.
+}
+
+// Walls cast no shadow: the other face of this wall (seen from the next
+// room) and the walls meeting it, behind which its part lies in another
+// room. Shadows are furniture, clutter and leaves, which may hide openings.
+std::vector<char> NoShadowPlanes(const Plane& w, const std::vector<Plane>& planes,
+                                 const OpeningOptions& o) {
   std::vector<char> no_shadow(planes.size(), 0);
   for (size_t k = 0; k < planes.size(); ++k)
     no_shadow[k] =
         planes[k].cls == PointClass::kWall ||
         (std::abs(planes[k].normal.dot(w.normal)) > std::cos(o.opening_parallel_tol_deg * kDeg) &&
          std::abs(w.Distance(planes[k].centroid)) <= o.opening_depth_max_m);
-  const double cos_incidence = std::cos(o.opening_max_incidence_deg * kDeg);
-  auto slab = [&](size_t i) {
-    const int k = plane_of[i];
-    return k >= 0 && (planes[k].cls == PointClass::kFloor || planes[k].cls == PointClass::kCeiling);
-  };
-  // Points just behind the face (reveals, frames) and just in front of it
-  // (an open leaf's foot, furniture), in columns finer than the raster.
-  const double fine = r.cell / 5;
-  const int fine_nu = r.nu * 5;
-  std::vector<int32_t> behind_fine(static_cast<size_t>(fine_nu) * r.nv, 0),
-      front_fine(behind_fine.size(), 0);
-  // The ray from origin oi to point p (index i): seen through the face (the
-  // point lies behind it) or shadowed (something stands in front of it). dp:
-  // p's distance to the face, positive on the origin's side; d_o: the
-  // origin's distance; range2: squared ray length.
-  auto vote = [&](size_t i, const Eigen::Vector3d& p, int32_t oi, double dp, double d_o,
-                  double range2) {
+  return no_shadow;
+}
+
+// Points just behind the face (reveals, frames) and just in front of it (an
+// open leaf's foot, furniture), in columns finer than the raster.
+struct FineColumns {
+  static constexpr int kPerCell = 5;
+  explicit FineColumns(const WallRaster& r)
+      : u0(r.u0),
+        cell(r.cell / kPerCell),
+        nu(r.nu * kPerCell),
+        behind(static_cast<size_t>(nu) * r.nv, 0),
+        front(behind.size(), 0) {}
+  int Column(double u) const { return std::min(nu - 1, static_cast<int>((u - u0) / cell)); }
+  size_t Index(int iv, int f) const { return static_cast<size_t>(iv) * nu + f; }
+  double u0, cell;
+  int nu;
+  std::vector<int32_t> behind, front;
+};
+
+// The ray from origin oi to point p (index i): seen through the face (the
+// point lies behind it) or shadowed (something stands in front of it). dp:
+// p's distance to the face, positive on the origin's side; d_o: the
+// origin's distance; range2: squared ray length.
+struct RayVoter {
+  const WorkingCloud& cloud;
+  const Plane& w;
+  const std::vector<int>& plane_of;
+  const std::vector<char>& no_shadow;
+  const OpeningOptions& o;
+  double noise_per_m2, cos_incidence;
+  WallRaster* r;
+
+  void operator()(size_t i, const Eigen::Vector3d& p, int32_t oi, double dp, double d_o,
+                  double range2) const {
     const Eigen::Vector3d org = D(cloud.sensor_origins[oi]);
     if (std::abs(w.normal.dot(p - org)) < cos_incidence * std::sqrt(range2)) return;
     // Seen through: beyond two depth steps of a depth camera (its points on a
     // flat wall fall in layers one step apart, noise * range^2).
-    const bool behind = dp <= -o.opening_behind_min_m - 2 * noise * range2;
+    const bool behind = dp <= -o.opening_behind_min_m - 2 * noise_per_m2 * range2;
     const bool front =
         dp >= o.opening_occluder_min_m && dp < d_o && !(plane_of[i] >= 0 && no_shadow[plane_of[i]]);
     if (!behind && !front) return;
     // Where the ray from the origin through p meets the face.
     const Eigen::Vector3d x = org + (d_o / (d_o - dp)) * (p - org);
     int iu, iv;
-    if (!r.Cell(r.t.dot(x.head<2>()), x.z(), &iu, &iv)) return;
-    ++(behind ? r.through : r.shadow)[r.Index(iu, iv)];
-    (behind ? r.through_by : r.shadow_by)[r.Index(iu, iv)] |= 1u << (oi % 32);
-    if (behind) r.through_uv.emplace_back(r.t.dot(x.head<2>()), x.z());
+    if (!r->Cell(r->t.dot(x.head<2>()), x.z(), &iu, &iv)) return;
+    ++(behind ? r->through : r->shadow)[r->Index(iu, iv)];
+    (behind ? r->through_by : r->shadow_by)[r->Index(iu, iv)] |= 1u << (oi % 32);
+    if (behind) r->through_uv.emplace_back(r->t.dot(x.head<2>()), x.z());
+  }
+};
+
+// Counts a point of the wall's raster area by its offset dp from the face:
+// leaf, frame, fine columns, and the band of points within the wall's depth
+// (not the floor running through a doorway: it stays floor).
+void CountNearFace(size_t i, const Eigen::Vector2d& uv, double dp, int iu, int iv, bool slab,
+                   const OpeningOptions& o, FineColumns* fine, WallRaster* r,
+                   std::vector<BandPoint>* band) {
+  const double a = std::abs(dp);
+  if (a >= o.door_leaf_min_offset_m && a <= o.door_leaf_max_offset_m) ++r->leaf[r->Index(iu, iv)];
+  const size_t f = fine->Index(iv, fine->Column(uv.x()));
+  if (dp <= -o.opening_behind_min_m && dp >= -o.opening_depth_max_m) {
+    ++r->frame[r->Index(iu, iv)];
+    ++fine->behind[f];
+  }
+  if (dp >= o.opening_behind_min_m && dp <= o.opening_depth_max_m) ++fine->front[f];
+  if (a >= o.opening_behind_min_m && dp >= -o.opening_depth_max_m &&
+      dp <= o.door_leaf_max_offset_m && !slab)
+    band->push_back(
+        {static_cast<int32_t>(i), static_cast<float>(uv.x()), static_cast<float>(uv.y())});
+}
+
+// One pass over the points: counts near the face, face and edge points, and
+// the vote of each point's measured (or nearest virtual) ray.
+void ScanPoints(const WorkingCloud& cloud, const Plane& w, const std::vector<Plane>& planes,
+                const std::vector<int>& plane_of, const OpeningOptions& o, const RayVoter& vote,
+                FineColumns* fine, WallRaster* r, std::vector<BandPoint>* band) {
+  auto slab = [&](size_t i) {
+    const int k = plane_of[i];
+    return k >= 0 && (planes[k].cls == PointClass::kFloor || planes[k].cls == PointClass::kCeiling);
   };
   for (size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3d p = D(cloud.points[i]);
@@ -276,67 +333,82 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
     }
     const double dp = side * w.Distance(p);
     int iu, iv;
-    const Eigen::Vector2d uv(r.t.dot(p.head<2>()), p.z());
-    if (r.Cell(uv.x(), uv.y(), &iu, &iv)) {
-      const double a = std::abs(dp);
-      if (a >= o.door_leaf_min_offset_m && a <= o.door_leaf_max_offset_m) ++r.leaf[r.Index(iu, iv)];
-      const size_t f = static_cast<size_t>(iv) * fine_nu +
-                       std::min(fine_nu - 1, static_cast<int>((uv.x() - r.u0) / fine));
-      if (dp <= -o.opening_behind_min_m && dp >= -o.opening_depth_max_m) {
-        ++r.frame[r.Index(iu, iv)];
-        ++behind_fine[f];
-      }
-      if (dp >= o.opening_behind_min_m && dp <= o.opening_depth_max_m) ++front_fine[f];
-      // The floor running through a doorway stays floor.
-      if (a >= o.opening_behind_min_m && dp >= -o.opening_depth_max_m &&
-          dp <= o.door_leaf_max_offset_m && !slab(i))
-        band->push_back(
-            {static_cast<int32_t>(i), static_cast<float>(uv.x()), static_cast<float>(uv.y())});
-    }
+    const Eigen::Vector2d uv(r->t.dot(p.head<2>()), p.z());
+    if (r->Cell(uv.x(), uv.y(), &iu, &iv))
+      CountNearFace(i, uv, dp, iu, iv, slab(i), o, fine, r, band);
     const double range2 = oi < 0 ? 0.0 : (p - D(cloud.sensor_origins[oi])).squaredNorm();
     // Unassigned points on the face mark edges too: next to an opening the
     // normals tilt towards the reveal and region growing leaves the last
     // centimetres out, which would widen every opening by that much. Only
     // those on the face or behind it (the reveal): an open leaf standing on
     // the face in front of it is no jamb.
-    const double face_band = o.opening_behind_min_m + noise * range2;
-    if (std::abs(dp) < face_band && r.Cell(uv.x(), uv.y(), &iu, &iv)) {
-      ++r.face[r.Index(iu, iv)];
-      if (plane_of[i] < 0 && dp <= 0.25 * face_band) r.edge_uv.push_back(uv);
+    const double face_band = o.opening_behind_min_m + vote.noise_per_m2 * range2;
+    if (std::abs(dp) < face_band && r->Cell(uv.x(), uv.y(), &iu, &iv)) {
+      ++r->face[r->Index(iu, iv)];
+      if (plane_of[i] < 0 && dp <= 0.25 * face_band) r->edge_uv.push_back(uv);
     }
     if (oi >= 0) vote(i, p, oi, dp, d_o, range2);
   }
-  // Virtual viewpoints: every other viewpoint that sees a point votes too
-  // (the nearest one is often in the point's own room, the others see it
-  // through the openings between).
-  if (!cloud.view_offsets.empty())
-    for (size_t i = 0; i < cloud.size(); ++i) {
-      const Eigen::Vector3d p = D(cloud.points[i]);
-      for (uint32_t k = cloud.view_offsets[i] + 1; k < cloud.view_offsets[i + 1]; ++k) {
-        const int32_t oi = cloud.views[k];
-        const Eigen::Vector3d org = D(cloud.sensor_origins[oi]);
-        const double d_o = w.Distance(org);
-        if (std::abs(d_o) < o.opening_occluder_min_m) continue;
-        vote(i, p, oi, (d_o > 0 ? 1 : -1) * w.Distance(p), std::abs(d_o), (p - org).squaredNorm());
-      }
+}
+
+// Virtual viewpoints: every other viewpoint that sees a point votes too
+// (the nearest one is often in the point's own room, the others see it
+// through the openings between).
+void VoteOtherViews(const WorkingCloud& cloud, const Plane& w, const OpeningOptions& o,
+                    const RayVoter& vote) {
+  if (cloud.view_offsets.empty()) return;
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3d p = D(cloud.points[i]);
+    for (uint32_t k = cloud.view_offsets[i] + 1; k < cloud.view_offsets[i + 1]; ++k) {
+      const int32_t oi = cloud.views[k];
+      const Eigen::Vector3d org = D(cloud.sensor_origins[oi]);
+      const double d_o = w.Distance(org);
+      if (std::abs(d_o) < o.opening_occluder_min_m) continue;
+      vote(i, p, oi, (d_o > 0 ? 1 : -1) * w.Distance(p), std::abs(d_o), (p - org).squaredNorm());
     }
-  // ... unless the surface there stands in front of the face (an open leaf
-  // hinged at the jamb): more points in front than behind at that column.
+  }
+}
+
+// The edge points stay edges unless the surface there stands in front of
+// the face (an open leaf hinged at the jamb): more points in front than
+// behind at that column.
+void KeepEdgesNotInFront(const FineColumns& fine, WallRaster* r) {
   std::vector<Eigen::Vector2d> edge;
-  for (const Eigen::Vector2d& uv : r.edge_uv) {
+  for (const Eigen::Vector2d& uv : r->edge_uv) {
     int iu, iv;
-    r.Cell(uv.x(), uv.y(), &iu, &iv);
-    const int f = std::min(fine_nu - 1, static_cast<int>((uv.x() - r.u0) / fine));
+    r->Cell(uv.x(), uv.y(), &iu, &iv);
+    const int f = fine.Column(uv.x());
     int32_t front = 0, behind = 0;
-    for (int k = std::max(0, f - 1); k <= std::min(fine_nu - 1, f + 1); ++k) {
-      front += front_fine[static_cast<size_t>(iv) * fine_nu + k];
-      behind += behind_fine[static_cast<size_t>(iv) * fine_nu + k];
+    for (int k = std::max(0, f - 1); k <= std::min(fine.nu - 1, f + 1); ++k) {
+      front += fine.front[fine.Index(iv, k)];
+      behind += fine.behind[fine.Index(iv, k)];
     }
     if (front > behind) continue;
     edge.push_back(uv);
-    ++r.edge[r.Index(iu, iv)];
+    ++r->edge[r->Index(iu, iv)];
   }
-  r.edge_uv.swap(edge);
+  r->edge_uv.swap(edge);
+}
+
+}  // namespace
+
+// Builds the raster of one wall: alpha-shape gaps, ray evidence, leaf and
+// frame points. `band` gets the points within the wall depth (for inliers).
+WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vector<Plane>& planes,
+                       const std::vector<int>& plane_of, const OpeningOptions& o,
+                       std::vector<BandPoint>* band) {
+  WallRaster r = EmptyRaster(cloud, w, planes, o);
+  AddWallPoints(cloud, w, MergedLeafPoints(cloud, w, r, o), o, &r);
+  const double noise = o.opening_range_noise_per_m2 >= 0 ? o.opening_range_noise_per_m2
+                       : cloud.depth_camera              ? kDepthCameraNoisePerM2
+                                                         : 0.0;
+  const std::vector<char> no_shadow = NoShadowPlanes(w, planes, o);
+  const RayVoter vote{
+      cloud, w, plane_of, no_shadow, o, noise, std::cos(o.opening_max_incidence_deg * kDeg), &r};
+  FineColumns fine(r);
+  ScanPoints(cloud, w, planes, plane_of, o, vote, &fine, &r, band);
+  VoteOtherViews(cloud, w, o, vote);
+  KeepEdgesNotInFront(fine, &r);
   const double v_lo = r.floor_z + o.opening_border_m, v_hi = r.ceiling_z - o.opening_border_m;
   const auto rings = WallGapRings(r.wall_uv, o.opening_alpha_radius_m,
                                   o.opening_alpha_radius_m * o.opening_alpha_radius_m,
