@@ -4,6 +4,7 @@
 #include <tiny_gltf.h>
 
 #include <cstring>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -104,111 +105,117 @@ int MaterialFor(tinygltf::Model* m, std::map<std::string, int>* mats, const std:
   return (*mats)[cls] = static_cast<int>(m->materials.size() - 1);
 }
 
-}  // namespace
-
-void WriteGltf(const std::string& path, const std::vector<Element>& elements,
-               const Eigen::Matrix3d& to_output, bool binary, const nlohmann::json& frame) {
-  tinygltf::Model m;
-  m.asset.version = "2.0";
-  m.asset.generator = std::string("scan2bim ") + SCAN2BIM_VERSION;
-  if (!frame.is_null()) m.asset.extras = ToValue(nlohmann::json{{"scan2bim_frame", frame}});
-  m.buffers.resize(1);
-  m.extensionsUsed = {"EXT_mesh_features", "EXT_structural_metadata"};
-  std::map<std::string, int> materials;
-
-  // Node tree: building -> storey -> room -> elements.
-  tinygltf::Node building;
-  building.name = "building";
-  m.nodes.push_back(building);
-  std::map<int, int> storey_node;
-  std::map<std::string, int> room_node;
-  auto child = [&](int parent, tinygltf::Node node) {
-    m.nodes.push_back(std::move(node));
-    int id = static_cast<int>(m.nodes.size() - 1);
-    m.nodes[parent].children.push_back(id);
+// The node tree: building -> storey -> room (space group) -> elements.
+class NodeTree {
+ public:
+  explicit NodeTree(tinygltf::Model* m) : m_(m) {
+    tinygltf::Node building;
+    building.name = "building";
+    m_->nodes.push_back(building);
+  }
+  // Adds node under parent; its index.
+  int Child(int parent, tinygltf::Node node) {
+    m_->nodes.push_back(std::move(node));
+    int id = static_cast<int>(m_->nodes.size() - 1);
+    m_->nodes[parent].children.push_back(id);
     return id;
-  };
-  auto storey = [&](int s) {
-    auto it = storey_node.find(s);
-    if (it != storey_node.end()) return it->second;
+  }
+  int Storey(int s) {
+    auto it = storey_node_.find(s);
+    if (it != storey_node_.end()) return it->second;
     tinygltf::Node n;
     n.name = "storey_" + std::to_string(s);
-    return storey_node[s] = child(0, n);
-  };
-  for (const Element& e : elements)
-    if (e.cls == "room") {
-      tinygltf::Node n;
-      n.name = e.id + "_space_group";
-      room_node[e.id] = child(storey(e.storey), n);
-    }
-
-  for (const Element& e : elements) {
-    tinygltf::Node node;
-    node.name = e.id;
-    nlohmann::json extras = e.props;
-    extras["id"] = e.id;
-    extras["class"] = e.cls;
-    extras["index"] = e.index;
-    if (!e.host.empty()) extras["host"] = e.host;
-    extras["rooms"] = e.rooms;
-    node.extras = ToValue(extras);
-    if (!e.mesh.empty()) {
-      std::vector<float> pos;
-      std::vector<float> fid(e.mesh.vertices.size(), static_cast<float>(e.index));
-      std::vector<uint32_t> idx;
-      std::vector<double> mn(3, 1e300), mx(3, -1e300);
-      for (const auto& v : e.mesh.vertices) {
-        Eigen::Vector3d p = to_output * v;
-        for (int k = 0; k < 3; ++k) {
-          float c = static_cast<float>(p(k));
-          pos.push_back(c);
-          mn[k] = std::min(mn[k], double(c));
-          mx[k] = std::max(mx[k], double(c));
-        }
+    return storey_node_[s] = Child(0, n);
+  }
+  void AddSpaceGroups(const std::vector<Element>& elements) {
+    for (const Element& e : elements)
+      if (e.cls == "room") {
+        tinygltf::Node n;
+        n.name = e.id + "_space_group";
+        room_node_[e.id] = Child(Storey(e.storey), n);
       }
-      for (const auto& t : e.mesh.triangles)
-        for (int k = 0; k < 3; ++k) idx.push_back(static_cast<uint32_t>(t(k)));
-      tinygltf::Primitive prim;
-      prim.mode = TINYGLTF_MODE_TRIANGLES;
-      prim.attributes["POSITION"] = AddAccessor(
-          &m, AddView(&m, pos.data(), pos.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
-          TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, e.mesh.vertices.size(), mn, mx);
-      prim.attributes["_FEATURE_ID_0"] =
-          AddAccessor(&m, AddView(&m, fid.data(), fid.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
-                      TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, fid.size());
-      prim.indices = AddAccessor(
-          &m, AddView(&m, idx.data(), idx.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
-          TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, idx.size());
-      prim.material = MaterialFor(&m, &materials, e.cls);
-      Value::Object fid_set;
-      fid_set["featureCount"] = Value(1);
-      fid_set["attribute"] = Value(0);
-      fid_set["propertyTable"] = Value(0);
-      Value::Object features;
-      features["featureIds"] = Value(Value::Array{Value(std::move(fid_set))});
-      prim.extensions["EXT_mesh_features"] = Value(std::move(features));
-      tinygltf::Mesh mesh;
-      mesh.name = e.id;
-      mesh.primitives.push_back(prim);
-      m.meshes.push_back(mesh);
-      node.mesh = static_cast<int>(m.meshes.size() - 1);
-    }
-    int parent = storey(e.storey);
+  }
+  // A room's own node goes under its space group, an element under its
+  // first room's group, else under its storey.
+  int ParentOf(const Element& e) {
+    int parent = Storey(e.storey);
     if (e.cls == "room") {
-      parent = room_node[e.id];
-    } else if (!e.rooms.empty() && room_node.count(e.rooms[0])) {
-      parent = room_node[e.rooms[0]];
+      parent = room_node_[e.id];
+    } else if (!e.rooms.empty() && room_node_.count(e.rooms[0])) {
+      parent = room_node_[e.rooms[0]];
     }
-    child(parent, node);
+    return parent;
   }
 
-  // The property table: one row per element, indexed by feature id.
-  std::vector<std::string> ids, classes, hosts;
-  for (const Element& e : elements) {
-    ids.push_back(e.id);
-    classes.push_back(e.cls);
-    hosts.push_back(e.host);
+ private:
+  tinygltf::Model* m_;
+  std::map<int, int> storey_node_;
+  std::map<std::string, int> room_node_;
+};
+
+Value ElementExtras(const Element& e) {
+  nlohmann::json extras = e.props;
+  extras["id"] = e.id;
+  extras["class"] = e.cls;
+  extras["index"] = e.index;
+  if (!e.host.empty()) extras["host"] = e.host;
+  extras["rooms"] = e.rooms;
+  return ToValue(extras);
+}
+
+// EXT_mesh_features: one feature id set from attribute 0 into property table 0.
+Value FeatureIdsExtension() {
+  Value::Object fid_set;
+  fid_set["featureCount"] = Value(1);
+  fid_set["attribute"] = Value(0);
+  fid_set["propertyTable"] = Value(0);
+  Value::Object features;
+  features["featureIds"] = Value(Value::Array{Value(std::move(fid_set))});
+  return Value(std::move(features));
+}
+
+// The element's mesh (positions in output axes, its index as feature id,
+// its class's material); the mesh's index.
+int AddElementMesh(tinygltf::Model* m, std::map<std::string, int>* materials, const Element& e,
+                   const Eigen::Matrix3d& to_output) {
+  std::vector<float> pos;
+  std::vector<float> fid(e.mesh.vertices.size(), static_cast<float>(e.index));
+  std::vector<uint32_t> idx;
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> mn(3, inf), mx(3, -inf);
+  for (const auto& v : e.mesh.vertices) {
+    Eigen::Vector3d p = to_output * v;
+    for (int k = 0; k < 3; ++k) {
+      float c = static_cast<float>(p(k));
+      pos.push_back(c);
+      mn[k] = std::min(mn[k], double(c));
+      mx[k] = std::max(mx[k], double(c));
+    }
   }
+  for (const auto& t : e.mesh.triangles)
+    for (int k = 0; k < 3; ++k) idx.push_back(static_cast<uint32_t>(t(k)));
+  tinygltf::Primitive prim;
+  prim.mode = TINYGLTF_MODE_TRIANGLES;
+  prim.attributes["POSITION"] = AddAccessor(
+      m, AddView(m, pos.data(), pos.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
+      TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, e.mesh.vertices.size(), mn, mx);
+  prim.attributes["_FEATURE_ID_0"] =
+      AddAccessor(m, AddView(m, fid.data(), fid.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
+                  TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, fid.size());
+  prim.indices =
+      AddAccessor(m, AddView(m, idx.data(), idx.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
+                  TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, idx.size());
+  prim.material = MaterialFor(m, materials, e.cls);
+  prim.extensions["EXT_mesh_features"] = FeatureIdsExtension();
+  tinygltf::Mesh mesh;
+  mesh.name = e.id;
+  mesh.primitives.push_back(prim);
+  m->meshes.push_back(mesh);
+  return static_cast<int>(m->meshes.size() - 1);
+}
+
+// The metadata schema: class "element" with STRING properties id, class, host.
+Value ElementSchema() {
   Value::Object string_type;
   string_type["type"] = Value(std::string("STRING"));
   Value::Object props;
@@ -221,19 +228,55 @@ void WriteGltf(const std::string& path, const std::vector<Element>& elements,
   Value::Object schema;
   schema["id"] = Value(std::string("scan2bim"));
   schema["classes"] = Value(std::move(classes_obj));
+  return Value(std::move(schema));
+}
+
+// EXT_structural_metadata: the property table, one row per element,
+// indexed by feature id.
+Value StructuralMetadata(tinygltf::Model* m, const std::vector<Element>& elements) {
+  std::vector<std::string> ids, classes, hosts;
+  for (const Element& e : elements) {
+    ids.push_back(e.id);
+    classes.push_back(e.cls);
+    hosts.push_back(e.host);
+  }
+  Value schema = ElementSchema();
   Value::Object columns;
-  columns["id"] = StringColumn(&m, ids);
-  columns["class"] = StringColumn(&m, classes);
-  columns["host"] = StringColumn(&m, hosts);
+  columns["id"] = StringColumn(m, ids);
+  columns["class"] = StringColumn(m, classes);
+  columns["host"] = StringColumn(m, hosts);
   Value::Object table;
   table["name"] = Value(std::string("elements"));
   table["class"] = Value(std::string("element"));
   table["count"] = Value(static_cast<int>(std::max<size_t>(1, elements.size())));
   table["properties"] = Value(std::move(columns));
   Value::Object metadata;
-  metadata["schema"] = Value(std::move(schema));
+  metadata["schema"] = std::move(schema);
   metadata["propertyTables"] = Value(Value::Array{Value(std::move(table))});
-  m.extensions["EXT_structural_metadata"] = Value(std::move(metadata));
+  return Value(std::move(metadata));
+}
+
+}  // namespace
+
+void WriteGltf(const std::string& path, const std::vector<Element>& elements,
+               const Eigen::Matrix3d& to_output, bool binary, const nlohmann::json& frame) {
+  tinygltf::Model m;
+  m.asset.version = "2.0";
+  m.asset.generator = std::string("scan2bim ") + SCAN2BIM_VERSION;
+  if (!frame.is_null()) m.asset.extras = ToValue(nlohmann::json{{"scan2bim_frame", frame}});
+  m.buffers.resize(1);
+  m.extensionsUsed = {"EXT_mesh_features", "EXT_structural_metadata"};
+  std::map<std::string, int> materials;
+  NodeTree tree(&m);
+  tree.AddSpaceGroups(elements);
+  for (const Element& e : elements) {
+    tinygltf::Node node;
+    node.name = e.id;
+    node.extras = ElementExtras(e);
+    if (!e.mesh.empty()) node.mesh = AddElementMesh(&m, &materials, e, to_output);
+    tree.Child(tree.ParentOf(e), node);
+  }
+  m.extensions["EXT_structural_metadata"] = StructuralMetadata(&m, elements);
   while (m.buffers[0].data.size() % 4) m.buffers[0].data.push_back(0);
 
   tinygltf::Scene scene;
