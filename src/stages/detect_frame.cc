@@ -4,11 +4,14 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 
 #include "internal/point_ops.h"
 #include "internal/up_evidence.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
+#include "scan2bim/core/math.h"
 
 namespace scan2bim {
 
@@ -54,11 +57,8 @@ double RobustExtent(const std::vector<Eigen::Vector3f>& pts, const Eigen::Vector
                     double* lo = nullptr, double* hi = nullptr) {
   std::vector<double> v(pts.size());
   for (size_t i = 0; i < pts.size(); ++i) v[i] = d.dot(pts[i].cast<double>());
-  size_t a = v.size() / 100, b = v.size() - 1 - v.size() / 100;
-  std::nth_element(v.begin(), v.begin() + a, v.end());
-  double l = v[a];
-  std::nth_element(v.begin(), v.begin() + b, v.end());
-  double h = v[b];
+  const double l = NthSmallest(&v, v.size() / 100);
+  const double h = NthSmallest(&v, v.size() - 1 - v.size() / 100);
   if (lo) *lo = l;
   if (hi) *hi = h;
   return h - l;
@@ -110,7 +110,7 @@ std::string DetectUnits(double max_extent, double spacing, std::string* reason) 
     return x < lo ? std::log(lo / x) : x > hi ? std::log(x / hi) : 0.0;
   };
   std::string best = "m";
-  double best_score = 1e300;
+  double best_score = std::numeric_limits<double>::infinity();
   for (const U& u : units) {
     // Indoor scans span metres to a few hundred metres, sampled at mm to cm.
     double score = outside(max_extent * u.scale, 1.5, 300.0) +
@@ -134,7 +134,7 @@ std::string DetectUnits(double max_extent, double spacing, std::string* reason) 
 // points' elevation and azimuth (low = quantised). Needs sensor origins.
 double ScanPatternOccupancy(const PointCloud& cloud, size_t stride,
                             const std::vector<Eigen::Vector3f>& sample, const Eigen::Vector3d& d) {
-  const double bin = 0.02 * M_PI / 180.0;
+  const double bin = Radians(0.02);
   Eigen::Vector3d b1 = d.unitOrthogonal(), b2 = d.cross(b1);
   std::vector<int64_t> elev, azim;
   for (size_t i = 0; i < sample.size(); ++i) {
@@ -193,7 +193,7 @@ internal::UpEvidence Evidence(const std::vector<Eigen::Vector3f>& sample,
                               const Eigen::Vector3d& up) {
   const Eigen::Matrix3d rot =
       Eigen::Quaterniond::FromTwoVectors(up, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const double m = internal::RefineManhattanDeg(normals, rot, 0.0) * M_PI / 180.0;
+  const double m = Radians(internal::RefineManhattanDeg(normals, rot, 0.0));
   const std::vector<Eigen::Vector3d> walls = {
       rot.transpose() * Eigen::Vector3d(std::cos(m), std::sin(m), 0),
       rot.transpose() * Eigen::Vector3d(-std::sin(m), std::cos(m), 0)};
@@ -226,16 +226,15 @@ Eigen::Vector3d AutoUpAxis(const std::vector<Eigen::Vector3f>& sample,
   LogVerbose("frame: storey-height share " + std::to_string(share[0]) + " " +
              std::to_string(share[1]) + " " + std::to_string(share[2]));
   const bool by_storey = best_share >= kMinStoreyShare;
-  double extent[3];
+  std::optional<double> extent[3];  // none: no support, or no storeys along it
   int best = -1;
   for (int k = 0; k < 3; ++k) {
-    extent[k] = 1e300;
     if (dirs[k].support == 0) continue;
     if (by_storey && share[k] < kStoreyShareRatio * best_share) continue;
     Eigen::Vector3d a = dirs[k].d.cwiseAbs();
     double prior = a.z() >= a.maxCoeff() ? 1.0 : a.y() >= a.maxCoeff() ? 1.3 : 1.6;
     extent[k] = RobustExtent(sample, dirs[k].d) * prior;
-    if (best < 0 || extent[k] < extent[best]) best = k;
+    if (best < 0 || *extent[k] < *extent[best]) best = k;
   }
   if (best < 0) {
     *why = "no dominant direction";
@@ -243,16 +242,17 @@ Eigen::Vector3d AutoUpAxis(const std::vector<Eigen::Vector3f>& sample,
   }
   int chosen = best;
   double evidence[3] = {0, 0, 0};
+  auto ambiguous = [&](int k) {
+    return extent[k] && *extent[k] <= kAmbiguousExtent * *extent[best];
+  };
   for (int k = 0; k < 3; ++k)
-    if (extent[k] <= kAmbiguousExtent * extent[best])
+    if (ambiguous(k))
       evidence[k] = std::abs(Evidence(sample, normals, FileSigned(dirs[k].d)).Score());
   for (int k = 0; k < 3; ++k)
-    if (extent[k] <= kAmbiguousExtent * extent[best] &&
-        evidence[k] > evidence[chosen] + kEvidenceMargin)
-      chosen = k;
+    if (ambiguous(k) && evidence[k] > evidence[chosen] + kEvidenceMargin) chosen = k;
   *why = "smallest-extent dominant direction";
   bool excluded = false;
-  for (int k = 0; k < 3; ++k) excluded |= dirs[k].support > 0 && extent[k] > 1e299;
+  for (int k = 0; k < 3; ++k) excluded |= dirs[k].support > 0 && !extent[k];
   if (excluded) *why += " with slabs a storey apart";
   if (chosen != best) *why = "dominant direction with furniture tops and doorways";
   return FileSigned(dirs[chosen].d);
@@ -309,6 +309,144 @@ void CheckSpread(const std::vector<Eigen::Vector3f>& sample, const std::string& 
   }
 }
 
+// Every stride-th point.
+std::vector<Eigen::Vector3f> Sample(const PointCloud& cloud, size_t stride) {
+  std::vector<Eigen::Vector3f> sample;
+  for (size_t i = 0; i < cloud.size(); i += stride) sample.push_back(cloud.points[i]);
+  return sample;
+}
+
+// The file's units (given, or detected from the sample's extent and spacing)
+// and their scale to metres.
+void SetUnits(const std::vector<Eigen::Vector3f>& sample, const FrameOptions& options,
+              FrameResult* r) {
+  double max_extent = 0;
+  for (int a = 0; a < 3; ++a)
+    max_extent = std::max(max_extent, RobustExtent(sample, Eigen::Vector3d::Unit(a)));
+  Frame& f = r->frame;
+  if (options.units == "auto") {
+    f.units = DetectUnits(max_extent, r->median_spacing, &r->units_reason);
+  } else {
+    f.units = options.units;
+    r->units_reason = "given";
+  }
+  f.scale = f.units == "mm" ? 0.001 : f.units == "cm" ? 0.01 : 1.0;
+}
+
+// The normals that vote for directions: only flat neighbourhoods (all when
+// too few are flat), thinned to 20k votes, which fix the directions to a
+// fraction of a degree.
+std::vector<Eigen::Vector3f> DirectionVotes(const std::vector<Eigen::Vector3f>& normals,
+                                            const std::vector<float>& curvature) {
+  std::vector<Eigen::Vector3f> flat;
+  for (size_t i = 0; i < normals.size(); ++i)
+    if (curvature[i] < 0.02f) flat.push_back(normals[i]);
+  if (flat.size() < 100) flat = normals;
+  if (flat.size() > 20000) {
+    std::vector<Eigen::Vector3f> thin;
+    const size_t step = flat.size() / 20000 + 1;
+    for (size_t i = 0; i < flat.size(); i += step) thin.push_back(flat[i]);
+    flat.swap(thin);
+  }
+  return flat;
+}
+
+// The dominant direction, the dominant one perpendicular to it and their
+// cross product, each with its support among the votes.
+struct Directions {
+  Direction d[3];
+  bool manhattan = false;  // the second direction is well supported
+};
+
+Directions DominantDirections(const std::vector<Eigen::Vector3f>& flat) {
+  const double cos_tol = std::cos(Radians(10.0));
+  Direction d1 = Dominant(flat, nullptr, cos_tol);
+  Direction d2 = Dominant(flat, &d1.d, cos_tol);
+  Direction d3{d1.d.cross(d2.d).normalized(), 0};
+  for (const auto& n : flat)
+    if (std::abs(d3.d.dot(n.cast<double>())) > cos_tol) ++d3.support;
+  Directions out{{d1, d2, d3}};
+  out.manhattan = d2.support > flat.size() / 50;
+  return out;
+}
+
+// The supported direction nearest ref (signed like it) if within acos(min_cos), else ref.
+Eigen::Vector3d NearestDominant(const Direction dirs[3], const Eigen::Vector3d& ref,
+                                double min_cos) {
+  Eigen::Vector3d best = ref;
+  double best_cos = min_cos;
+  for (int k = 0; k < 3; ++k) {
+    const Direction& d = dirs[k];
+    if (d.support == 0) continue;
+    double c = std::abs(d.d.dot(ref));
+    if (c > best_cos) {
+      best_cos = c;
+      best = d.d.dot(ref) < 0 ? -d.d : d.d;
+    }
+  }
+  return best;
+}
+
+// The up axis in file coordinates: given, a depth camera's -y, or from the
+// scan's shape, its scan pattern and the evidence of standing on a floor.
+Eigen::Vector3d ChooseUp(const PointCloud& cloud, size_t stride,
+                         const std::vector<Eigen::Vector3f>& sample,
+                         const std::vector<Eigen::Vector3f>& normals, const Direction dirs[3],
+                         const FrameOptions& options, std::string* reason) {
+  if (options.up != "auto") {
+    *reason = "given";
+    return NearestDominant(dirs, AxisVector(options.up),
+                           std::cos(Radians(options.axis_tolerance_deg)));
+  }
+  if (cloud.organized()) {
+    // A depth camera frame: y points down; a tilted camera is off by < 45 deg.
+    *reason = "organized depth-camera frame (y down)";
+    return NearestDominant(dirs, -Eigen::Vector3d::UnitY(), std::cos(Radians(45.0)));
+  }
+  Eigen::Vector3d up = AutoUpAxis(sample, normals, dirs, reason);
+  std::string why;
+  Eigen::Vector3d pattern_up;
+  if (ScanPatternUp(cloud, stride, sample, dirs, &pattern_up, &why)) {
+    up = pattern_up;
+    *reason = why;
+  }
+  return UpSign(sample, normals, up, reason);
+}
+
+// The rotation taking `up` to +z, and the translation of georeferenced files.
+void SetAxes(const PointCloud& cloud, const Eigen::Vector3d& up, Frame* f) {
+  f->up_in_file = up.normalized();
+  f->up_axis = AxisName(f->up_in_file);
+  f->rotation = Eigen::Quaterniond::FromTwoVectors(f->up_in_file, Eigen::Vector3d::UnitZ())
+                    .toRotationMatrix();
+  // The working cloud is float: georeferenced coordinates (the reader's offset)
+  // are shifted to near zero, then the offset's height along the file's up
+  // axis is put back, so heights stay those of the file (a tilt of 1e-4 would
+  // turn a northing of 5,000 km into 500 m of height).
+  if (!cloud.offset.isZero()) {
+    f->translation = -f->scale * (f->rotation * cloud.offset);
+    f->translation.z() += f->scale * AxisVector(f->up_axis).dot(cloud.offset);
+  }
+}
+
+// The Manhattan angle: the best-supported direction that is not up, seen in
+// the working frame, refined on every wall normal.
+void SetManhattan(const Directions& dirs, const std::vector<Eigen::Vector3f>& normals, Frame* f) {
+  f->manhattan_found = dirs.manhattan;
+  if (!dirs.manhattan) return;
+  Eigen::Vector3d h = Eigen::Vector3d::Zero();
+  size_t best = 0;
+  for (const Direction& d : dirs.d) {
+    if (std::abs(d.d.dot(f->up_in_file)) > 0.5 || d.support <= best) continue;
+    best = d.support;
+    h = f->rotation * d.d;
+  }
+  double deg = Degrees(std::atan2(h.y(), h.x()));
+  deg = internal::RefineManhattanDeg(normals, f->rotation, deg);
+  f->manhattan_deg = std::fmod(std::fmod(deg, 90.0) + 90.0, 90.0);
+  if (best == 0) f->manhattan_found = false;
+}
+
 }  // namespace
 
 FrameResult DetectFrame(const PointCloud& cloud, const FrameOptions& options) {
@@ -318,110 +456,21 @@ FrameResult DetectFrame(const PointCloud& cloud, const FrameOptions& options) {
                 "too few points (" + std::to_string(cloud.size()) + ", at least 10 needed)");
   FrameResult r;
   const size_t stride = std::max<size_t>(1, cloud.size() / options.sample_points);
-  std::vector<Eigen::Vector3f> sample;
-  for (size_t i = 0; i < cloud.size(); i += stride) sample.push_back(cloud.points[i]);
+  const std::vector<Eigen::Vector3f> sample = Sample(cloud, stride);
   CheckSpread(sample, cloud.source_path, cloud.size());
   // Spacing of a thinned surface sample grows with the square root of the thinning.
   r.median_spacing = internal::MedianSpacing(sample, 20000) / std::sqrt(double(stride));
-
-  double max_extent = 0;
-  for (int a = 0; a < 3; ++a)
-    max_extent = std::max(max_extent, RobustExtent(sample, Eigen::Vector3d::Unit(a)));
-  Frame& f = r.frame;
-  if (options.units == "auto") {
-    f.units = DetectUnits(max_extent, r.median_spacing, &r.units_reason);
-  } else {
-    f.units = options.units;
-    r.units_reason = "given";
-  }
-  f.scale = f.units == "mm" ? 0.001 : f.units == "cm" ? 0.01 : 1.0;
+  SetUnits(sample, options, &r);
 
   std::vector<Eigen::Vector3f> normals;
   std::vector<float> curvature;
   internal::PcaNormals(sample, options.normal_k, &normals, &curvature);
-  // Only flat neighbourhoods vote for directions.
-  std::vector<Eigen::Vector3f> flat;
-  for (size_t i = 0; i < normals.size(); ++i)
-    if (curvature[i] < 0.02f) flat.push_back(normals[i]);
-  if (flat.size() < 100) flat = normals;
-  // 20k votes fix the directions to a fraction of a degree.
-  if (flat.size() > 20000) {
-    std::vector<Eigen::Vector3f> thin;
-    const size_t step = flat.size() / 20000 + 1;
-    for (size_t i = 0; i < flat.size(); i += step) thin.push_back(flat[i]);
-    flat.swap(thin);
-  }
-  const double cos_tol = std::cos(10.0 * M_PI / 180.0);
-  Direction d1 = Dominant(flat, nullptr, cos_tol);
-  Direction d2 = Dominant(flat, &d1.d, cos_tol);
-  Direction d3{d1.d.cross(d2.d).normalized(), 0};
-  for (const auto& n : flat)
-    if (std::abs(d3.d.dot(n.cast<double>())) > cos_tol) ++d3.support;
-  Direction dirs[3] = {d1, d2, d3};
-  const bool manhattan = d2.support > flat.size() / 50;
-
-  const double snap_cos = std::cos(options.axis_tolerance_deg * M_PI / 180.0);
-  auto nearest_dominant = [&](const Eigen::Vector3d& ref, double min_cos) {
-    Eigen::Vector3d best = ref;
-    double best_cos = min_cos;
-    for (const Direction& d : dirs) {
-      if (d.support == 0) continue;
-      double c = std::abs(d.d.dot(ref));
-      if (c > best_cos) {
-        best_cos = c;
-        best = d.d.dot(ref) < 0 ? -d.d : d.d;
-      }
-    }
-    return best;
-  };
-
-  Eigen::Vector3d up;
-  if (options.up != "auto") {
-    up = nearest_dominant(AxisVector(options.up), snap_cos);
-    r.up_reason = "given";
-  } else if (cloud.organized()) {
-    // A depth camera frame: y points down; a tilted camera is off by < 45 deg.
-    up = nearest_dominant(-Eigen::Vector3d::UnitY(), std::cos(45.0 * M_PI / 180.0));
-    r.up_reason = "organized depth-camera frame (y down)";
-  } else {
-    up = AutoUpAxis(sample, normals, dirs, &r.up_reason);
-    std::string why;
-    Eigen::Vector3d pattern_up;
-    if (ScanPatternUp(cloud, stride, sample, dirs, &pattern_up, &why)) {
-      up = pattern_up;
-      r.up_reason = why;
-    }
-    up = UpSign(sample, normals, up, &r.up_reason);
-  }
-  f.up_in_file = up.normalized();
-  f.up_axis = AxisName(f.up_in_file);
-  f.rotation = Eigen::Quaterniond::FromTwoVectors(f.up_in_file, Eigen::Vector3d::UnitZ())
-                   .toRotationMatrix();
-  // The working cloud is float: georeferenced coordinates (the reader's offset)
-  // are shifted to near zero, then the offset's height along the file's up
-  // axis is put back, so heights stay those of the file (a tilt of 1e-4 would
-  // turn a northing of 5,000 km into 500 m of height).
-  if (!cloud.offset.isZero()) {
-    f.translation = -f.scale * (f.rotation * cloud.offset);
-    f.translation.z() += f.scale * AxisVector(f.up_axis).dot(cloud.offset);
-  }
-
-  f.manhattan_found = manhattan;
-  if (manhattan) {
-    // The best-supported direction that is not up, seen in the working frame,
-    // refined on every wall normal.
-    Eigen::Vector3d h = Eigen::Vector3d::Zero();
-    size_t best = 0;
-    for (const Direction& d : dirs) {
-      if (std::abs(d.d.dot(f.up_in_file)) > 0.5 || d.support <= best) continue;
-      best = d.support;
-      h = f.rotation * d.d;
-    }
-    double deg = std::atan2(h.y(), h.x()) * 180.0 / M_PI;
-    deg = internal::RefineManhattanDeg(normals, f.rotation, deg);
-    f.manhattan_deg = std::fmod(std::fmod(deg, 90.0) + 90.0, 90.0);
-    if (best == 0) f.manhattan_found = false;
-  }
+  const Directions dirs = DominantDirections(DirectionVotes(normals, curvature));
+  const Eigen::Vector3d up =
+      ChooseUp(cloud, stride, sample, normals, dirs.d, options, &r.up_reason);
+  Frame& f = r.frame;
+  SetAxes(cloud, up, &f);
+  SetManhattan(dirs, normals, &f);
   LogVerbose("frame: units " + f.units + " (" + r.units_reason + "), up " + f.up_axis + " (" +
              r.up_reason + ")");
   return r;
