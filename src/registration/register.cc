@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -11,6 +12,7 @@
 #include "icp.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
+#include "scan2bim/core/math.h"
 #include "scan2bim/registration/kdtree.h"
 
 namespace scan2bim {
@@ -19,7 +21,6 @@ namespace {
 using Eigen::Matrix4d;
 using Eigen::Vector3d;
 using Eigen::Vector3f;
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr size_t kMaxIcpPoints = 60000, kMaxShortIcpPoints = 8000, kMaxTargetPoints = 250000;
 
 Matrix4d Translation(const Vector3d& t) {
@@ -160,6 +161,127 @@ Matrix4d FitRigid(const std::vector<Vector3d>& src, const std::vector<Vector3d>&
   return Eigen::umeyama(a, b, false);
 }
 
+namespace {
+
+// Where the alignment of one input starts: `pre` takes its points to the
+// frame the candidate poses `inits` (scored by `scores`) start from.
+struct Start {
+  Matrix4d pre = Matrix4d::Identity();
+  std::vector<Matrix4d> inits;
+  std::vector<double> scores;
+};
+
+// From the point pairs of input i onto earlier inputs (at least 4): their
+// rigid fit, into input 0's canonical frame; none when input i has no pairs.
+std::optional<Start> CorrespondenceStart(const std::vector<const PointCloud*>& inputs, size_t i,
+                                         const std::vector<PointPair>& pairs,
+                                         const std::vector<Matrix4d>& transforms,
+                                         const Matrix4d& canon0) {
+  std::vector<Vector3d> ps, pd;
+  for (const PointPair& p : pairs) {
+    if (p.from == static_cast<int>(i) && p.to >= 0 && p.to < p.from) {
+      ps.push_back(p.src);
+      const Matrix4d& Tt = transforms[p.to];
+      pd.push_back(Tt.topLeftCorner<3, 3>() * p.dst + Tt.topRightCorner<3, 1>());
+    }
+  }
+  if (ps.empty()) return std::nullopt;
+  if (ps.size() < 4)
+    throw Error("register", inputs[i]->source_path,
+                "input " + std::to_string(i) + " has " + std::to_string(ps.size()) +
+                    " point pairs; at least 4 are needed");
+  Start s;
+  const Matrix4d Tfile = FitRigid(ps, pd);
+  s.pre = canon0 * Translation(-inputs[0]->offset) * Tfile * Translation(inputs[i]->offset);
+  s.inits.push_back(Matrix4d::Identity());
+  s.scores.push_back(1.0);
+  return s;
+}
+
+// From input i's own canonical frame: the floor-plan search over yaws (90
+// degree steps when both inputs are Manhattan, else 5) against the target.
+Start AutomaticStart(const PointCloud& input, const std::vector<Vector3f>& target, bool manhattan0,
+                     const RegistrationOptions& o, const FrameOptions& fo) {
+  Start s;
+  bool m = false;
+  s.pre = CanonicalFrame(input, fo, &m);
+  std::vector<double> yaws;
+  const double step = (m && manhattan0) ? 90.0 : 5.0;
+  for (double y = 0; y < 360.0 - 1e-9; y += step) yaws.push_back(y);
+  const std::vector<Vector3f> sparse =
+      reg::VoxelDownsample(Transformed(input.points, s.pre), o.fine_cell_m / 2);
+  for (const reg::CoarsePose& c :
+       reg::FloorPlanSearch(sparse, reg::VoxelDownsample(target, o.fine_cell_m / 2), yaws, o)) {
+    s.inits.push_back(c.T);
+    s.scores.push_back(c.score);
+  }
+  return s;
+}
+
+// The best candidate pose after a short ICP, and how distinct it is from
+// the best pose elsewhere (0: another pose ranks as high, 1: none close).
+struct Ranked {
+  size_t best = 0;
+  double distinct = 0;
+  Matrix4d T = Matrix4d::Identity();
+};
+
+Ranked RankCandidates(const reg::IcpSource& src_short, const reg::IcpTarget& tgt,
+                      const reg::FreeSpace& free, const std::vector<Matrix4d>& inits,
+                      const RegistrationOptions& o) {
+  std::vector<reg::IcpResult> shortlist;
+  const size_t n_try = std::min<size_t>(inits.size(), o.coarse_candidates);
+  for (size_t c = 0; c < n_try; ++c)
+    shortlist.push_back(reg::RunIcp(src_short, tgt, inits[c], o, 15));
+  // Overlap rewards matching walls; conflict penalises walls where the
+  // target saw through (a symmetric room's wrong turn, another room).
+  std::vector<double> rank(shortlist.size());
+  Ranked r;
+  for (size_t c = 0; c < shortlist.size(); ++c) {
+    const double conflict = Conflict(src_short.points, shortlist[c].T, tgt, free);
+    rank[c] = shortlist[c].overlap - (std::isnan(conflict) ? 0.0 : 2 * conflict);
+    if (rank[c] > rank[r.best]) r.best = c;
+  }
+  double second = 0;
+  for (size_t c = 0; c < shortlist.size(); ++c)
+    if (PoseDistance(shortlist[c].T, shortlist[r.best].T) > 0.3) second = std::max(second, rank[c]);
+  r.distinct = rank[r.best] > 0 ? std::clamp(1.0 - second / rank[r.best], 0.0, 1.0) : 0.0;
+  r.T = shortlist[r.best].T;
+  return r;
+}
+
+// Scores the final ICP into pr: its figures, a confidence, the free-space
+// conflict, and whether (and why not) it is accepted.
+void JudgeAlignment(const reg::IcpResult& fin, double distinct, double conflict,
+                    const RegistrationOptions& o, PairResult* pr) {
+  pr->rms_m = fin.rms_m;
+  pr->overlap = fin.overlap;
+  pr->overlap_all = fin.overlap_all;
+  pr->iterations = fin.iterations;
+  // A heuristic in [0, 1]: each factor is 1 when ideal and 0.5 at its limit.
+  pr->confidence = std::min(1.0, fin.overlap / (2 * o.min_overlap)) *
+                   std::max(0.0, 1.0 - 0.5 * fin.rms_m / o.max_rms_m) * (0.5 + 0.5 * distinct);
+  pr->conflict = conflict;
+  const bool conflicted = !std::isnan(pr->conflict) && pr->conflict > o.max_conflict;
+  if (!std::isnan(pr->conflict))
+    pr->confidence *= std::max(0.0, 1.0 - 0.5 * pr->conflict / o.max_conflict);
+  pr->ok = fin.overlap >= o.min_overlap && fin.rms_m <= o.max_rms_m && !conflicted;
+  if (pr->ok) return;
+  std::ostringstream why;
+  why.precision(3);
+  if (fin.overlap < o.min_overlap)
+    why << "overlap " << fin.overlap << " < reg_min_overlap " << o.min_overlap;
+  else if (conflicted)
+    why << "overlap " << fin.overlap << " but " << 100 * pr->conflict
+        << "% of the points lie where the target saw free space (> reg_max_conflict "
+        << o.max_conflict << "): the clouds do not show the same place";
+  else
+    why << "RMS " << fin.rms_m << " m > reg_max_rms_m " << o.max_rms_m;
+  pr->reason = why.str();
+}
+
+}  // namespace
+
 RegistrationResult RegisterClouds(const std::vector<const PointCloud*>& inputs,
                                   const std::vector<PointPair>& pairs, const RegistrationOptions& o,
                                   const FrameOptions& fo) {
@@ -168,116 +290,41 @@ RegistrationResult RegisterClouds(const std::vector<const PointCloud*>& inputs,
   if (inputs.empty()) return result;
   result.transforms.assign(inputs.size(), Matrix4d::Identity());
   bool manhattan0 = false;
-  std::vector<Matrix4d> canon(inputs.size(), Matrix4d::Identity());
-  canon[0] = CanonicalFrame(*inputs[0], fo, &manhattan0);
+  const Matrix4d canon0 = CanonicalFrame(*inputs[0], fo, &manhattan0);
   auto off = [&](size_t i) { return inputs[i]->offset; };
   // The target: everything registered so far, in input 0's canonical frame.
   std::vector<Vector3f> target =
-      reg::VoxelDownsample(Transformed(inputs[0]->points, canon[0]), o.voxel_m);
+      reg::VoxelDownsample(Transformed(inputs[0]->points, canon0), o.voxel_m);
   reg::FreeSpace free(o.free_voxel_m);
-  AddFreeSpace(*inputs[0], canon[0], &free);
+  AddFreeSpace(*inputs[0], canon0, &free);
   for (size_t i = 1; i < inputs.size(); ++i) {
     PairResult pr;
     pr.source = static_cast<int>(i);
     pr.target = i == 1 ? "0" : "merged 0.." + std::to_string(i - 1);
     const reg::IcpTarget tgt(Subsample(target, kMaxTargetPoints, o.seed));
     // Points of input i (without offset) -> canonical frame 0, coarse estimate.
-    std::vector<Vector3d> ps, pd;
-    for (const PointPair& p : pairs) {
-      if (p.from == static_cast<int>(i) && p.to >= 0 && p.to < p.from) {
-        ps.push_back(p.src);
-        pd.push_back(p.dst);
-        const Matrix4d& Tt = result.transforms[p.to];
-        pd.back() = Tt.topLeftCorner<3, 3>() * p.dst + Tt.topRightCorner<3, 1>();
-      }
+    std::optional<Start> start = CorrespondenceStart(inputs, i, pairs, result.transforms, canon0);
+    pr.method = start ? "correspondences" : "automatic";
+    if (!start) start = AutomaticStart(*inputs[i], target, manhattan0, o, fo);
+    if (start->inits.empty()) {
+      pr.reason = "no wall structure found for the floor-plan search";
+      result.pairs.push_back(pr);
+      result.ok = false;
+      continue;
     }
-    std::vector<Matrix4d> inits;
-    std::vector<double> scores;
-    Matrix4d pre = Matrix4d::Identity();  // input points -> frame the inits start from
-    if (!ps.empty()) {
-      if (ps.size() < 4)
-        throw Error("register", inputs[i]->source_path,
-                    "input " + std::to_string(i) + " has " + std::to_string(ps.size()) +
-                        " point pairs; at least 4 are needed");
-      pr.method = "correspondences";
-      const Matrix4d Tfile = FitRigid(ps, pd);
-      pre = canon[0] * Translation(-off(0)) * Tfile * Translation(off(i));
-      inits.push_back(Matrix4d::Identity());
-      scores.push_back(1.0);
-    } else {
-      pr.method = "automatic";
-      bool m = false;
-      pre = CanonicalFrame(*inputs[i], fo, &m);
-      std::vector<double> yaws;
-      const double step = (m && manhattan0) ? 90.0 : 5.0;
-      for (double y = 0; y < 360.0 - 1e-9; y += step) yaws.push_back(y);
-      const std::vector<Vector3f> sparse =
-          reg::VoxelDownsample(Transformed(inputs[i]->points, pre), o.fine_cell_m / 2);
-      for (const reg::CoarsePose& c :
-           reg::FloorPlanSearch(sparse, reg::VoxelDownsample(target, o.fine_cell_m / 2), yaws, o)) {
-        inits.push_back(c.T);
-        scores.push_back(c.score);
-      }
-      if (inits.empty()) {
-        pr.reason = "no wall structure found for the floor-plan search";
-        result.pairs.push_back(pr);
-        result.ok = false;
-        continue;
-      }
-    }
+    const Matrix4d& pre = start->pre;
     const std::vector<Vector3f> src =
         reg::VoxelDownsample(Transformed(inputs[i]->points, pre), o.voxel_m);
     const reg::IcpSource src_icp(Subsample(src, kMaxIcpPoints, o.seed + i));
     // Rank the coarse poses by a short ICP; keep the best by overlap.
     const reg::IcpSource src_short(Subsample(src, kMaxShortIcpPoints, o.seed + 7 * i));
-    std::vector<reg::IcpResult> shortlist;
-    const size_t n_try = std::min<size_t>(inits.size(), o.coarse_candidates);
-    for (size_t c = 0; c < n_try; ++c)
-      shortlist.push_back(reg::RunIcp(src_short, tgt, inits[c], o, 15));
-    // Overlap rewards matching walls; conflict penalises walls where the
-    // target saw through (a symmetric room's wrong turn, another room).
-    std::vector<double> rank(shortlist.size());
-    size_t best = 0;
-    for (size_t c = 0; c < shortlist.size(); ++c) {
-      const double conflict = Conflict(src_short.points, shortlist[c].T, tgt, free);
-      rank[c] = shortlist[c].overlap - (std::isnan(conflict) ? 0.0 : 2 * conflict);
-      if (rank[c] > rank[best]) best = c;
-    }
-    double second = 0;
-    for (size_t c = 0; c < shortlist.size(); ++c)
-      if (PoseDistance(shortlist[c].T, shortlist[best].T) > 0.3) second = std::max(second, rank[c]);
-    const reg::IcpResult fin =
-        reg::RunIcp(src_icp, tgt, shortlist[best].T, o, o.icp_max_iterations);
-    pr.coarse_score = scores[best];
-    pr.rms_m = fin.rms_m;
-    pr.overlap = fin.overlap;
-    pr.overlap_all = fin.overlap_all;
-    pr.iterations = fin.iterations;
-    const double distinct = rank[best] > 0 ? std::clamp(1.0 - second / rank[best], 0.0, 1.0) : 0.0;
-    // A heuristic in [0, 1]: each factor is 1 when ideal and 0.5 at its limit.
-    pr.confidence = std::min(1.0, fin.overlap / (2 * o.min_overlap)) *
-                    std::max(0.0, 1.0 - 0.5 * fin.rms_m / o.max_rms_m) * (0.5 + 0.5 * distinct);
-    pr.conflict = Conflict(src_icp.points, fin.T, tgt, free);
-    const bool conflicted = !std::isnan(pr.conflict) && pr.conflict > o.max_conflict;
-    if (!std::isnan(pr.conflict))
-      pr.confidence *= std::max(0.0, 1.0 - 0.5 * pr.conflict / o.max_conflict);
-    pr.ok = fin.overlap >= o.min_overlap && fin.rms_m <= o.max_rms_m && !conflicted;
-    if (!pr.ok) {
-      std::ostringstream why;
-      why.precision(3);
-      if (fin.overlap < o.min_overlap)
-        why << "overlap " << fin.overlap << " < reg_min_overlap " << o.min_overlap;
-      else if (conflicted)
-        why << "overlap " << fin.overlap << " but " << 100 * pr.conflict
-            << "% of the points lie where the target saw free space (> reg_max_conflict "
-            << o.max_conflict << "): the clouds do not show the same place";
-      else
-        why << "RMS " << fin.rms_m << " m > reg_max_rms_m " << o.max_rms_m;
-      pr.reason = why.str();
-      result.ok = false;
-    }
+    const Ranked ranked = RankCandidates(src_short, tgt, free, start->inits, o);
+    const reg::IcpResult fin = reg::RunIcp(src_icp, tgt, ranked.T, o, o.icp_max_iterations);
+    pr.coarse_score = start->scores[ranked.best];
+    JudgeAlignment(fin, ranked.distinct, Conflict(src_icp.points, fin.T, tgt, free), o, &pr);
+    if (!pr.ok) result.ok = false;
     const Matrix4d G = fin.T * pre;  // input points -> canonical frame 0
-    result.transforms[i] = Translation(off(0)) * canon[0].inverse() * G * Translation(-off(i));
+    result.transforms[i] = Translation(off(0)) * canon0.inverse() * G * Translation(-off(i));
     LogVerbose("register: input " + std::to_string(i) + " (" + pr.method + "): overlap " +
                std::to_string(pr.overlap) + ", RMS " + std::to_string(pr.rms_m) + " m, " +
                std::to_string(pr.iterations) + " ICP iterations");
