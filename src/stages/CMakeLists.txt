@@ -26,6 +26,7 @@ add_library(scan2bim_stages STATIC
   room_grid.cc
   room_footprint.cc
   room_slab_zone.cc
+  room_space.cc
   room_graph.cc
   viewpoints.cc
   voxel_occupancy.cc
