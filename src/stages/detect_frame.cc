@@ -132,7 +132,8 @@ std::string DetectUnits(double max_extent, double spacing, std::string* reason) 
 // elevation rings or azimuth columns about the true up axis only. Measures,
 // per candidate axis, the share of occupied bins in fine histograms of the
 // points' elevation and azimuth (low = quantised). Needs sensor origins.
-double ScanPatternOccupancy(const PointCloud& cloud, size_t stride,
+// `sample` is in metres, the cloud's origins in file units times `scale`.
+double ScanPatternOccupancy(const PointCloud& cloud, size_t stride, double scale,
                             const std::vector<Eigen::Vector3f>& sample, const Eigen::Vector3d& d) {
   const double bin = Radians(0.02);
   Eigen::Vector3d b1 = d.unitOrthogonal(), b2 = d.cross(b1);
@@ -140,7 +141,7 @@ double ScanPatternOccupancy(const PointCloud& cloud, size_t stride,
   for (size_t i = 0; i < sample.size(); ++i) {
     const Eigen::Vector3f* o = cloud.OriginOf(i * stride);
     if (!o) continue;
-    Eigen::Vector3d v = (sample[i] - *o).cast<double>();
+    Eigen::Vector3d v = (sample[i] - static_cast<float>(scale) * *o).cast<double>();
     double n = v.norm();
     if (n < 0.3) continue;
     v /= n;
@@ -161,12 +162,13 @@ double ScanPatternOccupancy(const PointCloud& cloud, size_t stride,
 
 // The up axis from the scan pattern, when one dominant direction shows it
 // clearly; the sign is left to the caller.
-bool ScanPatternUp(const PointCloud& cloud, size_t stride, const std::vector<Eigen::Vector3f>& sample,
-                   const Direction dirs[3], Eigen::Vector3d* up, std::string* why) {
+bool ScanPatternUp(const PointCloud& cloud, size_t stride, double scale,
+                   const std::vector<Eigen::Vector3f>& sample, const Direction dirs[3],
+                   Eigen::Vector3d* up, std::string* why) {
   if (cloud.sensor_origins.empty()) return false;
   double q[3];
   for (int k = 0; k < 3; ++k)
-    q[k] = dirs[k].support ? ScanPatternOccupancy(cloud, stride, sample, dirs[k].d) : 1.0;
+    q[k] = dirs[k].support ? ScanPatternOccupancy(cloud, stride, scale, sample, dirs[k].d) : 1.0;
   int best = 0;
   for (int k = 1; k < 3; ++k)
     if (q[k] < q[best]) best = k;
@@ -389,7 +391,9 @@ Eigen::Vector3d NearestDominant(const Direction dirs[3], const Eigen::Vector3d& 
 
 // The up axis in file coordinates: given, a depth camera's -y, or from the
 // scan's shape, its scan pattern and the evidence of standing on a floor.
-Eigen::Vector3d ChooseUp(const PointCloud& cloud, size_t stride,
+// The tests measure in metres (storey heights, furniture tops): `sample` is
+// in metres, file units times `scale`.
+Eigen::Vector3d ChooseUp(const PointCloud& cloud, size_t stride, double scale,
                          const std::vector<Eigen::Vector3f>& sample,
                          const std::vector<Eigen::Vector3f>& normals, const Direction dirs[3],
                          const FrameOptions& options, std::string* reason) {
@@ -406,7 +410,7 @@ Eigen::Vector3d ChooseUp(const PointCloud& cloud, size_t stride,
   Eigen::Vector3d up = AutoUpAxis(sample, normals, dirs, reason);
   std::string why;
   Eigen::Vector3d pattern_up;
-  if (ScanPatternUp(cloud, stride, sample, dirs, &pattern_up, &why)) {
+  if (ScanPatternUp(cloud, stride, scale, sample, dirs, &pattern_up, &why)) {
     up = pattern_up;
     *reason = why;
   }
@@ -466,9 +470,13 @@ FrameResult DetectFrame(const PointCloud& cloud, const FrameOptions& options) {
   std::vector<float> curvature;
   internal::PcaNormals(sample, options.normal_k, &normals, &curvature);
   const Directions dirs = DominantDirections(DirectionVotes(normals, curvature));
-  const Eigen::Vector3d up =
-      ChooseUp(cloud, stride, sample, normals, dirs.d, options, &r.up_reason);
+  // A centimetre file measured in file units would see storeys and
+  // furniture tops 100 times too small (scaling by 1 changes nothing).
   Frame& f = r.frame;
+  std::vector<Eigen::Vector3f> metric = sample;
+  for (auto& p : metric) p *= static_cast<float>(f.scale);
+  const Eigen::Vector3d up =
+      ChooseUp(cloud, stride, f.scale, metric, normals, dirs.d, options, &r.up_reason);
   SetAxes(cloud, up, &f);
   SetManhattan(dirs, normals, &f);
   LogVerbose("frame: units " + f.units + " (" + r.units_reason + "), up " + f.up_axis + " (" +

@@ -175,7 +175,6 @@ TEST(Frame, UnitsAndAxisNames) {
                 fr.units_reason.c_str(), fr.frame.up_axis.c_str(), fr.median_spacing);
     EXPECT_EQ(fr.frame.units, c.units);
     EXPECT_DOUBLE_EQ(fr.frame.scale, 1.0 / c.scale);
-    if (c.scale == 100.0) continue;  // DISABLED_CentimetreFileKeepsItsUpAxis
     EXPECT_EQ(fr.frame.up_axis, "y");
     EXPECT_LT(Compare(fr, YUp()).up_deg, 0.5);
     EXPECT_LT(Compare(fr, YUp()).manhattan_deg, 0.5);
@@ -190,9 +189,9 @@ TEST(Frame, UnitsAndAxisNames) {
   EXPECT_EQ(fr.up_reason, "given");
 }
 
-// Known failure: the same y-up room in cm gets up z (90 deg off; m and mm
-// files get y), units right. Enable once the frame stage is fixed.
-TEST(Frame, DISABLED_CentimetreFileKeepsItsUpAxis) {
+// The same y-up room in cm keeps its up axis (the up tests measure in
+// metres; in file units they once saw storeys 100 times too small).
+TEST(Frame, CentimetreFileKeepsItsUpAxis) {
   const FrameResult fr = DetectFrame(YUpRoom(100.0), FrameOptions());
   EXPECT_EQ(fr.frame.units, "cm");
   EXPECT_EQ(fr.frame.up_axis, "y") << fr.up_reason;
