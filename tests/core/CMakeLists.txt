@@ -1,1 +1,2 @@
 # Tests of the core module.
+scan2bim_add_test(core_math_test math_test.cc LIBS scan2bim_core)
