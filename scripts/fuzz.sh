@@ -2,7 +2,8 @@
 # Builds the libFuzzer harnesses (clang, ASan + UBSan) into build-fuzz/ and runs
 # each reader's fuzzer for SECONDS (default 60), seeded with small valid files
 # the project writes. Crashing inputs are kept in build-fuzz/crashes/<fuzzer>/.
-# Usage: scripts/fuzz.sh [SECONDS] [FUZZER...]; FUZZ_DIR, CLANGXX and JOBS override.
+# Usage: scripts/fuzz.sh [SECONDS] [FUZZER...]; FUZZ_DIR, CLANGXX and JOBS override;
+# FUZZ_PARALLEL=N runs N fuzzers at a time (default 1; each is single-threaded).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_EACH=${1:-60}
@@ -41,15 +42,14 @@ rm -rf "$seeds" && "$FUZZ_DIR/tests/fuzz/fuzz_make_seeds" "$seeds"
 [ ${#seed_tools[@]} -eq 2 ] && "$FUZZ_DIR/tests/fuzz/fuzz_make_config_seeds" "$seeds" samples
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-failed=0
-for f in "${FUZZERS[@]}"; do
-  corpus="$FUZZ_DIR/corpus/$f" crashes="$FUZZ_DIR/crashes/$f"
+# One fuzzer; its result line goes to $FUZZ_DIR/fuzz_<name>.result.
+run_one() {
+  local f=$1 corpus="$FUZZ_DIR/corpus/$1" crashes="$FUZZ_DIR/crashes/$1"
   mkdir -p "$corpus" "$crashes"
-  log="$FUZZ_DIR/fuzz_$f.log"
-  status=0
+  local log="$FUZZ_DIR/fuzz_$f.log" status=0 execs
   # -rss_limit_mb: a reader must not allocate for what a header merely promises;
   # -timeout: an input that takes 20 s is a hang.
-  seed="$seeds/${f/config_/config/}"  # config_json -> config/json
+  local seed="$seeds/${f/config_/config/}"  # config_json -> config/json
   "$FUZZ_DIR/tests/fuzz/fuzz_$f" "$corpus" "$seed" -max_total_time="$SECONDS_EACH" \
     -rss_limit_mb=2048 -timeout=20 -max_len=65536 -print_final_stats=1 -artifact_prefix="$crashes/" \
     >"$log" 2>&1 || status=$?
@@ -59,7 +59,23 @@ for f in "${FUZZERS[@]}"; do
     echo "fuzz $f: ${execs:-?} executions in ${SECONDS_EACH} s, no crash"
   else
     echo "fuzz $f: FAILED after ${execs:-?} executions (see $log, inputs in $crashes)"
-    failed=1
+  fi >"$FUZZ_DIR/fuzz_$f.result"
+  return $status
+}
+parallel=${FUZZ_PARALLEL:-1}
+failed=0 running=0
+for f in "${FUZZERS[@]}"; do
+  if [ "$running" -ge "$parallel" ]; then
+    wait -n || failed=1
+    running=$((running - 1))
   fi
+  run_one "$f" &
+  running=$((running + 1))
 done
+while [ "$running" -gt 0 ]; do
+  wait -n || failed=1
+  running=$((running - 1))
+done
+# The result lines in the harnesses' order, whatever order they ended in.
+for f in "${FUZZERS[@]}"; do cat "$FUZZ_DIR/fuzz_$f.result" 2>/dev/null || echo "fuzz $f: no result"; done
 exit $failed
