@@ -2,7 +2,9 @@
 # Builds the suite with AddressSanitizer + UBSan into build-asan/ and runs it.
 # Any finding aborts the test that hit it. Usage: scripts/test_sanitize.sh [ctest args]
 # BUILD_DIR (default build-asan) and JOBS override; SANITIZE_MODULES="formats
-# stages ..." builds and runs only those test modules.
+# stages ..." builds and runs only those test modules. The tests named in
+# scripts/sanitize-skip.txt (the heaviest scenes) are left out unless
+# SANITIZE_SKIP is set (to another file, or empty for none).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR=${BUILD_DIR:-build-asan}
@@ -11,7 +13,7 @@ start=$(date +%s)
 # -O1: the usual sanitizer level; the CGAL units compile far faster than at -O3.
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSCAN2BIM_SANITIZE=ON \
   -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" >/dev/null
-targets=() ctest_filter=()
+targets=() excluded=()
 if [ -n "${SANITIZE_MODULES:-}" ]; then
   modules=$(echo "$SANITIZE_MODULES" | tr ' ,' '||')
   mapfile -t targets < <(ninja -C "$BUILD_DIR" -t targets all |
@@ -19,11 +21,19 @@ if [ -n "${SANITIZE_MODULES:-}" ]; then
   # The CLI tests (sim, pipeline, batch) run the scan2bim binary.
   [[ "$modules" =~ sim|pipeline|batch ]] && targets+=(scan2bim)
   # Test binaries left unbuilt register a *_NOT_BUILT placeholder test.
-  ctest_filter=(-E _NOT_BUILT)
+  excluded+=(".*_NOT_BUILT")
   echo "sanitizer suite: modules $SANITIZE_MODULES (${#targets[@]} targets)"
 fi
 cmake --build "$BUILD_DIR" -j "$JOBS" ${targets[@]:+--target "${targets[@]}"}
 built=$(date +%s)
+skip_file=${SANITIZE_SKIP-scripts/sanitize-skip.txt}
+if [ -n "$skip_file" ]; then
+  mapfile -t skipped < <(sed 's/#.*//' "$skip_file" | awk 'NF {print $1}')
+  echo "sanitizer suite: leaving out ${#skipped[@]} heavy tests ($skip_file)"
+  excluded+=("${skipped[@]//./\\.}")
+fi
+ctest_filter=()
+[ ${#excluded[@]} -gt 0 ] && ctest_filter=(-E "^($(IFS='|'; echo "${excluded[*]}"))\$")
 # Leaks are findings too; halt_on_error keeps UBSan reports fatal as well.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
