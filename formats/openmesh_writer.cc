@@ -29,13 +29,17 @@ int ElementClassCode(const std::string& cls) {
 }
 
 void WriteOpenMesh(const std::string& path, const std::vector<Element>& elements,
-                   const Eigen::Matrix3d& to_output) {
+                   const Eigen::Matrix3d& to_output, const Eigen::Vector3d& origin_m) {
   Mesh mesh;
   OpenMesh::FPropHandleT<int> element, cls;
   mesh.add_property(element, "element");
   mesh.add_property(cls, "class");
   mesh.property(element).set_persistent(true);
   mesh.property(cls).set_persistent(true);
+  OpenMesh::MPropHandleT<OpenMesh::Vec3d> origin;
+  mesh.add_property(origin, "model_origin_m");
+  mesh.mproperty(origin).set_persistent(true);
+  mesh.property(origin) = OpenMesh::Vec3d(origin_m.x(), origin_m.y(), origin_m.z());
   for (const Element& e : elements) {
     std::vector<Mesh::VertexHandle> vh;
     vh.reserve(e.mesh.vertices.size());

@@ -119,6 +119,7 @@ int RunRegister(const Args& args) {
   }
 
   MakeDirectories(out, "register");
+  RemoveStaleTemporaries(out);  // a killed earlier run's
   if (!sweep_path.empty()) {
     std::vector<SweepCapture> caps;
     nlohmann::json tr = {{"inputs", nlohmann::json::array()},

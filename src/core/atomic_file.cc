@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 
 #include "scan2bim/core/error.h"
 
@@ -124,6 +125,23 @@ void AtomicFileGroup::Commit() {
   slots_.clear();
   pthread_sigmask(SIG_SETMASK, &old, nullptr);
   if (!failed.empty()) throw Error(stage_, failed, "cannot rename into place: " + why);
+}
+
+int RemoveStaleTemporaries(const std::string& dir) {
+  // WriteFileAtomically's names; a pid has at most 7 digits on Linux.
+  static const std::regex kTemporary(R"(.+\.tmp\.([0-9]{1,9})\.[0-9]+)");
+  int removed = 0;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    std::smatch m;
+    if (!std::regex_match(name, m, kTemporary)) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(m[1].str()));
+    // Kept: ours, a live process's, or one we may not signal (another user's).
+    if (pid == getpid() || kill(pid, 0) == 0 || errno != ESRCH) continue;
+    if (std::filesystem::remove(e.path(), ec)) ++removed;
+  }
+  return removed;
 }
 
 void MakeDirectories(const std::string& path, const std::string& stage) {

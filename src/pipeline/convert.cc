@@ -159,6 +159,7 @@ void WriteOutputs(const std::string& out_dir, const PointCloud& input, const Con
   namespace fs = std::filesystem;
   Timer write_timer;
   MakeDirectories(out_dir, "write");
+  RemoveStaleTemporaries(out_dir);  // a killed earlier run's
   // All outputs or none: an error or a stop signal leaves no partial result.
   AtomicFileGroup outputs;
   auto wants = [&](const std::string& f) {
@@ -198,7 +199,8 @@ void WriteOutputs(const std::string& out_dir, const PointCloud& input, const Con
     z_to_y << 1, 0, 0, 0, 0, 1, 0, -1, 0;
     const Frame& frame = result.model.frame;
     if (wants("obj")) WriteObj(target("model.obj"), elements, to_input_axes, frame.ModelOriginM());
-    if (wants("om")) WriteOpenMesh(target("model.om"), elements, to_input_axes);
+    if (wants("om"))
+      WriteOpenMesh(target("model.om"), elements, to_input_axes, frame.ModelOriginM());
     const nlohmann::json gltf_frame = GltfFrame(frame);
     if (wants("glb")) WriteGltf(target("model.glb"), elements, z_to_y, true, gltf_frame);
     if (wants("gltf")) WriteGltf(target("model.gltf"), elements, z_to_y, false, gltf_frame);

@@ -134,14 +134,19 @@ TEST(formats_model_writer, ObjHasOneGroupPerElementAndAMaterialPerClass) {
 TEST(formats_model_writer, OpenMeshKeepsElementAndClassPerFace) {
   std::string dir = testing::TempDir("om");
   auto elements = SampleElements();
-  WriteOpenMesh(dir + "/model.om", elements, Eigen::Matrix3d::Identity());
+  const Eigen::Vector3d origin(500123.25, 5000456.5, 12.75);  // a UTM-like offset
+  WriteOpenMesh(dir + "/model.om", elements, Eigen::Matrix3d::Identity(), origin);
   using Mesh = OpenMesh::TriMesh_ArrayKernelT<>;
   Mesh mesh;
   OpenMesh::FPropHandleT<int> element, cls;
   mesh.add_property(element, "element");
   mesh.add_property(cls, "class");
+  OpenMesh::MPropHandleT<OpenMesh::Vec3d> model_origin;
+  mesh.add_property(model_origin, "model_origin_m");
   OpenMesh::IO::Options opt = OpenMesh::IO::Options::Custom;
   ASSERT_TRUE(OpenMesh::IO::read_mesh(mesh, dir + "/model.om", opt));
+  const OpenMesh::Vec3d read_origin = mesh.property(model_origin);
+  EXPECT_EQ(Eigen::Vector3d(read_origin[0], read_origin[1], read_origin[2]), origin);
   size_t triangles = 0;
   for (const Element& e : elements) triangles += e.mesh.triangles.size();
   ASSERT_EQ(mesh.n_faces(), triangles);

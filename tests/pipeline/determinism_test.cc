@@ -20,8 +20,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* const kOutputs[] = {"labels.ply", "labels.las", "model.obj", "model.mtl",
-                                "model.glb",  "model.gltf", "model.om",  "floorplan_0.svg"};
+const char* const kOutputs[] = {"labels.ply", "labels.las", "model.obj",
+                                "model.mtl",  "model.glb",  "model.gltf",
+                                "model.om",   "model.ifc",  "floorplan_0.svg"};
 
 int RunCommand(const std::string& env_and_args, const std::string& log) {
   const std::string cmd = env_and_args + " > " + log + " 2>&1";
@@ -83,6 +84,7 @@ TEST(pipeline_determinism, SameOutputAcrossRunsAndThreadCounts) {
         << Slurp(log);
     runs[run] = Fingerprint(out);
   }
+  for (const auto& [name, sum] : runs["1"]) EXPECT_NE(sum, "missing") << name;
   EXPECT_EQ(runs["1"].at("model.obj").rfind("fnv1a64:", 0), 0u);
   ExpectSame(runs["2"], runs["2b"], "two runs with 2 threads");
   ExpectSame(runs["1"], runs["2"], "1 vs 2 threads");

@@ -1,18 +1,19 @@
-// An interrupted `convert` leaves every output or none, and no temporaries:
-// SIGTERM/SIGINT before and while it writes, SIGKILL while it writes. The
-// kills are triggered by what the run does (its first temporary file
-// appearing), never by a sleep; either outcome of a race is checked.
-#include <fcntl.h>
+// An interrupted `convert` leaves every output or none, no stray file and its
+// input untouched: SIGTERM/SIGINT before and while it writes (at its first,
+// a middle and its last temporary), SIGKILL while it writes; the next run
+// into the same directory removes what a SIGKILL left. The kills are
+// triggered by what the run does (a temporary file appearing), never by a
+// sleep; either outcome of a race is checked.
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <chrono>
+#include <algorithm>
 #include <filesystem>
 #include <iterator>
-#include <thread>
+#include <string>
+#include <vector>
 
+#include "interrupt_util.h"
+#include "scan2bim/core/checksum.h"
 #include "scan2bim/formats/write_ply.h"
 #include "scan2bim/sim/scene.h"
 #include "scan2bim/sim/simulate.h"
@@ -23,9 +24,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* const kOutputs[] = {"labels.ply",  "labels.las", "model.obj", "model.mtl",
-                                "model.glb",   "model.gltf", "model.om",  "floorplan_0.svg",
-                                "report.html", "report.json"};
+const char* const kOutputs[] = {"labels.ply",      "labels.las",  "model.obj",  "model.mtl",
+                                "model.glb",       "model.gltf",  "model.om",   "model.ifc",
+                                "floorplan_0.svg", "report.html", "report.json"};
 
 // The sample apartment at 0.5 degrees: about a million points, seconds to convert.
 const std::string& BigScan() {
@@ -40,34 +41,28 @@ const std::string& BigScan() {
   return path;
 }
 
+// The input's checksum before any run.
+const std::string& InputChecksum() {
+  static const std::string sum = FileChecksum(BigScan());
+  return sum;
+}
+
 pid_t StartConvert(const std::string& out) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int null = open("/dev/null", O_WRONLY);
-    dup2(null, 1);
-    dup2(null, 2);
-    execl(SCAN2BIM_BINARY, SCAN2BIM_BINARY, "convert", BigScan().c_str(), "-o", out.c_str(),
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  return pid;
+  InputChecksum();
+  return testing::StartCli({"convert", BigScan(), "-o", out});
 }
 
-bool HasTemporary(const std::string& dir) {
+// Files in `dir` that are neither outputs nor temporaries.
+std::vector<std::string> StrayFiles(const std::string& dir) {
+  std::vector<std::string> stray;
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.path().filename().string().find(".tmp.") != std::string::npos) return true;
-  return false;
-}
-
-// Polls (1 ms) until the run has a temporary output file or has ended.
-void WaitUntilWriting(pid_t pid, const std::string& out) {
-  for (;;) {
-    if (HasTemporary(out)) return;
-    siginfo_t info{};
-    if (waitid(P_PID, pid, &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid) return;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.find(".tmp.") != std::string::npos) continue;
+    if (std::find(std::begin(kOutputs), std::end(kOutputs), name) == std::end(kOutputs))
+      stray.push_back(name);
   }
+  return stray;
 }
 
 // Waits for the run; checks all-or-none outputs. Returns true when the signal
@@ -86,8 +81,10 @@ bool ExpectCleanEnd(pid_t pid, int sig, const std::string& out, bool temporaries
   EXPECT_EQ(present, stopped ? 0 : static_cast<int>(std::size(kOutputs)))
       << "partial result in " << out;
   if (!temporaries_allowed) {
-    EXPECT_FALSE(HasTemporary(out)) << "temporary left in " << out;
+    EXPECT_FALSE(testing::HasTemporary(out)) << "temporary left in " << out;
   }
+  EXPECT_TRUE(StrayFiles(out).empty()) << StrayFiles(out)[0] << " in " << out;
+  EXPECT_EQ(FileChecksum(BigScan()), InputChecksum()) << "the input changed";
   return stopped;
 }
 
@@ -104,7 +101,7 @@ TEST(pipeline_interrupt, SigtermAndSigintWhileWriting) {
   for (int sig : {SIGTERM, SIGINT}) {
     const std::string out = testing::TempDir("interrupt_write_" + std::to_string(sig)) + "/out";
     const pid_t pid = StartConvert(out);
-    WaitUntilWriting(pid, out);
+    testing::WaitUntilWriting(pid, out);
     kill(pid, sig);
     stopped += ExpectCleanEnd(pid, sig, out, false);
   }
@@ -112,13 +109,32 @@ TEST(pipeline_interrupt, SigtermAndSigintWhileWriting) {
   RecordProperty("stopped_while_writing", stopped);
 }
 
+// Later points of the write: a middle output and the last one (report.json,
+// written just before the group is published).
+TEST(pipeline_interrupt, SigtermAndSigintLaterInTheWrite) {
+  const std::pair<int, const char*> points[] = {{SIGTERM, "model.gltf"}, {SIGINT, "report.json"}};
+  for (const auto& [sig, file] : points) {
+    const std::string out = testing::TempDir(std::string("interrupt_late_") + file) + "/out";
+    const pid_t pid = StartConvert(out);
+    testing::WaitUntilWriting(pid, out, file);
+    kill(pid, sig);
+    ExpectCleanEnd(pid, sig, out, false);
+  }
+}
+
 TEST(pipeline_interrupt, SigkillWhileWritingPublishesNothing) {
   const std::string out = testing::TempDir("interrupt_kill") + "/out";
   const pid_t pid = StartConvert(out);
-  WaitUntilWriting(pid, out);
+  testing::WaitUntilWriting(pid, out, "model.obj");
   kill(pid, SIGKILL);
   // SIGKILL cannot be caught: its temporaries stay, but no output is published.
-  ExpectCleanEnd(pid, SIGKILL, out, true);
+  const bool stopped = ExpectCleanEnd(pid, SIGKILL, out, true);
+  if (stopped) {
+    EXPECT_TRUE(testing::HasTemporary(out)) << "nothing to clean up: the test proves nothing";
+  }
+  // The next convert into the directory removes the dead run's temporaries.
+  const pid_t again = StartConvert(out);
+  EXPECT_FALSE(ExpectCleanEnd(again, 0, out, false));
 }
 
 }  // namespace

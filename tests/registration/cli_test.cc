@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "formats/e57_test_writer.h"
+#include "interrupt_util.h"
 #include "scan2bim/formats/kinect_source.h"
 #include "scan2bim/formats/read_cloud.h"
 #include "scan2bim/formats/write_ply.h"
@@ -57,6 +58,50 @@ PointCloud Tls(const sim::Scene& scene, uint64_t seed) {
   o.tls_step_deg = 0.5;
   o.seed = seed;
   return sim::Simulate(scene, o).cloud;
+}
+
+// An interrupted `register` publishes its three files together or not at all:
+// SIGTERM once it writes leaves nothing; SIGKILL leaves only temporaries,
+// which the next run into the directory removes.
+TEST(RegisterCli, InterruptedRunPublishesAllOrNothing) {
+  const std::string dir = testing::TempDir("reg_cli_interrupt");
+  WritePointCloudPly(dir + "/a.ply", Tls(Room({1.5, 1.5, 1.5}), 1));
+  WritePointCloudPly(dir + "/b.ply", Tls(Room({4.5, 2.8, 1.4}), 2));
+  const std::vector<std::string> args = {"register", dir + "/a.ply", dir + "/b.ply", "-o"};
+  auto run = [&](const std::string& out) {
+    std::vector<std::string> a = args;
+    a.push_back(out);
+    return testing::StartCli(a);
+  };
+  // Waits; returns how many outputs were published (0 or 3 are the valid counts).
+  auto finish = [](pid_t pid, const std::string& out, int* status) {
+    EXPECT_EQ(waitpid(pid, status, 0), pid);
+    int present = 0;
+    for (const char* f : {"registration.json", "transforms.json", "merged.ply"})
+      present += fs::exists(out + "/" + f);
+    return present;
+  };
+  for (int sig : {SIGTERM, SIGKILL}) {
+    const std::string out = dir + "/out" + std::to_string(sig);
+    const pid_t pid = run(out);
+    testing::WaitUntilWriting(pid, out);
+    kill(pid, sig);
+    int status = 0;
+    const int present = finish(pid, out, &status);
+    if (WIFSIGNALED(status)) {
+      EXPECT_EQ(WTERMSIG(status), sig);
+      EXPECT_EQ(present, 0) << "partial result in " << out;
+      EXPECT_EQ(testing::HasTemporary(out), sig == SIGKILL) << out;
+    } else {
+      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+      EXPECT_EQ(present, 3);
+    }
+    // A run into the same directory completes and leaves no temporary.
+    const pid_t again = run(out);
+    EXPECT_EQ(finish(again, out, &status), 3);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+    EXPECT_FALSE(testing::HasTemporary(out)) << out;
+  }
 }
 
 TEST(RegisterCli, TwoStationsAutomatic) {

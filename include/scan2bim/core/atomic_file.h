@@ -43,6 +43,11 @@ class AtomicFileGroup {
 // cannot be caught: its leftovers are named `<target>.tmp.<pid>.<n>`.
 void RemoveTemporariesOnSignals();
 
+// Removes the temporaries (`<target>.tmp.<pid>.<n>`) that processes no longer
+// running left in `dir`, as a SIGKILL does; a live process's are kept.
+// Returns how many were removed.
+int RemoveStaleTemporaries(const std::string& dir);
+
 // Creates a directory and its parents; throws Error on failure.
 void MakeDirectories(const std::string& path, const std::string& stage);
 

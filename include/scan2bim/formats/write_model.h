@@ -39,8 +39,11 @@ int ElementClassCode(const std::string& cls);
 
 // The whole building as one OpenMesh triangle mesh in OpenMesh's native .om
 // format, with persistent per-face properties "element" (the element index)
-// and "class" (ElementClassCode). Vertices are `to_output * v`. Atomic.
+// and "class" (ElementClassCode). Vertices are `to_output * v`; the persistent
+// mesh property "model_origin_m" (OpenMesh::Vec3d) gives origin_m, as the OBJ
+// header does (vertex + origin_m = input position, metres). Atomic.
 void WriteOpenMesh(const std::string& path, const std::vector<Element>& elements,
-                   const Eigen::Matrix3d& to_output);
+                   const Eigen::Matrix3d& to_output,
+                   const Eigen::Vector3d& origin_m = Eigen::Vector3d::Zero());
 
 }  // namespace scan2bim
