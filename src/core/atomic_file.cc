@@ -10,7 +10,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 
 #include "scan2bim/core/error.h"
 
@@ -127,18 +126,32 @@ void AtomicFileGroup::Commit() {
   if (!failed.empty()) throw Error(stage_, failed, "cannot rename into place: " + why);
 }
 
+namespace {
+
+// The pid in a temporary's name `<target>.tmp.<pid>.<n>`, or -1 when `name`
+// is not one (a pid has at most 7 digits on Linux; 9 are read).
+pid_t TemporaryOwner(const std::string& name) {
+  const size_t at = name.rfind(".tmp.");
+  if (at == std::string::npos || at == 0) return -1;
+  const size_t begin = at + 5, dot = name.find('.', begin);
+  auto digits = [&](size_t b, size_t e) {
+    return e > b && name.find_first_not_of("0123456789", b) >= e;
+  };
+  if (dot == std::string::npos || dot - begin > 9 || !digits(begin, dot) ||
+      !digits(dot + 1, name.size()))
+    return -1;
+  return static_cast<pid_t>(std::stol(name.substr(begin, dot - begin)));
+}
+
+}  // namespace
+
 int RemoveStaleTemporaries(const std::string& dir) {
-  // WriteFileAtomically's names; a pid has at most 7 digits on Linux.
-  static const std::regex kTemporary(R"(.+\.tmp\.([0-9]{1,9})\.[0-9]+)");
   int removed = 0;
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
-    const std::string name = e.path().filename().string();
-    std::smatch m;
-    if (!std::regex_match(name, m, kTemporary)) continue;
-    const pid_t pid = static_cast<pid_t>(std::stol(m[1].str()));
-    // Kept: ours, a live process's, or one we may not signal (another user's).
-    if (pid == getpid() || kill(pid, 0) == 0 || errno != ESRCH) continue;
+    const pid_t pid = TemporaryOwner(e.path().filename().string());
+    // Kept: not a temporary, ours, a live process's, or one we may not signal.
+    if (pid <= 0 || pid == getpid() || kill(pid, 0) == 0 || errno != ESRCH) continue;
     if (std::filesystem::remove(e.path(), ec)) ++removed;
   }
   return removed;

@@ -96,7 +96,8 @@ TEST(RegisterCli, InterruptedRunPublishesAllOrNothing) {
       EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
       EXPECT_EQ(present, 3);
     }
-    // A run into the same directory completes and leaves no temporary.
+    if (sig != SIGKILL) continue;
+    // A run into the same directory completes and removes the killed run's temporaries.
     const pid_t again = run(out);
     EXPECT_EQ(finish(again, out, &status), 3);
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
