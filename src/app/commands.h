@@ -16,5 +16,7 @@ int RunEvaluate(const Args& args);
 int RunRegister(const Args& args);
 int RunCapture(const Args& args);
 int RunBatch(const Args& args);
+int RunSplit(const Args& args);
+int RunMerge(const Args& args);
 
 }  // namespace scan2bim::app

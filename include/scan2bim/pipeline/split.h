@@ -1,0 +1,69 @@
+// `scan2bim split`: one cloud -> independent parts (one per storey or per
+// plan tile) that run as separate `convert` jobs, plus a parts manifest that
+// `merge` and a scheduler (GNU parallel, a Slurm array) read.
+#pragma once
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "scan2bim/core/point_cloud.h"
+#include "scan2bim/formats/read_cloud.h"
+#include "scan2bim/stages/detect_frame.h"
+
+namespace scan2bim {
+
+struct SplitOptions {
+  std::string by = "storey";  // storey or tile
+  double tile_m = 30.0;       // tile side in the working plan (metres)
+  double overlap_m = 1.0;     // tiles: each part reaches this far past its tile
+  double level_bin_m = 0.05;  // storeys: bin of the height histogram
+  // Storeys: a height bin with fewer points than this share of the mean bin
+  // is empty (the inside of a slab between a ceiling and the floor above).
+  double slab_empty_share = 0.1;
+  double slab_max_m = 2.0;           // an empty height run longer than this is not a slab
+  double min_storey_height_m = 1.8;  // storeys lower than this are not split apart
+  template <class V>
+  void Visit(V& v) {
+    v("by", by, "split by storey (cut inside the slabs) or tile (plan squares)");
+    v("tile_m", tile_m, "tile side in the plan (metres)");
+    v("overlap_m", overlap_m,
+      "tiles: each part reaches this far past its tile (metres); storeys: at most this far past "
+      "the slab's mid-height, staying inside the slab");
+    v("level_bin_m", level_bin_m, "bin of the height histogram that finds the slabs (metres)");
+    v("slab_empty_share", slab_empty_share,
+      "height bins with fewer points than this share of the mean bin are empty (inside a slab)");
+    v("slab_max_m", slab_max_m, "an empty height run longer than this is not a slab (metres)");
+    v("min_storey_height_m", min_storey_height_m,
+      "storeys lower than this are not split apart (metres)");
+  }
+  void Check() const;
+};
+
+// One part: the points whose working-frame position lies in [min, max].
+struct SplitPart {
+  std::string name;  // part_000, ...
+  Eigen::Vector3d min = Eigen::Vector3d::Constant(-1e300);
+  Eigen::Vector3d max = Eigen::Vector3d::Constant(1e300);
+  // The core the part owns (no overlap); merge keeps a duplicate from the
+  // part whose core holds it.
+  Eigen::Vector3d core_min = Eigen::Vector3d::Constant(-1e300);
+  Eigen::Vector3d core_max = Eigen::Vector3d::Constant(1e300);
+  int storey = -1;                         // storey parts: index from the bottom
+  double floor_z = 0.0, ceiling_z = 0.0;   // storey parts: the levels seen (working z)
+  size_t points = 0;
+};
+
+// Storey parts from the working-frame heights of the points: cut at the
+// middle of each empty height run (a slab) between two storeys.
+std::vector<SplitPart> StoreyParts(const std::vector<float>& z, const SplitOptions& options);
+
+// Reads `input`, detects its frame (or takes the given up axis / units),
+// writes DIR/part_NNN.ply (every attribute and the sensor origins kept, input
+// coordinates) and DIR/parts.json; returns the manifest.
+nlohmann::json SplitFile(const std::string& input, const std::string& out_dir,
+                         const SplitOptions& options, const ReadOptions& read,
+                         const FrameOptions& frame);
+
+}  // namespace scan2bim

@@ -1,0 +1,389 @@
+// merge: walls re-joined across part borders, overlap duplicates removed,
+// rooms and slabs cut by a border united, then meshes and the usual outputs.
+#include "scan2bim/pipeline/merge.h"
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <numeric>
+#include <set>
+
+#include "scan2bim/core/atomic_file.h"
+#include "scan2bim/core/error.h"
+#include "scan2bim/core/log.h"
+#include "scan2bim/pipeline/convert.h"
+
+// Boost.Geometry's rescale policy trips GCC 12's -Wmaybe-uninitialized in
+// its own code once inlined here (a known false positive).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <boost/geometry.hpp>
+
+namespace scan2bim {
+
+void MergeOptions::Check() const {
+  if (!(wall_angle_deg >= 0) || !(wall_offset_m >= 0) || !(wall_thickness_tol_m >= 0) ||
+      !(wall_gap_m >= 0) || !(level_tol_m >= 0) || !(opening_dup_m >= 0) ||
+      !(overlap_share >= 0))
+    throw Error("merge", "", "merge thresholds must be >= 0");
+}
+
+namespace {
+
+namespace bg = boost::geometry;
+using BgPoint = bg::model::d2::point_xy<double>;
+using BgPolygon = bg::model::polygon<BgPoint, false>;  // counter-clockwise
+using BgMulti = bg::model::multi_polygon<BgPolygon>;
+constexpr double kDeg = M_PI / 180.0;
+
+BgPolygon ToBg(const std::vector<Eigen::Vector2d>& poly) {
+  BgPolygon out;
+  for (const auto& p : poly) out.outer().emplace_back(p.x(), p.y());
+  bg::correct(out);
+  return out;
+}
+
+// The largest piece of the union of the polygons (a room or slab cut by a border).
+std::vector<Eigen::Vector2d> Union(const std::vector<const std::vector<Eigen::Vector2d>*>& polys) {
+  BgMulti acc;
+  for (const auto* p : polys) {
+    BgMulti next;
+    bg::union_(acc, ToBg(*p), next);
+    acc = std::move(next);
+  }
+  const BgPolygon* best = nullptr;
+  for (const BgPolygon& p : acc)
+    if (!best || bg::area(p) > bg::area(*best)) best = &p;
+  std::vector<Eigen::Vector2d> out;
+  if (!best) return out;
+  for (size_t i = 0; i + 1 < best->outer().size(); ++i)  // the ring repeats its first point
+    out.emplace_back(best->outer()[i].x(), best->outer()[i].y());
+  return out;
+}
+
+double OverlapShare(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b) {
+  BgMulti inter;
+  bg::intersection(ToBg(a), ToBg(b), inter);
+  const double smaller = std::min(std::abs(PolygonArea(a)), std::abs(PolygonArea(b)));
+  return smaller > 0 ? bg::area(inter) / smaller : 0.0;
+}
+
+struct UnionFind {
+  std::vector<int> up;
+  explicit UnionFind(size_t n) : up(n) { std::iota(up.begin(), up.end(), 0); }
+  int Find(int i) { return up[i] == i ? i : up[i] = Find(up[i]); }
+  void Unite(int a, int b) { up[Find(a)] = Find(b); }
+};
+
+// Items of every part flattened, with the part each came from.
+template <class T>
+struct Flat {
+  std::vector<const T*> item;
+  std::vector<int> part;
+  std::vector<std::vector<int>> index;  // [part][local] -> flat index
+};
+
+template <class T, class Get>
+Flat<T> Flatten(const std::vector<PartModel>& parts, Get get) {
+  Flat<T> f;
+  f.index.resize(parts.size());
+  for (size_t p = 0; p < parts.size(); ++p)
+    for (const T& t : get(parts[p].model)) {
+      f.index[p].push_back(static_cast<int>(f.item.size()));
+      f.item.push_back(&t);
+      f.part.push_back(static_cast<int>(p));
+    }
+  return f;
+}
+
+// Groups of items from different parts that `same` says are one; returns
+// flat index -> group, and the groups in order of their first item.
+template <class T, class Same>
+std::vector<int> Group(const Flat<T>& f, Same same, int* groups) {
+  UnionFind uf(f.item.size());
+  for (size_t i = 0; i < f.item.size(); ++i)
+    for (size_t j = i + 1; j < f.item.size(); ++j)
+      if (f.part[i] != f.part[j] && same(*f.item[i], *f.item[j])) uf.Unite(i, j);
+  std::map<int, int> id;
+  std::vector<int> g(f.item.size());
+  for (size_t i = 0; i < f.item.size(); ++i) {
+    const int root = uf.Find(i);
+    auto it = id.emplace(root, static_cast<int>(id.size())).first;
+    g[i] = it->second;
+  }
+  *groups = static_cast<int>(id.size());
+  return g;
+}
+
+bool WallsJoin(const Wall& a, const Wall& b, const MergeOptions& o) {
+  if (a.length() <= 0 || b.length() <= 0) return false;
+  const Eigen::Vector2d ua = (a.end - a.start) / a.length(), ub = (b.end - b.start) / b.length();
+  if (std::abs(ua.x() * ub.y() - ua.y() * ub.x()) > std::sin(o.wall_angle_deg * kDeg)) return false;
+  const Eigen::Vector2d na(-ua.y(), ua.x());
+  if (std::abs(na.dot(0.5 * (b.start + b.end) - a.start)) > o.wall_offset_m) return false;
+  if (std::abs(a.thickness_m - b.thickness_m) > o.wall_thickness_tol_m) return false;
+  if (std::abs(a.bottom_z - b.bottom_z) > o.level_tol_m || std::abs(a.top_z - b.top_z) > o.level_tol_m)
+    return false;
+  const double s0 = ua.dot(b.start - a.start), s1 = ua.dot(b.end - a.start);
+  const double gap = std::max(std::min(s0, s1) - a.length(), -std::max(s0, s1));
+  return gap <= o.wall_gap_m;
+}
+
+// One wall from collinear pieces: the longest one's line over all their ends.
+Wall JoinWalls(const std::vector<const Wall*>& pieces) {
+  const Wall* ref = pieces[0];
+  for (const Wall* w : pieces) {
+    if (w->length() > ref->length()) ref = w;
+  }
+  Wall out = *ref;
+  const Eigen::Vector2d u = (ref->end - ref->start).normalized();
+  double lo = 0, hi = ref->length();
+  for (const Wall* w : pieces) {
+    for (const Eigen::Vector2d& p : {w->start, w->end}) {
+      lo = std::min(lo, u.dot(p - ref->start));
+      hi = std::max(hi, u.dot(p - ref->start));
+    }
+    if (w->thickness_measured && !out.thickness_measured) {
+      out.thickness_m = w->thickness_m;
+      out.thickness_measured = true;
+    }
+  }
+  out.start = ref->start + lo * u;
+  out.end = ref->start + hi * u;
+  out.face_length_m = ref->face_length_m + (hi - lo) - ref->length();
+  return out;
+}
+
+// The item of a group to keep: the first whose part's core holds its point.
+template <class T, class Where>
+std::vector<int> Keepers(const Flat<T>& f, const std::vector<int>& g, int groups,
+                         const std::vector<PartModel>& parts, Where where) {
+  std::vector<int> keep(groups, -1);
+  for (size_t i = 0; i < f.item.size(); ++i) {
+    const bool core = parts[f.part[i]].InCore(where(*f.item[i]));
+    if (keep[g[i]] < 0 || (core && !parts[f.part[keep[g[i]]]].InCore(where(*f.item[keep[g[i]]]))))
+      keep[g[i]] = static_cast<int>(i);
+  }
+  return keep;
+}
+
+// Rooms or slabs: united across parts when they overlap.
+template <class T, class Poly, class Same>
+std::vector<int> UnitePolygons(const Flat<T>& f, Poly poly, Same same, const MergeOptions& o,
+                               std::vector<std::vector<Eigen::Vector2d>>* polygons, int* groups) {
+  std::vector<int> g = Group(
+      f,
+      [&](const T& a, const T& b) {
+        return same(a, b) && OverlapShare(poly(a), poly(b)) >= o.overlap_share;
+      },
+      groups);
+  std::vector<std::vector<const std::vector<Eigen::Vector2d>*>> members(*groups);
+  for (size_t i = 0; i < f.item.size(); ++i) members[g[i]].push_back(&poly(*f.item[i]));
+  polygons->resize(*groups);
+  for (int k = 0; k < *groups; ++k)
+    (*polygons)[k] = members[k].size() == 1 ? *members[k][0] : Union(members[k]);
+  return g;
+}
+
+}  // namespace
+
+BuildingModel MergeModels(const std::vector<PartModel>& parts, const MergeOptions& o,
+                          nlohmann::json* summary) {
+  o.Check();
+  BuildingModel m;
+  m.frame = parts.at(0).model.frame;
+  // Rooms first: walls, slabs and openings refer to them.
+  auto rooms = Flatten<Room>(parts, [](const BuildingModel& b) -> const auto& { return b.rooms; });
+  int nrooms = 0;
+  std::vector<std::vector<Eigen::Vector2d>> room_polys;
+  const std::vector<int> room_g = UnitePolygons(
+      rooms, [](const Room& r) -> const auto& { return r.footprint; },
+      [&](const Room& a, const Room& b) { return std::abs(a.floor_z - b.floor_z) <= o.level_tol_m; },
+      o, &room_polys, &nrooms);
+  m.rooms.resize(nrooms);
+  std::vector<int> room_members(nrooms, 0);
+  for (size_t i = 0; i < rooms.item.size(); ++i) {
+    Room& r = m.rooms[room_g[i]];
+    if (room_members[room_g[i]]++ == 0) r = *rooms.item[i];
+  }
+  for (int k = 0; k < nrooms; ++k) {
+    m.rooms[k].name = "room_" + std::to_string(k);
+    if (room_members[k] < 2) continue;
+    m.rooms[k].footprint = room_polys[k];
+    m.rooms[k].area_m2 = std::abs(PolygonArea(room_polys[k]));
+    m.rooms[k].volume_m3 = m.rooms[k].area_m2 * (m.rooms[k].ceiling_z - m.rooms[k].floor_z);
+  }
+  auto room_of = [&](int part, int local) { return local < 0 ? -1 : room_g[rooms.index[part][local]]; };
+
+  auto walls = Flatten<Wall>(parts, [](const BuildingModel& b) -> const auto& { return b.walls; });
+  int nwalls = 0;
+  const std::vector<int> wall_g =
+      Group(walls, [&](const Wall& a, const Wall& b) { return WallsJoin(a, b, o); }, &nwalls);
+  std::vector<std::vector<const Wall*>> pieces(nwalls);
+  std::vector<std::set<int>> wall_rooms(nwalls);
+  for (size_t i = 0; i < walls.item.size(); ++i) {
+    pieces[wall_g[i]].push_back(walls.item[i]);
+    for (int r : walls.item[i]->rooms) wall_rooms[wall_g[i]].insert(room_of(walls.part[i], r));
+  }
+  int rejoined = 0;
+  for (int k = 0; k < nwalls; ++k) {
+    m.walls.push_back(JoinWalls(pieces[k]));
+    m.walls.back().rooms.assign(wall_rooms[k].begin(), wall_rooms[k].end());
+    rejoined += pieces[k].size() > 1;
+  }
+
+  auto ops = Flatten<Opening>(parts, [](const BuildingModel& b) -> const auto& { return b.openings; });
+  auto host = [&](size_t i) { return wall_g[walls.index[ops.part[i]][ops.item[i]->host_wall]]; };
+  std::vector<int> op_host(ops.item.size());
+  for (size_t i = 0; i < ops.item.size(); ++i) op_host[i] = host(i);
+  int nops = 0;
+  std::vector<int> op_g(ops.item.size());
+  {
+    UnionFind uf(ops.item.size());
+    for (size_t i = 0; i < ops.item.size(); ++i)
+      for (size_t j = i + 1; j < ops.item.size(); ++j)
+        if (ops.part[i] != ops.part[j] && op_host[i] == op_host[j] &&
+            ops.item[i]->cls == ops.item[j]->cls &&
+            (ops.item[i]->center - ops.item[j]->center).norm() <= o.opening_dup_m)
+          uf.Unite(i, j);
+    std::map<int, int> id;
+    for (size_t i = 0; i < ops.item.size(); ++i)
+      op_g[i] = id.emplace(uf.Find(i), static_cast<int>(id.size())).first->second;
+    nops = static_cast<int>(id.size());
+  }
+  const std::vector<int> op_keep =
+      Keepers(ops, op_g, nops, parts, [](const Opening& op) { return op.center; });
+  for (int k = 0; k < nops; ++k) {
+    m.openings.push_back(*ops.item[op_keep[k]]);
+    m.openings.back().host_wall = op_host[op_keep[k]];
+  }
+  auto op_of = [&](int part, int local) { return local < 0 ? -1 : op_g[ops.index[part][local]]; };
+
+  auto slabs = Flatten<Slab>(parts, [](const BuildingModel& b) -> const auto& { return b.slabs; });
+  int nslabs = 0;
+  std::vector<std::vector<Eigen::Vector2d>> slab_polys;
+  const std::vector<int> slab_g = UnitePolygons(
+      slabs, [](const Slab& s) -> const auto& { return s.polygon; },
+      [&](const Slab& a, const Slab& b) {
+        return a.cls == b.cls && std::abs(a.z - b.z) <= o.level_tol_m;
+      },
+      o, &slab_polys, &nslabs);
+  m.slabs.resize(nslabs);
+  std::vector<bool> slab_set(nslabs, false);
+  for (size_t i = 0; i < slabs.item.size(); ++i) {
+    const int k = slab_g[i];
+    if (slab_set[k]) continue;
+    slab_set[k] = true;
+    m.slabs[k] = *slabs.item[i];
+    m.slabs[k].polygon = slab_polys[k];
+    m.slabs[k].room = room_of(slabs.part[i], slabs.item[i]->room);
+    m.slabs[k].plane = -1;
+  }
+
+  // The room graph: every part's links in merged indices, doors before passages.
+  std::set<std::tuple<int, int, int>> links;
+  for (size_t p = 0; p < parts.size(); ++p)
+    for (const RoomLink& l : parts[p].model.room_links) {
+      int a = room_of(p, l.a), b = room_of(p, l.b);
+      if (a == b) continue;
+      if (a > b) std::swap(a, b);
+      links.insert({a, b, op_of(p, l.opening)});
+    }
+  std::set<std::pair<int, int>> by_door;
+  for (const auto& [a, b, d] : links)
+    if (d >= 0) by_door.insert({a, b});
+  for (const auto& [a, b, d] : links) {
+    if (d < 0 && by_door.count({a, b})) continue;  // the pair is also linked through a door
+    m.room_links.push_back({a, b, d});
+    if (d >= 0) {
+      m.rooms[a].doors.push_back(d);
+      m.rooms[b].doors.push_back(d);
+    }
+  }
+  for (Room& r : m.rooms) {
+    std::sort(r.doors.begin(), r.doors.end());
+    r.doors.erase(std::unique(r.doors.begin(), r.doors.end()), r.doors.end());
+  }
+  if (summary) {
+    *summary = {{"parts", parts.size()},
+                {"walls_in", walls.item.size()},      {"walls_out", m.walls.size()},
+                {"walls_rejoined", rejoined},        {"openings_in", ops.item.size()},
+                {"openings_out", m.openings.size()}, {"rooms_in", rooms.item.size()},
+                {"rooms_out", m.rooms.size()},       {"slabs_in", slabs.item.size()},
+                {"slabs_out", m.slabs.size()}};
+  }
+  return m;
+}
+
+namespace {
+
+// One plane per wall so that BuildMeshes hosts the openings on it and the IFC
+// writer finds its face.
+void WallPlanes(BuildingModel* m) {
+  m->planes.clear();
+  for (size_t w = 0; w < m->walls.size(); ++w) {
+    Wall& wall = m->walls[w];
+    Plane p;
+    p.id = static_cast<int>(w);
+    p.cls = PointClass::kWall;
+    p.normal = {wall.normal.x(), wall.normal.y(), 0.0};
+    const Eigen::Vector2d mid = 0.5 * (wall.start + wall.end);
+    p.centroid = {mid.x(), mid.y(), 0.5 * (wall.bottom_z + wall.top_z)};
+    p.offset = p.normal.dot(p.centroid);
+    p.min = {std::min(wall.start.x(), wall.end.x()), std::min(wall.start.y(), wall.end.y()), wall.bottom_z};
+    p.max = {std::max(wall.start.x(), wall.end.x()), std::max(wall.start.y(), wall.end.y()), wall.top_z};
+    p.area_m2 = wall.length() * (wall.top_z - wall.bottom_z);
+    p.reason = "merged wall";
+    wall.face_plane = p.id;
+    wall.other_plane = -1;
+    wall.planes = {p.id};
+    m->planes.push_back(p);
+  }
+  for (Opening& op : m->openings) op.host_plane = op.host_wall;
+}
+
+}  // namespace
+
+nlohmann::json MergeParts(const std::vector<std::string>& dirs, const std::string& out_dir,
+                          const MergeOptions& o) {
+  if (dirs.empty()) throw Error("merge", "", "no part directories given");
+  std::vector<PartModel> parts;
+  parts.push_back(ReadPartModel(dirs[0], nullptr));
+  for (size_t k = 1; k < dirs.size(); ++k)
+    parts.push_back(ReadPartModel(dirs[k], &parts[0].model.frame));
+  ConvertOptions options;
+  options.FromJson(parts[0].report["options"], dirs[0] + "/report.json");
+  nlohmann::json summary;
+  ConvertResult r;
+  r.model = MergeModels(parts, o, &summary);
+  WallPlanes(&r.model);
+  BuildMeshes(options.model, &r.model);
+  r.frame.frame = r.model.frame;
+  r.frame.up_reason = "merged: the first part's frame";
+  r.frame.units_reason = r.frame.up_reason;
+  nlohmann::json jparts = nlohmann::json::array();
+  size_t points = 0;
+  for (const PartModel& p : parts) {
+    const nlohmann::json& in = p.report["input"];
+    r.input_checksum += in.value("checksum", std::string());
+    points += in.value("points", size_t{0});
+    jparts.push_back({{"dir", p.dir},
+                      {"input", in.value("path", std::string())},
+                      {"points", in.value("points", size_t{0})},
+                      {"element_counts", p.report["element_counts"]},
+                      {"core_from_manifest", p.has_core}});
+  }
+  summary["part_dirs"] = jparts;
+  summary["points"] = points;
+  PointCloud none;
+  none.source_path = (std::filesystem::path(out_dir) / "merged").string();
+  ConvertOptions write = options;
+  write.output.formats = "obj,glb,gltf,om,ifc,svg";
+  WriteOutputs(out_dir, none, r, write);
+  nlohmann::json report = MakeReport(none, r, options);
+  report["merge"] = summary;
+  WriteFileAtomically((std::filesystem::path(out_dir) / "report.json").string(), "merge",
+                      [&](std::ostream& s) { s << report.dump(2) << "\n"; });
+  return summary;
+}
+
+}  // namespace scan2bim

@@ -1,0 +1,253 @@
+// split: storey parts cut inside the slabs, or plan tiles with an overlap.
+#include "scan2bim/pipeline/split.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "scan2bim/core/atomic_file.h"
+#include "scan2bim/core/checksum.h"
+#include "scan2bim/core/error.h"
+#include "scan2bim/core/log.h"
+#include "scan2bim/formats/write_ply.h"
+
+namespace scan2bim {
+
+void SplitOptions::Check() const {
+  auto fail = [](const std::string& why) { throw Error("split", "", why); };
+  if (by != "storey" && by != "tile") fail("--by must be storey or tile, not '" + by + "'");
+  if (!(tile_m > 0) || !(level_bin_m > 0) || !(slab_max_m > 0) || !(min_storey_height_m > 0))
+    fail("tile_m, level_bin_m, slab_max_m and min_storey_height_m must be > 0");
+  if (!(overlap_m >= 0) || !(slab_empty_share >= 0)) fail("overlap_m and slab_empty_share >= 0");
+}
+
+namespace {
+
+struct Run {
+  int lo = 0, hi = 0;  // empty bins [lo, hi)
+};
+
+std::string PartName(size_t k) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "part_%03zu", k);
+  return buf;
+}
+
+// The densest bin's centre in [lo, hi) (a floor or ceiling level).
+double DensestZ(const std::vector<size_t>& h, int lo, int hi, double z0, double bin) {
+  int best = std::max(lo, 0);
+  for (int b = std::max(lo, 0); b < std::min<int>(hi, h.size()); ++b)
+    if (h[b] > h[best]) best = b;
+  return z0 + (best + 0.5) * bin;
+}
+
+// Empty runs of the histogram between occupied bins, no longer than a slab.
+std::vector<Run> SlabRuns(const std::vector<size_t>& h, size_t total, const SplitOptions& o) {
+  const double empty = o.slab_empty_share * static_cast<double>(total) / h.size();
+  const int max_bins = static_cast<int>(std::ceil(o.slab_max_m / o.level_bin_m));
+  std::vector<Run> runs;
+  int b = 0;
+  const int n = static_cast<int>(h.size());
+  while (b < n && h[b] <= empty) ++b;  // below the lowest floor
+  while (b < n) {
+    if (h[b] > empty) {
+      ++b;
+      continue;
+    }
+    Run r{b, b};
+    while (r.hi < n && h[r.hi] <= empty) ++r.hi;
+    if (r.hi < n && r.hi - r.lo <= max_bins) runs.push_back(r);  // not above the roof
+    b = r.hi;
+  }
+  return runs;
+}
+
+}  // namespace
+
+std::vector<SplitPart> StoreyParts(const std::vector<float>& z, const SplitOptions& o) {
+  if (z.empty()) return {};
+  const auto [mn, mx] = std::minmax_element(z.begin(), z.end());
+  const double z0 = *mn, bin = o.level_bin_m;
+  std::vector<size_t> h(static_cast<size_t>((*mx - z0) / bin) + 1, 0);
+  for (float v : z) ++h[static_cast<size_t>((v - z0) / bin)];
+  std::vector<Run> runs = SlabRuns(h, z.size(), o);
+  // The occupied height range (outliers above the roof or below the floor left out).
+  const double empty = o.slab_empty_share * static_cast<double>(z.size()) / h.size();
+  int first = 0, last = static_cast<int>(h.size());
+  while (first < last - 1 && h[first] <= empty) ++first;
+  while (last > first + 1 && h[last - 1] <= empty) --last;
+  // Keep the slabs that leave storeys of at least min_storey_height_m.
+  const int min_bins = static_cast<int>(o.min_storey_height_m / bin);
+  std::vector<Run> slabs;
+  int start = first;
+  for (const Run& r : runs) {
+    if (r.lo - start < min_bins) continue;
+    slabs.push_back(r);
+    start = r.hi;
+  }
+  if (!slabs.empty() && last - slabs.back().hi < min_bins) slabs.pop_back();
+  std::vector<SplitPart> parts(slabs.size() + 1);
+  for (size_t k = 0; k < parts.size(); ++k) {
+    SplitPart& p = parts[k];
+    p.storey = static_cast<int>(k);
+    const int lo = k == 0 ? first : slabs[k - 1].hi;
+    const int hi = k < slabs.size() ? slabs[k].lo : last;
+    const int probe = static_cast<int>(std::ceil(0.5 / bin));  // a level within 0.5 m of the slab
+    p.floor_z = DensestZ(h, lo, lo + probe, z0, bin);
+    p.ceiling_z = DensestZ(h, hi - probe, hi, z0, bin);
+    // Cut at the slab's mid-height; the part reaches up to overlap_m past
+    // it but stays inside the (empty) slab.
+    if (k > 0) {
+      const Run& s = slabs[k - 1];
+      const double mid = z0 + 0.5 * (s.lo + s.hi) * bin, half = 0.5 * (s.hi - s.lo) * bin;
+      p.core_min.z() = mid;
+      p.min.z() = mid - std::min(o.overlap_m, 0.9 * half);
+    }
+    if (k < slabs.size()) {
+      const Run& s = slabs[k];
+      const double mid = z0 + 0.5 * (s.lo + s.hi) * bin, half = 0.5 * (s.hi - s.lo) * bin;
+      p.core_max.z() = mid;
+      p.max.z() = mid + std::min(o.overlap_m, 0.9 * half);
+    }
+  }
+  return parts;
+}
+
+namespace {
+
+std::vector<SplitPart> TileParts(const std::vector<Eigen::Vector3f>& w, const SplitOptions& o) {
+  Eigen::Vector2d mn(1e300, 1e300), mx(-1e300, -1e300);
+  for (const auto& p : w) {
+    mn = mn.cwiseMin(p.head<2>().cast<double>());
+    mx = mx.cwiseMax(p.head<2>().cast<double>());
+  }
+  const int nx = std::max(1, static_cast<int>(std::ceil((mx.x() - mn.x()) / o.tile_m)));
+  const int ny = std::max(1, static_cast<int>(std::ceil((mx.y() - mn.y()) / o.tile_m)));
+  std::vector<size_t> count(static_cast<size_t>(nx) * ny, 0);
+  for (const auto& p : w) {
+    const int i = std::min(nx - 1, static_cast<int>((p.x() - mn.x()) / o.tile_m));
+    const int j = std::min(ny - 1, static_cast<int>((p.y() - mn.y()) / o.tile_m));
+    ++count[static_cast<size_t>(j) * nx + i];
+  }
+  std::vector<SplitPart> parts;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      if (!count[static_cast<size_t>(j) * nx + i]) continue;  // nothing owned: no part
+      SplitPart p;
+      p.core_min.head<2>() = mn + Eigen::Vector2d(i, j) * o.tile_m;
+      p.core_max.head<2>() = mn + Eigen::Vector2d(i + 1, j + 1) * o.tile_m;
+      // The outer tiles own everything beyond the bounds (float rounding).
+      if (i == 0) p.core_min.x() = -1e300;
+      if (j == 0) p.core_min.y() = -1e300;
+      if (i == nx - 1) p.core_max.x() = 1e300;
+      if (j == ny - 1) p.core_max.y() = 1e300;
+      p.min.head<2>() = p.core_min.head<2>().array() - o.overlap_m;
+      p.max.head<2>() = p.core_max.head<2>().array() + o.overlap_m;
+      parts.push_back(p);
+    }
+  return parts;
+}
+
+bool Inside(const SplitPart& p, const Eigen::Vector3f& q) {
+  for (int a = 0; a < 3; ++a)
+    if (q[a] < p.min[a] || q[a] > p.max[a]) return false;
+  return true;
+}
+
+// The points of `in` whose working position lies in the part, every attribute kept.
+PointCloud Subset(const PointCloud& in, const std::vector<Eigen::Vector3f>& w, const SplitPart& p) {
+  PointCloud out;
+  out.offset = in.offset;
+  out.sensor_origins = in.sensor_origins;  // indices into them stay valid
+  for (const auto& [name, v] : in.int_fields) out.int_fields[name];
+  for (size_t i = 0; i < in.size(); ++i) {
+    if (!Inside(p, w[i])) continue;
+    out.points.push_back(in.points[i]);
+    if (in.has_normals()) out.normals.push_back(in.normals[i]);
+    if (in.has_colors()) out.colors.push_back(in.colors[i]);
+    if (!in.intensity.empty()) out.intensity.push_back(in.intensity[i]);
+    if (!in.origin_index.empty()) out.origin_index.push_back(in.origin_index[i]);
+    for (const auto& [name, v] : in.int_fields) out.int_fields[name].push_back(v[i]);
+  }
+  return out;
+}
+
+nlohmann::json Bound(const Eigen::Vector3d& v) {
+  nlohmann::json j = nlohmann::json::array();
+  for (int a = 0; a < 3; ++a) j.push_back(std::abs(v[a]) >= 1e300 ? nlohmann::json(nullptr) : nlohmann::json(v[a]));
+  return j;
+}
+
+nlohmann::json FrameJson(const FrameResult& f) {
+  nlohmann::json rot = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i)
+    rot.push_back({f.frame.rotation(i, 0), f.frame.rotation(i, 1), f.frame.rotation(i, 2)});
+  const Eigen::Vector3d t = f.frame.translation;
+  return {{"up_axis", f.frame.up_axis},         {"up_reason", f.up_reason},
+          {"units", f.frame.units},             {"scale_to_m", f.frame.scale},
+          {"rotation_to_working", rot},         {"translation_to_working_m", {t.x(), t.y(), t.z()}},
+          {"manhattan_deg", f.frame.manhattan_deg}};
+}
+
+}  // namespace
+
+nlohmann::json SplitFile(const std::string& input, const std::string& out_dir,
+                         const SplitOptions& o, const ReadOptions& read, const FrameOptions& fo) {
+  namespace fs = std::filesystem;
+  o.Check();
+  fo.Check();
+  const PointCloud cloud = ReadPointCloud(input, read);
+  if (cloud.empty()) throw Error("split", input, "no points");
+  LogInfo("split: read " + std::to_string(cloud.size()) + " points");
+  const FrameResult frame = DetectFrame(cloud, fo);
+  std::vector<Eigen::Vector3f> w(cloud.size());
+  for (size_t i = 0; i < cloud.size(); ++i)
+    w[i] = frame.frame.ToWorking(cloud.points[i].cast<double>() + cloud.offset).cast<float>();
+  std::vector<SplitPart> parts;
+  if (o.by == "storey") {
+    std::vector<float> z(w.size());
+    for (size_t i = 0; i < w.size(); ++i) z[i] = w[i].z();
+    parts = StoreyParts(z, o);
+  } else {
+    parts = TileParts(w, o);
+  }
+  MakeDirectories(out_dir, "split");
+  nlohmann::json manifest;
+  manifest["input"] = {{"path", input}, {"checksum", FileChecksum(input)}, {"points", cloud.size()},
+                       {"sensor_origins", cloud.sensor_origins.size()}};
+  manifest["by"] = o.by;
+  manifest["overlap_m"] = o.overlap_m;
+  if (o.by == "tile") manifest["tile_m"] = o.tile_m;
+  manifest["frame"] = FrameJson(frame);
+  // Every part converts in the frame split found (one frame for merge).
+  manifest["convert_flags"] = "--up " + frame.frame.up_axis + " --units " + frame.frame.units;
+  nlohmann::json jparts = nlohmann::json::array(), levels = nlohmann::json::array();
+  for (size_t k = 0; k < parts.size(); ++k) {
+    SplitPart& p = parts[k];
+    p.name = PartName(k);
+    const PointCloud sub = Subset(cloud, w, p);
+    p.points = sub.size();
+    const std::string file = p.name + ".ply";
+    WritePointCloudPly((fs::path(out_dir) / file).string(), sub);
+    nlohmann::json jp = {{"name", p.name},          {"file", file},
+                         {"points", p.points},      {"min_working", Bound(p.min)},
+                         {"max_working", Bound(p.max)}, {"core_min_working", Bound(p.core_min)},
+                         {"core_max_working", Bound(p.core_max)}};
+    if (p.storey >= 0) {
+      jp["storey"] = p.storey;
+      jp["floor_z"] = p.floor_z;
+      jp["ceiling_z"] = p.ceiling_z;
+      levels.push_back(p.floor_z);
+    }
+    jparts.push_back(jp);
+    LogInfo("split: " + file + ": " + std::to_string(p.points) + " points");
+  }
+  manifest["parts"] = jparts;
+  if (o.by == "storey") manifest["storey_elevations_working_z"] = levels;
+  WriteFileAtomically((fs::path(out_dir) / "parts.json").string(), "split",
+                      [&](std::ostream& s) { s << manifest.dump(2) << "\n"; });
+  return manifest;
+}
+
+}  // namespace scan2bim
