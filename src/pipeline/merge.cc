@@ -203,7 +203,9 @@ BuildingModel MergeModels(const std::vector<PartModel>& parts, const MergeOption
   std::vector<int> room_members(nrooms, 0);
   for (size_t i = 0; i < rooms.item.size(); ++i) {
     Room& r = m.rooms[room_g[i]];
-    if (room_members[room_g[i]]++ == 0) r = *rooms.item[i];
+    if (room_members[room_g[i]]++ > 0) continue;
+    r = *rooms.item[i];
+    r.doors.clear();  // part-local indices; set from the merged openings below
   }
   for (int k = 0; k < nrooms; ++k) {
     m.rooms[k].name = "room_" + std::to_string(k);
@@ -299,6 +301,12 @@ BuildingModel MergeModels(const std::vector<PartModel>& parts, const MergeOption
       m.rooms[b].doors.push_back(d);
     }
   }
+  // Doors to unscanned space are in no link: keep each part's room doors too.
+  for (size_t i = 0; i < rooms.item.size(); ++i)
+    for (int d : rooms.item[i]->doors) {
+      const int k = op_of(rooms.part[i], d);
+      if (k >= 0) m.rooms[room_g[i]].doors.push_back(k);
+    }
   for (Room& r : m.rooms) {
     std::sort(r.doors.begin(), r.doors.end());
     r.doors.erase(std::unique(r.doors.begin(), r.doors.end()), r.doors.end());

@@ -143,6 +143,8 @@ PartModel ReadPartModel(const std::string& dir, const Frame* common) {
       room.ceiling_z = room.floor_z + (ce - f);
       room.area_m2 = e["area"];
       room.volume_m3 = e["volume"];
+      for (const json& d : e.value("doors", json::array()))  // openings come before rooms
+        if (opening_of.count(d.get<std::string>())) room.doors.push_back(opening_of[d.get<std::string>()]);
       m.rooms.push_back(std::move(room));
     }
   }
