@@ -93,9 +93,9 @@ std::vector<SplitPart> StoreyParts(const std::vector<float>& z, const SplitOptio
     p.storey = static_cast<int>(k);
     const int lo = k == 0 ? first : slabs[k - 1].hi;
     const int hi = k < slabs.size() ? slabs[k].lo : last;
-    const int probe = static_cast<int>(std::ceil(0.5 / bin));  // a level within 0.5 m of the slab
-    p.floor_z = DensestZ(h, lo, lo + probe, z0, bin);
-    p.ceiling_z = DensestZ(h, hi - probe, hi, z0, bin);
+    // The floor: the densest level of the storey's lower half; the ceiling: of its upper half.
+    p.floor_z = DensestZ(h, lo, (lo + hi) / 2, z0, bin);
+    p.ceiling_z = DensestZ(h, (lo + hi) / 2, hi, z0, bin);
     // Cut at the slab's mid-height; the part reaches up to overlap_m past
     // it but stays inside the (empty) slab.
     if (k > 0) {
