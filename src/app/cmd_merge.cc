@@ -25,7 +25,8 @@ int RunMerge(const Args& args) {
   po::variables_map vm;
   if (!ParseCommandLine("merge", "PART_OUT_DIRS... -o OUT [options]", args, desc, pos, &vm))
     return 0;
-  if (dirs.empty()) throw Error("merge", "", "no part directories given (see scan2bim merge --help)");
+  if (dirs.empty())
+    throw Error("merge", "", "no part directories given (see scan2bim merge --help)");
   if (out_dir.empty()) throw Error("merge", "", "no output directory given (-o OUT)");
   const nlohmann::json s = MergeParts(dirs, out_dir, options);
   LogInfo("merged " + std::to_string(dirs.size()) + " parts: walls " + s["walls_in"].dump() +

@@ -22,8 +22,7 @@ namespace scan2bim {
 
 void MergeOptions::Check() const {
   if (!(wall_angle_deg >= 0) || !(wall_offset_m >= 0) || !(wall_thickness_tol_m >= 0) ||
-      !(wall_gap_m >= 0) || !(level_tol_m >= 0) || !(opening_dup_m >= 0) ||
-      !(overlap_share >= 0))
+      !(wall_gap_m >= 0) || !(level_tol_m >= 0) || !(opening_dup_m >= 0) || !(overlap_share >= 0))
     throw Error("merge", "", "merge thresholds must be >= 0");
 }
 
@@ -121,7 +120,8 @@ bool WallsJoin(const Wall& a, const Wall& b, const MergeOptions& o) {
   const Eigen::Vector2d na(-ua.y(), ua.x());
   if (std::abs(na.dot(0.5 * (b.start + b.end) - a.start)) > o.wall_offset_m) return false;
   if (std::abs(a.thickness_m - b.thickness_m) > o.wall_thickness_tol_m) return false;
-  if (std::abs(a.bottom_z - b.bottom_z) > o.level_tol_m || std::abs(a.top_z - b.top_z) > o.level_tol_m)
+  if (std::abs(a.bottom_z - b.bottom_z) > o.level_tol_m ||
+      std::abs(a.top_z - b.top_z) > o.level_tol_m)
     return false;
   const double s0 = ua.dot(b.start - a.start), s1 = ua.dot(b.end - a.start);
   const double gap = std::max(std::min(s0, s1) - a.length(), -std::max(s0, s1));
@@ -192,12 +192,15 @@ BuildingModel MergeModels(const std::vector<PartModel>& parts, const MergeOption
   BuildingModel m;
   m.frame = parts.at(0).model.frame;
   // Rooms first: walls, slabs and openings refer to them.
-  auto rooms = Flatten<Room>(parts, [](const BuildingModel& b) -> const auto& { return b.rooms; });
+  auto rooms = Flatten<Room>(
+      parts, [](const BuildingModel& b) -> const auto& { return b.rooms; });
   int nrooms = 0;
   std::vector<std::vector<Eigen::Vector2d>> room_polys;
   const std::vector<int> room_g = UnitePolygons(
       rooms, [](const Room& r) -> const auto& { return r.footprint; },
-      [&](const Room& a, const Room& b) { return std::abs(a.floor_z - b.floor_z) <= o.level_tol_m; },
+      [&](const Room& a, const Room& b) {
+        return std::abs(a.floor_z - b.floor_z) <= o.level_tol_m;
+      },
       o, &room_polys, &nrooms);
   m.rooms.resize(nrooms);
   std::vector<int> room_members(nrooms, 0);
@@ -214,12 +217,15 @@ BuildingModel MergeModels(const std::vector<PartModel>& parts, const MergeOption
     m.rooms[k].area_m2 = std::abs(PolygonArea(room_polys[k]));
     m.rooms[k].volume_m3 = m.rooms[k].area_m2 * (m.rooms[k].ceiling_z - m.rooms[k].floor_z);
   }
-  auto room_of = [&](int part, int local) { return local < 0 ? -1 : room_g[rooms.index[part][local]]; };
+  auto room_of = [&](int part, int local) {
+    return local < 0 ? -1 : room_g[rooms.index[part][local]];
+  };
 
-  auto walls = Flatten<Wall>(parts, [](const BuildingModel& b) -> const auto& { return b.walls; });
+  auto walls = Flatten<Wall>(
+      parts, [](const BuildingModel& b) -> const auto& { return b.walls; });
   int nwalls = 0;
-  const std::vector<int> wall_g =
-      Group(walls, [&](const Wall& a, const Wall& b) { return WallsJoin(a, b, o); }, &nwalls);
+  const std::vector<int> wall_g = Group(
+      walls, [&](const Wall& a, const Wall& b) { return WallsJoin(a, b, o); }, &nwalls);
   std::vector<std::vector<const Wall*>> pieces(nwalls);
   std::vector<std::set<int>> wall_rooms(nwalls);
   for (size_t i = 0; i < walls.item.size(); ++i) {
@@ -233,7 +239,8 @@ BuildingModel MergeModels(const std::vector<PartModel>& parts, const MergeOption
     rejoined += pieces[k].size() > 1;
   }
 
-  auto ops = Flatten<Opening>(parts, [](const BuildingModel& b) -> const auto& { return b.openings; });
+  auto ops = Flatten<Opening>(
+      parts, [](const BuildingModel& b) -> const auto& { return b.openings; });
   auto host = [&](size_t i) { return wall_g[walls.index[ops.part[i]][ops.item[i]->host_wall]]; };
   std::vector<int> op_host(ops.item.size());
   for (size_t i = 0; i < ops.item.size(); ++i) op_host[i] = host(i);
@@ -260,7 +267,8 @@ BuildingModel MergeModels(const std::vector<PartModel>& parts, const MergeOption
   }
   auto op_of = [&](int part, int local) { return local < 0 ? -1 : op_g[ops.index[part][local]]; };
 
-  auto slabs = Flatten<Slab>(parts, [](const BuildingModel& b) -> const auto& { return b.slabs; });
+  auto slabs = Flatten<Slab>(
+      parts, [](const BuildingModel& b) -> const auto& { return b.slabs; });
   int nslabs = 0;
   std::vector<std::vector<Eigen::Vector2d>> slab_polys;
   const std::vector<int> slab_g = UnitePolygons(
@@ -312,12 +320,11 @@ BuildingModel MergeModels(const std::vector<PartModel>& parts, const MergeOption
     r.doors.erase(std::unique(r.doors.begin(), r.doors.end()), r.doors.end());
   }
   if (summary) {
-    *summary = {{"parts", parts.size()},
-                {"walls_in", walls.item.size()},      {"walls_out", m.walls.size()},
-                {"walls_rejoined", rejoined},        {"openings_in", ops.item.size()},
-                {"openings_out", m.openings.size()}, {"rooms_in", rooms.item.size()},
-                {"rooms_out", m.rooms.size()},       {"slabs_in", slabs.item.size()},
-                {"slabs_out", m.slabs.size()}};
+    *summary = {{"parts", parts.size()},          {"walls_in", walls.item.size()},
+                {"walls_out", m.walls.size()},    {"walls_rejoined", rejoined},
+                {"openings_in", ops.item.size()}, {"openings_out", m.openings.size()},
+                {"rooms_in", rooms.item.size()},  {"rooms_out", m.rooms.size()},
+                {"slabs_in", slabs.item.size()},  {"slabs_out", m.slabs.size()}};
   }
   return m;
 }
@@ -337,8 +344,10 @@ void WallPlanes(BuildingModel* m) {
     const Eigen::Vector2d mid = 0.5 * (wall.start + wall.end);
     p.centroid = {mid.x(), mid.y(), 0.5 * (wall.bottom_z + wall.top_z)};
     p.offset = p.normal.dot(p.centroid);
-    p.min = {std::min(wall.start.x(), wall.end.x()), std::min(wall.start.y(), wall.end.y()), wall.bottom_z};
-    p.max = {std::max(wall.start.x(), wall.end.x()), std::max(wall.start.y(), wall.end.y()), wall.top_z};
+    p.min = {std::min(wall.start.x(), wall.end.x()), std::min(wall.start.y(), wall.end.y()),
+             wall.bottom_z};
+    p.max = {std::max(wall.start.x(), wall.end.x()), std::max(wall.start.y(), wall.end.y()),
+             wall.top_z};
     p.area_m2 = wall.length() * (wall.top_z - wall.bottom_z);
     p.reason = "merged wall";
     wall.face_plane = p.id;

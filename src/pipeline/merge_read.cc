@@ -11,7 +11,9 @@ namespace {
 
 using nlohmann::json;
 
-Eigen::Vector3d V3(const json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
+Eigen::Vector3d V3(const json& j) {
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+}
 
 std::vector<Eigen::Vector2d> Poly(const json& j) {
   std::vector<Eigen::Vector2d> out;
@@ -54,8 +56,10 @@ void ReadCore(const json& report, const Frame& common, PartModel* part) {
   for (const json& p : m["parts"]) {
     if (p["name"] != input.stem().string()) continue;
     for (int a = 0; a < 3; ++a) {
-      part->core_min[a] = p["core_min_working"][a].is_null() ? -1e300 : p["core_min_working"][a].get<double>();
-      part->core_max[a] = p["core_max_working"][a].is_null() ? 1e300 : p["core_max_working"][a].get<double>();
+      part->core_min[a] =
+          p["core_min_working"][a].is_null() ? -1e300 : p["core_min_working"][a].get<double>();
+      part->core_max[a] =
+          p["core_max_working"][a].is_null() ? 1e300 : p["core_max_working"][a].get<double>();
     }
     part->split_frame = ReadFrame(m["frame"]);
     part->common_frame = common;
@@ -144,7 +148,8 @@ PartModel ReadPartModel(const std::string& dir, const Frame* common) {
       room.area_m2 = e["area"];
       room.volume_m3 = e["volume"];
       for (const json& d : e.value("doors", json::array()))  // openings come before rooms
-        if (opening_of.count(d.get<std::string>())) room.doors.push_back(opening_of[d.get<std::string>()]);
+        if (opening_of.count(d.get<std::string>()))
+          room.doors.push_back(opening_of[d.get<std::string>()]);
       m.rooms.push_back(std::move(room));
     }
   }

@@ -175,7 +175,8 @@ PointCloud Subset(const PointCloud& in, const std::vector<Eigen::Vector3f>& w, c
 
 nlohmann::json Bound(const Eigen::Vector3d& v) {
   nlohmann::json j = nlohmann::json::array();
-  for (int a = 0; a < 3; ++a) j.push_back(std::abs(v[a]) >= 1e300 ? nlohmann::json(nullptr) : nlohmann::json(v[a]));
+  for (int a = 0; a < 3; ++a)
+    j.push_back(std::abs(v[a]) >= 1e300 ? nlohmann::json(nullptr) : nlohmann::json(v[a]));
   return j;
 }
 
@@ -184,9 +185,12 @@ nlohmann::json FrameJson(const FrameResult& f) {
   for (int i = 0; i < 3; ++i)
     rot.push_back({f.frame.rotation(i, 0), f.frame.rotation(i, 1), f.frame.rotation(i, 2)});
   const Eigen::Vector3d t = f.frame.translation;
-  return {{"up_axis", f.frame.up_axis},         {"up_reason", f.up_reason},
-          {"units", f.frame.units},             {"scale_to_m", f.frame.scale},
-          {"rotation_to_working", rot},         {"translation_to_working_m", {t.x(), t.y(), t.z()}},
+  return {{"up_axis", f.frame.up_axis},
+          {"up_reason", f.up_reason},
+          {"units", f.frame.units},
+          {"scale_to_m", f.frame.scale},
+          {"rotation_to_working", rot},
+          {"translation_to_working_m", {t.x(), t.y(), t.z()}},
           {"manhattan_deg", f.frame.manhattan_deg}};
 }
 
@@ -214,7 +218,9 @@ nlohmann::json SplitFile(const std::string& input, const std::string& out_dir,
   }
   MakeDirectories(out_dir, "split");
   nlohmann::json manifest;
-  manifest["input"] = {{"path", input}, {"checksum", FileChecksum(input)}, {"points", cloud.size()},
+  manifest["input"] = {{"path", input},
+                       {"checksum", FileChecksum(input)},
+                       {"points", cloud.size()},
                        {"sensor_origins", cloud.sensor_origins.size()}};
   manifest["by"] = o.by;
   manifest["overlap_m"] = o.overlap_m;
@@ -230,9 +236,12 @@ nlohmann::json SplitFile(const std::string& input, const std::string& out_dir,
     p.points = sub.size();
     const std::string file = p.name + ".ply";
     WritePointCloudPly((fs::path(out_dir) / file).string(), sub);
-    nlohmann::json jp = {{"name", p.name},          {"file", file},
-                         {"points", p.points},      {"min_working", Bound(p.min)},
-                         {"max_working", Bound(p.max)}, {"core_min_working", Bound(p.core_min)},
+    nlohmann::json jp = {{"name", p.name},
+                         {"file", file},
+                         {"points", p.points},
+                         {"min_working", Bound(p.min)},
+                         {"max_working", Bound(p.max)},
+                         {"core_min_working", Bound(p.core_min)},
                          {"core_max_working", Bound(p.core_max)}};
     if (p.storey >= 0) {
       jp["storey"] = p.storey;

@@ -37,12 +37,14 @@ std::vector<json> Of(const json& report, const std::string& cls) {
 
 Eigen::Vector3d At(const json& e) {
   if (e.contains("center_working"))
-    return Eigen::Vector3d(e["center_working"][0].get<double>(), e["center_working"][1].get<double>(),
+    return Eigen::Vector3d(e["center_working"][0].get<double>(),
+                           e["center_working"][1].get<double>(),
                            e["center_working"][2].get<double>());
   const json& p = e["polygon"];
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   for (const json& q : p)
-    c += Eigen::Vector3d(q[0].get<double>(), q[1].get<double>(), 0.0) / static_cast<double>(p.size());
+    c += Eigen::Vector3d(q[0].get<double>(), q[1].get<double>(), 0.0) /
+         static_cast<double>(p.size());
   c.z() = e.contains("z") ? e["z"].get<double>() : e["floor_z"].get<double>();
   return c;
 }
@@ -110,7 +112,8 @@ TEST(SplitMerge, TwoStoreysAsOneConvert) {
   options.output.formats = "json";
   ConvertFile(input, dir + "/whole", options);
 
-  const json manifest = SplitFile(input, dir + "/parts", SplitOptions(), ReadOptions(), FrameOptions());
+  const json manifest =
+      SplitFile(input, dir + "/parts", SplitOptions(), ReadOptions(), FrameOptions());
   ASSERT_EQ(manifest["parts"].size(), 2u);
   EXPECT_NEAR(manifest["storey_elevations_working_z"][0].get<double>(), 0.0, 0.05);
   EXPECT_NEAR(manifest["storey_elevations_working_z"][1].get<double>(), 3.0, 0.05);
@@ -162,9 +165,11 @@ TEST(SplitMerge, TwoStoreysAsOneConvert) {
   for (const Line& l : a) {
     const Line* best = nullptr;
     for (const Line& m : b)
-      if ((l.a - m.a).norm() + (l.b - m.b).norm() < 0.1 && std::abs(l.bottom - m.bottom) < 0.1) best = &m;
+      if ((l.a - m.a).norm() + (l.b - m.b).norm() < 0.1 && std::abs(l.bottom - m.bottom) < 0.1)
+        best = &m;
     for (const Line& m : b)
-      if ((l.a - m.b).norm() + (l.b - m.a).norm() < 0.1 && std::abs(l.bottom - m.bottom) < 0.1) best = &m;
+      if ((l.a - m.b).norm() + (l.b - m.a).norm() < 0.1 && std::abs(l.bottom - m.bottom) < 0.1)
+        best = &m;
     ASSERT_NE(best, nullptr) << "wall line at " << l.a.transpose() << " - " << l.b.transpose();
     EXPECT_NEAR((l.b - l.a).norm(), (best->b - best->a).norm(), kTolM);
     EXPECT_NEAR(l.height, best->height, kTolM);

@@ -14,13 +14,13 @@
 namespace scan2bim {
 
 struct MergeOptions {
-  double wall_angle_deg = 5.0;        // wall pieces this close to parallel may be one wall
-  double wall_offset_m = 0.1;         // ... when their axis lines are this close
-  double wall_thickness_tol_m = 0.05; // ... their thicknesses differ by at most this
-  double wall_gap_m = 0.3;            // ... and they overlap or leave at most this gap
-  double level_tol_m = 0.3;           // same storey: floor / wall foot levels this close
-  double opening_dup_m = 0.3;         // one door / window: centres this close on one wall
-  double overlap_share = 0.2;         // rooms / slabs: intersection share of the smaller
+  double wall_angle_deg = 5.0;         // wall pieces this close to parallel may be one wall
+  double wall_offset_m = 0.1;          // ... when their axis lines are this close
+  double wall_thickness_tol_m = 0.05;  // ... their thicknesses differ by at most this
+  double wall_gap_m = 0.3;             // ... and they overlap or leave at most this gap
+  double level_tol_m = 0.3;            // same storey: floor / wall foot levels this close
+  double opening_dup_m = 0.3;          // one door / window: centres this close on one wall
+  double overlap_share = 0.2;          // rooms / slabs: intersection share of the smaller
   template <class V>
   void Visit(V& v) {
     v("wall_angle_deg", wall_angle_deg, "wall pieces of two parts: max angle between them");
@@ -28,7 +28,8 @@ struct MergeOptions {
     v("wall_thickness_tol_m", wall_thickness_tol_m, "wall pieces: max thickness difference");
     v("wall_gap_m", wall_gap_m, "wall pieces: max gap along the axis between them");
     v("level_tol_m", level_tol_m, "elements of one storey: floor / foot levels this close");
-    v("opening_dup_m", opening_dup_m, "doors / windows of two parts with centres this close are one");
+    v("opening_dup_m", opening_dup_m,
+      "doors / windows of two parts with centres this close are one");
     v("overlap_share", overlap_share,
       "rooms / slabs of two parts overlapping by this share of the smaller are one");
   }

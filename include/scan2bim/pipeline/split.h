@@ -50,8 +50,8 @@ struct SplitPart {
   // part whose core holds it.
   Eigen::Vector3d core_min = Eigen::Vector3d::Constant(-1e300);
   Eigen::Vector3d core_max = Eigen::Vector3d::Constant(1e300);
-  int storey = -1;                         // storey parts: index from the bottom
-  double floor_z = 0.0, ceiling_z = 0.0;   // storey parts: the levels seen (working z)
+  int storey = -1;                        // storey parts: index from the bottom
+  double floor_z = 0.0, ceiling_z = 0.0;  // storey parts: the levels seen (working z)
   size_t points = 0;
 };
 
