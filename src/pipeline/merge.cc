@@ -186,123 +186,146 @@ std::vector<int> UnitePolygons(const Flat<T>& f, Poly poly, Same same, const Mer
 
 }  // namespace
 
-BuildingModel MergeModels(const std::vector<PartModel>& parts, const MergeOptions& o,
-                          nlohmann::json* summary) {
-  o.Check();
+namespace {
+
+// The merge in steps; each maps a part's local indices to merged ones.
+struct Merger {
+  Merger(const std::vector<PartModel>& p, const MergeOptions& opt) : parts(p), o(opt) {}
+  const std::vector<PartModel>& parts;
+  const MergeOptions& o;
   BuildingModel m;
-  m.frame = parts.at(0).model.frame;
-  // Rooms first: walls, slabs and openings refer to them.
-  auto rooms = Flatten<Room>(
+  Flat<Room> rooms;
+  Flat<Wall> walls;
+  Flat<Opening> ops;
+  Flat<Slab> slabs;
+  std::vector<int> room_g, wall_g, op_g, op_host;
+  int rejoined = 0;
+
+  int RoomOf(int part, int local) const {
+    return local < 0 ? -1 : room_g[rooms.index[part][local]];
+  }
+  int OpeningOf(int part, int local) const { return local < 0 ? -1 : op_g[ops.index[part][local]]; }
+  void Rooms();
+  void Walls();
+  void Openings();
+  void Slabs();
+  void Links();
+};
+
+void Merger::Rooms() {
+  rooms = Flatten<Room>(
       parts, [](const BuildingModel& b) -> const auto& { return b.rooms; });
-  int nrooms = 0;
-  std::vector<std::vector<Eigen::Vector2d>> room_polys;
-  const std::vector<int> room_g = UnitePolygons(
+  int n = 0;
+  std::vector<std::vector<Eigen::Vector2d>> polys;
+  room_g = UnitePolygons(
       rooms, [](const Room& r) -> const auto& { return r.footprint; },
       [&](const Room& a, const Room& b) {
         return std::abs(a.floor_z - b.floor_z) <= o.level_tol_m;
       },
-      o, &room_polys, &nrooms);
-  m.rooms.resize(nrooms);
-  std::vector<int> room_members(nrooms, 0);
+      o, &polys, &n);
+  m.rooms.resize(n);
+  std::vector<int> members(n, 0);
   for (size_t i = 0; i < rooms.item.size(); ++i) {
-    Room& r = m.rooms[room_g[i]];
-    if (room_members[room_g[i]]++ > 0) continue;
-    r = *rooms.item[i];
-    r.doors.clear();  // part-local indices; set from the merged openings below
+    if (members[room_g[i]]++ > 0) continue;
+    m.rooms[room_g[i]] = *rooms.item[i];
+    m.rooms[room_g[i]].doors.clear();  // part-local indices; set by Links()
   }
-  for (int k = 0; k < nrooms; ++k) {
-    m.rooms[k].name = "room_" + std::to_string(k);
-    if (room_members[k] < 2) continue;
-    m.rooms[k].footprint = room_polys[k];
-    m.rooms[k].area_m2 = std::abs(PolygonArea(room_polys[k]));
-    m.rooms[k].volume_m3 = m.rooms[k].area_m2 * (m.rooms[k].ceiling_z - m.rooms[k].floor_z);
+  for (int k = 0; k < n; ++k) {
+    Room& r = m.rooms[k];
+    r.name = "room_" + std::to_string(k);
+    if (members[k] < 2) continue;
+    r.footprint = polys[k];
+    r.area_m2 = std::abs(PolygonArea(polys[k]));
+    r.volume_m3 = r.area_m2 * (r.ceiling_z - r.floor_z);
   }
-  auto room_of = [&](int part, int local) {
-    return local < 0 ? -1 : room_g[rooms.index[part][local]];
-  };
+}
 
-  auto walls = Flatten<Wall>(
+void Merger::Walls() {
+  walls = Flatten<Wall>(
       parts, [](const BuildingModel& b) -> const auto& { return b.walls; });
-  int nwalls = 0;
-  const std::vector<int> wall_g = Group(
-      walls, [&](const Wall& a, const Wall& b) { return WallsJoin(a, b, o); }, &nwalls);
-  std::vector<std::vector<const Wall*>> pieces(nwalls);
-  std::vector<std::set<int>> wall_rooms(nwalls);
+  int n = 0;
+  wall_g = Group(
+      walls, [&](const Wall& a, const Wall& b) { return WallsJoin(a, b, o); }, &n);
+  std::vector<std::vector<const Wall*>> pieces(n);
+  std::vector<std::set<int>> wall_rooms(n);
   for (size_t i = 0; i < walls.item.size(); ++i) {
     pieces[wall_g[i]].push_back(walls.item[i]);
-    for (int r : walls.item[i]->rooms) wall_rooms[wall_g[i]].insert(room_of(walls.part[i], r));
+    for (int r : walls.item[i]->rooms) wall_rooms[wall_g[i]].insert(RoomOf(walls.part[i], r));
   }
-  int rejoined = 0;
-  for (int k = 0; k < nwalls; ++k) {
+  for (int k = 0; k < n; ++k) {
     m.walls.push_back(JoinWalls(pieces[k]));
     m.walls.back().rooms.assign(wall_rooms[k].begin(), wall_rooms[k].end());
     rejoined += pieces[k].size() > 1;
   }
+}
 
-  auto ops = Flatten<Opening>(
+// One door / window per merged wall and place: the copy from the part whose core holds it.
+void Merger::Openings() {
+  ops = Flatten<Opening>(
       parts, [](const BuildingModel& b) -> const auto& { return b.openings; });
-  auto host = [&](size_t i) { return wall_g[walls.index[ops.part[i]][ops.item[i]->host_wall]]; };
-  std::vector<int> op_host(ops.item.size());
-  for (size_t i = 0; i < ops.item.size(); ++i) op_host[i] = host(i);
-  int nops = 0;
-  std::vector<int> op_g(ops.item.size());
-  {
-    UnionFind uf(ops.item.size());
-    for (size_t i = 0; i < ops.item.size(); ++i)
-      for (size_t j = i + 1; j < ops.item.size(); ++j)
-        if (ops.part[i] != ops.part[j] && op_host[i] == op_host[j] &&
-            ops.item[i]->cls == ops.item[j]->cls &&
-            (ops.item[i]->center - ops.item[j]->center).norm() <= o.opening_dup_m)
-          uf.Unite(i, j);
-    std::map<int, int> id;
-    for (size_t i = 0; i < ops.item.size(); ++i)
-      op_g[i] = id.emplace(uf.Find(i), static_cast<int>(id.size())).first->second;
-    nops = static_cast<int>(id.size());
+  op_host.resize(ops.item.size());
+  for (size_t i = 0; i < ops.item.size(); ++i)
+    op_host[i] = wall_g[walls.index[ops.part[i]][ops.item[i]->host_wall]];
+  UnionFind uf(ops.item.size());
+  for (size_t i = 0; i < ops.item.size(); ++i)
+    for (size_t j = i + 1; j < ops.item.size(); ++j)
+      if (ops.part[i] != ops.part[j] && op_host[i] == op_host[j] &&
+          ops.item[i]->cls == ops.item[j]->cls &&
+          (ops.item[i]->center - ops.item[j]->center).norm() <= o.opening_dup_m)
+        uf.Unite(i, j);
+  std::map<int, int> id;
+  op_g.resize(ops.item.size());
+  for (size_t i = 0; i < ops.item.size(); ++i)
+    op_g[i] = id.emplace(uf.Find(i), static_cast<int>(id.size())).first->second;
+  const int n = static_cast<int>(id.size());
+  const std::vector<int> keep =
+      Keepers(ops, op_g, n, parts, [](const Opening& op) { return op.center; });
+  for (int k = 0; k < n; ++k) {
+    m.openings.push_back(*ops.item[keep[k]]);
+    m.openings.back().host_wall = op_host[keep[k]];
   }
-  const std::vector<int> op_keep =
-      Keepers(ops, op_g, nops, parts, [](const Opening& op) { return op.center; });
-  for (int k = 0; k < nops; ++k) {
-    m.openings.push_back(*ops.item[op_keep[k]]);
-    m.openings.back().host_wall = op_host[op_keep[k]];
-  }
-  auto op_of = [&](int part, int local) { return local < 0 ? -1 : op_g[ops.index[part][local]]; };
+}
 
-  auto slabs = Flatten<Slab>(
+void Merger::Slabs() {
+  slabs = Flatten<Slab>(
       parts, [](const BuildingModel& b) -> const auto& { return b.slabs; });
-  int nslabs = 0;
-  std::vector<std::vector<Eigen::Vector2d>> slab_polys;
-  const std::vector<int> slab_g = UnitePolygons(
+  int n = 0;
+  std::vector<std::vector<Eigen::Vector2d>> polys;
+  const std::vector<int> g = UnitePolygons(
       slabs, [](const Slab& s) -> const auto& { return s.polygon; },
       [&](const Slab& a, const Slab& b) {
         return a.cls == b.cls && std::abs(a.z - b.z) <= o.level_tol_m;
       },
-      o, &slab_polys, &nslabs);
-  m.slabs.resize(nslabs);
-  std::vector<bool> slab_set(nslabs, false);
+      o, &polys, &n);
+  m.slabs.resize(n);
+  std::vector<bool> set(n, false);
   for (size_t i = 0; i < slabs.item.size(); ++i) {
-    const int k = slab_g[i];
-    if (slab_set[k]) continue;
-    slab_set[k] = true;
+    const int k = g[i];
+    if (set[k]) continue;
+    set[k] = true;
     m.slabs[k] = *slabs.item[i];
-    m.slabs[k].polygon = slab_polys[k];
-    m.slabs[k].room = room_of(slabs.part[i], slabs.item[i]->room);
+    m.slabs[k].polygon = polys[k];
+    m.slabs[k].room = RoomOf(slabs.part[i], slabs.item[i]->room);
     m.slabs[k].plane = -1;
   }
+}
 
-  // The room graph: every part's links in merged indices, doors before passages.
+// The room graph: every part's links in merged indices, a door link
+// replacing a passage between the same rooms; the rooms' doors.
+void Merger::Links() {
   std::set<std::tuple<int, int, int>> links;
   for (size_t p = 0; p < parts.size(); ++p)
     for (const RoomLink& l : parts[p].model.room_links) {
-      int a = room_of(p, l.a), b = room_of(p, l.b);
+      int a = RoomOf(p, l.a), b = RoomOf(p, l.b);
       if (a == b) continue;
       if (a > b) std::swap(a, b);
-      links.insert({a, b, op_of(p, l.opening)});
+      links.insert({a, b, OpeningOf(p, l.opening)});
     }
   std::set<std::pair<int, int>> by_door;
   for (const auto& [a, b, d] : links)
     if (d >= 0) by_door.insert({a, b});
   for (const auto& [a, b, d] : links) {
-    if (d < 0 && by_door.count({a, b})) continue;  // the pair is also linked through a door
+    if (d < 0 && by_door.count({a, b})) continue;
     m.room_links.push_back({a, b, d});
     if (d >= 0) {
       m.rooms[a].doors.push_back(d);
@@ -312,21 +335,40 @@ BuildingModel MergeModels(const std::vector<PartModel>& parts, const MergeOption
   // Doors to unscanned space are in no link: keep each part's room doors too.
   for (size_t i = 0; i < rooms.item.size(); ++i)
     for (int d : rooms.item[i]->doors) {
-      const int k = op_of(rooms.part[i], d);
+      const int k = OpeningOf(rooms.part[i], d);
       if (k >= 0) m.rooms[room_g[i]].doors.push_back(k);
     }
   for (Room& r : m.rooms) {
     std::sort(r.doors.begin(), r.doors.end());
     r.doors.erase(std::unique(r.doors.begin(), r.doors.end()), r.doors.end());
   }
+}
+
+}  // namespace
+
+BuildingModel MergeModels(const std::vector<PartModel>& parts, const MergeOptions& o,
+                          nlohmann::json* summary) {
+  o.Check();
+  Merger g(parts, o);
+  g.m.frame = parts.at(0).model.frame;
+  g.Rooms();  // first: walls, slabs and openings refer to them
+  g.Walls();
+  g.Openings();
+  g.Slabs();
+  g.Links();
   if (summary) {
-    *summary = {{"parts", parts.size()},          {"walls_in", walls.item.size()},
-                {"walls_out", m.walls.size()},    {"walls_rejoined", rejoined},
-                {"openings_in", ops.item.size()}, {"openings_out", m.openings.size()},
-                {"rooms_in", rooms.item.size()},  {"rooms_out", m.rooms.size()},
-                {"slabs_in", slabs.item.size()},  {"slabs_out", m.slabs.size()}};
+    *summary = {{"parts", parts.size()},
+                {"walls_in", g.walls.item.size()},
+                {"walls_out", g.m.walls.size()},
+                {"walls_rejoined", g.rejoined},
+                {"openings_in", g.ops.item.size()},
+                {"openings_out", g.m.openings.size()},
+                {"rooms_in", g.rooms.item.size()},
+                {"rooms_out", g.m.rooms.size()},
+                {"slabs_in", g.slabs.item.size()},
+                {"slabs_out", g.m.slabs.size()}};
   }
-  return m;
+  return std::move(g.m);
 }
 
 namespace {
