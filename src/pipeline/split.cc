@@ -116,18 +116,27 @@ std::vector<SplitPart> StoreyParts(const std::vector<float>& z, const SplitOptio
 
 namespace {
 
+constexpr size_t kBoundsSample = 1000000;  // points sampled for the tile grid's bounds
+constexpr double kStrayShare = 0.001;      // share of points beyond the bounds on each side
+
 std::vector<SplitPart> TileParts(const std::vector<Eigen::Vector3f>& w, const SplitOptions& o) {
-  Eigen::Vector2d mn(1e300, 1e300), mx(-1e300, -1e300);
-  for (const auto& p : w) {
-    mn = mn.cwiseMin(p.head<2>().cast<double>());
-    mx = mx.cwiseMax(p.head<2>().cast<double>());
+  // The grid spans the bulk of the points (strays seen through windows far
+  // outside left to the outer tiles, which own everything beyond).
+  Eigen::Vector2d mn, mx;
+  const size_t step = std::max<size_t>(1, w.size() / kBoundsSample);
+  for (int a = 0; a < 2; ++a) {
+    std::vector<float> v;
+    for (size_t i = 0; i < w.size(); i += step) v.push_back(w[i][a]);
+    std::sort(v.begin(), v.end());
+    mn[a] = v[static_cast<size_t>(kStrayShare * (v.size() - 1))];
+    mx[a] = v[static_cast<size_t>((1 - kStrayShare) * (v.size() - 1))];
   }
   const int nx = std::max(1, static_cast<int>(std::ceil((mx.x() - mn.x()) / o.tile_m)));
   const int ny = std::max(1, static_cast<int>(std::ceil((mx.y() - mn.y()) / o.tile_m)));
   std::vector<size_t> count(static_cast<size_t>(nx) * ny, 0);
   for (const auto& p : w) {
-    const int i = std::min(nx - 1, static_cast<int>((p.x() - mn.x()) / o.tile_m));
-    const int j = std::min(ny - 1, static_cast<int>((p.y() - mn.y()) / o.tile_m));
+    const int i = std::clamp(static_cast<int>(std::floor((p.x() - mn.x()) / o.tile_m)), 0, nx - 1);
+    const int j = std::clamp(static_cast<int>(std::floor((p.y() - mn.y()) / o.tile_m)), 0, ny - 1);
     ++count[static_cast<size_t>(j) * nx + i];
   }
   std::vector<SplitPart> parts;

@@ -40,11 +40,15 @@ Eigen::Vector3d At(const json& e) {
     return Eigen::Vector3d(e["center_working"][0].get<double>(),
                            e["center_working"][1].get<double>(),
                            e["center_working"][2].get<double>());
-  const json& p = e["polygon"];
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (const json& q : p)
-    c += Eigen::Vector3d(q[0].get<double>(), q[1].get<double>(), 0.0) /
-         static_cast<double>(p.size());
+  // The footprint's box centre (a bulge through a window adds vertices, not extent).
+  Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
+  for (const json& q : e["polygon"]) {
+    const Eigen::Vector2d v(q[0].get<double>(), q[1].get<double>());
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  Eigen::Vector3d c;
+  c.head<2>() = 0.5 * (lo + hi);
   c.z() = e.contains("z") ? e["z"].get<double>() : e["floor_z"].get<double>();
   return c;
 }
