@@ -117,7 +117,7 @@ std::vector<SplitPart> StoreyParts(const std::vector<float>& z, const SplitOptio
 namespace {
 
 constexpr size_t kBoundsSample = 1000000;  // points sampled for the tile grid's bounds
-constexpr double kStrayShare = 0.001;      // share of points beyond the bounds on each side
+constexpr double kStrayShare = 0.01;       // share of points beyond the bounds on each side
 
 std::vector<SplitPart> TileParts(const std::vector<Eigen::Vector3f>& w, const SplitOptions& o) {
   // The grid spans the bulk of the points (strays seen through windows far
