@@ -13,7 +13,8 @@ t() { local name=$1; shift; /usr/bin/time -v -o "$out/$name.time" "$@"; }
 row() { printf '%-10s %8s s %8s MB\n' "$1" "$(grep Elapsed "$out/$1.time" | awk '{print $NF}')" \
     "$(($(grep 'Maximum resident' "$out/$1.time" | awk '{print $NF}') / 1024))"; }
 echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
-t whole "$BIN" convert "$in" -o "$out/whole" -q
+# A whole convert already in OUTDIR (another split of the same input) is reused.
+[ -s "$out/whole/report.json" ] || t whole "$BIN" convert "$in" -o "$out/whole" -q
 t split "$BIN" split "$in" -o "$out/parts" -q "$@"
 flags=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['convert_flags'])" "$out/parts/parts.json")
 start=$(date +%s.%N)

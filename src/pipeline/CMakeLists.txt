@@ -3,6 +3,7 @@ add_library(scan2bim_pipeline STATIC
   convert_options.cc
   elements.cc
   merge.cc
+  merge_parts.cc
   merge_read.cc
   report.cc
   split.cc
