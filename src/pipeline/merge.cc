@@ -53,10 +53,15 @@ std::vector<Eigen::Vector2d> Union(const std::vector<const std::vector<Eigen::Ve
   for (const BgPolygon& p : acc)
     if (!best || bg::area(p) > bg::area(*best)) best = &p;
   std::vector<Eigen::Vector2d> out;
-  if (!best) return out;
-  for (size_t i = 0; i + 1 < best->outer().size(); ++i)  // the ring repeats its first point
-    out.emplace_back(best->outer()[i].x(), best->outer()[i].y());
-  return out;
+  if (best)
+    for (size_t i = 0; i + 1 < best->outer().size(); ++i)  // the ring repeats its first point
+      out.emplace_back(best->outer()[i].x(), best->outer()[i].y());
+  if (out.size() >= 3) return out;
+  // Boost.Geometry gives nothing for self-touching footprints: keep the largest piece.
+  const std::vector<Eigen::Vector2d>* largest = polys[0];
+  for (const auto* p : polys)
+    if (std::abs(PolygonArea(*p)) > std::abs(PolygonArea(*largest))) largest = p;
+  return *largest;
 }
 
 double OverlapShare(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b) {
