@@ -27,8 +27,11 @@ namespace {
 
 // A refit needs this many neighbours from the point's own sensor ...
 constexpr size_t kMinRefitPoints = 6;
-// ... that do not lie on a line (middle eigenvalue share, as in PcaNormals).
+// ... that do not lie on a line (middle eigenvalue share, as in PcaNormals),
+// and the other neighbours this many voxels off its face (a thin wall's other
+// face: walls are 5 cm thick or more, the voxel 2 cm).
 constexpr double kMinPlaneMiddleShare = 0.02;
+constexpr double kMinSheetGapVoxels = 3.0;
 
 // Voxel centroids with the map from every input point to its voxel. CGAL's
 // grid_simplify_point_set keeps one input point per cell but no such map,
@@ -105,6 +108,24 @@ bool SeenFromSameSide(const WorkingCloud& c, size_t i, size_t j) {
   return false;
 }
 
+// Whether the neighbours of i not in `own` lie off the plane of `own` (normal
+// n) by a median of at least kMinSheetGapVoxels voxels.
+bool OthersOffFace(const WorkingCloud& c, size_t i, const std::vector<std::size_t>& own,
+                   const Eigen::Vector3f& n) {
+  Eigen::Vector3f centre = Eigen::Vector3f::Zero();
+  for (std::size_t j : own) centre += c.points[j];
+  centre /= static_cast<float>(own.size());
+  std::vector<float> d;
+  for (uint32_t k = c.neighbor_offsets[i]; k < c.neighbor_offsets[i + 1]; ++k) {
+    const int32_t j = c.neighbors[k];
+    if (j < 0 || std::find(own.begin(), own.end(), size_t(j)) != own.end()) continue;
+    d.push_back(std::abs(n.dot(c.points[j] - centre)));
+  }
+  if (d.empty()) return false;
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return d[d.size() / 2] >= kMinSheetGapVoxels * c.voxel_size_m;
+}
+
 // A thin wall scanned from both sides at coarse spacing (far range, fast
 // scans): the k nearest neighbours reach its other face, 7-12 cm away, the
 // PCA normal tilts into the wall and region growing loses both faces. Such a
@@ -115,7 +136,9 @@ bool SeenFromSameSide(const WorkingCloud& c, size_t i, size_t j) {
 // test follows the normals), so without origins this helps less.
 void RefitTwoFacedNormals(const PreprocessOptions& o, WorkingCloud* cloud) {
   const size_t n = cloud->size();
-  if (o.refit_min_curvature <= 0 || cloud->origin_index.size() != n ||
+  // Depth-camera frames are dense at their short range; their noise, not a
+  // second face, makes their normals curved.
+  if (o.refit_min_curvature <= 0 || cloud->depth_camera || cloud->origin_index.size() != n ||
       cloud->neighbor_offsets.size() != n + 1)
     return;
   std::vector<uint8_t> refit(n, 0);
@@ -139,6 +162,9 @@ void RefitTwoFacedNormals(const PreprocessOptions& o, WorkingCloud* cloud) {
       internal::Pca(cloud->points, own, &normal, &curvature, &middle);
       if (middle < kMinPlaneMiddleShare || curvature > o.refit_max_ratio * cloud->curvature[i])
         continue;
+      // The others must form a second sheet off this face (a depth camera's
+      // overlapping frames of one surface are within its noise of it).
+      if (!OthersOffFace(*cloud, i, own, normal)) continue;
       cloud->normals[i] = normal;
       cloud->curvature[i] = curvature;
       refit[i] = 1;
