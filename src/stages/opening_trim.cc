@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "internal/openings_trim.h"
+#include "scan2bim/core/math.h"
 
 namespace scan2bim::internal {
 namespace {
@@ -37,11 +38,6 @@ struct Jamb {
   int64_t cells;
 };
 
-float Median(std::vector<float>* v) {
-  std::nth_element(v->begin(), v->begin() + v->size() / 2, v->end());
-  return (*v)[v->size() / 2];
-}
-
 // Per raster cell: 1 trim (proud of the face), 0 face or recessed, -1 no point.
 std::vector<int8_t> ProudCells(const WorkingCloud& cloud, const Plane& w, const WallRaster& r,
                                const OpeningOptions& o) {
@@ -50,7 +46,7 @@ std::vector<int8_t> ProudCells(const WorkingCloud& cloud, const Plane& w, const 
     all.push_back(static_cast<float>(w.Distance(cloud.points[i].cast<double>())));
   std::vector<int8_t> proud(static_cast<size_t>(r.nu) * r.nv, -1);
   if (all.empty()) return proud;
-  const double face = Median(&all);
+  const double face = NthSmallest(&all, all.size() / 2);
   // Noisy faces (depth cameras) need a trim clearly above their spread.
   const double lo = std::max(o.door_trim_min_m, 2.0 * w.noise_sigma_m);
   if (!(lo < o.door_trim_max_m)) return proud;

@@ -16,7 +16,7 @@ void PreprocessOptions::Check() const {
   if (outlier_k < 0) throw Error("preprocess", "", "outlier_k must be >= 0");
   if (!(outlier_std_ratio > 0)) throw Error("preprocess", "", "outlier_std_ratio must be > 0");
   if (normal_k < 3) throw Error("preprocess", "", "normal_k must be >= 3");
-  if (!(refit_min_curvature >= 0 && refit_min_curvature <= 1./3))
+  if (!(refit_min_curvature >= 0 && refit_min_curvature <= 1. / 3))
     throw Error("preprocess", "", "refit_min_curvature must be in [0, 1/3]");
   if (!(refit_max_ratio > 0 && refit_max_ratio <= 1))
     throw Error("preprocess", "", "refit_max_ratio must be in (0, 1]");
@@ -51,7 +51,9 @@ void VoxelGrid(const PointCloud& in, const Frame& frame, double voxel, WorkingCl
     if ((i & 0xFFFFF) == 0) progress.Update(i);
     Eigen::Vector3d p = frame.ToWorking(in.points[i].cast<double>() + in.offset);
     // 21 bits per axis: +-20 km at 2 cm, far beyond one building.
-    auto key_of = [&](double x) { return static_cast<uint64_t>(std::floor(x * inv) + (1 << 20)) & 0x1FFFFF; };
+    auto key_of = [&](double x) {
+      return static_cast<uint64_t>(std::floor(x * inv) + (1 << 20)) & 0x1FFFFF;
+    };
     uint64_t key = key_of(p.x()) | (key_of(p.y()) << 21) | (key_of(p.z()) << 42);
     auto [it, inserted] = index.emplace(key, static_cast<int32_t>(cells.size()));
     if (inserted) {
@@ -184,7 +186,8 @@ void OrientTowardsOrigins(WorkingCloud* cloud) {
   for (size_t i = 0; i < n; ++i) {
     const int32_t o = cloud->origin_index[i];
     if (o < 0) continue;
-    if (cloud->normals[i].dot(cloud->sensor_origins[o] - cloud->points[i]) < 0) cloud->normals[i] *= -1.f;
+    if (cloud->normals[i].dot(cloud->sensor_origins[o] - cloud->points[i]) < 0)
+      cloud->normals[i] *= -1.f;
     done[i] = 1;
     queue.push_back(int32_t(i));
   }

@@ -304,10 +304,10 @@ TEST(Openings, PrecisionRecallAndSizeErrors) {
       if (std::max(dw.back(), dh.back()) > worst) {
         worst = std::max(dw.back(), dh.back());
         char line[200];
-        std::snprintf(line, sizeof line, "%s truth %zu at (%.2f %.2f %.2f): w %.3f/%.3f h %.3f/%.3f",
-                      name, i, r.truth[i].center.x(), r.truth[i].center.y(),
-                      r.truth[i].center.z(), o->width_m, r.truth[i].width, o->height_m,
-                      r.truth[i].height);
+        std::snprintf(line, sizeof line,
+                      "%s truth %zu at (%.2f %.2f %.2f): w %.3f/%.3f h %.3f/%.3f", name, i,
+                      r.truth[i].center.x(), r.truth[i].center.y(), r.truth[i].center.z(),
+                      o->width_m, r.truth[i].width, o->height_m, r.truth[i].height);
         worst_at = line;
       }
     }
