@@ -6,6 +6,7 @@ add_executable(scan2bim
   cmd_convert.cc
   cmd_evaluate.cc
   cmd_info.cc
+  cmd_refine_openings.cc
   cmd_register.cc
   cmd_simulate.cc
 )

@@ -14,6 +14,7 @@ int RunInfo(const Args& args);
 int RunSimulate(const Args& args);
 int RunEvaluate(const Args& args);
 int RunRegister(const Args& args);
+int RunRefineOpenings(const Args& args);
 int RunCapture(const Args& args);
 int RunBatch(const Args& args);
 

@@ -25,6 +25,8 @@ const Command kCommands[] = {
     {"evaluate", "score a convert result against ground truth", scan2bim::app::RunEvaluate},
     {"register", "align overlapping scans (or a Kinect tilt/pan sweep) into one cloud",
      scan2bim::app::RunRegister},
+    {"refine-openings", "rebuild window frames from dense close-range clouds (paper 001)",
+     scan2bim::app::RunRefineOpenings},
     {"capture", "capture a tilt sweep from a Kinect v1 (libfreenect) and register it",
      scan2bim::app::RunCapture},
     {"batch", "convert many scans: parallel, resumable, with a summary", scan2bim::app::RunBatch},

@@ -2,7 +2,10 @@ add_library(scan2bim_pipeline STATIC
   convert.cc
   convert_options.cc
   elements.cc
+  frame_mesh.cc
+  refine_openings.cc
+  refine_run.cc
   report.cc
   views.cc
 )
-target_link_libraries(scan2bim_pipeline PUBLIC scan2bim_stages scan2bim_formats scan2bim_core)
+target_link_libraries(scan2bim_pipeline PUBLIC scan2bim_registration scan2bim_stages scan2bim_formats scan2bim_core)

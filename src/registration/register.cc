@@ -339,4 +339,19 @@ nlohmann::json RegistrationToJson(const RegistrationResult& r) {
   return j;
 }
 
+LocalAlignment AlignLocal(const std::vector<Vector3f>& source, const std::vector<Vector3f>& target,
+                          const Matrix4d& init, const RegistrationOptions& o) {
+  if (source.size() < 10 || target.size() < 10)
+    throw Error("register", "", "local alignment needs at least 10 points in both clouds");
+  const reg::IcpTarget tgt(target);
+  const reg::IcpSource src(source);
+  const reg::IcpResult r = reg::RunIcp(src, tgt, init, o, o.icp_max_iterations);
+  LocalAlignment out;
+  out.T = r.T;
+  out.rms_m = r.rms_m;
+  out.overlap = r.overlap_all;
+  out.iterations = r.iterations;
+  return out;
+}
+
 }  // namespace scan2bim

@@ -195,7 +195,7 @@ Scene SceneFromJson(const json& j, const std::string& source) {
     const json& d = doors[i];
     std::string where = "doors[" + std::to_string(i) + "]";
     p.CheckKeys(d, where, {"at", "width_m", "height_m", "state", "recess_m", "ajar_angle_deg",
-                           "bottom_m", "room"});
+                           "bottom_m", "room", "lining_m"});
     SceneDoor door;
     door.at = p.Vec2(d, where, "at");
     door.width_m = p.Positive(d, where, "width_m", door.width_m);
@@ -209,6 +209,7 @@ Scene SceneFromJson(const json& j, const std::string& source) {
     door.ajar_angle_deg = p.Number(d, where, "ajar_angle_deg", door.ajar_angle_deg);
     door.bottom_m = p.Number(d, where, "bottom_m", door.bottom_m);
     door.room = p.String(d, where, "room", "");
+    door.lining_m = p.Number(d, where, "lining_m", door.lining_m);
     s.doors.push_back(door);
   }
 
@@ -216,7 +217,8 @@ Scene SceneFromJson(const json& j, const std::string& source) {
   for (size_t i = 0; i < windows.size(); ++i) {
     const json& w = windows[i];
     std::string where = "windows[" + std::to_string(i) + "]";
-    p.CheckKeys(w, where, {"at", "width_m", "height_m", "sill_m", "frame_m", "mullions", "room"});
+    p.CheckKeys(w, where, {"at", "width_m", "height_m", "sill_m", "frame_m", "mullions", "room",
+                           "frame_depth_m", "frame_offset_m", "sill_depth_m", "sill_thickness_m"});
     SceneWindow win;
     win.at = p.Vec2(w, where, "at");
     win.width_m = p.Positive(w, where, "width_m", win.width_m);
@@ -227,6 +229,10 @@ Scene SceneFromJson(const json& j, const std::string& source) {
     if (m < 0 || m != std::floor(m) || m > 100) p.Fail(where, "\"mullions\" must be an integer >= 0");
     win.mullions = static_cast<int>(m);
     win.room = p.String(w, where, "room", "");
+    win.frame_depth_m = p.Number(w, where, "frame_depth_m", win.frame_depth_m);
+    win.frame_offset_m = p.Number(w, where, "frame_offset_m", win.frame_offset_m);
+    win.sill_depth_m = p.Number(w, where, "sill_depth_m", win.sill_depth_m);
+    win.sill_thickness_m = p.Number(w, where, "sill_thickness_m", win.sill_thickness_m);
     s.windows.push_back(win);
   }
 
@@ -274,11 +280,19 @@ void ValidateScene(const Scene& s, const std::string& source) {
       fail("window " + std::to_string(i) + ": frame_m must be >= 0 and < half the opening");
     if ((w.mullions + 2) * w.frame_m >= w.width_m)
       fail("window " + std::to_string(i) + ": mullions and frame do not fit in width_m");
+    if (w.frame_depth_m < 0 || w.frame_depth_m > s.wall_thickness_m)
+      fail("window " + std::to_string(i) + ": frame_depth_m must be in [0, wall_thickness_m]");
+    if (w.frame_offset_m >= 0 && w.frame_offset_m + w.frame_depth_m > s.wall_thickness_m)
+      fail("window " + std::to_string(i) + ": frame_offset_m + frame_depth_m exceed the wall");
+    if (w.sill_depth_m < 0 || !(w.sill_thickness_m > 0) || w.sill_thickness_m >= 0.5 * w.height_m)
+      fail("window " + std::to_string(i) + ": sill_depth_m must be >= 0, sill_thickness_m in (0, height/2)");
   }
   for (size_t i = 0; i < s.doors.size(); ++i) {
     const SceneDoor& d = s.doors[i];
     if (d.recess_m < 0 || d.recess_m >= s.wall_thickness_m)
       fail("door " + std::to_string(i) + ": recess_m must be in [0, wall_thickness_m)");
+    if (d.lining_m < 0 || 4 * d.lining_m >= d.width_m)
+      fail("door " + std::to_string(i) + ": lining_m must be in [0, width_m / 4)");
   }
   // Host faces of openings (throws when a door or window is not on a wall).
   internal::ResolveOpenings(s, source);
@@ -303,6 +317,7 @@ json SceneToJson(const Scene& s) {
               {"state", DoorStateName(d.state)}, {"recess_m", d.recess_m},
               {"ajar_angle_deg", d.ajar_angle_deg}, {"bottom_m", d.bottom_m}};
     if (!d.room.empty()) o["room"] = d.room;
+    if (d.lining_m > 0) o["lining_m"] = d.lining_m;
     j["doors"].push_back(o);
   }
   j["windows"] = json::array();
@@ -310,6 +325,12 @@ json SceneToJson(const Scene& s) {
     json o = {{"at", {w.at.x(), w.at.y()}}, {"width_m", w.width_m}, {"height_m", w.height_m},
               {"sill_m", w.sill_m}, {"frame_m", w.frame_m}, {"mullions", w.mullions}};
     if (!w.room.empty()) o["room"] = w.room;
+    if (w.frame_depth_m > 0) o["frame_depth_m"] = w.frame_depth_m;
+    if (w.frame_offset_m >= 0) o["frame_offset_m"] = w.frame_offset_m;
+    if (w.sill_depth_m > 0) {
+      o["sill_depth_m"] = w.sill_depth_m;
+      o["sill_thickness_m"] = w.sill_thickness_m;
+    }
     j["windows"].push_back(o);
   }
   j["boxes"] = json::array();
@@ -346,7 +367,8 @@ Scene LoadScene(const std::string& path) {
 
 void SimulateOptions::Check() const {
   auto fail = [](const std::string& c) { throw Error("simulate", "", c); };
-  if (sensor != "tls" && sensor != "kinect") fail("sensor must be tls or kinect, not \"" + sensor + "\"");
+  if (sensor != "tls" && sensor != "kinect" && sensor != "kinect2")
+    fail("sensor must be tls, kinect or kinect2, not \"" + sensor + "\"");
   if (!(tls_step_deg >= 0.01 && tls_step_deg <= 45)) fail("tls_step_deg must be in [0.01, 45]");
   if (!(tls_max_range_m > 0)) fail("tls_max_range_m must be > 0");
   if (!(tls_noise_m >= 0)) fail("tls_noise_m must be >= 0");
@@ -358,6 +380,9 @@ void SimulateOptions::Check() const {
   if (!(kinect_noise_coeff >= 0)) fail("kinect_noise_coeff must be >= 0");
   if (kinect_pixel_stride < 1 || kinect_pixel_stride > 64) fail("kinect_pixel_stride must be in 1..64");
   if (!(kinect_tilt_axis_m >= 0 && kinect_tilt_axis_m < 1)) fail("kinect_tilt_axis_m must be in [0, 1)");
+  if (!(kinect2_noise_base_m >= 0 && kinect2_noise_per_m2 >= 0))
+    fail("kinect2 noise terms must be >= 0");
+  if (kinect2_pixel_stride < 1 || kinect2_pixel_stride > 64) fail("kinect2_pixel_stride must be in 1..64");
   if (sim_threads < 1 || sim_threads > 256) fail("sim_threads must be in 1..256");
   if (max_stations < 0) fail("max_stations must be >= 0");
   if (!door_state.empty() && door_state != "open" && door_state != "closed" &&

@@ -370,6 +370,16 @@ SceneModel BuildSceneModel(const Scene& scene, const std::string& source) {
     Vector2d c = f.a + 0.5 * (o.s0 + o.s1) * f.u;
     return nlohmann::json::array({c.x(), c.y(), 0.5 * (o.z0 + o.z1)});
   };
+  // The opening's local frame for the detail truth: origin at the room-side
+  // bottom-left corner (s0, z0) on the host face, u along the face, n into the
+  // room, z up; the reveals run from q = 0 to q = -t.
+  auto local_frame = [&](const Opening& o) {
+    const WallFace& f = rs.faces[o.host];
+    const Vector2d c = f.a + o.s0 * f.u;
+    return nlohmann::json{{"origin", {c.x(), c.y(), o.z0}},
+                          {"u", {f.u.x() + 0.0, f.u.y() + 0.0, 0.0}},
+                          {"n", {f.n.x() + 0.0, f.n.y() + 0.0, 0.0}}};
+  };
   auto cut_elements = [&](const Opening& o) {
     nlohmann::json a = nlohmann::json::array();
     for (int c : o.cut_faces) a.push_back(rs.faces[c].element);
@@ -390,28 +400,47 @@ SceneModel BuildSceneModel(const Scene& scene, const std::string& source) {
                   {"normal", {f.n.x() + 0.0, f.n.y() + 0.0, 0.0}}});
     mb.Label(PointClass::kDoor, index, f.room);
     reveals(o);
+    el.back()["detail"] = {{"local_frame", local_frame(o)}, {"jamb_depth_m", t},
+                           {"lining_m", d.lining_m},
+                           {"clear_width_m", d.width_m - 2 * d.lining_m},
+                           {"clear_height_m", d.height_m - d.lining_m}};
+    Opening leaf_o = o;  // the leaf fits inside the lining
+    if (d.lining_m > 0) {
+      const double L = d.lining_m;
+      auto board = [&](double s0, double s1, double z0, double z1) {
+        Vector2d base = f.a + s0 * f.u - t * f.n;
+        mb.Box(Vector3d(base.x(), base.y(), z0), Vector3d(f.u.x(), f.u.y(), 0) * (s1 - s0),
+               Vector3d(f.n.x(), f.n.y(), 0) * t, Vector3d(0, 0, z1 - z0));
+      };
+      board(o.s0, o.s0 + L, o.z0, o.z1);
+      board(o.s1 - L, o.s1, o.z0, o.z1);
+      board(o.s0 + L, o.s1 - L, o.z1 - L, o.z1);
+      leaf_o.s0 += L;
+      leaf_o.s1 -= L;
+      leaf_o.z1 -= L;
+    }
     // The leaf: a slab hinged at the s0 jamb.
     const double gap = 0.003;
-    const double leaf_w = (o.s1 - o.s0) - 2 * gap;
-    const double leaf_h = (o.z1 - o.z0) - 2 * gap;
+    const double leaf_w = (leaf_o.s1 - leaf_o.s0) - 2 * gap;
+    const double leaf_h = (leaf_o.z1 - leaf_o.z0) - 2 * gap;
     const Vector3d up(0, 0, 1);
     auto V = [](const Vector2d& v) { return Vector3d(v.x(), v.y(), 0.0); };
     if (d.state == DoorState::kClosed) {
       const double lt = std::min(0.04, t - d.recess_m - 0.002);
       if (lt > 0.002) {
         // Fills the opening (no gap: nothing is seen past a closed door).
-        Vector2d base = f.a + o.s0 * f.u - (d.recess_m + lt) * f.n;
-        mb.Box(Vector3d(base.x(), base.y(), o.z0), V(f.u) * (o.s1 - o.s0), V(f.n) * lt,
-               up * (o.z1 - o.z0));
+        Vector2d base = f.a + leaf_o.s0 * f.u - (d.recess_m + lt) * f.n;
+        mb.Box(Vector3d(base.x(), base.y(), leaf_o.z0), V(f.u) * (leaf_o.s1 - leaf_o.s0), V(f.n) * lt,
+               up * (leaf_o.z1 - leaf_o.z0));
       }
     } else {
       const double lt = 0.04;
       const double ang = (d.state == DoorState::kOpen ? 90.0 : d.ajar_angle_deg) * kPi / 180.0;
       const Vector2d dir = std::cos(ang) * f.u + std::sin(ang) * f.n;
       const Vector2d perp = std::sin(ang) * f.u - std::cos(ang) * f.n;
-      Vector2d hinge = f.a + (o.s0 + gap) * f.u + gap * f.n;
+      Vector2d hinge = f.a + (leaf_o.s0 + gap) * f.u + gap * f.n;
       Vector2d base = hinge;  // leaf from hinge along dir, thickness along perp (into the wall when closed)
-      mb.Box(Vector3d(base.x(), base.y(), o.z0 + gap), V(dir) * leaf_w, V(perp) * lt, up * leaf_h);
+      mb.Box(Vector3d(base.x(), base.y(), leaf_o.z0 + gap), V(dir) * leaf_w, V(perp) * lt, up * leaf_h);
     }
   }
 
@@ -428,10 +457,21 @@ SceneModel BuildSceneModel(const Scene& scene, const std::string& source) {
                   {"cuts", cut_elements(o)}, {"normal", {f.n.x() + 0.0, f.n.y() + 0.0, 0.0}}});
     mb.Label(PointClass::kWindow, index, f.room);
     reveals(o);
-    if (w.frame_m <= 0) continue;
-    const double depth = std::min(0.06, 0.8 * t);
-    const double q0 = -0.5 * t - 0.5 * depth;
+    const double depth = w.frame_depth_m > 0 ? w.frame_depth_m : std::min(0.06, 0.8 * t);
+    const double offset = w.frame_offset_m >= 0 ? w.frame_offset_m : 0.5 * (t - depth);
+    const double q0 = -offset - depth;  // the frame spans q0..q0 + depth
     const double fr = w.frame_m;
+    el.back()["detail"] = {{"local_frame", local_frame(o)}, {"reveal_depth_m", t},
+                           {"frame_bar_m", fr}, {"frame_depth_m", w.frame_m > 0 ? depth : 0.0},
+                           {"frame_offset_m", offset}, {"sill_depth_m", w.sill_depth_m},
+                           {"sill_thickness_m", w.sill_depth_m > 0 ? w.sill_thickness_m : 0.0}};
+    if (w.sill_depth_m > 0) {  // interior sill board from the frame's inner face into the room
+      Vector2d base = f.a + o.s0 * f.u - offset * f.n;
+      mb.Box(Vector3d(base.x(), base.y(), o.z0), Vector3d(f.u.x(), f.u.y(), 0) * (o.s1 - o.s0),
+             Vector3d(f.n.x(), f.n.y(), 0) * (offset + w.sill_depth_m),
+             Vector3d(0, 0, w.sill_thickness_m));
+    }
+    if (w.frame_m <= 0) continue;
     auto bar = [&](double s0, double s1, double z0, double z1) {
       Vector2d base = f.a + s0 * f.u + q0 * f.n;
       mb.Box(Vector3d(base.x(), base.y(), z0), Vector3d(f.u.x(), f.u.y(), 0) * (s1 - s0),

@@ -20,3 +20,5 @@ scan2bim_add_test(pipeline_georef_test georef_test.cc
   LIBS scan2bim_pipeline scan2bim_sim scan2bim_formats)
 scan2bim_add_test(pipeline_plan_outputs_test plan_outputs_test.cc
   LIBS scan2bim_pipeline scan2bim_sim scan2bim_formats)
+scan2bim_add_test(pipeline_refine_openings_test refine_openings_test.cc
+  LIBS scan2bim_pipeline scan2bim_sim scan2bim_formats)

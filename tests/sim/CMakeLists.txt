@@ -7,3 +7,4 @@ target_include_directories(sim_raycast_test PRIVATE ${PROJECT_SOURCE_DIR}/src/si
 scan2bim_add_test(sim_cli_test cli_test.cc LIBS scan2bim_sim scan2bim_formats)
 add_dependencies(sim_cli_test scan2bim)
 scan2bim_add_test(sim_ifc_scene_test ifc_scene_test.cc LIBS scan2bim_sim)
+scan2bim_add_test(sim_frames_test frames_test.cc LIBS scan2bim_sim)

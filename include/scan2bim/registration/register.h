@@ -114,4 +114,16 @@ PointCloud MergeClouds(const std::vector<const PointCloud*>& inputs,
 
 nlohmann::json RegistrationToJson(const RegistrationResult& r);
 
+// A small dense cloud (a close-range capture of one opening) refined onto a
+// target (the TLS points around it) by the robust point-to-plane ICP above,
+// from `init` (source -> target, metres, same frame); no coarse search.
+struct LocalAlignment {
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  double rms_m = 0, overlap = 0;
+  int iterations = 0;
+};
+LocalAlignment AlignLocal(const std::vector<Eigen::Vector3f>& source,
+                          const std::vector<Eigen::Vector3f>& target, const Eigen::Matrix4d& init,
+                          const RegistrationOptions& options);
+
 }  // namespace scan2bim

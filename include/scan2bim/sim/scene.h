@@ -34,6 +34,9 @@ struct SceneDoor {
   double ajar_angle_deg = 30;  // leaf rotation when ajar
   double bottom_m = 0.0;      // threshold height above the host room's floor
   std::string room;           // optional: host face searched in this room only
+  // Lining (paper 001 door jambs): boards of this thickness cover both jambs
+  // and the head through the whole wall depth; the leaf fits inside. 0 = none.
+  double lining_m = 0.0;
 };
 
 struct SceneWindow {
@@ -43,6 +46,16 @@ struct SceneWindow {
   double sill_m = 0.9;      // bottom of the opening above the room floor
   double frame_m = 0.05;    // frame bar width (seen by the sensor; glass is not)
   int mullions = 0;         // vertical frame bars dividing the pane
+  // Frame profile (paper 001 window frames): depth of the frame along the wall
+  // normal (0 = min(6 cm, 0.8 wall thickness)) and the set-back of its inner
+  // face from the room-side wall face (< 0 = centred in the reveal). The
+  // reveals (jambs, head, sill) run through the whole wall thickness.
+  double frame_depth_m = 0.0;
+  double frame_offset_m = -1.0;
+  // Interior sill board on the reveal's bottom, from the frame to this far in
+  // front of the wall face (0 = none), sill_thickness_m thick.
+  double sill_depth_m = 0.0;
+  double sill_thickness_m = 0.02;
   std::string room;         // optional: host face searched in this room only
 };
 

@@ -24,6 +24,13 @@ struct SimulateOptions {
   double tls_min_elevation_deg = -85.0;  // TLS vertical field of view
   double tls_max_elevation_deg = 85.0;
   double kinect_tilt_axis_m = 0.03;  // camera centre above the tilt axis (paper 000 eqs. 1-3)
+  // Kinect v2 (sensor "kinect2", time of flight, 512x424, 70.6x60 deg, range
+  // kinect_min/max_range_m): depth sigma = base + per_m2 * z^2 (about 1.4 mm
+  // at 1 m, 3.6 mm at 4 m); one frame per pan x tilt (default one, 0/0), no
+  // tilt-axis offset (handheld or tripod close-range captures).
+  double kinect2_noise_base_m = 0.0012;
+  double kinect2_noise_per_m2 = 0.00015;
+  int kinect2_pixel_stride = 1;
   int sim_threads = 2;                 // ray-casting threads (output does not depend on it)
   // Scene selection (applied before scanning; the truth follows it).
   std::string storey;      // mesh scenes: storey name or index; empty = all
@@ -32,7 +39,7 @@ struct SimulateOptions {
   std::string door_state;  // open, closed or mixed (mesh scenes); empty = the scene's own
   template <class V>
   void Visit(V& v) {
-    v("sensor", sensor, "simulated sensor: tls or kinect");
+    v("sensor", sensor, "simulated sensor: tls, kinect (v1 sweep) or kinect2 (close range)");
     v("seed", seed, "random seed for noise");
     v("tls_step_deg", tls_step_deg, "TLS angular step (degrees)");
     v("tls_max_range_m", tls_max_range_m, "TLS maximum range (metres)");
@@ -44,6 +51,9 @@ struct SimulateOptions {
     v("tls_min_elevation_deg", tls_min_elevation_deg, "TLS lowest elevation (degrees)");
     v("tls_max_elevation_deg", tls_max_elevation_deg, "TLS highest elevation (degrees)");
     v("kinect_tilt_axis_m", kinect_tilt_axis_m, "Kinect camera centre above its tilt axis (metres)");
+    v("kinect2_noise_base_m", kinect2_noise_base_m, "Kinect v2 depth sigma at zero range (metres)");
+    v("kinect2_noise_per_m2", kinect2_noise_per_m2, "Kinect v2 depth sigma growth per squared metre");
+    v("kinect2_pixel_stride", kinect2_pixel_stride, "use every n-th Kinect v2 pixel (1 = 512x424)");
     v("sim_threads", sim_threads, "ray-casting threads (results do not depend on it)");
     v("storey", storey, "mesh scenes: scan only this storey (name or index)");
     v("stations", stations, "keep only these stations (comma-separated indices)");

@@ -1,0 +1,112 @@
+// Stage "refine-openings" (paper 001 sections 4-5): dense close-range clouds
+// (Kinect v2) of window frames registered onto the TLS cloud by ICP, planes
+// by the planes stage's region growing, snapped to the opening's local axes
+// (orthogonality), classified as wall face / reveal / sill / lintel / frame
+// faces; the frame is rebuilt as a closed mesh that replaces the opening's
+// mesh, with its cloud-to-mesh accuracy.
+#pragma once
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "scan2bim/core/building_model.h"
+#include "scan2bim/core/mesh.h"
+#include "scan2bim/core/point_cloud.h"
+
+namespace scan2bim {
+
+struct RefineOptions {
+  double margin_m = 0.25;         // dense points kept this far around the opening rectangle
+  double front_m = 0.3;           // ... and this far in front of the wall face (sill boards)
+  double back_m = 0.25;           // ... and this far behind the modelled far face (one-sided walls get 15 cm)
+  double voxel_m = 0.004;         // resampling of the dense cloud (paper: 2 mm; Kinect v2 ~3 mm)
+  bool icp = true;                // refine the given pose by ICP onto the TLS points
+  double icp_start_dist_m = 0.03; // ICP: first correspondence distance (the given pose is close)
+  double icp_min_dist_m = 0.008;  // ICP: smallest correspondence distance
+  double plane_distance_m = 0.005;  // region growing: point-to-plane distance (Kinect v2 noise)
+  double plane_angle_deg = 15.0;    // region growing: normal deviation
+  int plane_min_points = 40;        // smallest plane kept (a 2 cm face at 4 mm voxels)
+  double snap_deg = 15.0;           // planes within this of a local axis are snapped onto it
+  double face_tol_m = 0.015;        // a plane this close to q = 0 is the wall face / touches it
+  double min_step_m = 0.008;        // reveal and frame side faces at least this far apart
+  double fit_max_m = 0.02;          // points farther from the mesh are outliers in the accuracy
+  template <class V>
+  void Visit(V& v) {
+    v("refine_margin_m", margin_m, "dense points kept this far around the opening (metres)");
+    v("refine_front_m", front_m, "... and this far in front of the wall face (metres)");
+    v("refine_back_m", back_m, "... and this far behind the wall's far face (metres)");
+    v("refine_voxel_m", voxel_m, "voxel resampling of the dense cloud (metres)");
+    v("refine_icp", icp, "refine the given pose of each dense cloud by ICP onto the TLS points");
+    v("refine_icp_start_dist_m", icp_start_dist_m, "ICP first correspondence distance (metres)");
+    v("refine_icp_min_dist_m", icp_min_dist_m, "ICP smallest correspondence distance (metres)");
+    v("refine_plane_distance_m", plane_distance_m, "plane growing: point-to-plane distance (metres)");
+    v("refine_plane_angle_deg", plane_angle_deg, "plane growing: normal deviation (degrees)");
+    v("refine_plane_min_points", plane_min_points, "smallest plane kept (points)");
+    v("refine_snap_deg", snap_deg, "planes within this of a local axis are snapped onto it (degrees)");
+    v("refine_face_tol_m", face_tol_m, "a plane this close to the wall face touches it (metres)");
+    v("refine_min_step_m", min_step_m, "reveal and frame side faces at least this far apart (metres)");
+    v("refine_fit_max_m", fit_max_m, "points farther from the mesh are outliers of the accuracy (metres)");
+  }
+  void Check() const;
+};
+
+// One plane of a refined opening, in its local frame (axis 0 = s along the
+// wall, 1 = z up, 2 = q into the room; offset along that axis).
+struct FramePlane {
+  std::string role;  // wall_face, reveal_left/right, sill, lintel, frame_face, frame_left/right/bottom/top, sill_front, other
+  int axis = 0, sign = 1;
+  double offset_m = 0;
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};  // robust extent of the inliers
+  size_t points = 0;
+};
+
+struct OpeningRefinement {
+  int opening = -1;  // index into BuildingModel::openings
+  bool ok = false;
+  std::string reason;  // why it was not refined
+  size_t dense_points = 0;
+  // Registration of the dense points (source -> working frame).
+  Eigen::Matrix4d registration = Eigen::Matrix4d::Identity();
+  double reg_rms_m = 0, reg_overlap = 0, reg_shift_m = 0, reg_angle_deg = 0;
+  int reg_iterations = 0;
+  // Local frame: origin on the wall face at the opening's bottom-left corner.
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero(), u = Eigen::Vector3d::UnitX(),
+                  n = Eigen::Vector3d::UnitY();
+  double width_m = 0, height_m = 0;  // reveal to reveal, sill (top) to lintel
+  double frame_bar_m = 0, frame_depth_m = 0, frame_offset_m = 0;  // offset: frame face behind the wall face
+  double reveal_depth_m = 0;  // the host wall's thickness (the far side is not seen)
+  double sill_depth_m = 0;    // sill board in front of the wall face (0 = none seen)
+  std::vector<FramePlane> planes;
+  double mean_m = 0, rms_m = 0;  // signed cloud-to-mesh distance of the dense points
+  size_t fit_points = 0, outliers = 0;
+  TriMesh mesh;      // the element's new mesh (frame ring, sill board, glass), working frame
+  TriMesh surfaces;  // the measured surfaces (mesh + reveal faces) the accuracy is taken on
+  nlohmann::json ToJson() const;
+};
+
+// `dense`: close-range clouds in the working frame (metres, z up); `tls`:
+// the TLS points in the working frame (the ICP target). Refines every window
+// of `model` that the dense points cover; refined openings get the new mesh.
+std::vector<OpeningRefinement> RefineOpenings(BuildingModel* model,
+                                              const std::vector<Eigen::Vector3f>& tls,
+                                              const std::vector<PointCloud>& dense,
+                                              const RefineOptions& options);
+
+}  // namespace scan2bim
+
+namespace scan2bim {
+
+struct ConvertOptions;
+
+// The command: re-runs the conversion recorded in MODEL_DIR/report.json (its
+// input and resolved options; deterministic, so the same model), reads the
+// dense clouds (in the TLS input's coordinates: the given pose), refines the
+// windows they cover and writes every output of convert into out_dir plus
+// refine.json (per opening: registration, planes with roles, dimensions,
+// cloud-to-mesh accuracy). Returns refine.json's document.
+nlohmann::json RefineModelDir(const std::string& model_dir, const std::vector<std::string>& dense,
+                              const std::string& out_dir, const RefineOptions& options);
+
+}  // namespace scan2bim

@@ -1,0 +1,448 @@
+// refine-openings: per window, dense points around it -> ICP onto the TLS
+// points -> local frame from the wall face's mean plane -> region-growing
+// planes snapped to the local axes -> roles -> frame dimensions -> closed mesh.
+#include "scan2bim/pipeline/refine_openings.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "frame_mesh.h"
+#include "scan2bim/core/error.h"
+#include "scan2bim/core/log.h"
+#include "scan2bim/registration/register.h"
+#include "scan2bim/stages/detect_planes.h"
+#include "scan2bim/stages/preprocess.h"
+
+namespace scan2bim {
+namespace {
+
+using Eigen::Matrix4d;
+using Eigen::Vector3d;
+using Eigen::Vector3f;
+using internal::LocalFrame;
+using internal::Rect;
+constexpr double kPi = 3.14159265358979323846;
+// Robust extents of a plane's inliers: this share is trimmed at either end
+// (noise and stray points at a face's edges).
+constexpr double kExtentTrim = 0.02;
+// Glass pane thickness of the rebuilt window (not observed: glass returns no points).
+constexpr double kGlassM = 0.006;
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+struct Crop {
+  std::vector<Vector3d> local;  // dense points in the local frame
+  PointCloud cloud;             // the same points in the working frame, with origins
+};
+
+// Dense points inside the box around the opening (local frame), from every cloud.
+Crop CropDense(const std::vector<PointCloud>& dense, const LocalFrame& f, const Rect& r,
+               double wall_t, const RefineOptions& o, const Matrix4d& T) {
+  Crop c;
+  for (const PointCloud& pc : dense) {
+    const int base = static_cast<int>(c.cloud.sensor_origins.size());
+    for (const Vector3f& so : pc.sensor_origins)
+      c.cloud.sensor_origins.push_back(
+          (T.topLeftCorner<3, 3>() * so.cast<double>() + T.topRightCorner<3, 1>()).cast<float>());
+    for (size_t i = 0; i < pc.points.size(); ++i) {
+      const Vector3d w = T.topLeftCorner<3, 3>() * pc.points[i].cast<double>() +
+                         T.topRightCorner<3, 1>();
+      const Vector3d l = f.ToLocal(w);
+      if (l.x() < r.s0 - o.margin_m || l.x() > r.s1 + o.margin_m || l.y() < r.z0 - o.margin_m ||
+          l.y() > r.z1 + o.margin_m || l.z() > o.front_m || l.z() < -wall_t - o.back_m)
+        continue;
+      c.local.push_back(l);
+      c.cloud.points.push_back(w.cast<float>());
+      if (!pc.origin_index.empty()) c.cloud.origin_index.push_back(base + pc.origin_index[i]);
+    }
+  }
+  if (c.cloud.origin_index.size() != c.cloud.points.size()) c.cloud.origin_index.clear();
+  return c;
+}
+
+// The wall face's mean plane from dense points near q = 0 outside the
+// opening: n horizontal (walls are vertical), origin moved onto it.
+void FitWallFace(const Crop& c, const Rect& r, double tol, LocalFrame* f) {
+  Vector3d mean = Vector3d::Zero();
+  std::vector<Vector3d> pts;
+  for (const Vector3d& l : c.local) {
+    const bool outside = l.x() < r.s0 - tol || l.x() > r.s1 + tol || l.y() < r.z0 - tol ||
+                         l.y() > r.z1 + tol;
+    if (outside && std::abs(l.z()) < tol) pts.push_back(f->ToWorld(l.x(), l.y(), l.z()));
+  }
+  if (pts.size() < 50) return;
+  for (const Vector3d& p : pts) mean += p;
+  mean /= static_cast<double>(pts.size());
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (const Vector3d& p : pts) C += (p - mean) * (p - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+  Vector3d n = es.eigenvectors().col(0);
+  n.z() = 0;
+  if (n.norm() < 0.5) return;
+  n.normalize();
+  if (n.dot(f->n) < 0) n = -n;
+  const Vector3d o = f->origin + (n.dot(mean - f->origin)) * n;
+  f->n = n;
+  f->u = Vector3d(-n.y(), n.x(), 0);  // u x z = n
+  f->origin = o;
+}
+
+// Region-growing planes of the crop (the planes stage), snapped to the local axes.
+std::vector<FramePlane> SnappedPlanes(const Crop& c, const LocalFrame& f, const RefineOptions& o) {
+  PreprocessOptions pre;
+  pre.voxel_size_m = o.voxel_m;
+  pre.viewpoints.virtual_viewpoints = false;
+  const WorkingCloud wc = Preprocess(c.cloud, Frame(), pre);
+  PlaneOptions po;
+  po.max_distance_m = o.plane_distance_m;
+  po.max_angle_deg = o.plane_angle_deg;
+  po.min_points = o.plane_min_points;
+  po.merge_distance_m = 0.5 * o.min_step_m;
+  po.merge_gap_m = 0.1;
+  po.range_noise_per_m2 = 0;
+  po.label_k_sigma = 0;
+  po.merge_k_sigma = 0;
+  po.noise_min_sigma_m = 0.0005;
+  const std::vector<Plane> planes = DetectPlanes(wc, po);
+  const double cos_snap = std::cos(o.snap_deg * kPi / 180.0);
+  std::vector<FramePlane> out;
+  for (const Plane& p : planes) {
+    const Vector3d nl(p.normal.dot(f.u), p.normal.z(), p.normal.dot(f.n));
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+      if (std::abs(nl[k]) > std::abs(nl[axis])) axis = k;
+    if (std::abs(nl[axis]) < cos_snap) continue;
+    FramePlane fp;
+    fp.axis = axis;
+    fp.sign = nl[axis] > 0 ? 1 : -1;
+    fp.points = p.inliers.size();
+    std::vector<double> coord[3];
+    for (int32_t i : p.inliers) {
+      const Vector3d l = f.ToLocal(wc.points[i].cast<double>());
+      for (int k = 0; k < 3; ++k) coord[k].push_back(l[k]);
+    }
+    fp.offset_m = Quantile(coord[axis], 0.5);
+    for (int k = 0; k < 3; ++k) {
+      fp.lo[k] = Quantile(coord[k], kExtentTrim);
+      fp.hi[k] = Quantile(coord[k], 1 - kExtentTrim);
+    }
+    out.push_back(fp);
+  }
+  std::sort(out.begin(), out.end(),
+            [](const FramePlane& a, const FramePlane& b) { return a.points > b.points; });
+  return out;
+}
+
+// The largest unassigned plane on (axis, sign) passing `pred`, given a role.
+template <class Pred>
+FramePlane* Take(std::vector<FramePlane>* planes, int axis, int sign, const char* role, Pred pred) {
+  for (FramePlane& p : *planes)
+    if (p.role.empty() && p.axis == axis && p.sign == sign && pred(p)) {
+      p.role = role;
+      return &p;
+    }
+  return nullptr;
+}
+
+}  // namespace
+
+void RefineOptions::Check() const {
+  auto positive = [](double v, const char* name) {
+    if (!(v > 0)) throw Error("refine-openings", "", std::string(name) + " must be > 0");
+  };
+  positive(margin_m, "refine_margin_m");
+  positive(front_m, "refine_front_m");
+  positive(voxel_m, "refine_voxel_m");
+  positive(icp_start_dist_m, "refine_icp_start_dist_m");
+  positive(icp_min_dist_m, "refine_icp_min_dist_m");
+  positive(plane_distance_m, "refine_plane_distance_m");
+  positive(face_tol_m, "refine_face_tol_m");
+  positive(min_step_m, "refine_min_step_m");
+  positive(fit_max_m, "refine_fit_max_m");
+  if (!(back_m >= 0)) throw Error("refine-openings", "", "refine_back_m must be >= 0");
+  if (!(plane_angle_deg > 0 && plane_angle_deg < 90 && snap_deg > 0 && snap_deg < 45))
+    throw Error("refine-openings", "", "refine angles must be in (0, 90) and snap in (0, 45)");
+  if (plane_min_points < 3) throw Error("refine-openings", "", "refine_plane_min_points must be >= 3");
+  if (icp_start_dist_m < icp_min_dist_m)
+    throw Error("refine-openings", "", "refine_icp_start_dist_m must be >= refine_icp_min_dist_m");
+}
+
+namespace internal {
+bool MeasureFrame(std::vector<FramePlane>* planes, const Rect& r, const RefineOptions& o,
+                  OpeningRefinement* out);
+double FrameBack(const std::vector<Vector3d>& local, const FramePlane& side, double q_face,
+                 const RefineOptions& o);
+void BuildFrameMesh(const LocalFrame& f, const std::vector<Vector3d>& local,
+                    const RefineOptions& o, OpeningRefinement* out);
+}  // namespace internal
+
+std::vector<OpeningRefinement> RefineOpenings(BuildingModel* model,
+                                              const std::vector<Vector3f>& tls,
+                                              const std::vector<PointCloud>& dense,
+                                              const RefineOptions& o) {
+  o.Check();
+  std::vector<OpeningRefinement> results;
+  for (size_t k = 0; k < model->openings.size(); ++k) {
+    Opening& op = model->openings[k];
+    if (op.cls != PointClass::kWindow) continue;  // doors: not yet (see the report)
+    const Plane* host = nullptr;
+    for (const Plane& p : model->planes)
+      if (p.id == op.host_plane) host = &p;
+    if (!host) continue;
+    const double wall_t =
+        op.host_wall >= 0 ? model->walls[op.host_wall].thickness_m : 0.15;
+    OpeningRefinement res;
+    res.opening = static_cast<int>(k);
+    LocalFrame f;
+    f.n = Vector3d(host->normal.x(), host->normal.y(), 0).normalized();
+    f.u = Vector3d(-f.n.y(), f.n.x(), 0);
+    const Vector3d on_face = op.center + (host->offset - host->normal.dot(op.center)) * host->normal;
+    f.origin = on_face - 0.5 * op.width_m * f.u - Vector3d(0, 0, 0.5 * op.height_m);
+    const Rect rect{0, op.width_m, 0, op.height_m};
+    Crop crop = CropDense(dense, f, rect, wall_t, o, Matrix4d::Identity());
+    res.dense_points = crop.local.size();
+    if (crop.local.size() < 1000) continue;  // not covered by a dense cloud
+    if (o.icp) {
+      std::vector<Vector3f> tgt;
+      for (const Vector3f& p : tls) {
+        const Vector3d l = f.ToLocal(p.cast<double>());
+        if (l.x() > -o.margin_m && l.x() < op.width_m + o.margin_m && l.y() > -o.margin_m &&
+            l.y() < op.height_m + o.margin_m && l.z() < o.front_m && l.z() > -wall_t - o.back_m)
+          tgt.push_back(p);
+      }
+      RegistrationOptions ro;
+      ro.icp_start_dist_m = o.icp_start_dist_m;
+      ro.icp_min_dist_m = o.icp_min_dist_m;
+      ro.robust_k_m = 0.005;
+      ro.overlap_dist_m = 0.02;
+      ro.icp_max_iterations = 40;
+      if (tgt.size() >= 100) {
+        const LocalAlignment a = AlignLocal(crop.cloud.points, tgt, Matrix4d::Identity(), ro);
+        res.registration = a.T;
+        res.reg_rms_m = a.rms_m;
+        res.reg_overlap = a.overlap;
+        res.reg_iterations = a.iterations;
+        res.reg_shift_m = a.T.topRightCorner<3, 1>().norm();
+        res.reg_angle_deg =
+            Eigen::AngleAxisd(Eigen::Matrix3d(a.T.topLeftCorner<3, 3>())).angle() * 180 / kPi;
+        crop = CropDense(dense, f, rect, wall_t, o, a.T);
+      }
+    }
+    FitWallFace(crop, rect, o.face_tol_m, &f);
+    for (size_t i = 0; i < crop.local.size(); ++i)
+      crop.local[i] = f.ToLocal(crop.cloud.points[i].cast<double>());
+    res.origin = f.origin;
+    res.u = f.u;
+    res.n = f.n;
+    res.reveal_depth_m = wall_t;
+    res.planes = SnappedPlanes(crop, f, o);
+    const bool measured = internal::MeasureFrame(&res.planes, rect, o, &res);
+    if (measured) {  // the frame's back edge from every point on its side faces
+      std::vector<double> backs;
+      for (const FramePlane& p : res.planes)
+        if (p.role.rfind("frame_", 0) == 0 && p.role != "frame_face")
+          backs.push_back(internal::FrameBack(crop.local, p, -res.frame_offset_m, o));
+      res.frame_depth_m = -res.frame_offset_m - Quantile(backs, 0.5);
+    }
+    if (!measured) {
+      LogInfo("refine-openings: opening " + std::to_string(k) + " not refined: " + res.reason);
+      results.push_back(res);
+      continue;
+    }
+    internal::BuildFrameMesh(f, crop.local, o, &res);
+    op.mesh = res.mesh;
+    results.push_back(res);
+  }
+  return results;
+}
+
+namespace internal {
+
+// Roles (paper 001 5.3: reveal, sill, lintel, frame faces) and the frame's dimensions.
+bool MeasureFrame(std::vector<FramePlane>* planes, const Rect& r, const RefineOptions& o,
+                  OpeningRefinement* out) {
+  const double tol = o.face_tol_m;
+  const double mid_s = 0.5 * (r.s0 + r.s1), mid_z = 0.5 * (r.z0 + r.z1);
+  auto touches_face = [&](const FramePlane& p) { return p.hi[2] > -tol; };
+  Take(planes, 2, 1, "wall_face", [&](const FramePlane& p) { return std::abs(p.offset_m) < tol; });
+  FramePlane* ff = Take(planes, 2, 1, "frame_face", [&](const FramePlane& p) {
+    return p.offset_m < -tol && p.lo[0] > r.s0 - tol && p.hi[0] < r.s1 + tol;
+  });
+  FramePlane* rl = Take(planes, 0, 1, "reveal_left",
+                        [&](const FramePlane& p) { return p.offset_m < mid_s && touches_face(p); });
+  FramePlane* rr = Take(planes, 0, -1, "reveal_right",
+                        [&](const FramePlane& p) { return p.offset_m > mid_s && touches_face(p); });
+  FramePlane* sl = Take(planes, 1, 1, "sill",
+                        [&](const FramePlane& p) { return p.offset_m < mid_z && touches_face(p); });
+  FramePlane* li = Take(planes, 1, -1, "lintel",
+                        [&](const FramePlane& p) { return p.offset_m > mid_z && touches_face(p); });
+  std::string missing;
+  if (!ff) missing += " frame_face";
+  if (!rl) missing += " reveal_left";
+  if (!rr) missing += " reveal_right";
+  if (!sl) missing += " sill";
+  if (!li) missing += " lintel";
+  if (!missing.empty()) {
+    out->reason = "planes not found:" + missing;
+    return false;
+  }
+  const double step = o.min_step_m;
+  auto behind = [&](const FramePlane& p) { return p.hi[2] < ff->offset_m + tol; };
+  FramePlane* fl = Take(planes, 0, 1, "frame_left", [&](const FramePlane& p) {
+    return p.offset_m > rl->offset_m + step && p.offset_m < mid_s && behind(p);
+  });
+  FramePlane* fr = Take(planes, 0, -1, "frame_right", [&](const FramePlane& p) {
+    return p.offset_m < rr->offset_m - step && p.offset_m > mid_s && behind(p);
+  });
+  FramePlane* fb = Take(planes, 1, 1, "frame_bottom", [&](const FramePlane& p) {
+    return p.offset_m > sl->offset_m + step && p.offset_m < mid_z && behind(p);
+  });
+  FramePlane* ft = Take(planes, 1, -1, "frame_top", [&](const FramePlane& p) {
+    return p.offset_m < li->offset_m - step && p.offset_m > mid_z && behind(p);
+  });
+  const bool board = sl->hi[2] > tol;  // the sill surface reaches into the room
+  FramePlane* sf = board ? Take(planes, 2, 1, "sill_front", [&](const FramePlane& p) {
+    return p.offset_m > tol && p.hi[1] < sl->offset_m + tol;
+  })
+                         : nullptr;
+  for (FramePlane& p : *planes)
+    if (p.role.empty()) p.role = "other";
+  out->width_m = rr->offset_m - rl->offset_m;
+  out->height_m = li->offset_m - sl->offset_m;
+  out->frame_offset_m = -ff->offset_m;
+  out->sill_depth_m = sf ? sf->offset_m : 0.0;
+  std::vector<double> bars, backs;
+  if (fl) bars.push_back(fl->offset_m - rl->offset_m);
+  if (fr) bars.push_back(rr->offset_m - fr->offset_m);
+  if (ft) bars.push_back(li->offset_m - ft->offset_m);
+  if (fb && !board) bars.push_back(fb->offset_m - sl->offset_m);
+  for (const FramePlane* p : {fl, fr, fb, ft})
+    if (p) backs.push_back(p->lo[2]);
+  if (bars.empty() || backs.empty()) {
+    out->reason = "no frame side face found";
+    return false;
+  }
+  out->frame_bar_m = Quantile(bars, 0.5);
+  out->frame_depth_m = ff->offset_m - Quantile(backs, 0.5);
+  if (!(out->frame_depth_m > 0)) {
+    out->reason = "frame depth not positive";
+    return false;
+  }
+  out->ok = true;
+  return true;
+}
+
+// The back edge (lowest q) of a frame side face: region growing loses the
+// points whose normals blur over the edge, so every crop point within the
+// plane's distance band over its extent counts. Depth noise smears the edge
+// symmetrically; for a face a few centimetres deep the share of points that
+// fall beyond it is about sigma * 0.4 / depth, near 1%.
+double FrameBack(const std::vector<Vector3d>& local, const FramePlane& side, double q_face,
+                 const RefineOptions& o) {
+  constexpr double kBackQuantile = 0.01;
+  const int a = side.axis, b = 1 - side.axis;  // side faces: axis s or z, in-plane s/z and q
+  std::vector<double> q;
+  for (const Vector3d& l : local)
+    if (std::abs(l[a] - side.offset_m) < o.plane_distance_m && l[b] > side.lo[b] &&
+        l[b] < side.hi[b] && l.z() < q_face - o.plane_distance_m && l.z() > q_face - 0.5)
+      q.push_back(l.z());
+  return q.size() < 20 ? side.lo[2] : Quantile(q, kBackQuantile);
+}
+
+// The frame ring (reveal to frame sides, frame face back by its depth), the
+// sill board and the glass; the accuracy surfaces add the reveals, sill,
+// lintel and the wall face around the opening.
+void BuildFrameMesh(const LocalFrame& f, const std::vector<Vector3d>& local,
+                    const RefineOptions& o, OpeningRefinement* out) {
+  auto get = [&](const char* role) -> const FramePlane* {
+    for (const FramePlane& p : out->planes)
+      if (p.role == role) return &p;
+    return nullptr;
+  };
+  const FramePlane *rl = get("reveal_left"), *rr = get("reveal_right"), *sl = get("sill"),
+                   *li = get("lintel"), *sf = get("sill_front");
+  const double bar = out->frame_bar_m;
+  auto side = [&](const char* role, double fallback) {
+    const FramePlane* p = get(role);
+    return p ? p->offset_m : fallback;
+  };
+  const double qf = -out->frame_offset_m, qb = qf - out->frame_depth_m;
+  const double board_bottom = sf ? std::min(sf->lo[1], sl->offset_m - 0.005) : sl->offset_m;
+  const Rect outer{rl->offset_m, rr->offset_m, board_bottom, li->offset_m};
+  const Rect inner{side("frame_left", outer.s0 + bar), side("frame_right", outer.s1 - bar),
+                   side("frame_bottom", outer.z0 + bar), side("frame_top", outer.z1 - bar)};
+  TriMesh m = RingMesh(f, outer, inner, qb, qf);
+  if (sf) m.Append(LocalBoxMesh(f, Rect{outer.s0, outer.s1, board_bottom, sl->offset_m}, qf,
+                                sf->offset_m));
+  out->surfaces = m;
+  const double qg = 0.5 * (qf + qb);
+  m.Append(LocalBoxMesh(f, inner, qg - 0.5 * kGlassM, qg + 0.5 * kGlassM));
+  out->mesh = m;
+  // Reveal faces between the wall face and the frame face, and the wall face ring.
+  TriMesh& s = out->surfaces;
+  const double z0 = sl->offset_m, z1 = li->offset_m;
+  s.Append(LocalQuad(f, 0, 1, outer.s0, z0, z1, qf, 0));  // axis s: (z, q)
+  s.Append(LocalQuad(f, 0, -1, outer.s1, z0, z1, qf, 0));
+  s.Append(LocalQuad(f, 1, -1, z1, qf, 0, outer.s0, outer.s1));  // axis z: (q, s)
+  if (!sf) s.Append(LocalQuad(f, 1, 1, z0, qf, 0, outer.s0, outer.s1));
+  const double M = o.margin_m;
+  const Rect wall{outer.s0 - M, outer.s1 + M, z0 - M, z1 + M};
+  s.Append(LocalQuad(f, 2, 1, 0, wall.s0, outer.s0, wall.z0, wall.z1));  // axis q: (s, z)
+  s.Append(LocalQuad(f, 2, 1, 0, outer.s1, wall.s1, wall.z0, wall.z1));
+  s.Append(LocalQuad(f, 2, 1, 0, outer.s0, outer.s1, wall.z0, sf ? board_bottom : z0));
+  s.Append(LocalQuad(f, 2, 1, 0, outer.s0, outer.s1, z1, wall.z1));
+  std::vector<Vector3d> world;
+  world.reserve(local.size());
+  for (const Vector3d& l : local) world.push_back(f.ToWorld(l.x(), l.y(), l.z()));
+  const MeshDistance d = CloudToMesh(world, s, o.fit_max_m);
+  out->mean_m = d.mean_m;
+  out->rms_m = d.rms_m;
+  out->fit_points = d.points;
+  out->outliers = d.outliers;
+}
+
+}  // namespace internal
+
+nlohmann::json OpeningRefinement::ToJson() const {
+  nlohmann::json planes_j = nlohmann::json::array();
+  static const char* kAxis[] = {"s", "z", "q"};
+  for (const FramePlane& p : planes)
+    planes_j.push_back({{"role", p.role}, {"axis", kAxis[p.axis]}, {"sign", p.sign},
+                        {"offset_m", p.offset_m}, {"points", p.points},
+                        {"lo", {p.lo[0], p.lo[1], p.lo[2]}}, {"hi", {p.hi[0], p.hi[1], p.hi[2]}}});
+  nlohmann::json T = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) T.push_back(registration(r, c));
+  return {{"opening", opening},
+          {"ok", ok},
+          {"reason", reason},
+          {"dense_points", dense_points},
+          {"registration",
+           {{"transform", T}, {"rms_m", reg_rms_m}, {"overlap", reg_overlap},
+            {"shift_m", reg_shift_m}, {"angle_deg", reg_angle_deg}, {"iterations", reg_iterations}}},
+          {"local_frame",
+           {{"origin", {origin.x(), origin.y(), origin.z()}},
+            {"u", {u.x(), u.y(), u.z()}},
+            {"n", {n.x(), n.y(), n.z()}}}},
+          {"width_m", width_m},
+          {"height_m", height_m},
+          {"frame_bar_m", frame_bar_m},
+          {"frame_depth_m", frame_depth_m},
+          {"frame_offset_m", frame_offset_m},
+          {"reveal_depth_m", reveal_depth_m},
+          {"sill_depth_m", sill_depth_m},
+          {"cloud_to_mesh_mean_mm", 1000 * mean_m},
+          {"cloud_to_mesh_rms_mm", 1000 * rms_m},
+          {"fit_points", fit_points},
+          {"outliers", outliers},
+          {"planes", planes_j}};
+}
+
+}  // namespace scan2bim

@@ -1,0 +1,113 @@
+// refine-openings on the simulated frames scene: a TLS scan converted, a
+// Kinect v2 capture of each window given 1 cm / 0.3 degrees off its pose,
+// window frames rebuilt within a few millimetres of the truth (paper 001
+// section 6: mean cloud-to-mesh deformation -1 mm), the model still valid glTF.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <fstream>
+
+#include "scan2bim/formats/write_ply.h"
+#include "scan2bim/pipeline/convert.h"
+#include "scan2bim/pipeline/refine_openings.h"
+#include "scan2bim/sim/scene.h"
+#include "scan2bim/sim/simulate.h"
+#include "test_util.h"
+
+namespace scan2bim {
+namespace {
+
+using nlohmann::json;
+
+struct Truth {
+  Eigen::Vector3d center;
+  double width, height, bar, depth, offset;
+};
+
+std::vector<Truth> WindowTruth(const json& truth) {
+  std::vector<Truth> out;
+  for (const json& e : truth["elements"]) {
+    if (e["class"] != "window") continue;
+    const json& d = e["detail"];
+    Truth t;
+    t.center = Eigen::Vector3d(e["center"][0].get<double>(), e["center"][1].get<double>(),
+                               e["center"][2].get<double>());
+    t.width = e["width"].get<double>();
+    t.height = e["height"].get<double>() - d["sill_thickness_m"].get<double>();
+    t.bar = d["frame_bar_m"].get<double>();
+    t.depth = d["frame_depth_m"].get<double>();
+    t.offset = d["frame_offset_m"].get<double>();
+    if (d["sill_thickness_m"].get<double>() > 0) t.center.z() += 0.5 * d["sill_thickness_m"].get<double>();
+    out.push_back(t);
+  }
+  return out;
+}
+
+TEST(pipeline_refine_openings, WindowFramesWithinMillimetres) {
+  const std::string dir = testing::TempDir("refine_openings");
+  const sim::Scene scene =
+      sim::LoadScene(std::string(SCAN2BIM_SOURCE_DIR) + "/samples/frames.json");
+  sim::SimulateOptions tls;
+  tls.tls_step_deg = 0.3;
+  tls.stations = "0";
+  const sim::SimulateResult scan = sim::Simulate(scene, tls);
+  WritePointCloudPly(dir + "/tls.ply", scan.cloud);
+  std::vector<std::string> dense;
+  for (const char* station : {"1", "2"}) {
+    sim::SimulateOptions k2;
+    k2.sensor = "kinect2";
+    k2.stations = station;
+    k2.seed = 5;
+    sim::SimulateResult r = sim::Simulate(scene, k2);
+    // The given pose is off by 1 cm and 0.3 degrees: ICP brings it back.
+    const Eigen::Affine3f off(Eigen::Translation3f(0.006, -0.005, 0.006) *
+                              Eigen::AngleAxisf(0.3f * 3.14159265f / 180, Eigen::Vector3f::UnitZ()));
+    for (auto& p : r.cloud.points) p = off * p;
+    dense.push_back(dir + "/k2_" + station + ".ply");
+    WritePointCloudPly(dense.back(), r.cloud);
+  }
+  ConvertOptions co;
+  co.output.formats = "obj,gltf,json";
+  ConvertFile(dir + "/tls.ply", dir + "/model", co);
+  RefineOptions ro;
+  const json doc = RefineModelDir(dir + "/model", dense, dir + "/out", ro);
+  ASSERT_TRUE(std::filesystem::exists(dir + "/out/refine.json"));
+  const std::vector<Truth> truth = WindowTruth(scan.truth);
+  ASSERT_EQ(truth.size(), 2u);
+  int refined = 0;
+  for (const json& o : doc["openings"]) {
+    ASSERT_TRUE(o["ok"].get<bool>()) << o.dump(1);
+    Eigen::Vector3d origin, u;
+    for (int k = 0; k < 3; ++k) {
+      origin[k] = o["local_frame"]["origin"][k].get<double>();
+      u[k] = o["local_frame"]["u"][k].get<double>();
+    }
+    const double w = o["width_m"].get<double>(), h = o["height_m"].get<double>();
+    const Eigen::Vector3d c = origin + 0.5 * w * u + Eigen::Vector3d(0, 0, 0.5 * h);
+    const Truth* t = nullptr;
+    for (const Truth& x : truth)
+      if ((x.center.head<2>() - c.head<2>()).norm() < 0.4) t = &x;
+    ASSERT_NE(t, nullptr) << o.dump(1);
+    ++refined;
+    EXPECT_LT(o["registration"]["shift_m"].get<double>(), 0.05);
+    EXPECT_NEAR(w, t->width, 0.004) << o["id"];
+    EXPECT_NEAR(h, t->height, 0.004) << o["id"];
+    EXPECT_NEAR(o["frame_bar_m"].get<double>(), t->bar, 0.004) << o["id"];
+    EXPECT_NEAR(o["frame_depth_m"].get<double>(), t->depth, 0.006) << o["id"];
+    EXPECT_NEAR(o["frame_offset_m"].get<double>(), t->offset, 0.004) << o["id"];
+    EXPECT_LT(std::abs(o["cloud_to_mesh_mean_mm"].get<double>()), 1.5) << o["id"];
+    EXPECT_LT(o["cloud_to_mesh_rms_mm"].get<double>(), 3.0) << o["id"];
+  }
+  EXPECT_EQ(refined, 2);
+  const std::string validator =
+      std::string(SCAN2BIM_SOURCE_DIR) + "/tools/node/node_modules/gltf-validator";
+  if (!std::filesystem::exists(validator)) GTEST_SKIP() << "gltf-validator not installed";
+  const std::string cmd = "node " + std::string(SCAN2BIM_SOURCE_DIR) +
+                          "/tests/formats/validate_gltf.js " + validator + " " + dir +
+                          "/out/model.gltf";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << "glTF-Validator reported errors";
+}
+
+}  // namespace
+}  // namespace scan2bim
