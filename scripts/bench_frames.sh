@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Repeatability of refine-openings (paper 001 section 6.3.1: the window's 6
 # planes found 83 times out of 100): one TLS scan of samples/frames.json is
-# converted once, then N seeded Kinect v2 captures of each window (noise seed
-# = run) are refined; a run succeeds for a window when it is refined and its
-# width, height, frame bar, depth and offset are within TOL_MM of the truth.
+# converted once, then N seeded Kinect v2 captures of each opening (noise seed
+# = run) are refined; a run succeeds for an opening when it is refined and
+# its dimensions (windows: width, height, frame bar, depth and offset; doors:
+# clear width, height, jamb depth) are within TOL_MM of the truth.
 # Prints per-window success counts and error statistics (mm), writes
 # OUT/bench.json. Usage: scripts/bench_frames.sh [RUNS=100] [OUT=/tmp/bench_frames] [TOL_MM=5]
 set -euo pipefail
@@ -15,17 +16,18 @@ BIN=${SCAN2BIM:-build/src/app/scan2bim}
 SCENE=samples/frames.json
 mkdir -p "$OUT"
 [ -f "$OUT/model/report.json" ] || {
-  "$BIN" -q simulate "$SCENE" -o "$OUT/tls.ply" --stations 0 --tls-step-deg 0.3
-  "$BIN" -q convert "$OUT/tls.ply" -o "$OUT/model" --formats json
+  "$BIN" simulate -q "$SCENE" -o "$OUT/tls.ply" --stations 0 --tls-step-deg ${TLS_STEP_DEG:-0.5}
+  "$BIN" convert -q "$OUT/tls.ply" -o "$OUT/model" --formats json
 }
 for ((i = 1; i <= RUNS; i++)); do
   [ -f "$OUT/run$i/refine.json" ] && continue
-  for st in 1 2; do
-    "$BIN" -q simulate "$SCENE" -o "$OUT/k2_${st}_$i.ply" --sensor kinect2 --stations $st --seed $i
+  for st in 1 2 3; do
+    "$BIN" simulate -q "$SCENE" -o "$OUT/k2_${st}_$i.ply" --sensor kinect2 --stations $st --seed $i
   done
-  "$BIN" -q refine-openings "$OUT/model" "$OUT/k2_1_$i.ply" "$OUT/k2_2_$i.ply" -o "$OUT/run$i" \
+  "$BIN" refine-openings -q "$OUT/model" "$OUT/k2_1_$i.ply" "$OUT/k2_2_$i.ply" "$OUT/k2_3_$i.ply" \
+    -o "$OUT/run$i" \
     2>/dev/null || true
-  rm -f "$OUT/k2_1_$i.ply" "$OUT/k2_2_$i.ply" "$OUT"/k2_*_"$i".truth.json
+  rm -f "$OUT"/k2_*_"$i".ply "$OUT"/k2_*_"$i".truth.json
 done
 python3 - "$OUT" "$RUNS" "$TOL" <<'PY'
 import json, math, sys
@@ -33,14 +35,18 @@ out, runs, tol = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]) / 1000
 truth = json.load(open(f"{out}/tls.truth.json"))
 wins = []
 for e in truth["elements"]:
-    if e["class"] != "window": continue
-    d = e["detail"]
-    st = d["sill_thickness_m"]
-    wins.append(dict(id=e["id"], c=(e["center"][0], e["center"][1]),
-                     width=e["width"], height=e["height"] - st, frame_bar=d["frame_bar_m"],
-                     frame_depth=d["frame_depth_m"], frame_offset=d["frame_offset_m"]))
-keys = ["width", "height", "frame_bar", "frame_depth", "frame_offset"]
-stats = {w["id"]: dict(ok=0, refined=0, err={k: [] for k in keys}, mean=[], rms=[]) for w in wins}
+    d = e.get("detail")
+    if e["class"] == "window":
+        st = d["sill_thickness_m"]
+        wins.append(dict(id=e["id"], c=(e["center"][0], e["center"][1]),
+                         width=e["width"], height=e["height"] - st, frame_bar=d["frame_bar_m"],
+                         frame_depth=d["frame_depth_m"], frame_offset=d["frame_offset_m"],
+                         keys=["width", "height", "frame_bar", "frame_depth", "frame_offset"]))
+    elif e["class"] == "door":
+        wins.append(dict(id=e["id"], c=(e["center"][0], e["center"][1]), width=d["clear_width_m"],
+                         height=d["clear_height_m"], reveal_depth=d["jamb_depth_m"],
+                         keys=["width", "height", "reveal_depth"]))
+stats = {w["id"]: dict(ok=0, refined=0, err={k: [] for k in w["keys"]}, mean=[], rms=[]) for w in wins}
 for i in range(1, runs + 1):
     try: doc = json.load(open(f"{out}/run{i}/refine.json"))
     except OSError: continue
@@ -51,8 +57,8 @@ for i in range(1, runs + 1):
         c = (org[0] + 0.5 * W * u[0], org[1] + 0.5 * W * u[1])
         w = min(wins, key=lambda w: math.hypot(w["c"][0] - c[0], w["c"][1] - c[1]))
         s = stats[w["id"]]; s["refined"] += 1
-        errs = {k: o[k + "_m"] - w[k] for k in keys}
-        for k in keys: s["err"][k].append(errs[k])
+        errs = {k: o[k + "_m"] - w[k] for k in w["keys"]}
+        for k in w["keys"]: s["err"][k].append(errs[k])
         s["mean"].append(o["cloud_to_mesh_mean_mm"]); s["rms"].append(o["cloud_to_mesh_rms_mm"])
         s["ok"] += all(abs(v) <= tol for v in errs.values())
 def ms(v):
@@ -62,7 +68,7 @@ def ms(v):
 print(f"runs {runs}, tolerance {tol*1000:.0f} mm; errors mm as mean/RMS/max over refined runs")
 for wid, s in stats.items():
     print(f"{wid}: refined {s['refined']}/{runs}, all within tolerance {s['ok']}/{runs}")
-    for k in keys: print(f"  {k:13s} {ms(s['err'][k])}")
+    for k in s["err"]: print(f"  {k:13s} {ms(s['err'][k])}")
     if s["mean"]:
         print(f"  cloud-to-mesh mean {sum(s['mean'])/len(s['mean']):+.2f} mm, RMS {sum(s['rms'])/len(s['rms']):.2f} mm (averaged over runs)")
 json.dump({k: dict(ok=v["ok"], refined=v["refined"], errors_m=v["err"], c2m_mean_mm=v["mean"],

@@ -28,19 +28,22 @@ int RunRefineOpenings(const Args& args) {
     return 0;
   if (inputs.size() < 2)
     throw Error("refine-openings", "", "give MODEL_DIR and at least one dense cloud");
-  if (out_dir.empty()) throw Error("refine-openings", inputs[0], "no output directory given (-o OUT)");
+  if (out_dir.empty())
+    throw Error("refine-openings", inputs[0], "no output directory given (-o OUT)");
   const std::vector<std::string> dense(inputs.begin() + 1, inputs.end());
   const nlohmann::json doc = RefineModelDir(inputs[0], dense, out_dir, options);
   if (GetLogLevel() != LogLevel::kQuiet)
     for (const auto& o : doc["openings"]) {
       char buf[256];
-      std::snprintf(buf, sizeof buf,
-                    "%s: %s width %.1f height %.1f frame %.1f x %.1f mm, cloud-to-mesh mean %.2f "
-                    "rms %.2f mm\n",
-                    o.value("id", std::string("?")).c_str(), o["ok"].get<bool>() ? "refined" : "not refined",
-                    1000 * o["width_m"].get<double>(), 1000 * o["height_m"].get<double>(),
-                    1000 * o["frame_bar_m"].get<double>(), 1000 * o["frame_depth_m"].get<double>(),
-                    o["cloud_to_mesh_mean_mm"].get<double>(), o["cloud_to_mesh_rms_mm"].get<double>());
+      std::snprintf(
+          buf, sizeof buf,
+          "%s: %s width %.1f height %.1f depth %.1f frame %.1f x %.1f mm, cloud-to-mesh "
+          "mean %.2f rms %.2f mm\n",
+          o.value("id", std::string("?")).c_str(), o["ok"].get<bool>() ? "refined" : "not refined",
+          1000 * o["width_m"].get<double>(), 1000 * o["height_m"].get<double>(),
+          1000 * o["reveal_depth_m"].get<double>(), 1000 * o["frame_bar_m"].get<double>(),
+          1000 * o["frame_depth_m"].get<double>(), o["cloud_to_mesh_mean_mm"].get<double>(),
+          o["cloud_to_mesh_rms_mm"].get<double>());
       std::cout << buf;
     }
   return 0;

@@ -3,6 +3,7 @@ add_library(scan2bim_pipeline STATIC
   convert_options.cc
   elements.cc
   frame_mesh.cc
+  refine_jambs.cc
   refine_openings.cc
   refine_run.cc
   report.cc

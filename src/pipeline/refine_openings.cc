@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "frame_mesh.h"
+#include "refine_internal.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
 #include "scan2bim/registration/register.h"
@@ -22,20 +23,15 @@ using Eigen::Matrix4d;
 using Eigen::Vector3d;
 using Eigen::Vector3f;
 using internal::LocalFrame;
+using internal::Quantile;
 using internal::Rect;
+using internal::Take;
 constexpr double kPi = 3.14159265358979323846;
 // Robust extents of a plane's inliers: this share is trimmed at either end
 // (noise and stray points at a face's edges).
 constexpr double kExtentTrim = 0.02;
 // Glass pane thickness of the rebuilt window (not observed: glass returns no points).
 constexpr double kGlassM = 0.006;
-
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
-  std::nth_element(v.begin(), v.begin() + k, v.end());
-  return v[k];
-}
 
 struct Crop {
   std::vector<Vector3d> local;  // dense points in the local frame
@@ -52,8 +48,8 @@ Crop CropDense(const std::vector<PointCloud>& dense, const LocalFrame& f, const 
       c.cloud.sensor_origins.push_back(
           (T.topLeftCorner<3, 3>() * so.cast<double>() + T.topRightCorner<3, 1>()).cast<float>());
     for (size_t i = 0; i < pc.points.size(); ++i) {
-      const Vector3d w = T.topLeftCorner<3, 3>() * pc.points[i].cast<double>() +
-                         T.topRightCorner<3, 1>();
+      const Vector3d w =
+          T.topLeftCorner<3, 3>() * pc.points[i].cast<double>() + T.topRightCorner<3, 1>();
       const Vector3d l = f.ToLocal(w);
       if (l.x() < r.s0 - o.margin_m || l.x() > r.s1 + o.margin_m || l.y() < r.z0 - o.margin_m ||
           l.y() > r.z1 + o.margin_m || l.z() > o.front_m || l.z() < -wall_t - o.back_m)
@@ -73,8 +69,8 @@ void FitWallFace(const Crop& c, const Rect& r, double tol, LocalFrame* f) {
   Vector3d mean = Vector3d::Zero();
   std::vector<Vector3d> pts;
   for (const Vector3d& l : c.local) {
-    const bool outside = l.x() < r.s0 - tol || l.x() > r.s1 + tol || l.y() < r.z0 - tol ||
-                         l.y() > r.z1 + tol;
+    const bool outside =
+        l.x() < r.s0 - tol || l.x() > r.s1 + tol || l.y() < r.z0 - tol || l.y() > r.z1 + tol;
     if (outside && std::abs(l.z()) < tol) pts.push_back(f->ToWorld(l.x(), l.y(), l.z()));
   }
   if (pts.size() < 50) return;
@@ -140,17 +136,6 @@ std::vector<FramePlane> SnappedPlanes(const Crop& c, const LocalFrame& f, const 
   return out;
 }
 
-// The largest unassigned plane on (axis, sign) passing `pred`, given a role.
-template <class Pred>
-FramePlane* Take(std::vector<FramePlane>* planes, int axis, int sign, const char* role, Pred pred) {
-  for (FramePlane& p : *planes)
-    if (p.role.empty() && p.axis == axis && p.sign == sign && pred(p)) {
-      p.role = role;
-      return &p;
-    }
-  return nullptr;
-}
-
 }  // namespace
 
 void RefineOptions::Check() const {
@@ -169,19 +154,11 @@ void RefineOptions::Check() const {
   if (!(back_m >= 0)) throw Error("refine-openings", "", "refine_back_m must be >= 0");
   if (!(plane_angle_deg > 0 && plane_angle_deg < 90 && snap_deg > 0 && snap_deg < 45))
     throw Error("refine-openings", "", "refine angles must be in (0, 90) and snap in (0, 45)");
-  if (plane_min_points < 3) throw Error("refine-openings", "", "refine_plane_min_points must be >= 3");
+  if (plane_min_points < 3)
+    throw Error("refine-openings", "", "refine_plane_min_points must be >= 3");
   if (icp_start_dist_m < icp_min_dist_m)
     throw Error("refine-openings", "", "refine_icp_start_dist_m must be >= refine_icp_min_dist_m");
 }
-
-namespace internal {
-bool MeasureFrame(std::vector<FramePlane>* planes, const Rect& r, const RefineOptions& o,
-                  OpeningRefinement* out);
-double FrameBack(const std::vector<Vector3d>& local, const FramePlane& side, double q_face,
-                 const RefineOptions& o);
-void BuildFrameMesh(const LocalFrame& f, const std::vector<Vector3d>& local,
-                    const RefineOptions& o, OpeningRefinement* out);
-}  // namespace internal
 
 std::vector<OpeningRefinement> RefineOpenings(BuildingModel* model,
                                               const std::vector<Vector3f>& tls,
@@ -191,19 +168,19 @@ std::vector<OpeningRefinement> RefineOpenings(BuildingModel* model,
   std::vector<OpeningRefinement> results;
   for (size_t k = 0; k < model->openings.size(); ++k) {
     Opening& op = model->openings[k];
-    if (op.cls != PointClass::kWindow) continue;  // doors: not yet (see the report)
+    const bool door = op.cls == PointClass::kDoor;
     const Plane* host = nullptr;
     for (const Plane& p : model->planes)
       if (p.id == op.host_plane) host = &p;
     if (!host) continue;
-    const double wall_t =
-        op.host_wall >= 0 ? model->walls[op.host_wall].thickness_m : 0.15;
+    const double wall_t = op.host_wall >= 0 ? model->walls[op.host_wall].thickness_m : 0.15;
     OpeningRefinement res;
     res.opening = static_cast<int>(k);
     LocalFrame f;
     f.n = Vector3d(host->normal.x(), host->normal.y(), 0).normalized();
     f.u = Vector3d(-f.n.y(), f.n.x(), 0);
-    const Vector3d on_face = op.center + (host->offset - host->normal.dot(op.center)) * host->normal;
+    const Vector3d on_face =
+        op.center + (host->offset - host->normal.dot(op.center)) * host->normal;
     f.origin = on_face - 0.5 * op.width_m * f.u - Vector3d(0, 0, 0.5 * op.height_m);
     const Rect rect{0, op.width_m, 0, op.height_m};
     Crop crop = CropDense(dense, f, rect, wall_t, o, Matrix4d::Identity());
@@ -243,20 +220,24 @@ std::vector<OpeningRefinement> RefineOpenings(BuildingModel* model,
     res.n = f.n;
     res.reveal_depth_m = wall_t;
     res.planes = SnappedPlanes(crop, f, o);
-    const bool measured = internal::MeasureFrame(&res.planes, rect, o, &res);
-    if (measured) {  // the frame's back edge from every point on its side faces
-      std::vector<double> backs;
+    const bool measured = door ? internal::MeasureJamb(&res.planes, crop.local, rect, o, &res)
+                               : internal::MeasureFrame(&res.planes, rect, o, &res);
+    if (measured && !door) {  // the frame's back edge from every point on its side faces
+      std::vector<const FramePlane*> sides;
       for (const FramePlane& p : res.planes)
-        if (p.role.rfind("frame_", 0) == 0 && p.role != "frame_face")
-          backs.push_back(internal::FrameBack(crop.local, p, -res.frame_offset_m, o));
-      res.frame_depth_m = -res.frame_offset_m - Quantile(backs, 0.5);
+        if (p.role.rfind("frame_", 0) == 0 && p.role != "frame_face") sides.push_back(&p);
+      res.frame_depth_m =
+          -res.frame_offset_m - internal::DeepestBack(crop.local, sides, -res.frame_offset_m, o);
     }
     if (!measured) {
       LogInfo("refine-openings: opening " + std::to_string(k) + " not refined: " + res.reason);
       results.push_back(res);
       continue;
     }
-    internal::BuildFrameMesh(f, crop.local, o, &res);
+    if (door)
+      internal::BuildJambMesh(f, crop.local, o, &res);
+    else
+      internal::BuildFrameMesh(f, crop.local, o, &res);
     op.mesh = res.mesh;
     results.push_back(res);
   }
@@ -270,7 +251,8 @@ bool MeasureFrame(std::vector<FramePlane>* planes, const Rect& r, const RefineOp
                   OpeningRefinement* out) {
   const double tol = o.face_tol_m;
   const double mid_s = 0.5 * (r.s0 + r.s1), mid_z = 0.5 * (r.z0 + r.z1);
-  auto touches_face = [&](const FramePlane& p) { return p.hi[2] > -tol; };
+  // Reveal-side planes reach the wall face and run behind it (not an open leaf).
+  auto touches_face = [&](const FramePlane& p) { return p.hi[2] > -tol && p.lo[2] < -tol; };
   Take(planes, 2, 1, "wall_face", [&](const FramePlane& p) { return std::abs(p.offset_m) < tol; });
   FramePlane* ff = Take(planes, 2, 1, "frame_face", [&](const FramePlane& p) {
     return p.offset_m < -tol && p.lo[0] > r.s0 - tol && p.hi[0] < r.s1 + tol;
@@ -308,9 +290,10 @@ bool MeasureFrame(std::vector<FramePlane>* planes, const Rect& r, const RefineOp
     return p.offset_m < li->offset_m - step && p.offset_m > mid_z && behind(p);
   });
   const bool board = sl->hi[2] > tol;  // the sill surface reaches into the room
-  FramePlane* sf = board ? Take(planes, 2, 1, "sill_front", [&](const FramePlane& p) {
-    return p.offset_m > tol && p.hi[1] < sl->offset_m + tol;
-  })
+  FramePlane* sf = board ? Take(planes, 2, 1, "sill_front",
+                                [&](const FramePlane& p) {
+                                  return p.offset_m > tol && p.hi[1] < sl->offset_m + tol;
+                                })
                          : nullptr;
   for (FramePlane& p : *planes)
     if (p.role.empty()) p.role = "other";
@@ -345,7 +328,7 @@ bool MeasureFrame(std::vector<FramePlane>* planes, const Rect& r, const RefineOp
 // symmetrically; for a face a few centimetres deep the share of points that
 // fall beyond it is about sigma * 0.4 / depth, near 1%.
 double FrameBack(const std::vector<Vector3d>& local, const FramePlane& side, double q_face,
-                 const RefineOptions& o) {
+                 const RefineOptions& o, size_t* count) {
   constexpr double kBackQuantile = 0.01;
   const int a = side.axis, b = 1 - side.axis;  // side faces: axis s or z, in-plane s/z and q
   std::vector<double> q;
@@ -353,14 +336,32 @@ double FrameBack(const std::vector<Vector3d>& local, const FramePlane& side, dou
     if (std::abs(l[a] - side.offset_m) < o.plane_distance_m && l[b] > side.lo[b] &&
         l[b] < side.hi[b] && l.z() < q_face - o.plane_distance_m && l.z() > q_face - 0.5)
       q.push_back(l.z());
+  *count = q.size();
   return q.size() < 20 ? side.lo[2] : Quantile(q, kBackQuantile);
+}
+
+double DeepestBack(const std::vector<Vector3d>& local, const std::vector<const FramePlane*>& sides,
+                   double q_face, const RefineOptions& o) {
+  // A face seen frontally enough to sample its depth: a few hundred points.
+  constexpr size_t kMinBandPoints = 150;
+  std::vector<double> all;
+  double deepest = 0;
+  bool any = false;
+  for (const FramePlane* p : sides) {
+    size_t n = 0;
+    const double b = FrameBack(local, *p, q_face, o, &n);
+    all.push_back(b);
+    if (n >= kMinBandPoints && (!any || b < deepest)) deepest = b;
+    any = any || n >= kMinBandPoints;
+  }
+  return any ? deepest : Quantile(all, 0.5);
 }
 
 // The frame ring (reveal to frame sides, frame face back by its depth), the
 // sill board and the glass; the accuracy surfaces add the reveals, sill,
 // lintel and the wall face around the opening.
-void BuildFrameMesh(const LocalFrame& f, const std::vector<Vector3d>& local,
-                    const RefineOptions& o, OpeningRefinement* out) {
+void BuildFrameMesh(const LocalFrame& f, const std::vector<Vector3d>& local, const RefineOptions& o,
+                    OpeningRefinement* out) {
   auto get = [&](const char* role) -> const FramePlane* {
     for (const FramePlane& p : out->planes)
       if (p.role == role) return &p;
@@ -379,8 +380,9 @@ void BuildFrameMesh(const LocalFrame& f, const std::vector<Vector3d>& local,
   const Rect inner{side("frame_left", outer.s0 + bar), side("frame_right", outer.s1 - bar),
                    side("frame_bottom", outer.z0 + bar), side("frame_top", outer.z1 - bar)};
   TriMesh m = RingMesh(f, outer, inner, qb, qf);
-  if (sf) m.Append(LocalBoxMesh(f, Rect{outer.s0, outer.s1, board_bottom, sl->offset_m}, qf,
-                                sf->offset_m));
+  if (sf)
+    m.Append(
+        LocalBoxMesh(f, Rect{outer.s0, outer.s1, board_bottom, sl->offset_m}, qf, sf->offset_m));
   out->surfaces = m;
   const double qg = 0.5 * (qf + qb);
   m.Append(LocalBoxMesh(f, inner, qg - 0.5 * kGlassM, qg + 0.5 * kGlassM));
@@ -414,9 +416,13 @@ nlohmann::json OpeningRefinement::ToJson() const {
   nlohmann::json planes_j = nlohmann::json::array();
   static const char* kAxis[] = {"s", "z", "q"};
   for (const FramePlane& p : planes)
-    planes_j.push_back({{"role", p.role}, {"axis", kAxis[p.axis]}, {"sign", p.sign},
-                        {"offset_m", p.offset_m}, {"points", p.points},
-                        {"lo", {p.lo[0], p.lo[1], p.lo[2]}}, {"hi", {p.hi[0], p.hi[1], p.hi[2]}}});
+    planes_j.push_back({{"role", p.role},
+                        {"axis", kAxis[p.axis]},
+                        {"sign", p.sign},
+                        {"offset_m", p.offset_m},
+                        {"points", p.points},
+                        {"lo", {p.lo[0], p.lo[1], p.lo[2]}},
+                        {"hi", {p.hi[0], p.hi[1], p.hi[2]}}});
   nlohmann::json T = nlohmann::json::array();
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) T.push_back(registration(r, c));
@@ -425,8 +431,12 @@ nlohmann::json OpeningRefinement::ToJson() const {
           {"reason", reason},
           {"dense_points", dense_points},
           {"registration",
-           {{"transform", T}, {"rms_m", reg_rms_m}, {"overlap", reg_overlap},
-            {"shift_m", reg_shift_m}, {"angle_deg", reg_angle_deg}, {"iterations", reg_iterations}}},
+           {{"transform", T},
+            {"rms_m", reg_rms_m},
+            {"overlap", reg_overlap},
+            {"shift_m", reg_shift_m},
+            {"angle_deg", reg_angle_deg},
+            {"iterations", reg_iterations}}},
           {"local_frame",
            {{"origin", {origin.x(), origin.y(), origin.z()}},
             {"u", {u.x(), u.y(), u.z()}},

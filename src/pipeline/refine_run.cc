@@ -38,15 +38,18 @@ nlohmann::json RefineModelDir(const std::string& model_dir, const std::vector<st
   ConvertResult result = Convert(input, co);
   std::vector<Eigen::Vector3f> tls;
   tls.reserve(input.points.size());
-  for (const auto& p : input.points) tls.push_back(result.frame.frame.ToWorking(p.cast<double>()).cast<float>());
+  for (const auto& p : input.points)
+    tls.push_back(result.frame.frame.ToWorking(p.cast<double>()).cast<float>());
   std::vector<PointCloud> clouds;
   for (const std::string& path : dense) {
     PointCloud c = ReadPointCloud(path, co.read);
     for (auto& p : c.points) p = result.frame.frame.ToWorking(p.cast<double>()).cast<float>();
-    for (auto& p : c.sensor_origins) p = result.frame.frame.ToWorking(p.cast<double>()).cast<float>();
+    for (auto& p : c.sensor_origins)
+      p = result.frame.frame.ToWorking(p.cast<double>()).cast<float>();
     clouds.push_back(std::move(c));
   }
-  const std::vector<OpeningRefinement> refined = RefineOpenings(&result.model, tls, clouds, options);
+  const std::vector<OpeningRefinement> refined =
+      RefineOpenings(&result.model, tls, clouds, options);
   // Opening index -> element id (ListElements lists the hosted openings in order).
   std::vector<std::string> ids(result.model.openings.size());
   {
@@ -59,8 +62,10 @@ nlohmann::json RefineModelDir(const std::string& model_dir, const std::vector<st
     }
   }
   WriteOutputs(out_dir, input, result, co);
-  nlohmann::json doc = {{"model_dir", model_dir}, {"input", input_path},
-                        {"dense", dense}, {"openings", nlohmann::json::array()}};
+  nlohmann::json doc = {{"model_dir", model_dir},
+                        {"input", input_path},
+                        {"dense", dense},
+                        {"openings", nlohmann::json::array()}};
   size_t ok = 0;
   for (const OpeningRefinement& r : refined) {
     nlohmann::json j = r.ToJson();
@@ -72,7 +77,7 @@ nlohmann::json RefineModelDir(const std::string& model_dir, const std::vector<st
   WriteFileAtomically((std::filesystem::path(out_dir) / "refine.json").string(), "refine-openings",
                       [&](std::ostream& os) { os << doc.dump(1) << "\n"; });
   LogInfo("refine-openings: " + std::to_string(ok) + " of " + std::to_string(refined.size()) +
-          " covered windows refined");
+          " covered openings refined");
   return doc;
 }
 

@@ -1,7 +1,9 @@
 // refine-openings on the simulated frames scene: a TLS scan converted, a
-// Kinect v2 capture of each window given 1 cm / 0.3 degrees off its pose,
-// window frames rebuilt within a few millimetres of the truth (paper 001
+// Kinect v2 capture of each window and of the door given 1 cm / 0.3 degrees
+// off its pose, frames and jambs rebuilt within a few millimetres of the truth (paper 001
 // section 6: mean cloud-to-mesh deformation -1 mm), the model still valid glTF.
+#include "scan2bim/pipeline/refine_openings.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -10,7 +12,6 @@
 
 #include "scan2bim/formats/write_ply.h"
 #include "scan2bim/pipeline/convert.h"
-#include "scan2bim/pipeline/refine_openings.h"
 #include "scan2bim/sim/scene.h"
 #include "scan2bim/sim/simulate.h"
 #include "test_util.h"
@@ -38,31 +39,33 @@ std::vector<Truth> WindowTruth(const json& truth) {
     t.bar = d["frame_bar_m"].get<double>();
     t.depth = d["frame_depth_m"].get<double>();
     t.offset = d["frame_offset_m"].get<double>();
-    if (d["sill_thickness_m"].get<double>() > 0) t.center.z() += 0.5 * d["sill_thickness_m"].get<double>();
+    if (d["sill_thickness_m"].get<double>() > 0)
+      t.center.z() += 0.5 * d["sill_thickness_m"].get<double>();
     out.push_back(t);
   }
   return out;
 }
 
-TEST(pipeline_refine_openings, WindowFramesWithinMillimetres) {
+TEST(pipeline_refine_openings, WindowFramesAndDoorJambsWithinMillimetres) {
   const std::string dir = testing::TempDir("refine_openings");
   const sim::Scene scene =
       sim::LoadScene(std::string(SCAN2BIM_SOURCE_DIR) + "/samples/frames.json");
   sim::SimulateOptions tls;
-  tls.tls_step_deg = 0.3;
+  tls.tls_step_deg = 0.5;
   tls.stations = "0";
   const sim::SimulateResult scan = sim::Simulate(scene, tls);
   WritePointCloudPly(dir + "/tls.ply", scan.cloud);
   std::vector<std::string> dense;
-  for (const char* station : {"1", "2"}) {
+  for (const char* station : {"1", "2", "3"}) {
     sim::SimulateOptions k2;
     k2.sensor = "kinect2";
     k2.stations = station;
     k2.seed = 5;
     sim::SimulateResult r = sim::Simulate(scene, k2);
     // The given pose is off by 1 cm and 0.3 degrees: ICP brings it back.
-    const Eigen::Affine3f off(Eigen::Translation3f(0.006, -0.005, 0.006) *
-                              Eigen::AngleAxisf(0.3f * 3.14159265f / 180, Eigen::Vector3f::UnitZ()));
+    const Eigen::Affine3f off(
+        Eigen::Translation3f(0.006, -0.005, 0.006) *
+        Eigen::AngleAxisf(0.3f * 3.14159265f / 180, Eigen::Vector3f::UnitZ()));
     for (auto& p : r.cloud.points) p = off * p;
     dense.push_back(dir + "/k2_" + station + ".ply");
     WritePointCloudPly(dense.back(), r.cloud);
@@ -78,6 +81,14 @@ TEST(pipeline_refine_openings, WindowFramesWithinMillimetres) {
   int refined = 0;
   for (const json& o : doc["openings"]) {
     ASSERT_TRUE(o["ok"].get<bool>()) << o.dump(1);
+    if (o["id"] == "door_000") {  // 25 mm linings in a 0.9 x 2.05 m doorway of a 30 cm wall
+      ++refined;
+      EXPECT_NEAR(o["width_m"].get<double>(), 0.85, 0.004);
+      EXPECT_NEAR(o["height_m"].get<double>(), 2.025, 0.004);
+      EXPECT_NEAR(o["reveal_depth_m"].get<double>(), 0.30, 0.006);
+      EXPECT_LT(o["cloud_to_mesh_rms_mm"].get<double>(), 3.0);
+      continue;
+    }
     Eigen::Vector3d origin, u;
     for (int k = 0; k < 3; ++k) {
       origin[k] = o["local_frame"]["origin"][k].get<double>();
@@ -99,7 +110,7 @@ TEST(pipeline_refine_openings, WindowFramesWithinMillimetres) {
     EXPECT_LT(std::abs(o["cloud_to_mesh_mean_mm"].get<double>()), 1.5) << o["id"];
     EXPECT_LT(o["cloud_to_mesh_rms_mm"].get<double>(), 3.0) << o["id"];
   }
-  EXPECT_EQ(refined, 2);
+  EXPECT_EQ(refined, 3);
   const std::string validator =
       std::string(SCAN2BIM_SOURCE_DIR) + "/tools/node/node_modules/gltf-validator";
   if (!std::filesystem::exists(validator)) GTEST_SKIP() << "gltf-validator not installed";

@@ -55,7 +55,8 @@ TEST(sim_frames, Kinect2DepthNoiseFollowsItsModel) {
   // The wall face y = 0 seen from 1.6 m: sigma = 1.2 mm + 0.15 mm * 1.6^2 = 1.58 mm.
   std::vector<double> dev;
   for (const Eigen::Vector3f& p : r.cloud.points)
-    if (std::abs(p.y()) < 0.02 && std::abs(p.x() - 1.6) < 0.5 && p.z() > 2.3) dev.push_back(std::abs(p.y()));
+    if (std::abs(p.y()) < 0.02 && std::abs(p.x() - 1.6) < 0.5 && p.z() > 2.3)
+      dev.push_back(std::abs(p.y()));
   ASSERT_GT(dev.size(), 2000u);
   const double sigma = 1.4826 * Median(dev);  // the face is at y = 0 exactly
   EXPECT_NEAR(sigma, 0.00158, 0.0003);
@@ -78,7 +79,7 @@ TEST(sim_frames, WindowFrameProfileAndTruth) {
   // the bars only; reveals run from y = 0 to the frame.
   std::vector<double> face, reveal_x;
   for (const Eigen::Vector3f& p : r.cloud.points) {
-    const bool in_x = p.x() > 1.0 && p.x() < 2.2, in_z = p.z() > 0.95 && p.z() < 2.15;
+    const bool in_x = p.x() > 1.0 && p.x()<2.2, in_z = p.z()> 0.95 && p.z() < 2.15;
     if (in_x && in_z && p.y() < -0.09 && p.y() > -0.11) face.push_back(p.y());
     if (p.y() < -0.01 && p.y() > -0.09 && in_z && p.x() < 1.3) reveal_x.push_back(p.x());
   }
@@ -89,7 +90,8 @@ TEST(sim_frames, WindowFrameProfileAndTruth) {
   // Nothing of the frame or beyond it is seen behind its depth except through the pane.
   size_t behind_bar = 0;
   for (const Eigen::Vector3f& p : r.cloud.points)
-    if (p.y() < -0.175 && p.y() > -0.35 && p.x() > 1.0 && p.x() < 1.06 && p.z() > 1.0 && p.z() < 2.1)
+    if (p.y() < -0.175 && p.y() > -0.35 && p.x() > 1.0 && p.x() < 1.06 && p.z() > 1.0 &&
+        p.z() < 2.1)
       ++behind_bar;
   EXPECT_EQ(behind_bar, 0u);
 }
@@ -104,7 +106,8 @@ TEST(sim_frames, SillBoardAndDoorLining) {
   // in front of the wall face (x = 4.45).
   std::vector<double> top;
   for (const Eigen::Vector3f& p : rw.cloud.points)
-    if (p.x() > 4.455 && p.x() < 4.6 && std::abs(p.y() - 1.8) < 0.4 && std::abs(p.z() - 0.975) < 0.01)
+    if (p.x() > 4.455 && p.x() < 4.6 && std::abs(p.y() - 1.8) < 0.4 &&
+        std::abs(p.z() - 0.975) < 0.01)
       top.push_back(p.z());
   ASSERT_GT(top.size(), 100u);
   EXPECT_NEAR(Median(top), 0.975, 0.001);

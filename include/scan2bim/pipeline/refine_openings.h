@@ -18,13 +18,14 @@
 namespace scan2bim {
 
 struct RefineOptions {
-  double margin_m = 0.25;         // dense points kept this far around the opening rectangle
-  double front_m = 0.3;           // ... and this far in front of the wall face (sill boards)
-  double back_m = 0.25;           // ... and this far behind the modelled far face (one-sided walls get 15 cm)
-  double voxel_m = 0.004;         // resampling of the dense cloud (paper: 2 mm; Kinect v2 ~3 mm)
-  bool icp = true;                // refine the given pose by ICP onto the TLS points
-  double icp_start_dist_m = 0.03; // ICP: first correspondence distance (the given pose is close)
-  double icp_min_dist_m = 0.008;  // ICP: smallest correspondence distance
+  double margin_m = 0.25;  // dense points kept this far around the opening rectangle
+  double front_m = 0.3;    // ... and this far in front of the wall face (sill boards)
+  double back_m =
+      0.25;  // ... and this far behind the modelled far face (one-sided walls get 15 cm)
+  double voxel_m = 0.004;           // resampling of the dense cloud (paper: 2 mm; Kinect v2 ~3 mm)
+  bool icp = true;                  // refine the given pose by ICP onto the TLS points
+  double icp_start_dist_m = 0.03;   // ICP: first correspondence distance (the given pose is close)
+  double icp_min_dist_m = 0.008;    // ICP: smallest correspondence distance
   double plane_distance_m = 0.005;  // region growing: point-to-plane distance (Kinect v2 noise)
   double plane_angle_deg = 15.0;    // region growing: normal deviation
   int plane_min_points = 40;        // smallest plane kept (a 2 cm face at 4 mm voxels)
@@ -41,13 +42,17 @@ struct RefineOptions {
     v("refine_icp", icp, "refine the given pose of each dense cloud by ICP onto the TLS points");
     v("refine_icp_start_dist_m", icp_start_dist_m, "ICP first correspondence distance (metres)");
     v("refine_icp_min_dist_m", icp_min_dist_m, "ICP smallest correspondence distance (metres)");
-    v("refine_plane_distance_m", plane_distance_m, "plane growing: point-to-plane distance (metres)");
+    v("refine_plane_distance_m", plane_distance_m,
+      "plane growing: point-to-plane distance (metres)");
     v("refine_plane_angle_deg", plane_angle_deg, "plane growing: normal deviation (degrees)");
     v("refine_plane_min_points", plane_min_points, "smallest plane kept (points)");
-    v("refine_snap_deg", snap_deg, "planes within this of a local axis are snapped onto it (degrees)");
+    v("refine_snap_deg", snap_deg,
+      "planes within this of a local axis are snapped onto it (degrees)");
     v("refine_face_tol_m", face_tol_m, "a plane this close to the wall face touches it (metres)");
-    v("refine_min_step_m", min_step_m, "reveal and frame side faces at least this far apart (metres)");
-    v("refine_fit_max_m", fit_max_m, "points farther from the mesh are outliers of the accuracy (metres)");
+    v("refine_min_step_m", min_step_m,
+      "reveal and frame side faces at least this far apart (metres)");
+    v("refine_fit_max_m", fit_max_m,
+      "points farther from the mesh are outliers of the accuracy (metres)");
   }
   void Check() const;
 };
@@ -55,7 +60,8 @@ struct RefineOptions {
 // One plane of a refined opening, in its local frame (axis 0 = s along the
 // wall, 1 = z up, 2 = q into the room; offset along that axis).
 struct FramePlane {
-  std::string role;  // wall_face, reveal_left/right, sill, lintel, frame_face, frame_left/right/bottom/top, sill_front, other
+  std::string role;  // wall_face, reveal_left/right, sill, lintel, frame_face,
+                     // frame_left/right/bottom/top, sill_front, other
   int axis = 0, sign = 1;
   double offset_m = 0;
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};  // robust extent of the inliers
@@ -75,7 +81,8 @@ struct OpeningRefinement {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero(), u = Eigen::Vector3d::UnitX(),
                   n = Eigen::Vector3d::UnitY();
   double width_m = 0, height_m = 0;  // reveal to reveal, sill (top) to lintel
-  double frame_bar_m = 0, frame_depth_m = 0, frame_offset_m = 0;  // offset: frame face behind the wall face
+  double frame_bar_m = 0, frame_depth_m = 0,
+         frame_offset_m = 0;  // offset: frame face behind the wall face
   double reveal_depth_m = 0;  // the host wall's thickness (the far side is not seen)
   double sill_depth_m = 0;    // sill board in front of the wall face (0 = none seen)
   std::vector<FramePlane> planes;

@@ -1,0 +1,53 @@
+// Internal: the measuring steps of refine-openings shared by the window
+// frame (refine_openings.cc) and door jamb (refine_jambs.cc) units.
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <vector>
+
+#include "frame_mesh.h"
+#include "scan2bim/pipeline/refine_openings.h"
+
+namespace scan2bim::internal {
+
+inline double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+// The largest unassigned plane on (axis, sign) passing `pred`, given a role.
+template <class Pred>
+FramePlane* Take(std::vector<FramePlane>* planes, int axis, int sign, const char* role, Pred pred) {
+  for (FramePlane& p : *planes)
+    if (p.role.empty() && p.axis == axis && p.sign == sign && pred(p)) {
+      p.role = role;
+      return &p;
+    }
+  return nullptr;
+}
+
+// Window: roles (wall face, reveals, sill, lintel, frame faces) and dimensions.
+bool MeasureFrame(std::vector<FramePlane>* planes, const Rect& r, const RefineOptions& o,
+                  OpeningRefinement* out);
+// The lowest q of a side face from every crop point in its distance band
+// (*count of them: faces seen at grazing angles show only their front part).
+double FrameBack(const std::vector<Eigen::Vector3d>& local, const FramePlane& side, double q_face,
+                 const RefineOptions& o, size_t* count);
+// The back of several side faces: the deepest of those with enough band
+// points, else the median of all.
+double DeepestBack(const std::vector<Eigen::Vector3d>& local,
+                   const std::vector<const FramePlane*>& sides, double q_face,
+                   const RefineOptions& o);
+void BuildFrameMesh(const LocalFrame& f, const std::vector<Eigen::Vector3d>& local,
+                    const RefineOptions& o, OpeningRefinement* out);
+
+// Door: jambs (lining faces) and head, their depth through the wall.
+bool MeasureJamb(std::vector<FramePlane>* planes, const std::vector<Eigen::Vector3d>& local,
+                 const Rect& r, const RefineOptions& o, OpeningRefinement* out);
+void BuildJambMesh(const LocalFrame& f, const std::vector<Eigen::Vector3d>& local,
+                   const RefineOptions& o, OpeningRefinement* out);
+
+}  // namespace scan2bim::internal
