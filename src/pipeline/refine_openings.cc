@@ -251,6 +251,7 @@ bool MeasureFrame(std::vector<FramePlane>* planes, const Rect& r, const RefineOp
                   OpeningRefinement* out) {
   const double tol = o.face_tol_m;
   const double mid_s = 0.5 * (r.s0 + r.s1), mid_z = 0.5 * (r.z0 + r.z1);
+  planes->reserve(planes->size() + 4);  // room for the TLS stand-ins below
   // Reveal-side planes reach the wall face and run behind it (not an open leaf).
   auto touches_face = [&](const FramePlane& p) { return p.hi[2] > -tol && p.lo[2] < -tol; };
   Take(planes, 2, 1, "wall_face", [&](const FramePlane& p) { return std::abs(p.offset_m) < tol; });
@@ -265,16 +266,39 @@ bool MeasureFrame(std::vector<FramePlane>* planes, const Rect& r, const RefineOp
                         [&](const FramePlane& p) { return p.offset_m < mid_z && touches_face(p); });
   FramePlane* li = Take(planes, 1, -1, "lintel",
                         [&](const FramePlane& p) { return p.offset_m > mid_z && touches_face(p); });
-  std::string missing;
-  if (!ff) missing += " frame_face";
-  if (!rl) missing += " reveal_left";
-  if (!rr) missing += " reveal_right";
-  if (!sl) missing += " sill";
-  if (!li) missing += " lintel";
-  if (!missing.empty()) {
-    out->reason = "planes not found:" + missing;
+  if (!ff) {
+    out->reason = "planes not found: frame_face";
     return false;
   }
+  // A partial view (one corner, paper 001 4.2.1): the sides not seen take the
+  // TLS opening's edge, the profile measured on the seen sides holds for all
+  // (the paper's constant-geometry assumption).
+  std::string from_tls;
+  auto fallback = [&](FramePlane* p, int axis, int sign, const char* role, double offset) {
+    if (p) return p;
+    FramePlane f;
+    f.role = role;
+    f.axis = axis;
+    f.sign = sign;
+    f.offset_m = offset;
+    f.from_tls = true;
+    f.lo[0] = r.s0, f.hi[0] = r.s1, f.lo[1] = r.z0, f.hi[1] = r.z1;
+    f.lo[2] = ff->offset_m, f.hi[2] = 0;
+    f.lo[axis] = f.hi[axis] = offset;
+    planes->push_back(f);  // capacity reserved: earlier pointers stay valid
+    from_tls += std::string(" ") + role;
+    return &planes->back();
+  };
+  const int seen = (rl != nullptr) + (rr != nullptr) + (sl != nullptr) + (li != nullptr);
+  if (seen < 2) {
+    out->reason = "fewer than two of the reveals, sill and lintel seen";
+    return false;
+  }
+  rl = fallback(rl, 0, 1, "reveal_left", r.s0);
+  rr = fallback(rr, 0, -1, "reveal_right", r.s1);
+  sl = fallback(sl, 1, 1, "sill", r.z0);
+  li = fallback(li, 1, -1, "lintel", r.z1);
+  if (!from_tls.empty()) out->reason = "partial view; from the TLS opening:" + from_tls;
   const double step = o.min_step_m;
   auto behind = [&](const FramePlane& p) { return p.hi[2] < ff->offset_m + tol; };
   FramePlane* fl = Take(planes, 0, 1, "frame_left", [&](const FramePlane& p) {
@@ -417,6 +441,7 @@ nlohmann::json OpeningRefinement::ToJson() const {
   static const char* kAxis[] = {"s", "z", "q"};
   for (const FramePlane& p : planes)
     planes_j.push_back({{"role", p.role},
+                        {"from_tls", p.from_tls},
                         {"axis", kAxis[p.axis]},
                         {"sign", p.sign},
                         {"offset_m", p.offset_m},

@@ -111,6 +111,28 @@ TEST(pipeline_refine_openings, WindowFramesAndDoorJambsWithinMillimetres) {
     EXPECT_LT(o["cloud_to_mesh_rms_mm"].get<double>(), 3.0) << o["id"];
   }
   EXPECT_EQ(refined, 3);
+
+  // A partial view (as paper 001 4.2.1, one corner of the frame): the sides
+  // not seen take the TLS opening's edges, the frame profile is measured.
+  sim::Scene corner = scene;
+  sim::SceneStation st;
+  st.position = {1.3, 0.9, 1.2};
+  st.yaw_deg = -110;
+  st.kinect_tilt_deg = {-15};
+  corner.stations.push_back(st);
+  sim::SimulateOptions k2;
+  k2.sensor = "kinect2";
+  k2.stations = std::to_string(corner.stations.size() - 1);
+  WritePointCloudPly(dir + "/corner.ply", sim::Simulate(corner, k2).cloud);
+  const json part = RefineModelDir(dir + "/model", {dir + "/corner.ply"}, dir + "/out_corner", ro);
+  ASSERT_EQ(part["openings"].size(), 1u);
+  const json& o = part["openings"][0];
+  ASSERT_TRUE(o["ok"].get<bool>()) << o.dump(1);
+  EXPECT_NE(o["reason"].get<std::string>().find("partial view"), std::string::npos);
+  EXPECT_NEAR(o["width_m"].get<double>(), 1.2, 0.015);  // one side from the TLS
+  EXPECT_NEAR(o["frame_bar_m"].get<double>(), 0.06, 0.004);
+  EXPECT_NEAR(o["frame_depth_m"].get<double>(), 0.07, 0.006);
+  EXPECT_NEAR(o["frame_offset_m"].get<double>(), 0.10, 0.004);
   const std::string validator =
       std::string(SCAN2BIM_SOURCE_DIR) + "/tools/node/node_modules/gltf-validator";
   if (!std::filesystem::exists(validator)) GTEST_SKIP() << "gltf-validator not installed";

@@ -66,6 +66,7 @@ struct FramePlane {
   double offset_m = 0;
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};  // robust extent of the inliers
   size_t points = 0;
+  bool from_tls = false;  // not seen: the TLS opening's edge stands in
 };
 
 struct OpeningRefinement {
