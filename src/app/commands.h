@@ -17,5 +17,7 @@ int RunRegister(const Args& args);
 int RunRefineOpenings(const Args& args);
 int RunCapture(const Args& args);
 int RunBatch(const Args& args);
+int RunSplit(const Args& args);
+int RunMerge(const Args& args);
 
 }  // namespace scan2bim::app

@@ -126,6 +126,37 @@ void AtomicFileGroup::Commit() {
   if (!failed.empty()) throw Error(stage_, failed, "cannot rename into place: " + why);
 }
 
+namespace {
+
+// The pid in a temporary's name `<target>.tmp.<pid>.<n>`, or -1 when `name`
+// is not one (a pid has at most 7 digits on Linux; 9 are read).
+pid_t TemporaryOwner(const std::string& name) {
+  const size_t at = name.rfind(".tmp.");
+  if (at == std::string::npos || at == 0) return -1;
+  const size_t begin = at + 5, dot = name.find('.', begin);
+  auto digits = [&](size_t b, size_t e) {
+    return e > b && name.find_first_not_of("0123456789", b) >= e;
+  };
+  if (dot == std::string::npos || dot - begin > 9 || !digits(begin, dot) ||
+      !digits(dot + 1, name.size()))
+    return -1;
+  return static_cast<pid_t>(std::stol(name.substr(begin, dot - begin)));
+}
+
+}  // namespace
+
+int RemoveStaleTemporaries(const std::string& dir) {
+  int removed = 0;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const pid_t pid = TemporaryOwner(e.path().filename().string());
+    // Kept: not a temporary, ours, a live process's, or one we may not signal.
+    if (pid <= 0 || pid == getpid() || kill(pid, 0) == 0 || errno != ESRCH) continue;
+    if (std::filesystem::remove(e.path(), ec)) ++removed;
+  }
+  return removed;
+}
+
 void MakeDirectories(const std::string& path, const std::string& stage) {
   std::error_code ec;
   std::filesystem::create_directories(path, ec);

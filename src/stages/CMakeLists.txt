@@ -20,12 +20,14 @@ add_library(scan2bim_stages STATIC
   detect_openings.cc
   opening_raster.cc
   opening_rules.cc
+  opening_trim.cc
   opening_shapes.cc
   segment_rooms.cc
   sensor_origins.cc
   room_grid.cc
   room_footprint.cc
   room_slab_zone.cc
+  room_space.cc
   room_graph.cc
   viewpoints.cc
   voxel_occupancy.cc
