@@ -226,14 +226,46 @@ nlohmann::json OpeningCenter(const WallFace& f, const Opening& o) {
   return nlohmann::json::array({c.x(), c.y(), 0.5 * (o.z0 + o.z1)});
 }
 
+// The opening's local frame for the detail truth: origin at the room-side
+// bottom-left corner (s0, z0) on the host face, u along the face, n into the
+// room, z up; the reveals run from q = 0 to q = -t.
+nlohmann::json OpeningLocalFrame(const WallFace& f, const Opening& o) {
+  const Vector2d c = f.a + o.s0 * f.u;
+  return nlohmann::json{{"origin", {c.x(), c.y(), o.z0}},
+                        {"u", {f.u.x() + 0.0, f.u.y() + 0.0, 0.0}},
+                        {"n", {f.n.x() + 0.0, f.n.y() + 0.0, 0.0}}};
+}
+
 nlohmann::json CutElements(const ResolvedScene& rs, const Opening& o) {
   nlohmann::json a = nlohmann::json::array();
   for (int c : o.cut_faces) a.push_back(rs.faces[c].element);
   return a;
 }
 
-// A door's leaf: closed, a slab filling the opening at its recess; open or
-// ajar, a slab hinged at the s0 jamb.
+// A door's lining (lining_m > 0): jamb and head boards through the wall
+// thickness t. Returns the clear opening the leaf fits in (o itself without a
+// lining).
+Opening EmitDoorLining(const SceneDoor& d, const Opening& o, const WallFace& f, double t,
+                       MeshBuilder* mb) {
+  Opening leaf_o = o;
+  if (d.lining_m <= 0) return leaf_o;
+  const double L = d.lining_m;
+  auto board = [&](double s0, double s1, double z0, double z1) {
+    Vector2d base = f.a + s0 * f.u - t * f.n;
+    mb->Box(Vector3d(base.x(), base.y(), z0), Vector3d(f.u.x(), f.u.y(), 0) * (s1 - s0),
+            Vector3d(f.n.x(), f.n.y(), 0) * t, Vector3d(0, 0, z1 - z0));
+  };
+  board(o.s0, o.s0 + L, o.z0, o.z1);
+  board(o.s1 - L, o.s1, o.z0, o.z1);
+  board(o.s0 + L, o.s1 - L, o.z1 - L, o.z1);
+  leaf_o.s0 += L;
+  leaf_o.s1 -= L;
+  leaf_o.z1 -= L;
+  return leaf_o;
+}
+
+// A door's leaf in the (clear) opening o: closed, a slab filling it at its
+// recess; open or ajar, a slab hinged at the s0 jamb.
 void EmitDoorLeaf(const SceneDoor& d, const Opening& o, const WallFace& f, double t,
                   MeshBuilder* mb) {
   const double gap = 0.003;
@@ -261,10 +293,11 @@ void EmitDoorLeaf(const SceneDoor& d, const Opening& o, const WallFace& f, doubl
   }
 }
 
-// Doors: elements, reveals and leaves.
+// Doors: elements with their detail truth, reveals, linings and leaves.
 void AddDoors(const Scene& scene, const ResolvedScene& rs, int door0, nlohmann::json* el,
               MeshBuilder* mb) {
   static const char* kStates[] = {"open", "closed", "ajar"};
+  const double t = scene.wall_thickness_m;
   for (size_t i = 0; i < scene.doors.size(); ++i) {
     const SceneDoor& d = scene.doors[i];
     const Opening& o = rs.doors[i];
@@ -282,17 +315,37 @@ void AddDoors(const Scene& scene, const ResolvedScene& rs, int door0, nlohmann::
                    {"state", kStates[static_cast<int>(d.state)]},
                    {"cuts", CutElements(rs, o)},
                    {"normal", {f.n.x() + 0.0, f.n.y() + 0.0, 0.0}}});
+    el->back()["detail"] = {{"local_frame", OpeningLocalFrame(f, o)},
+                            {"jamb_depth_m", t},
+                            {"lining_m", d.lining_m},
+                            {"clear_width_m", d.width_m - 2 * d.lining_m},
+                            {"clear_height_m", d.height_m - d.lining_m}};
     mb->Label(PointClass::kDoor, index, f.room);
-    EmitReveals(f, o, scene.wall_thickness_m, mb);
-    EmitDoorLeaf(d, o, f, scene.wall_thickness_m, mb);
+    EmitReveals(f, o, t, mb);
+    EmitDoorLeaf(d, EmitDoorLining(d, o, f, t, mb), f, t, mb);
   }
 }
 
-// A window's frame (no glass): four bars and the mullions, mid-wall.
-void EmitWindowFrame(const SceneWindow& w, const Opening& o, const WallFace& f, double t,
-                     MeshBuilder* mb) {
-  const double depth = std::min(0.06, 0.8 * t);
-  const double q0 = -0.5 * t - 0.5 * depth;
+// A window frame's section across the wall: depth along the normal, the
+// offset of its room-side face behind the wall face (q = -offset) and its
+// exterior side q0 (the frame spans q0..q0 + depth).
+struct FrameSection {
+  double depth_m, offset_m, q0_m;
+};
+
+// Defaults (frame_depth_m <= 0, frame_offset_m < 0): min(6 cm, 0.8 t) deep,
+// centred in the wall; q0 then keeps the centred expression so that scenes
+// without the detail fields give bit-identical frames.
+FrameSection WindowFrameSection(const SceneWindow& w, double t) {
+  const double depth = w.frame_depth_m > 0 ? w.frame_depth_m : std::min(0.06, 0.8 * t);
+  if (w.frame_offset_m >= 0) return {depth, w.frame_offset_m, -w.frame_offset_m - depth};
+  return {depth, 0.5 * (t - depth), -0.5 * t - 0.5 * depth};
+}
+
+// A window's frame (no glass): four bars and the mullions at the section s.
+void EmitWindowFrame(const SceneWindow& w, const Opening& o, const WallFace& f,
+                     const FrameSection& s, MeshBuilder* mb) {
+  const double depth = s.depth_m, q0 = s.q0_m;
   const double fr = w.frame_m;
   auto bar = [&](double s0, double s1, double z0, double z1) {
     Vector2d base = f.a + s0 * f.u + q0 * f.n;
@@ -309,9 +362,21 @@ void EmitWindowFrame(const SceneWindow& w, const Opening& o, const WallFace& f, 
   }
 }
 
-// Windows: elements, reveals and frames.
+// The interior sill board (sill_depth_m > 0): from the frame's room-side face
+// to sill_depth_m in front of the wall face, on the opening's bottom.
+void EmitSillBoard(const SceneWindow& w, const Opening& o, const WallFace& f, const FrameSection& s,
+                   MeshBuilder* mb) {
+  if (w.sill_depth_m <= 0) return;
+  Vector2d base = f.a + o.s0 * f.u - s.offset_m * f.n;
+  mb->Box(Vector3d(base.x(), base.y(), o.z0), Vector3d(f.u.x(), f.u.y(), 0) * (o.s1 - o.s0),
+          Vector3d(f.n.x(), f.n.y(), 0) * (s.offset_m + w.sill_depth_m),
+          Vector3d(0, 0, w.sill_thickness_m));
+}
+
+// Windows: elements with their detail truth, reveals, sill boards and frames.
 void AddWindows(const Scene& scene, const ResolvedScene& rs, int window0, nlohmann::json* el,
                 MeshBuilder* mb) {
+  const double t = scene.wall_thickness_m;
   for (size_t i = 0; i < scene.windows.size(); ++i) {
     const SceneWindow& w = scene.windows[i];
     const Opening& o = rs.windows[i];
@@ -331,9 +396,18 @@ void AddWindows(const Scene& scene, const ResolvedScene& rs, int window0, nlohma
                    {"frame", w.frame_m},
                    {"cuts", CutElements(rs, o)},
                    {"normal", {f.n.x() + 0.0, f.n.y() + 0.0, 0.0}}});
+    const FrameSection s = WindowFrameSection(w, t);
+    el->back()["detail"] = {{"local_frame", OpeningLocalFrame(f, o)},
+                            {"reveal_depth_m", t},
+                            {"frame_bar_m", w.frame_m},
+                            {"frame_depth_m", w.frame_m > 0 ? s.depth_m : 0.0},
+                            {"frame_offset_m", s.offset_m},
+                            {"sill_depth_m", w.sill_depth_m},
+                            {"sill_thickness_m", w.sill_depth_m > 0 ? w.sill_thickness_m : 0.0}};
     mb->Label(PointClass::kWindow, index, f.room);
-    EmitReveals(f, o, scene.wall_thickness_m, mb);
-    if (w.frame_m > 0) EmitWindowFrame(w, o, f, scene.wall_thickness_m, mb);
+    EmitReveals(f, o, t, mb);
+    EmitSillBoard(w, o, f, s, mb);
+    if (w.frame_m > 0) EmitWindowFrame(w, o, f, s, mb);
   }
 }
 
