@@ -24,12 +24,14 @@ using internal::RayHit;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
-// Kinect v1 depth camera intrinsics (640x480).
-constexpr int kKinectWidth = 640, kKinectHeight = 480;
-constexpr double kKinectF = 525.0, kKinectCx = 319.5, kKinectCy = 239.5;
-// Kinect v2 depth camera (512x424, 70.6 x 60 degrees field of view).
-constexpr int kKinect2Width = 512, kKinect2Height = 424;
-constexpr double kKinect2Fx = 365.5, kKinect2Fy = 367.2, kKinect2Cx = 255.5, kKinect2Cy = 211.5;
+// Depth camera intrinsics (pixels).
+struct Pinhole {
+  int width, height;
+  double fx, fy, cx, cy;
+};
+// Kinect v1 (640x480) and v2 (512x424, 70.6 x 60 degrees field of view).
+constexpr Pinhole kKinect1{640, 480, 525.0, 525.0, 319.5, 239.5};
+constexpr Pinhole kKinect2{512, 424, 365.5, 367.2, 255.5, 211.5};
 
 uint64_t SplitMix(uint64_t x) {
   x += 0x9E3779B97F4A7C15ull;
@@ -136,47 +138,36 @@ class Scanner {
     const Vector3d fwd = std::cos(th) * fh + std::sin(th) * up;
     const Vector3d cam_up = -std::sin(th) * fh + std::cos(th) * up;
     if (o_.sensor == "kinect2") {
-      RunKinect2(st.position, fwd, right, cam_up, keep, rng, gauss, hit, out);
+      RunPinhole(kKinect2, o_.kinect2_pixel_stride, o_.kinect2_noise_base_m,
+                 o_.kinect2_noise_per_m2, st.position, fwd, right, cam_up, keep, rng, gauss, hit,
+                 out);
       return;
     }
     const double L = o_.kinect_tilt_axis_m;
     const Vector3d origin = st.position - L * up + L * cam_up;
-    const int stride = o_.kinect_pixel_stride;
-    for (int y = 0; y < kKinectHeight; y += stride)
-      for (int x = 0; x < kKinectWidth; x += stride) {
-        Vector3d dir = fwd + ((x - kKinectCx) / kKinectF) * right - ((y - kKinectCy) / kKinectF) * cam_up;
-        dir.normalize();
-        ++out->rays;
-        const double cosang = dir.dot(fwd);
-        if (!caster_.Cast(origin, dir, o_.kinect_max_range_m / cosang + 1e-6, &hit)) continue;
-        const double z = hit.t * cosang;
-        if (z < o_.kinect_min_range_m || z > o_.kinect_max_range_m) continue;
-        const double zn = z + o_.kinect_noise_coeff * z * z * gauss(rng);
-        keep(origin + dir * (hit.t * zn / z), origin, dir);
-      }
+    RunPinhole(kKinect1, o_.kinect_pixel_stride, 0.0, o_.kinect_noise_coeff, origin, fwd, right,
+               cam_up, keep, rng, gauss, hit, out);
   }
 
  private:
-  // Kinect v2 frame: pinhole 512x424 from the station position, range gate
-  // on z, Gaussian depth noise base + per_m2 * z^2 (time of flight: nearly
-  // flat with range, unlike the v1's disparity steps).
+  // One depth-camera frame: a pinhole image from `origin`, a range gate on
+  // z and Gaussian depth noise of sigma base + per_m2 * z^2 (Kinect v1: 0 +
+  // its disparity coefficient; v2, time of flight: nearly flat with range).
   template <class Keep, class Rng, class Gauss>
-  void RunKinect2(const Vector3d& origin, const Vector3d& fwd, const Vector3d& right,
+  void RunPinhole(const Pinhole& cam, int stride, double sigma_base_m, double sigma_per_m2,
+                  const Vector3d& origin, const Vector3d& fwd, const Vector3d& right,
                   const Vector3d& cam_up, Keep& keep, Rng& rng, Gauss& gauss, RayHit& hit,
                   BlockResult* out) const {
-    const int stride = o_.kinect2_pixel_stride;
-    for (int y = 0; y < kKinect2Height; y += stride)
-      for (int x = 0; x < kKinect2Width; x += stride) {
-        Vector3d dir = fwd + ((x - kKinect2Cx) / kKinect2Fx) * right -
-                       ((y - kKinect2Cy) / kKinect2Fy) * cam_up;
+    for (int y = 0; y < cam.height; y += stride)
+      for (int x = 0; x < cam.width; x += stride) {
+        Vector3d dir = fwd + ((x - cam.cx) / cam.fx) * right - ((y - cam.cy) / cam.fy) * cam_up;
         dir.normalize();
         ++out->rays;
         const double cosang = dir.dot(fwd);
         if (!caster_.Cast(origin, dir, o_.kinect_max_range_m / cosang + 1e-6, &hit)) continue;
         const double z = hit.t * cosang;
         if (z < o_.kinect_min_range_m || z > o_.kinect_max_range_m) continue;
-        const double sigma = o_.kinect2_noise_base_m + o_.kinect2_noise_per_m2 * z * z;
-        const double zn = z + sigma * gauss(rng);
+        const double zn = z + (sigma_base_m + sigma_per_m2 * z * z) * gauss(rng);
         keep(origin + dir * (hit.t * zn / z), origin, dir);
       }
   }
