@@ -55,7 +55,7 @@ constexpr int64_t kBesideCells = 2;
 constexpr double kSlabMinM = 0.1, kSlabMaxM = 0.6;
 
 // Plan cells (side `cell`) of a plane's inliers as sorted unique keys
-// (i << kCellShift) | j, so that neighbour cells differ by (di << kCellShift) + dj.
+// (i << kCellShift) | j, so that neighbour cells differ by di * 2^kCellShift + dj.
 constexpr int kCellShift = 22;
 std::vector<int64_t> PlanCells(const WorkingCloud& cloud, const Plane& p, double cell) {
   std::vector<int64_t> cells;
@@ -368,7 +368,8 @@ void ClassifyFloors(const Columns& columns, const std::vector<int>& facing,
       bool found = false;
       for (int64_t di = -kBesideCells; di <= kBesideCells && !found; ++di)
         for (int64_t dj = -kBesideCells; dj <= kBesideCells && !found; ++dj)
-          found = std::binary_search(qc.begin(), qc.end(), c + (di << kCellShift) + dj);
+          found =
+              std::binary_search(qc.begin(), qc.end(), c + di * (int64_t(1) << kCellShift) + dj);
       near += found;
     }
     return near >= kBesideShare * static_cast<double>(columns.of_plane[p.id].size());

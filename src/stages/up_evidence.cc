@@ -110,7 +110,7 @@ void FurnitureTops(const std::vector<HPoint>& hp, UpEvidence* e) {
     int filled = 0;
     for (int64_t di = -kTopRing; di <= kTopRing; ++di)
       for (int64_t dj = -kTopRing; dj <= kTopRing; ++dj) {
-        auto it = median.find(c + (di << 24) + dj);
+        auto it = median.find(c + di * (int64_t(1) << 24) + dj);  // no shift of a negative
         filled += it != median.end() && std::abs(it->second - m) < 0.1;
       }
     if (filled < kTopMinFilled) continue;
