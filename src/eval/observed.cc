@@ -20,7 +20,10 @@ bool FrameClass(int32_t c) {
 constexpr double kBucketM = 1.0;     // xy buckets of the point index
 constexpr double kFloorGapM = 0.05;  // strips start this far above the sill / threshold
 
-int64_t Key(int64_t i, int64_t j) { return (i << 32) ^ (j & 0xffffffff); }
+// Shifted as unsigned: a negative i has no left shift before C++20.
+int64_t Key(int64_t i, int64_t j) {
+  return static_cast<int64_t>(static_cast<uint64_t>(i) << 32) ^ (j & 0xffffffff);
+}
 
 using Buckets = std::unordered_map<int64_t, std::vector<int32_t>>;
 

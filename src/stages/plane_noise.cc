@@ -66,7 +66,7 @@ PlaneScale::PlaneScale(const Plane& plane, const std::vector<Eigen::Vector3f>& p
   own.erase(std::unique(own.begin(), own.end()), own.end());
   for (int64_t k : own)
     for (int64_t da = -1; da <= 1; ++da)
-      for (int64_t db = -1; db <= 1; ++db) reach_.push_back(k + (da << 22) + db);
+      for (int64_t db = -1; db <= 1; ++db) reach_.push_back(k + da * (int64_t(1) << 22) + db);
   std::sort(reach_.begin(), reach_.end());
   reach_.erase(std::unique(reach_.begin(), reach_.end()), reach_.end());
 }
