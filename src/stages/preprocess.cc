@@ -7,6 +7,7 @@
 #include "internal/point_ops.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
+#include "scan2bim/core/math.h"
 
 namespace scan2bim {
 
@@ -110,22 +111,17 @@ bool SeenFromSameSide(const WorkingCloud& c, size_t i, size_t j) {
   return false;
 }
 
-// Whether the neighbours of i not in `own` lie off the plane of `own` (normal
-// n) by a median of at least kMinSheetGapVoxels voxels.
-bool OthersOffFace(const WorkingCloud& c, size_t i, const std::vector<std::size_t>& own,
-                   const Eigen::Vector3f& n) {
+// Whether the `others` lie off the plane of `own` (normal n) by a median of
+// at least kMinSheetGapVoxels voxels.
+bool OthersOffFace(const WorkingCloud& c, const std::vector<std::size_t>& own,
+                   const std::vector<std::size_t>& others, const Eigen::Vector3f& n) {
+  if (others.empty()) return false;
   Eigen::Vector3f centre = Eigen::Vector3f::Zero();
   for (std::size_t j : own) centre += c.points[j];
   centre /= static_cast<float>(own.size());
   std::vector<float> d;
-  for (uint32_t k = c.neighbor_offsets[i]; k < c.neighbor_offsets[i + 1]; ++k) {
-    const int32_t j = c.neighbors[k];
-    if (j < 0 || std::find(own.begin(), own.end(), size_t(j)) != own.end()) continue;
-    d.push_back(std::abs(n.dot(c.points[j] - centre)));
-  }
-  if (d.empty()) return false;
-  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-  return d[d.size() / 2] >= kMinSheetGapVoxels * c.voxel_size_m;
+  for (std::size_t j : others) d.push_back(std::abs(n.dot(c.points[j] - centre)));
+  return NthSmallest(&d, d.size() / 2) >= kMinSheetGapVoxels * c.voxel_size_m;
 }
 
 // A thin wall scanned from both sides at coarse spacing (far range, fast
@@ -145,16 +141,17 @@ void RefitTwoFacedNormals(const PreprocessOptions& o, WorkingCloud* cloud) {
     return;
   std::vector<uint8_t> refit(n, 0);
   internal::ParallelFor(n, [&](size_t b, size_t e) {
-    std::vector<std::size_t> own;
+    std::vector<std::size_t> own, others;
     for (size_t i = b; i < e; ++i) {
       if (cloud->curvature[i] < o.refit_min_curvature || cloud->origin_index[i] < 0) continue;
       own.assign(1, i);
+      others.clear();
       const uint32_t e0 = cloud->neighbor_offsets[i], e1 = cloud->neighbor_offsets[i + 1];
       for (uint32_t k = e0; k < e1; ++k) {
         const int32_t j = cloud->neighbors[k];
-        if (j >= 0 && size_t(j) != i && cloud->origin_index[j] >= 0 &&
-            SeenFromSameSide(*cloud, i, j))
-          own.push_back(size_t(j));
+        if (j < 0 || size_t(j) == i) continue;
+        const bool same = cloud->origin_index[j] >= 0 && SeenFromSameSide(*cloud, i, j);
+        (same ? own : others).push_back(size_t(j));
       }
       // Too few of its own, or all of them: nothing to separate.
       if (own.size() < kMinRefitPoints || own.size() + 1 >= e1 - e0) continue;
@@ -166,7 +163,7 @@ void RefitTwoFacedNormals(const PreprocessOptions& o, WorkingCloud* cloud) {
         continue;
       // The others must form a second sheet off this face (a depth camera's
       // overlapping frames of one surface are within its noise of it).
-      if (!OthersOffFace(*cloud, i, own, normal)) continue;
+      if (!OthersOffFace(*cloud, own, others, normal)) continue;
       cloud->normals[i] = normal;
       cloud->curvature[i] = curvature;
       refit[i] = 1;
