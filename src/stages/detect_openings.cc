@@ -102,15 +102,21 @@ void MergeFaces(const Found& f, Found* g) {
   AddInliers(b.inliers, &a);
 }
 
+// The plane with this id (the last one, as the lookups it replaces), or null.
+const Plane* PlaneWithId(const std::vector<Plane>& planes, int id) {
+  const Plane* found = nullptr;
+  for (const Plane& p : planes)
+    if (p.id == id) found = &p;
+  return found;
+}
+
 // Wall face between two windows side by side (a pier, in line with the wall)
 // keeps them apart; a mullion is window frame, set back in the reveal. Pier:
 // face points of the host plane in at least opening_enclosed_ratio of the
 // 10 cm rows of the strip between the panes.
 bool PierBetween(const WorkingCloud& cloud, const std::vector<Plane>& planes, const Opening& a,
                  const Opening& b, const OpeningOptions& o) {
-  const Plane* host = nullptr;
-  for (const Plane& p : planes)
-    if (p.id == a.host_plane) host = &p;
+  const Plane* host = PlaneWithId(planes, a.host_plane);
   if (!host) return false;
   Eigen::Vector2d dir = (b.center - a.center).head<2>();
   const double dist = dir.norm();
@@ -155,9 +161,7 @@ void AttachDoorLeaves(const std::vector<Plane>& planes, const OpeningOptions& o,
                              top - floor_z <= o.door_max_height_m;
     if (!(door.cls == PointClass::kDoor && door.state == "open") && !hidden_door) continue;
     if (door.host_plane < 0) continue;
-    const Plane* host = nullptr;
-    for (const Plane& p : planes)
-      if (p.id == door.host_plane) host = &p;
+    const Plane* host = PlaneWithId(planes, door.host_plane);
     if (!host) continue;
     const Eigen::Vector2d n = host->normal.head<2>().normalized();
     const Eigen::Vector2d t(-n.y(), n.x());
