@@ -1,13 +1,14 @@
 // Command-line plumbing shared by the subcommands: options structs are
-// registered through their Visit() so that names, defaults and help live in
-// the struct alone.
+// registered through their Visit() so that names, defaults, ranges and help
+// live in the struct alone.
 #pragma once
 
 #include <boost/program_options.hpp>
-#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "scan2bim/core/options.h"
 
 namespace scan2bim::app {
 
@@ -17,34 +18,37 @@ namespace po = boost::program_options;
 std::string FlagName(const std::string& option_name);
 
 // Adds one --flag per field of an options struct, with its current value as
-// default and its help text.
+// default and its help text, followed by its range.
 class ProgramOptionsRegistrar {
  public:
   explicit ProgramOptionsRegistrar(po::options_description* desc) : desc_(desc) {}
   template <class T>
-  void operator()(const char* name, T& value, const char* help) {
-    desc_->add_options()(FlagName(name).c_str(), po::value<T>(&value)->default_value(value), help);
+  void operator()(const char* name, T& value, const Range& range, const char* help) {
+    desc_->add_options()(FlagName(name).c_str(), po::value<T>(&value)->default_value(value),
+                         Help(range, help).c_str());
   }
-  void operator()(const char* name, double& value, const char* help) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", value);  // 0.003, not 0.0030000000000000001
+  void operator()(const char* name, double& value, const Range& range, const char* help) {
     desc_->add_options()(FlagName(name).c_str(),
-                         po::value<double>(&value)->default_value(value, text), help);
+                         po::value<double>(&value)->default_value(value, OptionNumberText(value)),
+                         Help(range, help).c_str());
   }
-  void operator()(const char* name, bool& value, const char* help) {
+  void operator()(const char* name, bool& value, const Range&, const char* help) {
     desc_->add_options()(FlagName(name).c_str(),
                          po::value<bool>(&value)->default_value(value)->implicit_value(true), help);
   }
 
  private:
+  // "help (must be > 0)"
+  static std::string Help(const Range& range, const char* help) {
+    return range.Any() ? std::string(help) : std::string(help) + " (must be " + range.Rule() + ")";
+  }
   po::options_description* desc_;
 };
 
 template <class Options>
 void RegisterOptions(const char* caption, Options* options, po::options_description* all) {
   po::options_description group(caption);
-  ProgramOptionsRegistrar reg(&group);
-  options->Visit(reg);
+  VisitOptions(*options, ProgramOptionsRegistrar(&group));
   all->add(group);
 }
 

@@ -32,11 +32,11 @@ class BatchRegistrar {
  public:
   explicit BatchRegistrar(po::options_description* desc) : inner_(desc) {}
   template <class T>
-  void operator()(const char* name, T& value, const char* help) {
+  void operator()(const char* name, T& value, const Range& range, const char* help) {
     std::string flag = name;
     if (flag == "output") flag += ",o";
     if (flag == "jobs") flag += ",j";
-    inner_(flag.c_str(), value, help);
+    inner_(flag.c_str(), value, range, help);
   }
 
  private:
@@ -95,7 +95,7 @@ int RunBatch(const Args& args) {
       "print-options", "print the resolved convert options as JSON and exit");
   po::options_description batch_flags("batch");
   BatchRegistrar reg(&batch_flags);
-  options.Visit(reg);
+  VisitOptions(options, reg);
   desc.add(batch_flags);
   RegisterConvertOptions(&base, &desc);
   po::positional_options_description pos;

@@ -25,6 +25,15 @@ void RegisterConvertOptions(ConvertOptions* options, po::options_description* de
       [&](const char* name, auto& section) { RegisterOptions(name, &section, desc); });
 }
 
+std::string OptionReferenceMarkdown(const ConvertOptions& options) {
+  std::string s;
+  const_cast<ConvertOptions&>(options).VisitSections([&](const char* name, const auto& section) {
+    s += std::string(s.empty() ? "" : "\n") + "## " + name + "\n\n" +
+         OptionRowsMarkdown(OptionRows(section));
+  });
+  return s;
+}
+
 int RunConvert(const Args& args) {
   ConvertOptions options;
   ApplyConfigFiles(args, &options);
@@ -35,14 +44,23 @@ int RunConvert(const Args& args) {
       "output,o", po::value<std::string>(&out_dir), "output directory")(
       "config", po::value<std::vector<std::string>>(),
       "JSON or YAML file with options (flags override it)")(
-      "print-options", "print the resolved options as JSON and exit");
+      "print-options", po::value<std::string>()->implicit_value("json"),
+      "print the resolved options and exit: as JSON, or with =markdown one table per stage "
+      "(option, default, unit, range, help; the defaults unless --config or flags change them)");
   RegisterConvertOptions(&options, &desc);
   po::positional_options_description pos;
   pos.add("input", 1);
   po::variables_map vm;
   if (!ParseCommandLine("convert", "INPUT -o OUTDIR [options]", args, desc, pos, &vm)) return 0;
   if (vm.count("print-options")) {
-    std::cout << options.ToJson().dump(2) << "\n";
+    const std::string form = vm["print-options"].as<std::string>();
+    if (form == "json") {
+      std::cout << options.ToJson().dump(2) << "\n";
+    } else if (form == "markdown") {
+      std::cout << OptionReferenceMarkdown(options);
+    } else {
+      throw Error("convert", "", "--print-options takes json or markdown, not '" + form + "'");
+    }
     return 0;
   }
   if (input.empty())

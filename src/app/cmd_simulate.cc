@@ -21,7 +21,7 @@ class SceneDefaults {
   SceneDefaults(const nlohmann::json& defaults, const po::variables_map& vm)
       : defaults_(defaults), vm_(vm) {}
   template <class T>
-  void operator()(const char* name, T& value, const char*) {
+  void operator()(const char* name, T& value, const Range&, const char*) {
     auto it = defaults_.find(name);
     if (it == defaults_.end()) return;
     const std::string flag = FlagName(name);
@@ -62,7 +62,7 @@ int RunSimulate(const Args& args) {
 
   const sim::Scene scene = sim::LoadScene(scene_path);
   SceneDefaults defaults(scene.simulate, vm);
-  options.Visit(defaults);
+  VisitOptions(options, defaults);
   sim::SimulateResult result;
   try {
     result = sim::Simulate(scene, options);

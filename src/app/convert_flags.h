@@ -10,6 +10,10 @@ namespace scan2bim::app {
 // One --flag per convert option, grouped by stage.
 void RegisterConvertOptions(ConvertOptions* options, po::options_description* desc);
 
+// "## <stage>" and a Markdown table of its options (OptionRows) per stage, in
+// pipeline order: `convert --print-options=markdown`, source of docs/stages/.
+std::string OptionReferenceMarkdown(const ConvertOptions& options);
+
 // Applies every --config FILE / --config=FILE (JSON or YAML), in order, before
 // the flags are parsed, so that flags override the files.
 void ApplyConfigFiles(const Args& args, ConvertOptions* options);

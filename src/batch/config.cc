@@ -8,6 +8,7 @@
 #include <type_traits>
 
 #include "scan2bim/core/error.h"
+#include "scan2bim/core/options.h"
 
 #ifdef SCAN2BIM_WITH_YAML
 #include <yaml-cpp/yaml.h>
@@ -42,7 +43,7 @@ enum class Kind { kBool, kSigned, kUnsigned, kFloat, kString };
 std::map<std::string, Kind> OptionKinds(ConvertOptions* options) {
   std::map<std::string, Kind> kinds;
   options->VisitSections([&](const char*, auto& section) {
-    auto collect = [&](const char* name, auto& value, const char*) {
+    auto collect = [&](const char* name, auto& value, const Range&, const char*) {
       using T = std::decay_t<decltype(value)>;
       if constexpr (std::is_same_v<T, bool>) {
         kinds[name] = Kind::kBool;
@@ -56,7 +57,7 @@ std::map<std::string, Kind> OptionKinds(ConvertOptions* options) {
         kinds[name] = Kind::kString;
       }
     };
-    section.Visit(collect);
+    VisitOptions(section, collect);
   });
   return kinds;
 }
@@ -156,7 +157,7 @@ void LoadConvertConfig(const std::string& path, ConvertOptions* options) {
 std::vector<std::string> OptionFlags(const ConvertOptions& options) {
   std::vector<std::string> flags;
   const_cast<ConvertOptions&>(options).VisitSections([&](const char*, auto& section) {
-    auto write = [&](const char* name, const auto& value, const char*) {
+    auto write = [&](const char* name, const auto& value, const Range&, const char*) {
       using T = std::decay_t<decltype(value)>;
       std::string text;
       if constexpr (std::is_same_v<T, bool>) {
@@ -172,7 +173,7 @@ std::vector<std::string> OptionFlags(const ConvertOptions& options) {
       }
       flags.push_back("--" + FlagName(name) + "=" + text);
     };
-    section.Visit(write);
+    VisitOptions(section, write);
   });
   return flags;
 }

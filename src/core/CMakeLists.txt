@@ -3,6 +3,7 @@ add_library(scan2bim_core STATIC
   checksum.cc
   log.cc
   mesh.cc
+  options.cc
   point_cloud.cc
 )
 # The generated scan2bim/version.h lives in the build tree's include/.

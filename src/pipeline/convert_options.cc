@@ -51,7 +51,7 @@ void ConvertOptions::FromJson(const nlohmann::json& j, const std::string& source
   }
   std::set<std::string> used;
   VisitSections([&](const char*, auto& section) {
-    auto read = [&](const char* name, auto& value, const char*) {
+    auto read = [&](const char* name, auto& value, const Range&, const char*) {
       auto f = flat.find(name);
       if (f == flat.end()) return;
       used.insert(name);
@@ -61,7 +61,7 @@ void ConvertOptions::FromJson(const nlohmann::json& j, const std::string& source
         throw Error("options", source, std::string("wrong type for option '") + name + "'");
       }
     };
-    section.Visit(read);
+    VisitOptions(section, read);
   });
   for (auto it = flat.begin(); it != flat.end(); ++it)
     if (!used.count(it.key())) throw Error("options", source, "unknown option '" + it.key() + "'");

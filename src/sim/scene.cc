@@ -111,7 +111,7 @@ class OptionKeyCollector {
  public:
   std::set<std::string> names;
   template <class T>
-  void operator()(const char* name, T&, const char*) {
+  void operator()(const char* name, T&, const Range&, const char*) {
     names.insert(name);
   }
 };
@@ -145,11 +145,11 @@ json ParseSimulateJson(const json& o, const std::string& source) {
   if (!o.is_object()) p.Fail("simulate", "expected a JSON object of simulate options");
   SimulateOptions opts;
   OptionKeyCollector keys;
-  opts.Visit(keys);
+  VisitOptions(opts, keys);
   p.CheckKeys(o, "simulate", keys.names);
   try {
     JsonOptionReader reader(o);
-    opts.Visit(reader);
+    VisitOptions(opts, reader);
   } catch (const json::exception& e) {
     p.Fail("simulate", std::string("bad option value: ") + e.what());
   }
