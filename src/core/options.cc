@@ -75,7 +75,8 @@ bool Range::Contains(const std::string& word) const {
 
 std::string Range::Text() const {
   if (!values_.empty()) return Join(values_, OptionNumberText);
-  if (!words_.empty()) return Join(words_, [](const std::string& w) { return w; });
+  if (!words_.empty())
+    return Join(words_, [](const std::string& w) { return w.empty() ? "\"\"" : w; });
   if (low_ && high_)
     return (low_open_ ? "(" : "[") + OptionNumberText(*low_) + ", " + OptionNumberText(*high_) +
            (high_open_ ? ")" : "]");

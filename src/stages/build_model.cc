@@ -7,23 +7,14 @@
 #include "internal/slab_outline.h"
 #include "internal/wall_mesh.h"
 #include "scan2bim/core/error.h"
+#include "scan2bim/core/options.h"
 
 namespace scan2bim {
 
 void ModelOptions::Check() const {
-  if (!(default_wall_thickness_m > 0) || !(min_wall_thickness_m > 0) ||
-      !(max_wall_thickness_m > min_wall_thickness_m))
-    throw Error("model", "", "wall thicknesses must be > 0 and min < max");
-  if (!(pair_angle_deg >= 0 && pair_angle_deg < 45))
-    throw Error("model", "", "pair_angle_deg must be in [0, 45)");
-  if (!(pair_min_overlap_ratio >= 0 && pair_min_overlap_ratio <= 1))
-    throw Error("model", "", "pair_min_overlap_ratio must be in [0, 1]");
-  if (!(corner_gap_m >= 0) || !(wall_side_band_m > 0) || !(slab_cell_m > 0) ||
-      !(slab_close_m >= 0) || !(slab_room_margin_m >= 0) || !(slab_wall_extension_m >= 0))
-    throw Error("model", "", "corner, wall side and slab sizes must be >= 0 (cell and band > 0)");
-  if (!(join_distance_m >= 0) || !(slab_thickness_m > 0) || !(door_leaf_thickness_m > 0) ||
-      !(frame_width_m > 0) || !(glass_thickness_m > 0))
-    throw Error("model", "", "model sizes must be > 0");
+  CheckOptionRanges("model", *this);
+  if (!(max_wall_thickness_m > min_wall_thickness_m))
+    throw Error("model", "", "max_wall_thickness_m must exceed min_wall_thickness_m");
 }
 
 namespace {

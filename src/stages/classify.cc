@@ -9,27 +9,14 @@
 
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
+#include "scan2bim/core/options.h"
 
 namespace scan2bim {
 
 void ClassifyOptions::Check() const {
-  if (!(horizontal_tol_deg > 0 && horizontal_tol_deg < 45) ||
-      !(vertical_tol_deg > 0 && vertical_tol_deg < 45))
-    throw Error("classify", "", "tilt tolerances must be in (0, 45) degrees");
-  if (!(column_cell_m > 0)) throw Error("classify", "", "column_cell_m must be > 0");
-  if (!(wall_max_slab_distance_m >= 0))
-    throw Error("classify", "", "wall_max_slab_distance_m must be >= 0");
-  if (!(max_floor_step_m >= 0)) throw Error("classify", "", "max_floor_step_m must be >= 0");
-  if (!(min_room_height_m > 0)) throw Error("classify", "", "min_room_height_m must be > 0");
-  if (!(contact_m >= 0) || !(min_slab_area_m2 >= 0) || !(min_wall_area_m2 >= 0) ||
-      !(min_wall_length_m >= 0) || !(missing_wall_min_area_m2 >= 0))
-    throw Error("classify", "", "thresholds must be >= 0");
-  if (!(max_ceiling_slope_deg >= horizontal_tol_deg && max_ceiling_slope_deg < 80))
-    throw Error("classify", "", "max_ceiling_slope_deg must be in [horizontal_tol_deg, 80)");
-  if (!(min_sloped_ceiling_height_m >= 0))
-    throw Error("classify", "", "min_sloped_ceiling_height_m must be >= 0");
-  if (!(min_wall_height_ratio > 0 && min_wall_height_ratio <= 1))
-    throw Error("classify", "", "min_wall_height_ratio must be in (0, 1]");
+  CheckOptionRanges("classify", *this);
+  if (!(max_ceiling_slope_deg >= horizontal_tol_deg))
+    throw Error("classify", "", "max_ceiling_slope_deg must be >= horizontal_tol_deg");
 }
 
 namespace {

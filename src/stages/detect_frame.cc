@@ -12,18 +12,11 @@
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
 #include "scan2bim/core/math.h"
+#include "scan2bim/core/options.h"
 
 namespace scan2bim {
 
-void FrameOptions::Check() const {
-  static const char* ups[] = {"auto", "x", "y", "z", "-x", "-y", "-z"};
-  if (std::find(std::begin(ups), std::end(ups), up) == std::end(ups))
-    throw Error("frame", "", "--up must be auto, x, y, z, -x, -y or -z (got '" + up + "')");
-  if (units != "auto" && units != "m" && units != "cm" && units != "mm")
-    throw Error("frame", "", "--units must be auto, m, cm or mm (got '" + units + "')");
-  if (sample_points < 1000) throw Error("frame", "", "frame_sample_points must be >= 1000");
-  if (normal_k < 3) throw Error("frame", "", "frame_normal_k must be >= 3");
-}
+void FrameOptions::Check() const { CheckOptionRanges("frame", *this); }
 
 namespace {
 

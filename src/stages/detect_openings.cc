@@ -11,44 +11,21 @@
 #include "internal/openings_trim.h"
 #include "internal/parallel_for.h"
 #include "scan2bim/core/error.h"
+#include "scan2bim/core/options.h"
 
 namespace scan2bim {
 
 void OpeningOptions::Check() const {
-  auto positive = [](double x) { return x > 0 && std::isfinite(x); };
-  if (!positive(opening_cell_m) || !positive(opening_alpha_radius_m) || !positive(door_leaf_cell_m))
-    throw Error("openings", "", "cell sizes and the alpha radius must be > 0");
-  if (!(door_leaf_hinge_m >= 0) || !(door_leaf_slack_m >= 0) || !(door_leaf_height_slack_m >= 0) ||
-      !(door_leaf_min_length_m >= 0) || !(door_leaf_max_length_m > door_leaf_min_length_m))
-    throw Error("openings", "", "door leaf tolerances must be >= 0");
-  if (!(window_mullion_max_m >= 0) || !(window_pane_tol_m >= 0))
-    throw Error("openings", "", "window_mullion_max_m and window_pane_tol_m must be >= 0");
-  if (!(opening_border_m >= 0) || !(opening_behind_min_m >= 0) || !(opening_merge_m >= 0) ||
-      !(opening_face_tol_m >= 0) || !(opening_corner_reach_m >= 0) ||
-      !(opening_corner_contact_m >= 0) || !(door_floor_contact_m >= 0) ||
-      !positive(opening_occluder_min_m))
-    throw Error("openings", "", "distance thresholds must be >= 0 (occluder > 0)");
-  if (!(opening_max_incidence_deg > 0 && opening_max_incidence_deg <= 90) ||
-      !(opening_parallel_tol_deg > 0 && opening_parallel_tol_deg < 45))
-    throw Error("openings", "",
-                "opening_max_incidence_deg must be in (0, 90], "
-                "opening_parallel_tol_deg in (0, 45)");
+  CheckOptionRanges("openings", *this);
+  auto fail = [](const std::string& cause) { throw Error("openings", "", cause); };
+  if (!(door_leaf_max_length_m > door_leaf_min_length_m))
+    fail("door_leaf_max_length_m must exceed door_leaf_min_length_m");
   if (!(opening_depth_max_m > opening_behind_min_m))
-    throw Error("openings", "", "opening_depth_max_m must exceed opening_behind_min_m");
-  if (!(door_trim_min_m > 0) || !(door_trim_max_m >= 0))
-    throw Error("openings", "", "door_trim_min_m must be > 0 and door_trim_max_m >= 0");
-  if (!(door_leaf_max_offset_m > door_leaf_min_offset_m && door_leaf_min_offset_m >= 0))
-    throw Error("openings", "", "door leaf offsets must satisfy 0 <= min < max");
-  if (!(door_min_height_m > 0 && door_max_height_m >= door_min_height_m) ||
-      !(door_min_width_m > 0 && door_max_width_m >= door_min_width_m))
-    throw Error("openings", "", "door size limits must satisfy 0 < min <= max");
-  if (!positive(window_min_width_m) || !positive(window_min_height_m) ||
-      !positive(window_min_top_m))
-    throw Error("openings", "", "window minimum sizes must be > 0");
-  for (double r : {opening_max_fill_ratio, opening_min_seen_ratio, opening_through_min_ratio,
-                   door_leaf_min_seen_ratio, opening_enclosed_ratio, door_closed_min_ratio,
-                   window_bar_min_ratio})
-    if (!(r > 0 && r <= 1)) throw Error("openings", "", "ratios must be in (0, 1]");
+    fail("opening_depth_max_m must exceed opening_behind_min_m");
+  if (!(door_leaf_max_offset_m > door_leaf_min_offset_m))
+    fail("door_leaf_max_offset_m must exceed door_leaf_min_offset_m");
+  if (!(door_max_height_m >= door_min_height_m) || !(door_max_width_m >= door_min_width_m))
+    fail("door_max_height_m and door_max_width_m must be >= their minimum");
 }
 
 namespace {

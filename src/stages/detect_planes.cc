@@ -10,27 +10,14 @@
 #include "internal/region_growing.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
+#include "scan2bim/core/options.h"
 
 namespace scan2bim {
 
 void PlaneOptions::Check() const {
-  if (!(max_distance_m > 0)) throw Error("planes", "", "plane_max_distance_m must be > 0");
-  if (!(max_angle_deg > 0 && max_angle_deg <= 90))
-    throw Error("planes", "", "plane_max_angle_deg must be in (0, 90]");
-  if (min_points < 3) throw Error("planes", "", "plane_min_points must be >= 3");
-  if (!(merge_angle_deg >= 0) || !(merge_distance_m >= 0) || !(merge_gap_m >= 0))
-    throw Error("planes", "", "merge thresholds must be >= 0");
-  if (!(label_k_sigma >= 0)) throw Error("planes", "", "label_k_sigma must be >= 0");
-  if (!(merge_k_sigma >= 0)) throw Error("planes", "", "merge_k_sigma must be >= 0");
-  if (!(noise_tile_m > 0)) throw Error("planes", "", "noise_tile_m must be > 0");
-  if (!(noise_min_sigma_m > 0 && noise_max_sigma_m >= noise_min_sigma_m))
-    throw Error("planes", "", "noise sigmas must satisfy 0 < noise_min_sigma_m <= noise_max_sigma_m");
-  if (!(noise_max_angle_deg > 0 && noise_max_angle_deg < 90))
-    throw Error("planes", "", "noise_max_angle_deg must be in (0, 90)");
-  if (!(merge_band_share > 0 && merge_band_share <= 1))
-    throw Error("planes", "", "merge_band_share must be in (0, 1]");
-  if (!(merge_band_angle_deg >= 0 && merge_band_angle_deg < 90))
-    throw Error("planes", "", "merge_band_angle_deg must be in [0, 90)");
+  CheckOptionRanges("planes", *this);
+  if (!(noise_max_sigma_m >= noise_min_sigma_m))
+    throw Error("planes", "", "noise_max_sigma_m must be >= noise_min_sigma_m");
 }
 
 namespace internal {

@@ -8,20 +8,12 @@
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
 #include "scan2bim/core/math.h"
+#include "scan2bim/core/options.h"
 
 namespace scan2bim {
 
 void PreprocessOptions::Check() const {
-  if (!(voxel_size_m > 0 && voxel_size_m < 1))
-    throw Error("preprocess", "", "voxel_size_m must be in (0, 1) metres");
-  if (outlier_k < 0) throw Error("preprocess", "", "outlier_k must be >= 0");
-  if (!(outlier_std_ratio > 0)) throw Error("preprocess", "", "outlier_std_ratio must be > 0");
-  if (normal_k < 3) throw Error("preprocess", "", "normal_k must be >= 3");
-  if (!(refit_min_curvature >= 0 && refit_min_curvature <= 1. / 3))
-    throw Error("preprocess", "", "refit_min_curvature must be in [0, 1/3]");
-  if (!(refit_max_ratio > 0 && refit_max_ratio <= 1))
-    throw Error("preprocess", "", "refit_max_ratio must be in (0, 1]");
-  viewpoints.Check();
+  CheckOptionRanges("preprocess", *this);  // the viewpoint options too
 }
 
 namespace {

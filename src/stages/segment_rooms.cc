@@ -17,34 +17,11 @@
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
 #include "scan2bim/core/math.h"
+#include "scan2bim/core/options.h"
 
 namespace scan2bim {
 
-void RoomOptions::Check() const {
-  auto fail = [](const std::string& cause) { throw Error("rooms", "", cause); };
-  if (!(room_voxel_m > 0)) fail("room_voxel_m must be > 0");
-  if (!(room_se_m >= 0)) fail("room_se_m must be >= 0 (0 = auto)");
-  if (!(room_default_door_width_m > 0)) fail("room_default_door_width_m must be > 0");
-  if (!(room_small_se_ratio > 0 && room_small_se_ratio <= 1))
-    fail("room_small_se_ratio must be in (0, 1]");
-  if (room_connectivity != 6 && room_connectivity != 18 && room_connectivity != 26)
-    fail("room_connectivity must be 6, 18 or 26");
-  if (!(room_contour_alpha_m > 0)) fail("room_contour_alpha_m must be > 0");
-  if (!(room_min_storey_height_m > 0)) fail("room_min_storey_height_m must be > 0");
-  if (!(room_min_height_ratio >= 0 && room_min_height_ratio <= 1))
-    fail("room_min_height_ratio must be in [0, 1]");
-  if (!(room_merge_max_wall_ratio >= 0 && room_merge_max_wall_ratio <= 1))
-    fail("room_merge_max_wall_ratio must be in [0, 1]");
-  if (!(room_wall_angle_deg >= 0 && room_wall_angle_deg <= 90) ||
-      !(room_snap_angle_deg >= 0 && room_snap_angle_deg <= 90))
-    fail("angles must be in [0, 90] degrees");
-  if (!(room_min_contour_area_m2 >= 0) || !(room_min_area_m2 >= 0) || room_min_points < 0 ||
-      !(room_merge_min_interface_m2 >= 0) || !(room_merge_free_area_m2 >= 0) ||
-      !(room_wall_gap_m >= 0) || !(room_wall_margin_m >= 0) || !(room_probe_m >= 0) ||
-      !(room_door_probe_m >= 0) || !(room_slab_close_m >= 0) || !(room_slab_margin_m >= 0) ||
-      !(room_simplify_m >= 0) || !(room_snap_m >= 0))
-    fail("thresholds must be >= 0");
-}
+void RoomOptions::Check() const { CheckOptionRanges("rooms", *this); }
 
 namespace {
 

@@ -5,15 +5,11 @@
 #include <cstdio>
 
 #include "scan2bim/core/error.h"
+#include "scan2bim/core/options.h"
 
 namespace scan2bim {
 
-void OriginCheckOptions::Check() const {
-  if (!(origin_bin_deg > 0 && origin_bin_deg <= 10))
-    throw Error("frame", "", "origin_bin_deg must be in (0, 10]");
-  if (!(origin_max_hidden_ratio >= 0 && origin_max_hidden_ratio <= 1))
-    throw Error("frame", "", "origin_max_hidden_ratio must be in [0, 1]");
-}
+void OriginCheckOptions::Check() const { CheckOptionRanges("frame", *this); }
 
 namespace {
 

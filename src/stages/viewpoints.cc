@@ -19,23 +19,11 @@
 #include "internal/voxel_occupancy.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
+#include "scan2bim/core/options.h"
 
 namespace scan2bim {
 
-void ViewpointOptions::Check() const {
-  auto fail = [](const std::string& m) { throw Error("preprocess", "", m); };
-  if (!(viewpoint_voxel_m > 0.01 && viewpoint_voxel_m <= 1))
-    fail("viewpoint_voxel_m must be in (0.01, 1]");
-  if (!(viewpoint_clearance_m >= 0)) fail("viewpoint_clearance_m must be >= 0");
-  if (!(viewpoint_spacing_m > 0)) fail("viewpoint_spacing_m must be > 0");
-  if (!(viewpoint_min_free_height_m >= 0)) fail("viewpoint_min_free_height_m must be >= 0");
-  if (!(viewpoint_max_range_m > 0)) fail("viewpoint_max_range_m must be > 0");
-  if (viewpoint_max_count < 1 || viewpoint_max_count > 30000)
-    fail("viewpoint_max_count must be in [1, 30000]");
-  if (viewpoint_sample_points < 100) fail("viewpoint_sample_points must be >= 100");
-  if (!(viewpoint_min_gain >= 0 && viewpoint_min_gain < 1))
-    fail("viewpoint_min_gain must be in [0, 1)");
-}
+void ViewpointOptions::Check() const { CheckOptionRanges("preprocess", *this); }
 
 namespace {
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <initializer_list>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,6 +42,9 @@ class Range {
   std::vector<double> values_;
   std::vector<std::string> words_;
 };
+
+// Upper bound of options that must be finite: Gt(0).Lt(kInfinity) is (0, inf).
+inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 inline Range Gt(double x) { return Range().Gt(x); }
 inline Range Ge(double x) { return Range().Ge(x); }

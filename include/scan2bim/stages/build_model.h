@@ -5,6 +5,7 @@
 #pragma once
 
 #include "scan2bim/core/building_model.h"
+#include "scan2bim/core/option_range.h"
 #include "scan2bim/stages/working_cloud.h"
 
 namespace scan2bim {
@@ -28,31 +29,37 @@ struct ModelOptions {
   double glass_thickness_m = 0.01;         // window pane
   template <class V>
   void Visit(V& v) {
-    v("default_wall_thickness_m", default_wall_thickness_m,
+    v("default_wall_thickness_m", default_wall_thickness_m, Gt(0),
       "thickness of walls seen from one side only (metres)");
-    v("min_wall_thickness_m", min_wall_thickness_m, "thinnest wall between two opposite faces");
-    v("max_wall_thickness_m", max_wall_thickness_m, "thickest wall between two opposite faces");
-    v("pair_angle_deg", pair_angle_deg, "opposite wall faces: max deviation from antiparallel");
-    v("pair_min_overlap_ratio", pair_min_overlap_ratio,
+    v("min_wall_thickness_m", min_wall_thickness_m, Gt(0),
+      "thinnest wall between two opposite faces");
+    v("max_wall_thickness_m", max_wall_thickness_m, Gt(0),
+      "thickest wall between two opposite faces");
+    v("pair_angle_deg", pair_angle_deg, Ge(0).Lt(45),
+      "opposite wall faces: max deviation from antiparallel");
+    v("pair_min_overlap_ratio", pair_min_overlap_ratio, Ge(0).Le(1),
       "opposite wall faces: min overlap along the wall, share of the shorter face");
-    v("join_distance_m", join_distance_m, "join wall ends within this distance of another wall");
-    v("corner_gap_m", corner_gap_m,
+    v("join_distance_m", join_distance_m, Ge(0),
+      "join wall ends within this distance of another wall");
+    v("corner_gap_m", corner_gap_m, Ge(0),
       "extend walls over a corner gap up to this long (metres) unless points are seen through it");
-    v("wall_side_band_m", wall_side_band_m,
+    v("wall_side_band_m", wall_side_band_m, Gt(0),
       "walls seen from one side, no sensor origins: width of the strips either side of the face "
       "whose points tell the room side (metres)");
-    v("slab_cell_m", slab_cell_m, "cell of the raster the slab outlines are traced on (metres)");
-    v("slab_close_m", slab_close_m,
+    v("slab_cell_m", slab_cell_m, Gt(0),
+      "cell of the raster the slab outlines are traced on (metres)");
+    v("slab_close_m", slab_close_m, Ge(0),
       "slab outlines: gaps in the slab's points up to twice this wide are closed (metres)");
-    v("slab_room_margin_m", slab_room_margin_m,
+    v("slab_room_margin_m", slab_room_margin_m, Ge(0),
       "a room's floor and ceiling slab stay within its footprint grown by this (metres)");
-    v("slab_wall_extension_m", slab_wall_extension_m,
+    v("slab_wall_extension_m", slab_wall_extension_m, Ge(0),
       "slab outlines: a wall end joined to no wall still bounds the slab along the wall's line, "
       "while that runs over the slab's points, up to this far and the wall's length (metres)");
-    v("slab_thickness_m", slab_thickness_m, "floor and ceiling slab thickness (metres)");
-    v("door_leaf_thickness_m", door_leaf_thickness_m, "thickness of a modelled closed door leaf");
-    v("frame_width_m", frame_width_m, "width of modelled door and window frame bars");
-    v("glass_thickness_m", glass_thickness_m, "thickness of a modelled window pane");
+    v("slab_thickness_m", slab_thickness_m, Gt(0), "floor and ceiling slab thickness (metres)");
+    v("door_leaf_thickness_m", door_leaf_thickness_m, Gt(0),
+      "thickness of a modelled closed door leaf");
+    v("frame_width_m", frame_width_m, Gt(0), "width of modelled door and window frame bars");
+    v("glass_thickness_m", glass_thickness_m, Gt(0), "thickness of a modelled window pane");
   }
   void Check() const;
 };

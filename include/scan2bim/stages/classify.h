@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "scan2bim/core/building_model.h"
+#include "scan2bim/core/option_range.h"
 #include "scan2bim/stages/working_cloud.h"
 
 namespace scan2bim {
@@ -27,26 +28,28 @@ struct ClassifyOptions {
   double missing_wall_min_area_m2 = 0.5;  // missing-wall rule: smallest plane promoted
   template <class V>
   void Visit(V& v) {
-    v("horizontal_tol_deg", horizontal_tol_deg, "max tilt of floors and ceilings (degrees)");
-    v("vertical_tol_deg", vertical_tol_deg, "max tilt of walls from vertical (degrees)");
-    v("max_ceiling_slope_deg", max_ceiling_slope_deg,
+    v("horizontal_tol_deg", horizontal_tol_deg, Gt(0).Lt(45),
+      "max tilt of floors and ceilings (degrees)");
+    v("vertical_tol_deg", vertical_tol_deg, Gt(0).Lt(45),
+      "max tilt of walls from vertical (degrees)");
+    v("max_ceiling_slope_deg", max_ceiling_slope_deg, Gt(0).Lt(80),
       "down-facing planes tilted up to this from horizontal can be sloped ceilings (degrees)");
-    v("min_sloped_ceiling_height_m", min_sloped_ceiling_height_m,
+    v("min_sloped_ceiling_height_m", min_sloped_ceiling_height_m, Ge(0),
       "a sloped ceiling's lowest point lies at least this far above its floor (metres)");
-    v("min_slab_area_m2", min_slab_area_m2, "smallest floor or ceiling plane (m2)");
-    v("column_cell_m", column_cell_m, "cell of the vertical column test (metres)");
-    v("min_room_height_m", min_room_height_m, "min floor-to-ceiling height (metres)");
-    v("max_floor_step_m", max_floor_step_m,
+    v("min_slab_area_m2", min_slab_area_m2, Ge(0), "smallest floor or ceiling plane (m2)");
+    v("column_cell_m", column_cell_m, Gt(0), "cell of the vertical column test (metres)");
+    v("min_room_height_m", min_room_height_m, Gt(0), "min floor-to-ceiling height (metres)");
+    v("max_floor_step_m", max_floor_step_m, Ge(0),
       "highest step between floor levels over one footprint; higher slabs below a storey "
       "height are furniture (metres)");
-    v("contact_m", contact_m, "wall-to-floor/ceiling contact tolerance (metres)");
-    v("min_wall_height_ratio", min_wall_height_ratio,
+    v("contact_m", contact_m, Ge(0), "wall-to-floor/ceiling contact tolerance (metres)");
+    v("min_wall_height_ratio", min_wall_height_ratio, Gt(0).Le(1),
       "walls reaching the ceiling but not the floor must span this share of the storey");
-    v("min_wall_area_m2", min_wall_area_m2, "... and cover this area (m2)");
-    v("min_wall_length_m", min_wall_length_m, "narrowest wall plane (metres)");
-    v("wall_max_slab_distance_m", wall_max_slab_distance_m,
+    v("min_wall_area_m2", min_wall_area_m2, Ge(0), "... and cover this area (m2)");
+    v("min_wall_length_m", min_wall_length_m, Ge(0), "narrowest wall plane (metres)");
+    v("wall_max_slab_distance_m", wall_max_slab_distance_m, Ge(0),
       "walls lie within this xy distance of some floor or ceiling (metres)");
-    v("missing_wall_min_area_m2", missing_wall_min_area_m2,
+    v("missing_wall_min_area_m2", missing_wall_min_area_m2, Ge(0),
       "missing-wall rule: smallest vertical plane promoted to wall on an empty side (m2)");
   }
   void Check() const;

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "scan2bim/core/frame.h"
+#include "scan2bim/core/option_range.h"
 #include "scan2bim/core/point_cloud.h"
 
 namespace scan2bim {
@@ -16,10 +17,11 @@ struct FrameOptions {
   double axis_tolerance_deg = 15.0;  // a dominant direction this close to an axis snaps to it
   template <class V>
   void Visit(V& v) {
-    v("up", up, "up axis: auto, x, y, z, -x, -y, -z (Kinect camera frames are -y)");
-    v("units", units, "input units: auto, m, cm, mm");
-    v("frame_sample_points", sample_points, "points sampled to detect units and axes");
-    v("frame_normal_k", normal_k, "neighbours per normal when detecting axes");
+    v("up", up, OneOf({"auto", "x", "y", "z", "-x", "-y", "-z"}),
+      "up axis: auto, x, y, z, -x, -y, -z (Kinect camera frames are -y)");
+    v("units", units, OneOf({"auto", "m", "cm", "mm"}), "input units: auto, m, cm, mm");
+    v("frame_sample_points", sample_points, Ge(1000), "points sampled to detect units and axes");
+    v("frame_normal_k", normal_k, Ge(3), "neighbours per normal when detecting axes");
     v("axis_tolerance_deg", axis_tolerance_deg,
       "a dominant direction within this angle of a file axis snaps to it");
   }

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "scan2bim/core/building_model.h"
+#include "scan2bim/core/option_range.h"
 #include "scan2bim/stages/working_cloud.h"
 
 namespace scan2bim {
@@ -34,32 +35,36 @@ struct PlaneOptions {
   double merge_band_angle_deg = 30.0; // ... when their normals are within this angle
   template <class V>
   void Visit(V& v) {
-    v("plane_max_distance_m", max_distance_m, "region growing: max point-to-plane distance");
-    v("plane_max_angle_deg", max_angle_deg, "region growing: max normal deviation (degrees)");
-    v("plane_min_points", min_points, "smallest plane kept (points)");
-    v("merge_angle_deg", merge_angle_deg, "merge coplanar planes: max normal angle (degrees)");
-    v("merge_distance_m", merge_distance_m, "merge coplanar planes: max offset difference");
-    v("merge_gap_m", merge_gap_m, "merge coplanar planes: max in-plane gap (metres)");
+    v("plane_max_distance_m", max_distance_m, Gt(0), "region growing: max point-to-plane distance");
+    v("plane_max_angle_deg", max_angle_deg, Gt(0).Le(90),
+      "region growing: max normal deviation (degrees)");
+    v("plane_min_points", min_points, Ge(3), "smallest plane kept (points)");
+    v("merge_angle_deg", merge_angle_deg, Ge(0),
+      "merge coplanar planes: max normal angle (degrees)");
+    v("merge_distance_m", merge_distance_m, Ge(0), "merge coplanar planes: max offset difference");
+    v("merge_gap_m", merge_gap_m, Ge(0), "merge coplanar planes: max in-plane gap (metres)");
     v("range_noise_per_m2", range_noise_per_m2,
       "distance thresholds grow by this times range^2 (m per m^2); <0 auto (0.003 for "
       "depth cameras, 0 for laser scans)");
-    v("label_k_sigma", label_k_sigma,
+    v("label_k_sigma", label_k_sigma, Ge(0),
       "a point left over by region growing joins the plane within this many of the plane's "
       "robust residual sigmas (0 disables it)");
-    v("noise_tile_m", noise_tile_m,
+    v("noise_tile_m", noise_tile_m, Gt(0),
       "in-plane tile over which a plane's residual sigma is estimated (metres)");
-    v("noise_min_sigma_m", noise_min_sigma_m, "floor of a plane tile's residual sigma (metres)");
-    v("noise_max_sigma_m", noise_max_sigma_m, "cap of a plane tile's residual sigma (metres)");
-    v("noise_max_angle_deg", noise_max_angle_deg,
+    v("noise_min_sigma_m", noise_min_sigma_m, Gt(0),
+      "floor of a plane tile's residual sigma (metres)");
+    v("noise_max_sigma_m", noise_max_sigma_m, Gt(0),
+      "cap of a plane tile's residual sigma (metres)");
+    v("noise_max_angle_deg", noise_max_angle_deg, Gt(0).Lt(90),
       "cap of the normal deviation allowed to noisy points, which grows with the sigma "
       "(degrees)");
-    v("merge_k_sigma", merge_k_sigma,
+    v("merge_k_sigma", merge_k_sigma, Ge(0),
       "merge coplanar planes whose offsets differ by up to this many residual sigmas (0 keeps "
       "merge_distance_m only)");
-    v("merge_band_share", merge_band_share,
+    v("merge_band_share", merge_band_share, Gt(0).Le(1),
       "merge a plane into a larger one when this share of its points lies within merge_k_sigma "
       "of the larger one");
-    v("merge_band_angle_deg", merge_band_angle_deg,
+    v("merge_band_angle_deg", merge_band_angle_deg, Ge(0).Lt(90),
       "... and their normals are within this angle (degrees)");
   }
   void Check() const;

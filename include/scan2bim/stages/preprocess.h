@@ -2,6 +2,7 @@
 #pragma once
 
 #include "scan2bim/core/frame.h"
+#include "scan2bim/core/option_range.h"
 #include "scan2bim/core/point_cloud.h"
 #include "scan2bim/stages/viewpoints.h"
 #include "scan2bim/stages/working_cloud.h"
@@ -21,14 +22,14 @@ struct PreprocessOptions {
   ViewpointOptions viewpoints;        // stand-in sensor origins for clouds without any
   template <class V>
   void Visit(V& v) {
-    v("voxel_size_m", voxel_size_m, "voxel grid cell size (metres)");
-    v("outlier_k", outlier_k, "neighbours for statistical outlier removal (0 disables it)");
-    v("outlier_std_ratio", outlier_std_ratio,
+    v("voxel_size_m", voxel_size_m, Gt(0).Lt(1), "voxel grid cell size (metres)");
+    v("outlier_k", outlier_k, Ge(0), "neighbours for statistical outlier removal (0 disables it)");
+    v("outlier_std_ratio", outlier_std_ratio, Gt(0),
       "outlier threshold: mean + ratio * std of the mean neighbour distance");
-    v("normal_k", normal_k, "neighbours per normal estimate");
-    v("refit_min_curvature", refit_min_curvature,
+    v("normal_k", normal_k, Ge(3), "neighbours per normal estimate");
+    v("refit_min_curvature", refit_min_curvature, Ge(0).Le(1. / 3),
       "refit a normal this curved over the neighbours its own sensor saw (0 disables it)");
-    v("refit_max_ratio", refit_max_ratio,
+    v("refit_max_ratio", refit_max_ratio, Gt(0).Le(1),
       "keep the refit normal when its surface variation is at most this share of the first");
     viewpoints.Visit(v);
   }

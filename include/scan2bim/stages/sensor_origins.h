@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "scan2bim/core/option_range.h"
 #include "scan2bim/core/point_cloud.h"
 
 namespace scan2bim {
@@ -18,9 +19,9 @@ struct OriginCheckOptions {
   double origin_max_hidden_ratio = 0.03;  // share of points behind nearer ones allowed
   template <class V>
   void Visit(V& v) {
-    v("origin_bin_deg", origin_bin_deg,
+    v("origin_bin_deg", origin_bin_deg, Gt(0).Le(10),
       "direction bins (azimuth x elevation) of the sensor-origin check (degrees)");
-    v("origin_max_hidden_ratio", origin_max_hidden_ratio,
+    v("origin_max_hidden_ratio", origin_max_hidden_ratio, Ge(0).Le(1),
       "a sensor origin is dropped when more of its points than this lie behind a nearer "
       "point in the same direction (a merged cloud with a default viewpoint)");
   }

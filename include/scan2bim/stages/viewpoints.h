@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "scan2bim/core/option_range.h"
+
 namespace scan2bim {
 
 struct ViewpointOptions {
@@ -24,18 +26,21 @@ struct ViewpointOptions {
   void Visit(V& v) {
     v("virtual_viewpoints", virtual_viewpoints,
       "without sensor origins, place virtual viewpoints in the empty space (else MST orientation)");
-    v("viewpoint_voxel_m", viewpoint_voxel_m, "occupancy cell of the line-of-sight test (metres)");
-    v("viewpoint_clearance_m", viewpoint_clearance_m,
+    v("viewpoint_voxel_m", viewpoint_voxel_m, Gt(0.01).Le(1),
+      "occupancy cell of the line-of-sight test (metres)");
+    v("viewpoint_clearance_m", viewpoint_clearance_m, Ge(0),
       "a viewpoint has no point within this distance, per axis (metres)");
-    v("viewpoint_spacing_m", viewpoint_spacing_m,
+    v("viewpoint_spacing_m", viewpoint_spacing_m, Gt(0),
       "candidate viewpoint lattice step in plan (metres)");
-    v("viewpoint_min_free_height_m", viewpoint_min_free_height_m,
+    v("viewpoint_min_free_height_m", viewpoint_min_free_height_m, Ge(0),
       "candidates lie in a free vertical run at least this tall, between surfaces (metres)");
-    v("viewpoint_max_range_m", viewpoint_max_range_m, "longest line of sight tested (metres)");
-    v("viewpoint_max_count", viewpoint_max_count, "at most this many virtual viewpoints");
-    v("viewpoint_sample_points", viewpoint_sample_points,
+    v("viewpoint_max_range_m", viewpoint_max_range_m, Gt(0),
+      "longest line of sight tested (metres)");
+    v("viewpoint_max_count", viewpoint_max_count, Ge(1).Le(30000),
+      "at most this many virtual viewpoints");
+    v("viewpoint_sample_points", viewpoint_sample_points, Ge(100),
       "points sampled to decide what each viewpoint covers");
-    v("viewpoint_min_gain", viewpoint_min_gain,
+    v("viewpoint_min_gain", viewpoint_min_gain, Ge(0).Lt(1),
       "a further viewpoint must newly see at least this share of the sample");
   }
   void Check() const;
