@@ -14,6 +14,7 @@
 
 #include "scan2bim/core/atomic_file.h"
 #include "scan2bim/core/error.h"
+#include "scan2bim/core/options.h"
 
 namespace scan2bim {
 namespace {
@@ -170,8 +171,7 @@ DepthImage ReadPgm(const std::string& path) {
 }  // namespace
 
 void DepthIntrinsics::Check() const {
-  if (!(fx_px > 0 && fy_px > 0)) throw Error("capture", "", "focal lengths must be > 0");
-  if (!(depth_scale_m > 0)) throw Error("capture", "", "capture_depth_scale_m must be > 0");
+  CheckOptionRanges("capture", *this);
   if (!(max_depth_m > min_depth_m))
     throw Error("capture", "", "capture_max_depth_m must exceed the minimum");
 }

@@ -11,6 +11,7 @@
 
 #include "scan2bim/core/atomic_file.h"
 #include "scan2bim/core/error.h"
+#include "scan2bim/core/options.h"
 
 #ifdef SCAN2BIM_WITH_FREENECT
 #include <libfreenect.h>
@@ -155,11 +156,9 @@ class FreenectSource : public DepthSource {
 }  // namespace
 
 void CaptureOptions::Check() const {
-  if (!(tilt_step_deg > 0) || tilt_max_deg < tilt_min_deg || tilt_min_deg < -31 ||
-      tilt_max_deg > 31)
-    throw Error("capture", "", "the tilt sweep must lie in [-31, 31] degrees with a step > 0");
-  if (skip_frames < 0 || device < 0 || !(timeout_s > 0))
-    throw Error("capture", "", "capture_skip_frames, capture_device must be >= 0, timeout > 0");
+  CheckOptionRanges("capture", *this);
+  if (tilt_max_deg < tilt_min_deg)
+    throw Error("capture", "", "capture_tilt_max_deg must be >= capture_tilt_min_deg");
 }
 
 uint16_t KinectRawToMm(uint16_t raw) {

@@ -23,6 +23,7 @@
 #include "scan2bim/core/atomic_file.h"
 #include "scan2bim/core/checksum.h"
 #include "scan2bim/core/error.h"
+#include "scan2bim/core/options.h"
 
 namespace scan2bim::batch {
 namespace {
@@ -185,9 +186,7 @@ JobOutcome Finish(const BatchJob& job, const Worker& w, int status, const BatchO
 
 void BatchOptions::Check() const {
   if (output.empty()) throw Error("batch", "", "no output root given (-o OUTROOT)");
-  if (jobs < 0) throw Error("batch", "", "--jobs must be 0 (all cores) or more");
-  if (timeout_s < 0 || kill_grace_s < 0)
-    throw Error("batch", "", "--timeout-s and --kill-grace-s must not be negative");
+  CheckOptionRanges("batch", *this);
 }
 
 int AvailableCores() {

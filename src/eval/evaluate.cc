@@ -56,30 +56,7 @@ Eigen::VectorXd Vec(const json& e, const char* key, int min_size, const std::str
 
 }  // namespace
 
-void EvaluateOptions::Check() const {
-  auto positive = [](const char* name, double v) {
-    if (!(v > 0) || !std::isfinite(v))
-      throw Error("evaluate", "", std::string("--") + name + " must be positive");
-  };
-  positive("wall-buffer-m", wall_buffer_m);
-  positive("wall-accuracy-cutoff-m", wall_accuracy_cutoff_m);
-  positive("wall-sample-step-m", wall_sample_step_m);
-  positive("opening-max-center-dist-m", opening_max_center_dist_m);
-  auto share = [](const char* name, double v) {
-    if (!(v >= 0 && v <= 1))
-      throw Error("evaluate", "", std::string("--") + name + " must be in [0, 1]");
-  };
-  share("wall-match-min-overlap", wall_match_min_overlap);
-  share("opening-min-iou", opening_min_iou);
-  share("room-found-min-share", room_found_min_share);
-  if (!(wall_observed_min_density_per_m2 >= 0) || !std::isfinite(wall_observed_min_density_per_m2))
-    throw Error("evaluate", "", "--wall-observed-min-density-per-m2 must be >= 0");
-  if (!(opening_observed_min_density_per_m2 >= 0) ||
-      !std::isfinite(opening_observed_min_density_per_m2))
-    throw Error("evaluate", "", "--opening-observed-min-density-per-m2 must be >= 0");
-  if (!(wall_match_max_angle_deg >= 0 && wall_match_max_angle_deg <= 90))
-    throw Error("evaluate", "", "--wall-match-max-angle-deg must be in [0, 90]");
-}
+void EvaluateOptions::Check() const { CheckOptionRanges("evaluate", *this); }
 
 ModelElements ElementsFromJson(const json& j, const std::string& source) {
   ModelElements m;

@@ -11,6 +11,7 @@
 #include "scan2bim/core/atomic_file.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
+#include "scan2bim/core/options.h"
 #include "scan2bim/pipeline/convert.h"
 
 // Boost.Geometry's rescale policy trips GCC 12's -Wmaybe-uninitialized in
@@ -20,11 +21,7 @@
 
 namespace scan2bim {
 
-void MergeOptions::Check() const {
-  if (!(wall_angle_deg >= 0) || !(wall_offset_m >= 0) || !(wall_thickness_tol_m >= 0) ||
-      !(wall_gap_m >= 0) || !(level_tol_m >= 0) || !(opening_dup_m >= 0) || !(overlap_share >= 0))
-    throw Error("merge", "", "merge thresholds must be >= 0");
-}
+void MergeOptions::Check() const { CheckOptionRanges("merge", *this); }
 
 namespace {
 

@@ -12,6 +12,7 @@
 #include "refine_internal.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
+#include "scan2bim/core/options.h"
 #include "scan2bim/registration/register.h"
 #include "scan2bim/stages/detect_planes.h"
 #include "scan2bim/stages/preprocess.h"
@@ -139,23 +140,7 @@ std::vector<FramePlane> SnappedPlanes(const Crop& c, const LocalFrame& f, const 
 }  // namespace
 
 void RefineOptions::Check() const {
-  auto positive = [](double v, const char* name) {
-    if (!(v > 0)) throw Error("refine-openings", "", std::string(name) + " must be > 0");
-  };
-  positive(margin_m, "refine_margin_m");
-  positive(front_m, "refine_front_m");
-  positive(voxel_m, "refine_voxel_m");
-  positive(icp_start_dist_m, "refine_icp_start_dist_m");
-  positive(icp_min_dist_m, "refine_icp_min_dist_m");
-  positive(plane_distance_m, "refine_plane_distance_m");
-  positive(face_tol_m, "refine_face_tol_m");
-  positive(min_step_m, "refine_min_step_m");
-  positive(fit_max_m, "refine_fit_max_m");
-  if (!(back_m >= 0)) throw Error("refine-openings", "", "refine_back_m must be >= 0");
-  if (!(plane_angle_deg > 0 && plane_angle_deg < 90 && snap_deg > 0 && snap_deg < 45))
-    throw Error("refine-openings", "", "refine angles must be in (0, 90) and snap in (0, 45)");
-  if (plane_min_points < 3)
-    throw Error("refine-openings", "", "refine_plane_min_points must be >= 3");
+  CheckOptionRanges("refine-openings", *this);
   if (icp_start_dist_m < icp_min_dist_m)
     throw Error("refine-openings", "", "refine_icp_start_dist_m must be >= refine_icp_min_dist_m");
 }

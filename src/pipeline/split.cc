@@ -10,17 +10,12 @@
 #include "scan2bim/core/checksum.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
+#include "scan2bim/core/options.h"
 #include "scan2bim/formats/write_ply.h"
 
 namespace scan2bim {
 
-void SplitOptions::Check() const {
-  auto fail = [](const std::string& why) { throw Error("split", "", why); };
-  if (by != "storey" && by != "tile") fail("--by must be storey or tile, not '" + by + "'");
-  if (!(tile_m > 0) || !(level_bin_m > 0) || !(slab_max_m > 0) || !(min_storey_height_m > 0))
-    fail("tile_m, level_bin_m, slab_max_m and min_storey_height_m must be > 0");
-  if (!(overlap_m >= 0) || !(slab_empty_share >= 0)) fail("overlap_m and slab_empty_share >= 0");
-}
+void SplitOptions::Check() const { CheckOptionRanges("split", *this); }
 
 namespace {
 

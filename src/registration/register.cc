@@ -13,6 +13,7 @@
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
 #include "scan2bim/core/math.h"
+#include "scan2bim/core/options.h"
 #include "scan2bim/registration/kdtree.h"
 
 namespace scan2bim {
@@ -101,26 +102,11 @@ double Conflict(const std::vector<Vector3f>& src, const Matrix4d& T, const reg::
 }  // namespace
 
 void RegistrationOptions::Check() const {
-  auto positive = [](double v, const char* name) {
-    if (!(v > 0)) throw Error("register", "", std::string(name) + " must be > 0");
-  };
-  positive(voxel_m, "reg_voxel_m");
-  positive(coarse_cell_m, "reg_coarse_cell_m");
-  positive(fine_cell_m, "reg_fine_cell_m");
-  positive(robust_k_m, "reg_robust_k_m");
-  positive(icp_min_dist_m, "reg_icp_min_dist_m");
-  positive(overlap_dist_m, "reg_overlap_dist_m");
-  positive(free_voxel_m, "reg_free_voxel_m");
-  positive(max_conflict, "reg_max_conflict");
+  CheckOptionRanges("register", *this);
   if (icp_start_dist_m < icp_min_dist_m)
     throw Error("register", "", "reg_icp_start_dist_m must be >= reg_icp_min_dist_m");
   if (fine_cell_m > coarse_cell_m)
     throw Error("register", "", "reg_fine_cell_m must be <= reg_coarse_cell_m");
-  if (robust != "huber" && robust != "tukey")
-    throw Error("register", "", "--reg-robust must be huber or tukey (got '" + robust + "')");
-  if (icp_max_iterations < 1 || coarse_candidates < 1)
-    throw Error("register", "", "reg_icp_max_iterations and reg_coarse_candidates must be >= 1");
-  if (merge_voxel_m < 0) throw Error("register", "", "reg_merge_voxel_m must be >= 0");
 }
 
 std::vector<PointPair> ReadPointPairs(const std::string& path) {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "scan2bim/core/error.h"
+#include "scan2bim/core/options.h"
 #include "scan2bim/registration/kdtree.h"
 
 namespace scan2bim {
@@ -20,11 +21,7 @@ std::string Resolve(const std::string& list, const std::string& file) {
 }
 }  // namespace
 
-void SweepOptions::Check() const {
-  if (!(tilt_axis_m >= 0 && tilt_axis_m < 1))
-    throw Error("sweep", "", "sweep_tilt_axis_m must be in [0, 1) metres");
-  if (voxel_m < 0) throw Error("sweep", "", "sweep_voxel_m must be >= 0");
-}
+void SweepOptions::Check() const { CheckOptionRanges("sweep", *this); }
 
 Eigen::Matrix4d SweepPose(double tilt_deg, double pan_deg, double L) {
   // Optical frame (y down): looking up by theta is a rotation about +x by

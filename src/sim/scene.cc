@@ -366,28 +366,12 @@ Scene LoadScene(const std::string& path) {
 }
 
 void SimulateOptions::Check() const {
+  CheckOptionRanges("simulate", *this);
   auto fail = [](const std::string& c) { throw Error("simulate", "", c); };
-  if (sensor != "tls" && sensor != "kinect" && sensor != "kinect2")
-    fail("sensor must be tls, kinect or kinect2, not \"" + sensor + "\"");
-  if (!(tls_step_deg >= 0.01 && tls_step_deg <= 45)) fail("tls_step_deg must be in [0.01, 45]");
-  if (!(tls_max_range_m > 0)) fail("tls_max_range_m must be > 0");
-  if (!(tls_noise_m >= 0)) fail("tls_noise_m must be >= 0");
-  if (!(tls_min_elevation_deg >= -90 && tls_min_elevation_deg < tls_max_elevation_deg &&
-        tls_max_elevation_deg <= 90))
-    fail("TLS elevations must satisfy -90 <= min < max <= 90");
-  if (!(kinect_min_range_m >= 0 && kinect_max_range_m > kinect_min_range_m))
-    fail("Kinect ranges must satisfy 0 <= min < max");
-  if (!(kinect_noise_coeff >= 0)) fail("kinect_noise_coeff must be >= 0");
-  if (kinect_pixel_stride < 1 || kinect_pixel_stride > 64) fail("kinect_pixel_stride must be in 1..64");
-  if (!(kinect_tilt_axis_m >= 0 && kinect_tilt_axis_m < 1)) fail("kinect_tilt_axis_m must be in [0, 1)");
-  if (!(kinect2_noise_base_m >= 0 && kinect2_noise_per_m2 >= 0))
-    fail("kinect2 noise terms must be >= 0");
-  if (kinect2_pixel_stride < 1 || kinect2_pixel_stride > 64) fail("kinect2_pixel_stride must be in 1..64");
-  if (sim_threads < 1 || sim_threads > 256) fail("sim_threads must be in 1..256");
-  if (max_stations < 0) fail("max_stations must be >= 0");
-  if (!door_state.empty() && door_state != "open" && door_state != "closed" &&
-      door_state != "mixed")
-    fail("door_state must be open, closed or mixed, not \"" + door_state + "\"");
+  if (!(tls_min_elevation_deg < tls_max_elevation_deg))
+    fail("tls_min_elevation_deg must be < tls_max_elevation_deg");
+  if (!(kinect_max_range_m > kinect_min_range_m))
+    fail("kinect_max_range_m must exceed kinect_min_range_m");
   if (stations.find_first_not_of("0123456789, ") != std::string::npos)
     fail("stations must be comma-separated station indices, not \"" + stations + "\"");
 }

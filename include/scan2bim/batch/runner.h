@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "scan2bim/core/option_range.h"
 #include "scan2bim/pipeline/convert.h"
 
 namespace scan2bim::batch {
@@ -27,11 +28,12 @@ struct BatchOptions {
     v("summary", summary,
       "where to write the summary JSON (default OUTROOT/batch-summary.json; give each "
       "concurrent shard its own)");
-    v("jobs", jobs, "parallel conversions (0 = available cores)");
+    v("jobs", jobs, Ge(0), "parallel conversions (0 = available cores)");
     v("force", force, "reconvert inputs whose results are up to date");
     v("log_json", log_json, "one JSON object per event on stdout");
-    v("timeout_s", timeout_s, "kill a conversion running longer than this (seconds, 0 = none)");
-    v("kill_grace_s", kill_grace_s,
+    v("timeout_s", timeout_s, Ge(0),
+      "kill a conversion running longer than this (seconds, 0 = none)");
+    v("kill_grace_s", kill_grace_s, Ge(0),
       "on SIGINT/SIGTERM, seconds workers get to exit before SIGKILL");
   }
   void Check() const;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "scan2bim/core/option_range.h"
 #include "scan2bim/eval/measures.h"
 
 namespace scan2bim::eval {
@@ -25,26 +26,28 @@ struct EvaluateOptions {
   double wall_observed_min_density_per_m2 = 25;
   template <class V>
   void Visit(V& v) {
-    v("wall_buffer_m", wall_buffer_m,
+    v("wall_buffer_m", wall_buffer_m, Gt(0).Lt(kInfinity),
       "walls: buffer for completeness/correctness (metres)");
-    v("wall_accuracy_cutoff_m", wall_accuracy_cutoff_m,
+    v("wall_accuracy_cutoff_m", wall_accuracy_cutoff_m, Gt(0).Lt(kInfinity),
       "walls: distance cut-off of the median-distance accuracy (metres)");
-    v("wall_sample_step_m", wall_sample_step_m, "walls: sample spacing along segments (metres)");
-    v("wall_match_min_overlap", wall_match_min_overlap,
+    v("wall_sample_step_m", wall_sample_step_m, Gt(0).Lt(kInfinity),
+      "walls: sample spacing along segments (metres)");
+    v("wall_match_min_overlap", wall_match_min_overlap, Ge(0).Le(1),
       "walls: share of the shorter wall inside the buffer to match a pair");
-    v("wall_match_max_angle_deg", wall_match_max_angle_deg,
+    v("wall_match_max_angle_deg", wall_match_max_angle_deg, Ge(0).Le(90),
       "walls: largest angle between matched walls (degrees)");
-    v("opening_min_iou", opening_min_iou,
+    v("opening_min_iou", opening_min_iou, Ge(0).Le(1),
       "doors/windows: least rectangle IoU on the wall plane to match");
-    v("opening_max_center_dist_m", opening_max_center_dist_m,
+    v("opening_max_center_dist_m", opening_max_center_dist_m, Gt(0).Lt(kInfinity),
       "doors/windows: largest centre distance to match (metres)");
     v("opening_observed_min_density_per_m2", opening_observed_min_density_per_m2,
+      Ge(0).Lt(kInfinity),
       "doors/windows: truth points per m2 on an opening's surround for it to count as observed "
       "(100: 10 cm spacing)");
-    v("wall_observed_min_density_per_m2", wall_observed_min_density_per_m2,
+    v("wall_observed_min_density_per_m2", wall_observed_min_density_per_m2, Ge(0).Lt(kInfinity),
       "walls: truth wall points per m2 for a 25 cm piece of a truth wall to count as observed "
       "(25: 20 cm spacing)");
-    v("room_found_min_share", room_found_min_share,
+    v("room_found_min_share", room_found_min_share, Ge(0).Le(1),
       "rooms: share of a truth room's points its segment must hold to count as found");
   }
   // Throws Error("evaluate", "", ...) on out-of-range values.

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "scan2bim/core/option_range.h"
 #include "scan2bim/core/point_cloud.h"
 
 namespace scan2bim {
@@ -17,11 +18,12 @@ struct DepthIntrinsics {
   double min_depth_m = 0.3, max_depth_m = 10.0;
   template <class V>
   void Visit(V& v) {
-    v("capture_fx_px", fx_px, "depth camera focal length x (pixels)");
-    v("capture_fy_px", fy_px, "depth camera focal length y (pixels)");
+    v("capture_fx_px", fx_px, Gt(0), "depth camera focal length x (pixels)");
+    v("capture_fy_px", fy_px, Gt(0), "depth camera focal length y (pixels)");
     v("capture_cx_px", cx_px, "depth camera principal point x (pixels)");
     v("capture_cy_px", cy_px, "depth camera principal point y (pixels)");
-    v("capture_depth_scale_m", depth_scale_m, "metres per depth image unit (0.001: millimetres)");
+    v("capture_depth_scale_m", depth_scale_m, Gt(0),
+      "metres per depth image unit (0.001: millimetres)");
     v("capture_min_depth_m", min_depth_m, "nearer depths are dropped (metres)");
     v("capture_max_depth_m", max_depth_m, "farther depths are dropped (metres)");
   }

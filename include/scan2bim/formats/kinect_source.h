@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "scan2bim/core/option_range.h"
 #include "scan2bim/formats/depth_image.h"
 
 namespace scan2bim {
@@ -27,12 +28,12 @@ struct CaptureOptions {
   double timeout_s = 10;  // per tilt move and per frame
   template <class V>
   void Visit(V& v) {
-    v("capture_tilt_min_deg", tilt_min_deg, "first tilt of the sweep (degrees)");
-    v("capture_tilt_max_deg", tilt_max_deg, "last tilt of the sweep (degrees)");
-    v("capture_tilt_step_deg", tilt_step_deg, "tilt step (degrees)");
-    v("capture_skip_frames", skip_frames, "depth frames dropped after each tilt move");
-    v("capture_device", device, "Kinect device index");
-    v("capture_timeout_s", timeout_s, "timeout per tilt move and per frame (seconds)");
+    v("capture_tilt_min_deg", tilt_min_deg, Ge(-31), "first tilt of the sweep (degrees)");
+    v("capture_tilt_max_deg", tilt_max_deg, Le(31), "last tilt of the sweep (degrees)");
+    v("capture_tilt_step_deg", tilt_step_deg, Gt(0), "tilt step (degrees)");
+    v("capture_skip_frames", skip_frames, Ge(0), "depth frames dropped after each tilt move");
+    v("capture_device", device, Ge(0), "Kinect device index");
+    v("capture_timeout_s", timeout_s, Gt(0), "timeout per tilt move and per frame (seconds)");
   }
   void Check() const;
 };

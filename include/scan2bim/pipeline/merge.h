@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "scan2bim/core/building_model.h"
+#include "scan2bim/core/option_range.h"
 
 namespace scan2bim {
 
@@ -23,14 +24,14 @@ struct MergeOptions {
   double overlap_share = 0.2;          // rooms / slabs: intersection share of the smaller
   template <class V>
   void Visit(V& v) {
-    v("wall_angle_deg", wall_angle_deg, "wall pieces of two parts: max angle between them");
-    v("wall_offset_m", wall_offset_m, "wall pieces: max distance between their axis lines");
-    v("wall_thickness_tol_m", wall_thickness_tol_m, "wall pieces: max thickness difference");
-    v("wall_gap_m", wall_gap_m, "wall pieces: max gap along the axis between them");
-    v("level_tol_m", level_tol_m, "elements of one storey: floor / foot levels this close");
-    v("opening_dup_m", opening_dup_m,
+    v("wall_angle_deg", wall_angle_deg, Ge(0), "wall pieces of two parts: max angle between them");
+    v("wall_offset_m", wall_offset_m, Ge(0), "wall pieces: max distance between their axis lines");
+    v("wall_thickness_tol_m", wall_thickness_tol_m, Ge(0), "wall pieces: max thickness difference");
+    v("wall_gap_m", wall_gap_m, Ge(0), "wall pieces: max gap along the axis between them");
+    v("level_tol_m", level_tol_m, Ge(0), "elements of one storey: floor / foot levels this close");
+    v("opening_dup_m", opening_dup_m, Ge(0),
       "doors / windows of two parts with centres this close are one");
-    v("overlap_share", overlap_share,
+    v("overlap_share", overlap_share, Ge(0),
       "rooms / slabs of two parts overlapping by this share of the smaller are one");
   }
   void Check() const;

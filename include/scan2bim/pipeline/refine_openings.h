@@ -13,6 +13,7 @@
 
 #include "scan2bim/core/building_model.h"
 #include "scan2bim/core/mesh.h"
+#include "scan2bim/core/option_range.h"
 #include "scan2bim/core/point_cloud.h"
 
 namespace scan2bim {
@@ -35,23 +36,27 @@ struct RefineOptions {
   double fit_max_m = 0.02;          // points farther from the mesh are outliers in the accuracy
   template <class V>
   void Visit(V& v) {
-    v("refine_margin_m", margin_m, "dense points kept this far around the opening (metres)");
-    v("refine_front_m", front_m, "... and this far in front of the wall face (metres)");
-    v("refine_back_m", back_m, "... and this far behind the wall's far face (metres)");
-    v("refine_voxel_m", voxel_m, "voxel resampling of the dense cloud (metres)");
+    v("refine_margin_m", margin_m, Gt(0), "dense points kept this far around the opening (metres)");
+    v("refine_front_m", front_m, Gt(0), "... and this far in front of the wall face (metres)");
+    v("refine_back_m", back_m, Ge(0), "... and this far behind the wall's far face (metres)");
+    v("refine_voxel_m", voxel_m, Gt(0), "voxel resampling of the dense cloud (metres)");
     v("refine_icp", icp, "refine the given pose of each dense cloud by ICP onto the TLS points");
-    v("refine_icp_start_dist_m", icp_start_dist_m, "ICP first correspondence distance (metres)");
-    v("refine_icp_min_dist_m", icp_min_dist_m, "ICP smallest correspondence distance (metres)");
-    v("refine_plane_distance_m", plane_distance_m,
+    v("refine_icp_start_dist_m", icp_start_dist_m, Gt(0),
+      "ICP first correspondence distance (metres)");
+    v("refine_icp_min_dist_m", icp_min_dist_m, Gt(0),
+      "ICP smallest correspondence distance (metres)");
+    v("refine_plane_distance_m", plane_distance_m, Gt(0),
       "plane growing: point-to-plane distance (metres)");
-    v("refine_plane_angle_deg", plane_angle_deg, "plane growing: normal deviation (degrees)");
-    v("refine_plane_min_points", plane_min_points, "smallest plane kept (points)");
-    v("refine_snap_deg", snap_deg,
+    v("refine_plane_angle_deg", plane_angle_deg, Gt(0).Lt(90),
+      "plane growing: normal deviation (degrees)");
+    v("refine_plane_min_points", plane_min_points, Ge(3), "smallest plane kept (points)");
+    v("refine_snap_deg", snap_deg, Gt(0).Lt(45),
       "planes within this of a local axis are snapped onto it (degrees)");
-    v("refine_face_tol_m", face_tol_m, "a plane this close to the wall face touches it (metres)");
-    v("refine_min_step_m", min_step_m,
+    v("refine_face_tol_m", face_tol_m, Gt(0),
+      "a plane this close to the wall face touches it (metres)");
+    v("refine_min_step_m", min_step_m, Gt(0),
       "reveal and frame side faces at least this far apart (metres)");
-    v("refine_fit_max_m", fit_max_m,
+    v("refine_fit_max_m", fit_max_m, Gt(0),
       "points farther from the mesh are outliers of the accuracy (metres)");
   }
   void Check() const;

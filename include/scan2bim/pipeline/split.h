@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "scan2bim/core/option_range.h"
 #include "scan2bim/core/point_cloud.h"
 #include "scan2bim/formats/read_cloud.h"
 #include "scan2bim/stages/detect_frame.h"
@@ -26,16 +27,19 @@ struct SplitOptions {
   double min_storey_height_m = 1.8;  // storeys lower than this are not split apart
   template <class V>
   void Visit(V& v) {
-    v("by", by, "split by storey (cut inside the slabs) or tile (plan squares)");
-    v("tile_m", tile_m, "tile side in the plan (metres)");
-    v("overlap_m", overlap_m,
+    v("by", by, OneOf({"storey", "tile"}),
+      "split by storey (cut inside the slabs) or tile (plan squares)");
+    v("tile_m", tile_m, Gt(0), "tile side in the plan (metres)");
+    v("overlap_m", overlap_m, Ge(0),
       "tiles: each part reaches this far past its tile (metres); storeys: at most this far past "
       "the slab's mid-height, staying inside the slab");
-    v("level_bin_m", level_bin_m, "bin of the height histogram that finds the slabs (metres)");
-    v("slab_empty_share", slab_empty_share,
+    v("level_bin_m", level_bin_m, Gt(0),
+      "bin of the height histogram that finds the slabs (metres)");
+    v("slab_empty_share", slab_empty_share, Ge(0),
       "height bins with fewer points than this share of the mean bin are empty (inside a slab)");
-    v("slab_max_m", slab_max_m, "an empty height run longer than this is not a slab (metres)");
-    v("min_storey_height_m", min_storey_height_m,
+    v("slab_max_m", slab_max_m, Gt(0),
+      "an empty height run longer than this is not a slab (metres)");
+    v("min_storey_height_m", min_storey_height_m, Gt(0),
       "storeys lower than this are not split apart (metres)");
   }
   void Check() const;

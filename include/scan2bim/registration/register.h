@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "scan2bim/core/option_range.h"
 #include "scan2bim/core/point_cloud.h"
 #include "scan2bim/stages/detect_frame.h"
 
@@ -35,27 +36,28 @@ struct RegistrationOptions {
   uint64_t seed = 1;             // subsampling seed
   template <class V>
   void Visit(V& v) {
-    v("reg_voxel_m", voxel_m, "voxel resampling of the clouds for ICP (metres)");
-    v("reg_coarse_cell_m", coarse_cell_m, "floor-plan search cell, coarse level (metres)");
-    v("reg_fine_cell_m", fine_cell_m, "floor-plan search cell, fine level (metres)");
+    v("reg_voxel_m", voxel_m, Gt(0), "voxel resampling of the clouds for ICP (metres)");
+    v("reg_coarse_cell_m", coarse_cell_m, Gt(0), "floor-plan search cell, coarse level (metres)");
+    v("reg_fine_cell_m", fine_cell_m, Gt(0), "floor-plan search cell, fine level (metres)");
     v("reg_wall_min_height_m", wall_min_height_m,
       "vertical extent that makes a floor-plan cell a wall cell (metres)");
-    v("reg_coarse_candidates", coarse_candidates, "coarse poses ranked by a short ICP");
-    v("reg_robust", robust, "ICP robust weights: huber or tukey");
-    v("reg_robust_k_m", robust_k_m, "robust kernel width (metres)");
-    v("reg_icp_start_dist_m", icp_start_dist_m, "first ICP correspondence distance (metres)");
-    v("reg_icp_min_dist_m", icp_min_dist_m, "smallest ICP correspondence distance (metres)");
-    v("reg_icp_max_iterations", icp_max_iterations, "ICP iterations at most");
+    v("reg_coarse_candidates", coarse_candidates, Ge(1), "coarse poses ranked by a short ICP");
+    v("reg_robust", robust, OneOf({"huber", "tukey"}), "ICP robust weights: huber or tukey");
+    v("reg_robust_k_m", robust_k_m, Gt(0), "robust kernel width (metres)");
+    v("reg_icp_start_dist_m", icp_start_dist_m, Gt(0),
+      "first ICP correspondence distance (metres)");
+    v("reg_icp_min_dist_m", icp_min_dist_m, Gt(0), "smallest ICP correspondence distance (metres)");
+    v("reg_icp_max_iterations", icp_max_iterations, Ge(1), "ICP iterations at most");
     v("reg_vertical", vertical,
       "verticality constraint: rotate about the up axis only (levelled scanners)");
-    v("reg_overlap_dist_m", overlap_dist_m,
+    v("reg_overlap_dist_m", overlap_dist_m, Gt(0),
       "a point overlaps when its match is this close (metres)");
     v("reg_min_overlap", min_overlap, "smallest overlap ratio accepted");
     v("reg_max_rms_m", max_rms_m, "largest RMS point-to-plane residual accepted (metres)");
-    v("reg_max_conflict", max_conflict,
+    v("reg_max_conflict", max_conflict, Gt(0),
       "largest share of source points inside space the target scanner saw through");
-    v("reg_free_voxel_m", free_voxel_m, "voxel of the free-space check (metres)");
-    v("reg_merge_voxel_m", merge_voxel_m,
+    v("reg_free_voxel_m", free_voxel_m, Gt(0), "voxel of the free-space check (metres)");
+    v("reg_merge_voxel_m", merge_voxel_m, Ge(0),
       "voxel resampling of merged.ply to a common density, 0 = off (metres)");
     v("reg_seed", seed, "seed of the deterministic subsampling");
   }

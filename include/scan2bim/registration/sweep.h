@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "scan2bim/core/option_range.h"
 #include "scan2bim/core/point_cloud.h"
 
 namespace scan2bim {
@@ -16,9 +17,9 @@ struct SweepOptions {
   double voxel_m = 0.0;       // resampling of the composed cloud (0 = keep every point)
   template <class V>
   void Visit(V& v) {
-    v("sweep_tilt_axis_m", tilt_axis_m,
+    v("sweep_tilt_axis_m", tilt_axis_m, Ge(0).Lt(1),
       "camera centre above the Kinect tilt axis (paper 000 eqs. 1-3, metres)");
-    v("sweep_voxel_m", voxel_m, "voxel resampling of the composed sweep, 0 = off (metres)");
+    v("sweep_voxel_m", voxel_m, Ge(0), "voxel resampling of the composed sweep, 0 = off (metres)");
   }
   void Check() const;
 };

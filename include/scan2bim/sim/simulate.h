@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "scan2bim/core/option_range.h"
 #include "scan2bim/core/point_cloud.h"
 #include "scan2bim/sim/scene.h"
 
@@ -39,26 +40,36 @@ struct SimulateOptions {
   std::string door_state;  // open, closed or mixed (mesh scenes); empty = the scene's own
   template <class V>
   void Visit(V& v) {
-    v("sensor", sensor, "simulated sensor: tls, kinect (v1 sweep) or kinect2 (close range)");
+    v("sensor", sensor, OneOf({"tls", "kinect", "kinect2"}),
+      "simulated sensor: tls, kinect (v1 sweep) or kinect2 (close range)");
     v("seed", seed, "random seed for noise");
-    v("tls_step_deg", tls_step_deg, "TLS angular step (degrees)");
-    v("tls_max_range_m", tls_max_range_m, "TLS maximum range (metres)");
-    v("tls_noise_m", tls_noise_m, "TLS range noise sigma (metres)");
-    v("kinect_min_range_m", kinect_min_range_m, "Kinect minimum range (metres)");
-    v("kinect_max_range_m", kinect_max_range_m, "Kinect maximum range (metres)");
-    v("kinect_noise_coeff", kinect_noise_coeff, "Kinect depth sigma per squared metre");
-    v("kinect_pixel_stride", kinect_pixel_stride, "use every n-th Kinect pixel");
-    v("tls_min_elevation_deg", tls_min_elevation_deg, "TLS lowest elevation (degrees)");
-    v("tls_max_elevation_deg", tls_max_elevation_deg, "TLS highest elevation (degrees)");
-    v("kinect_tilt_axis_m", kinect_tilt_axis_m, "Kinect camera centre above its tilt axis (metres)");
-    v("kinect2_noise_base_m", kinect2_noise_base_m, "Kinect v2 depth sigma at zero range (metres)");
-    v("kinect2_noise_per_m2", kinect2_noise_per_m2, "Kinect v2 depth sigma growth per squared metre");
-    v("kinect2_pixel_stride", kinect2_pixel_stride, "use every n-th Kinect v2 pixel (1 = 512x424)");
-    v("sim_threads", sim_threads, "ray-casting threads (results do not depend on it)");
+    v("tls_step_deg", tls_step_deg, Ge(0.01).Le(45), "TLS angular step (degrees)");
+    v("tls_max_range_m", tls_max_range_m, Gt(0), "TLS maximum range (metres)");
+    v("tls_noise_m", tls_noise_m, Ge(0), "TLS range noise sigma (metres)");
+    v("kinect_min_range_m", kinect_min_range_m, Ge(0), "Kinect minimum range (metres)");
+    v("kinect_max_range_m", kinect_max_range_m, Gt(0), "Kinect maximum range (metres)");
+    v("kinect_noise_coeff", kinect_noise_coeff, Ge(0), "Kinect depth sigma per squared metre");
+    v("kinect_pixel_stride", kinect_pixel_stride, Ge(1).Le(64), "use every n-th Kinect pixel");
+    v("tls_min_elevation_deg", tls_min_elevation_deg, Ge(-90).Le(90),
+      "TLS lowest elevation (degrees)");
+    v("tls_max_elevation_deg", tls_max_elevation_deg, Ge(-90).Le(90),
+      "TLS highest elevation (degrees)");
+    v("kinect_tilt_axis_m", kinect_tilt_axis_m, Ge(0).Lt(1),
+      "Kinect camera centre above its tilt axis (metres)");
+    v("kinect2_noise_base_m", kinect2_noise_base_m, Ge(0),
+      "Kinect v2 depth sigma at zero range (metres)");
+    v("kinect2_noise_per_m2", kinect2_noise_per_m2, Ge(0),
+      "Kinect v2 depth sigma growth per squared metre");
+    v("kinect2_pixel_stride", kinect2_pixel_stride, Ge(1).Le(64),
+      "use every n-th Kinect v2 pixel (1 = 512x424)");
+    v("sim_threads", sim_threads, Ge(1).Le(256),
+      "ray-casting threads (results do not depend on it)");
     v("storey", storey, "mesh scenes: scan only this storey (name or index)");
     v("stations", stations, "keep only these stations (comma-separated indices)");
-    v("max_stations", max_stations, "keep at most this many stations, evenly spread (0 = all)");
-    v("door_state", door_state, "override door states: open, closed or mixed (seeded)");
+    v("max_stations", max_stations, Ge(0),
+      "keep at most this many stations, evenly spread (0 = all)");
+    v("door_state", door_state, OneOf({"", "open", "closed", "mixed"}),
+      "override door states: open, closed or mixed (seeded)");
   }
   void Check() const;
 };
