@@ -22,3 +22,7 @@ add_subdirectory(eval)
 add_subdirectory(registration)
 add_subdirectory(pipeline)
 add_subdirectory(batch)
+
+# docs/stages/*.md option tables match the binary's option definitions.
+add_test(NAME docs_option_tables
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/gen_option_docs.sh --check $<TARGET_FILE:scan2bim>)
