@@ -11,22 +11,22 @@
 namespace scan2bim {
 
 struct ModelOptions {
-  double default_wall_thickness_m = 0.15;  // walls seen from one side only
-  double min_wall_thickness_m = 0.05;      // two opposite faces closer than this are one surface
-  double max_wall_thickness_m = 0.6;       // farther apart they are two walls
-  double pair_angle_deg = 10.0;            // opposite faces of one wall: max angle from antiparallel
-  double pair_min_overlap_ratio = 0.5;     // ... and overlap along the wall (share of the shorter)
-  double join_distance_m = 0.6;            // wall ends this close to another wall's axis are joined
-  double corner_gap_m = 2.0;               // ... or across a hidden corner gap up to this long
-  double wall_side_band_m = 0.6;           // one-sided walls: strips whose points tell the room
-  double slab_cell_m = 0.05;               // raster of the slab outlines
-  double slab_close_m = 0.5;               // slab points: gaps up to twice this are closed
-  double slab_room_margin_m = 0.3;         // a room's slab stays within its footprint grown by this
-  double slab_wall_extension_m = 5.0;      // free wall ends still bound the slab up to this further
-  double slab_thickness_m = 0.2;           // floor / ceiling slab thickness
-  double door_leaf_thickness_m = 0.04;     // modelled closed door leaf
-  double frame_width_m = 0.05;             // door and window frame bars
-  double glass_thickness_m = 0.01;         // window pane
+  double default_wall_thickness_m = 0.15;
+  double min_wall_thickness_m = 0.05;
+  double max_wall_thickness_m = 0.6;
+  double pair_angle_deg = 10.0;
+  double pair_min_overlap_ratio = 0.5;
+  double join_distance_m = 0.6;
+  double corner_gap_m = 2.0;
+  double wall_side_band_m = 0.6;
+  double slab_cell_m = 0.05;
+  double slab_close_m = 0.5;
+  double slab_room_margin_m = 0.3;
+  double slab_wall_extension_m = 5.0;
+  double slab_thickness_m = 0.2;
+  double door_leaf_thickness_m = 0.04;
+  double frame_width_m = 0.05;
+  double glass_thickness_m = 0.01;
   template <class V>
   void Visit(V& v) {
     v("default_wall_thickness_m", default_wall_thickness_m, Gt(0),

@@ -11,21 +11,20 @@
 namespace scan2bim {
 
 struct ClassifyOptions {
-  double horizontal_tol_deg = 10.0;  // a plane this close to horizontal may be floor/ceiling
-  double vertical_tol_deg = 10.0;    // a plane this close to vertical may be a wall
-  double max_ceiling_slope_deg = 60.0;  // roof undersides up to this pitch are (sloped) ceilings
-  double min_sloped_ceiling_height_m = 0.9;  // ... when their low edge is this high: a knee wall
-  double min_slab_area_m2 = 1.0;     // smallest floor or ceiling
-  double column_cell_m = 0.25;       // xy cell of the vertical-column test
-  double min_room_height_m = 1.8;    // ceiling at least this far above its floor
-  double max_floor_step_m = 0.3;     // floor levels differ by steps (risers <= 0.2 m), not seats
-  double contact_m = 0.10;           // wall reaches floor / ceiling within this (paper 000)
-  double min_wall_height_ratio =
-      0.6;                         // a wall hidden at its foot spans this share of the storey ...
-  double min_wall_area_m2 = 1.0;   // ... and covers at least this area
-  double min_wall_length_m = 0.3;  // narrower vertical planes are clutter
-  double wall_max_slab_distance_m = 1.5;  // walls lie within this of a floor or ceiling (xy)
-  double missing_wall_min_area_m2 = 0.5;  // missing-wall rule: smallest plane promoted
+  double horizontal_tol_deg = 10.0;
+  double vertical_tol_deg = 10.0;
+  double max_ceiling_slope_deg = 60.0;
+  double min_sloped_ceiling_height_m = 0.9;
+  double min_slab_area_m2 = 1.0;
+  double column_cell_m = 0.25;
+  double min_room_height_m = 1.8;
+  double max_floor_step_m = 0.3;
+  double contact_m = 0.10;
+  double min_wall_height_ratio = 0.6;
+  double min_wall_area_m2 = 1.0;
+  double min_wall_length_m = 0.3;
+  double wall_max_slab_distance_m = 1.5;
+  double missing_wall_min_area_m2 = 0.5;
   template <class V>
   void Visit(V& v) {
     v("horizontal_tol_deg", horizontal_tol_deg, Gt(0).Lt(45),

@@ -10,11 +10,11 @@
 namespace scan2bim {
 
 struct FrameOptions {
-  std::string up = "auto";     // up axis: auto, x, y, z, -x, -y, -z
-  std::string units = "auto";  // input units: auto, m, cm, mm
-  int sample_points = 200000;  // points sampled for the detection
-  int normal_k = 16;           // neighbours per normal estimate
-  double axis_tolerance_deg = 15.0;  // a dominant direction this close to an axis snaps to it
+  std::string up = "auto";
+  std::string units = "auto";
+  int sample_points = 200000;
+  int normal_k = 16;
+  double axis_tolerance_deg = 15.0;
   template <class V>
   void Visit(V& v) {
     v("up", up, OneOf({"auto", "x", "y", "z", "-x", "-y", "-z"}),

@@ -13,46 +13,46 @@
 namespace scan2bim {
 
 struct OpeningOptions {
-  double opening_cell_m = 0.05;            // raster of the wall's 2D frame
-  double opening_alpha_radius_m = 0.10;    // alpha-shape radius (a few voxels; fills sampling gaps)
-  double opening_border_m = 0.10;          // strip along floor and ceiling ignored (paper: contact)
-  double opening_behind_min_m = 0.01;      // a point this far behind the wall was seen through it
-  double opening_face_tol_m = 0.02;        // wall inliers farther off the face are frames, leaves
-  double opening_range_noise_per_m2 = -1;  // behind threshold grows by this * range^2; <0 auto
-  double opening_max_incidence_deg = 80;   // grazing rays locate the crossing too poorly
-  double opening_occluder_min_m = 0.05;    // a point this far in front of the wall casts a shadow
-  double opening_depth_max_m = 0.30;       // leaf, frame and reveals lie within this depth
-  double opening_max_fill_ratio = 0.15;    // paper: < 15% of the rectangle holds wall points
-  double opening_min_seen_ratio = 0.1;     // share of an opening's cells seen through (frame ring)
-  double opening_through_min_ratio = 0.1;  // rays through a cell vs rays ending on its face
-  double opening_enclosed_ratio = 0.5;     // a shadowed extension must end at this much wall
-  double opening_parallel_tol_deg = 10;    // planes this close in direction are parallel
-  double opening_merge_m = 0.35;           // same-class openings closer than this are one
-  double opening_corner_reach_m = 1.3;     // a wall is extended to a corner this far beyond its end
-  double opening_corner_contact_m = 0.10;  // ... when the other wall comes this close (paper)
-  double door_min_height_m = 1.8;          // paper 000 §4.3
+  double opening_cell_m = 0.05;
+  double opening_alpha_radius_m = 0.10;
+  double opening_border_m = 0.10;
+  double opening_behind_min_m = 0.01;
+  double opening_face_tol_m = 0.02;
+  double opening_range_noise_per_m2 = -1;
+  double opening_max_incidence_deg = 80;
+  double opening_occluder_min_m = 0.05;
+  double opening_depth_max_m = 0.30;
+  double opening_max_fill_ratio = 0.15;
+  double opening_min_seen_ratio = 0.1;
+  double opening_through_min_ratio = 0.1;
+  double opening_enclosed_ratio = 0.5;
+  double opening_parallel_tol_deg = 10;
+  double opening_merge_m = 0.35;
+  double opening_corner_reach_m = 1.3;
+  double opening_corner_contact_m = 0.10;
+  double door_min_height_m = 1.8;
   double door_max_height_m = 2.3;
   double door_min_width_m = 0.6;
-  double door_max_width_m = 2.0;          // paper: 1.0; double doors reach 1.6-2 m
-  double door_floor_contact_m = 0.10;     // a doorway reaches the floor within this
-  double door_leaf_min_offset_m = 0.01;   // closed leaf: recessed or protruding at least ...
-  double door_leaf_max_offset_m = 0.15;   // ... and at most this
-  double door_leaf_hinge_m = 0.15;        // an open leaf's edge lies this close to a jamb
-  double door_leaf_cell_m = 0.10;         // cells of the leaf-in-wall test (median offset)
-  double door_leaf_slack_m = 0.10;        // an open leaf's extent may pass the doorway's by this
-  double door_leaf_height_slack_m = 0.3;  // ... and its seen height fall short by this
-  double door_leaf_min_length_m = 0.3;    // narrower vertical planes are no leaf
-  double door_leaf_max_length_m = 1.2;    // wider ones neither (a double door has two)
-  double door_leaf_min_seen_ratio = 0.5;  // a leaf seen above clutter: this share of a door
-  double door_closed_min_ratio = 0.5;     // share of the doorway covered by a leaf when closed
-  double door_trim_min_m = 0.008;         // flush closed door: its trim this proud ...
-  double door_trim_max_m = 0.05;          // ... and at most this (0 = no trim search)
-  double window_min_width_m = 0.3;        // paper 000 §4.4
+  double door_max_width_m = 2.0;
+  double door_floor_contact_m = 0.10;
+  double door_leaf_min_offset_m = 0.01;
+  double door_leaf_max_offset_m = 0.15;
+  double door_leaf_hinge_m = 0.15;
+  double door_leaf_cell_m = 0.10;
+  double door_leaf_slack_m = 0.10;
+  double door_leaf_height_slack_m = 0.3;
+  double door_leaf_min_length_m = 0.3;
+  double door_leaf_max_length_m = 1.2;
+  double door_leaf_min_seen_ratio = 0.5;
+  double door_closed_min_ratio = 0.5;
+  double door_trim_min_m = 0.008;
+  double door_trim_max_m = 0.05;
+  double window_min_width_m = 0.3;
   double window_min_height_m = 0.3;
-  double window_min_top_m = 1.5;  // a window's top reaches mid-storey or this far above the floor
-  double window_bar_min_ratio = 0.6;  // a frame bar covers this share of the window height
-  double window_mullion_max_m = 0.2;  // panes side by side this close are one window
-  double window_pane_tol_m = 0.1;     // ... when their sills and heights agree this well
+  double window_min_top_m = 1.5;
+  double window_bar_min_ratio = 0.6;
+  double window_mullion_max_m = 0.2;
+  double window_pane_tol_m = 0.1;
 
   template <class V>
   void Visit(V& v) {
@@ -71,7 +71,8 @@ struct OpeningOptions {
       "the seen-through threshold grows by this times range^2 (m per m^2); <0 auto (0.003 "
       "for depth cameras, as planes, 0 for laser scans)");
     v("opening_max_incidence_deg", opening_max_incidence_deg, Gt(0).Le(90),
-      "rays more oblique to the wall than this are no evidence (degrees from the normal)");
+      "rays more oblique to the wall than this locate the crossing too poorly to be evidence "
+      "(degrees from the normal)");
     v("opening_occluder_min_m", opening_occluder_min_m, Gt(0).Lt(kInfinity),
       "a point this far in front of a wall shadows it (the wall's own other face, within "
       "opening_depth_max_m, does not) (metres)");
@@ -97,7 +98,8 @@ struct OpeningOptions {
     v("door_min_height_m", door_min_height_m, Gt(0), "lowest doorway (metres)");
     v("door_max_height_m", door_max_height_m, Gt(0), "highest doorway (metres)");
     v("door_min_width_m", door_min_width_m, Gt(0), "narrowest doorway (metres)");
-    v("door_max_width_m", door_max_width_m, Gt(0), "widest doorway (metres)");
+    v("door_max_width_m", door_max_width_m, Gt(0),
+      "widest doorway (metres; the paper: 1.0, double doors reach 1.6-2 m)");
     v("door_floor_contact_m", door_floor_contact_m, Ge(0),
       "a doorway reaches the floor within this (metres)");
     v("door_leaf_min_offset_m", door_leaf_min_offset_m, Ge(0),

@@ -10,12 +10,12 @@
 namespace scan2bim {
 
 struct PlaneOptions {
-  double max_distance_m = 0.03;   // point-to-plane distance while growing
-  double max_angle_deg = 15.0;    // normal deviation while growing
-  int min_points = 60;            // smallest region kept
-  double merge_angle_deg = 5.0;   // coplanar merge: normals within this angle
-  double merge_distance_m = 0.05; // coplanar merge: offsets within this distance
-  double merge_gap_m = 1.2;       // coplanar merge: in-plane gap up to this (bridges doorways)
+  double max_distance_m = 0.03;
+  double max_angle_deg = 15.0;
+  int min_points = 60;
+  double merge_angle_deg = 5.0;
+  double merge_distance_m = 0.05;
+  double merge_gap_m = 1.2;
   // Depth noise and quantisation per squared metre of range, widening the
   // distance thresholds far from the sensor; < 0 = auto: 0.003 for organized
   // depth-camera frames (Kinect v1 disparity steps), 0 for laser scans.
@@ -25,14 +25,14 @@ struct PlaneOptions {
   // of the points left over by region growing take its label (Plane::band),
   // and which nearly coplanar planes are one surface (Kinect disparity steps).
   // No sensor model is needed: a laser plane's sigma stays at millimetres.
-  double label_k_sigma = 3.0;         // a point within this many sigmas belongs (0 = off)
-  double noise_tile_m = 0.5;          // in-plane tile of the sigma estimate
-  double noise_min_sigma_m = 0.002;   // floor of a tile's sigma
-  double noise_max_sigma_m = 0.04;    // cap of a tile's sigma
-  double noise_max_angle_deg = 60.0;  // cap of the noise-loosened normal deviation
-  double merge_k_sigma = 2.0;         // coplanar merge: offsets within this many sigmas
-  double merge_band_share = 0.9;      // a plane this much inside a larger one's band merges
-  double merge_band_angle_deg = 30.0; // ... when their normals are within this angle
+  double label_k_sigma = 3.0;
+  double noise_tile_m = 0.5;
+  double noise_min_sigma_m = 0.002;
+  double noise_max_sigma_m = 0.04;
+  double noise_max_angle_deg = 60.0;
+  double merge_k_sigma = 2.0;
+  double merge_band_share = 0.9;
+  double merge_band_angle_deg = 30.0;
   template <class V>
   void Visit(V& v) {
     v("plane_max_distance_m", max_distance_m, Gt(0), "region growing: max point-to-plane distance");
@@ -42,7 +42,8 @@ struct PlaneOptions {
     v("merge_angle_deg", merge_angle_deg, Ge(0),
       "merge coplanar planes: max normal angle (degrees)");
     v("merge_distance_m", merge_distance_m, Ge(0), "merge coplanar planes: max offset difference");
-    v("merge_gap_m", merge_gap_m, Ge(0), "merge coplanar planes: max in-plane gap (metres)");
+    v("merge_gap_m", merge_gap_m, Ge(0),
+      "merge coplanar planes: max in-plane gap, bridging doorways (metres)");
     v("range_noise_per_m2", range_noise_per_m2,
       "distance thresholds grow by this times range^2 (m per m^2); <0 auto (0.003 for "
       "depth cameras, 0 for laser scans)");

@@ -10,19 +10,19 @@
 namespace scan2bim {
 
 struct PreprocessOptions {
-  double voxel_size_m = 0.02;  // voxel grid cell; keeps 1-3 cm detail
-  int outlier_k = 12;          // neighbours for statistical outlier removal (0 = off)
-  double outlier_std_ratio =
-      3.0;            // remove points whose mean neighbour distance exceeds mean + ratio * std
-  int normal_k = 16;  // neighbours for PCA normals
+  double voxel_size_m = 0.02;
+  int outlier_k = 12;
+  double outlier_std_ratio = 3.0;
+  int normal_k = 16;
   // A curved normal estimate whose neighbours were seen from other sensors
   // (a thin wall's far face in a sparse scan) is refit over its own sensor's.
-  double refit_min_curvature = 0.05;  // surface variation that triggers the refit (0 = off)
-  double refit_max_ratio = 0.5;       // the refit is kept when this much flatter
-  ViewpointOptions viewpoints;        // stand-in sensor origins for clouds without any
+  double refit_min_curvature = 0.05;
+  double refit_max_ratio = 0.5;
+  ViewpointOptions viewpoints;  // stand-in sensor origins for clouds without any
   template <class V>
   void Visit(V& v) {
-    v("voxel_size_m", voxel_size_m, Gt(0).Lt(1), "voxel grid cell size (metres)");
+    v("voxel_size_m", voxel_size_m, Gt(0).Lt(1),
+      "voxel grid cell size; 2 cm keeps 1-3 cm detail (metres)");
     v("outlier_k", outlier_k, Ge(0), "neighbours for statistical outlier removal (0 disables it)");
     v("outlier_std_ratio", outlier_std_ratio, Gt(0),
       "outlier threshold: mean + ratio * std of the mean neighbour distance");

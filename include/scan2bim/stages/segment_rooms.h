@@ -14,34 +14,35 @@
 namespace scan2bim {
 
 struct RoomOptions {
-  double room_voxel_m = 0.1;               // empty-space voxel; thinner than the wall gaps
-  double room_se_m = 0.0;                  // erosion cube side; 0 = widest interior door
-  double room_default_door_width_m = 0.9;  // cube side when no doors are given
-  double room_small_se_ratio = 0.5;        // second pass cube (small rooms) / main cube
-  int room_connectivity = 26;              // 6, 18 or 26 neighbours
-  double room_contour_alpha_m = 0.75;      // alpha radius of the building contour
-  double room_min_contour_area_m2 = 2.0;   // smaller contour parts (outside surfaces) dropped
-  bool room_bound_by_slabs = true;        // rooms lie under a ceiling or over a floor of the storey
-  double room_slab_close_m = 1.5;         // ... whose coverage gaps up to 2x this are closed ...
-  double room_slab_margin_m = 0.1;        // ... and which is grown by this margin
-  double room_min_storey_height_m = 1.8;  // floors closer in z are one storey
-  double room_min_area_m2 = 1.0;          // smaller rooms are dropped
-  int room_min_points = 50;               // rooms must be seen: working points facing them
-  double room_min_height_ratio = 0.5;     // small-room core spans this share of the storey
-  double room_merge_min_interface_m2 = 0.3;  // fragments touching over at least this area ...
-  double room_merge_max_wall_ratio = 0.3;    // ... with at most this share of it on a wall merge
-  double room_merge_free_area_m2 = 2.0;      // merge anyway: this much free is wider than a door
-  double room_wall_gap_m = 0.3;              // interface this close to a wall face lies in it
-  double room_wall_margin_m = 0.5;           // wall extent grown by this (doors at wall ends)
-  double room_wall_angle_deg = 60.0;         // interface in a wall: normals within this angle
-  double room_probe_m = 0.4;                 // points look this far along their normal for a room
-  double room_door_probe_m = 0.6;            // doors: rooms looked up this far either side
-  double room_simplify_m = 0.15;             // Douglas-Peucker tolerance of the footprints
-  double room_snap_m = 0.3;                  // footprint edges snap to walls this close
-  double room_snap_angle_deg = 15.0;         // ... and this parallel
+  double room_voxel_m = 0.1;
+  double room_se_m = 0.0;
+  double room_default_door_width_m = 0.9;
+  double room_small_se_ratio = 0.5;
+  int room_connectivity = 26;
+  double room_contour_alpha_m = 0.75;
+  double room_min_contour_area_m2 = 2.0;
+  bool room_bound_by_slabs = true;
+  double room_slab_close_m = 1.5;
+  double room_slab_margin_m = 0.1;
+  double room_min_storey_height_m = 1.8;
+  double room_min_area_m2 = 1.0;
+  int room_min_points = 50;
+  double room_min_height_ratio = 0.5;
+  double room_merge_min_interface_m2 = 0.3;
+  double room_merge_max_wall_ratio = 0.3;
+  double room_merge_free_area_m2 = 2.0;
+  double room_wall_gap_m = 0.3;
+  double room_wall_margin_m = 0.5;
+  double room_wall_angle_deg = 60.0;
+  double room_probe_m = 0.4;
+  double room_door_probe_m = 0.6;
+  double room_simplify_m = 0.15;
+  double room_snap_m = 0.3;
+  double room_snap_angle_deg = 15.0;
   template <class V>
   void Visit(V& v) {
-    v("room_voxel_m", room_voxel_m, Gt(0), "voxel of the empty-space grid (metres)");
+    v("room_voxel_m", room_voxel_m, Gt(0),
+      "voxel of the empty-space grid, thinner than the gaps in walls (metres)");
     v("room_se_m", room_se_m, Ge(0),
       "side of the erosion cube (metres); 0 = auto from the widest interior door");
     v("room_default_door_width_m", room_default_door_width_m, Gt(0),
@@ -85,7 +86,8 @@ struct RoomOptions {
       "points take the room found this far along their normal (metres)");
     v("room_door_probe_m", room_door_probe_m, Ge(0),
       "doors: rooms looked up this far in front of and behind them (metres)");
-    v("room_simplify_m", room_simplify_m, Ge(0), "footprint simplification tolerance (metres)");
+    v("room_simplify_m", room_simplify_m, Ge(0),
+      "footprint simplification (Douglas-Peucker) tolerance (metres)");
     v("room_snap_m", room_snap_m, Ge(0), "footprint edges snap to wall faces this close (metres)");
     v("room_snap_angle_deg", room_snap_angle_deg, Ge(0).Le(90),
       "footprint edges snap to wall faces this parallel (degrees)");

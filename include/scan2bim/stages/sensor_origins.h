@@ -15,8 +15,8 @@
 namespace scan2bim {
 
 struct OriginCheckOptions {
-  double origin_bin_deg = 0.5;            // direction bins around each origin
-  double origin_max_hidden_ratio = 0.03;  // share of points behind nearer ones allowed
+  double origin_bin_deg = 0.5;
+  double origin_max_hidden_ratio = 0.03;
   template <class V>
   void Visit(V& v) {
     v("origin_bin_deg", origin_bin_deg, Gt(0).Le(10),

@@ -13,15 +13,15 @@
 namespace scan2bim {
 
 struct ViewpointOptions {
-  bool virtual_viewpoints = true;       // place viewpoints when the cloud has no sensor origins
-  double viewpoint_voxel_m = 0.1;       // occupancy cell of the line-of-sight test
-  double viewpoint_clearance_m = 0.45;  // free cube half-side around a viewpoint: a person's room
-  double viewpoint_spacing_m = 0.5;     // candidate lattice step in plan
-  double viewpoint_min_free_height_m = 1.6;  // free run between floor and ceiling of a candidate
-  double viewpoint_max_range_m = 25.0;       // longest line of sight tested
-  int viewpoint_max_count = 200;             // at most this many viewpoints
-  int viewpoint_sample_points = 60000;       // points whose rays decide what a viewpoint covers
-  double viewpoint_min_gain = 0.002;  // a new viewpoint must see this share of the sample anew
+  bool virtual_viewpoints = true;
+  double viewpoint_voxel_m = 0.1;
+  double viewpoint_clearance_m = 0.45;
+  double viewpoint_spacing_m = 0.5;
+  double viewpoint_min_free_height_m = 1.6;
+  double viewpoint_max_range_m = 25.0;
+  int viewpoint_max_count = 200;
+  int viewpoint_sample_points = 60000;
+  double viewpoint_min_gain = 0.002;
   template <class V>
   void Visit(V& v) {
     v("virtual_viewpoints", virtual_viewpoints,
