@@ -11,15 +11,15 @@
 namespace scan2bim::batch {
 
 struct BatchOptions {
-  std::string output;    // OUTROOT
-  std::string root;      // inputs' relative paths are taken from here
-  std::string manifest;  // file with one input (and its flags) per line
-  std::string summary;   // summary JSON, default OUTROOT/batch-summary.json
-  int jobs = 0;          // parallel workers, 0 = available cores
+  std::string output;
+  std::string root;
+  std::string manifest;
+  std::string summary;
+  int jobs = 0;
   bool force = false;
   bool log_json = false;
-  double timeout_s = 0.0;     // per input, 0 = none
-  double kill_grace_s = 5.0;  // SIGTERM to SIGKILL on interruption
+  double timeout_s = 0.0;
+  double kill_grace_s = 5.0;
   template <class V>
   void Visit(V& v) {
     v("output", output, "output root: one result directory per input, mirroring --root");

@@ -14,8 +14,8 @@
 namespace scan2bim::eval {
 
 struct EvaluateOptions {
-  double wall_buffer_m = 0.10;           // ISPRS buffer b
-  double wall_accuracy_cutoff_m = 0.10;  // ISPRS cut-off r
+  double wall_buffer_m = 0.10;
+  double wall_accuracy_cutoff_m = 0.10;
   double wall_sample_step_m = 0.02;
   double wall_match_min_overlap = 0.5;
   double wall_match_max_angle_deg = 20.0;
@@ -27,9 +27,9 @@ struct EvaluateOptions {
   template <class V>
   void Visit(V& v) {
     v("wall_buffer_m", wall_buffer_m, Gt(0).Lt(kInfinity),
-      "walls: buffer for completeness/correctness (metres)");
+      "walls: buffer b for completeness/correctness, as ISPRS (metres)");
     v("wall_accuracy_cutoff_m", wall_accuracy_cutoff_m, Gt(0).Lt(kInfinity),
-      "walls: distance cut-off of the median-distance accuracy (metres)");
+      "walls: distance cut-off r of the median-distance accuracy, as ISPRS (metres)");
     v("wall_sample_step_m", wall_sample_step_m, Gt(0).Lt(kInfinity),
       "walls: sample spacing along segments (metres)");
     v("wall_match_min_overlap", wall_match_min_overlap, Ge(0).Le(1),

@@ -14,7 +14,7 @@ namespace scan2bim {
 // Kinect v1 depth camera defaults (Burrus calibration); pixels, metres.
 struct DepthIntrinsics {
   double fx_px = 594.2, fy_px = 594.2, cx_px = 339.3, cy_px = 242.7;
-  double depth_scale_m = 0.001;  // metres per depth unit (mm images)
+  double depth_scale_m = 0.001;
   double min_depth_m = 0.3, max_depth_m = 10.0;
   template <class V>
   void Visit(V& v) {

@@ -23,15 +23,16 @@ class DepthSource {
 // The tilt sweep of `capture` (paper 000 §2: every 10° in [-30°, 30°]).
 struct CaptureOptions {
   double tilt_min_deg = -30, tilt_max_deg = 30, tilt_step_deg = 10;
-  int skip_frames = 2;    // frames dropped after each tilt move (auto exposure, motion)
-  int device = 0;         // Kinect index
-  double timeout_s = 10;  // per tilt move and per frame
+  int skip_frames = 2;
+  int device = 0;
+  double timeout_s = 10;
   template <class V>
   void Visit(V& v) {
     v("capture_tilt_min_deg", tilt_min_deg, Ge(-31), "first tilt of the sweep (degrees)");
     v("capture_tilt_max_deg", tilt_max_deg, Le(31), "last tilt of the sweep (degrees)");
     v("capture_tilt_step_deg", tilt_step_deg, Gt(0), "tilt step (degrees)");
-    v("capture_skip_frames", skip_frames, Ge(0), "depth frames dropped after each tilt move");
+    v("capture_skip_frames", skip_frames, Ge(0),
+      "depth frames dropped after each tilt move (auto exposure, motion)");
     v("capture_device", device, Ge(0), "Kinect device index");
     v("capture_timeout_s", timeout_s, Gt(0), "timeout per tilt move and per frame (seconds)");
   }

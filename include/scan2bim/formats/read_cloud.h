@@ -9,10 +9,12 @@
 namespace scan2bim {
 
 struct ReadOptions {
-  std::string format = "auto";  // auto (by extension, then content), ply, pcd, xyz, pts, txt, las, e57, ptx
+  std::string format = "auto";
   template <class V>
   void Visit(V& v) {
-    v("input_format", format, "input format: auto, ply, pcd, xyz, pts, txt, las, e57, ptx");
+    v("input_format", format,
+      "input format: auto, ply, pcd, xyz, pts, txt, las, e57, ptx (auto: by extension, then "
+      "content)");
   }
   void Check() const;
 };

@@ -24,7 +24,7 @@ namespace scan2bim {
 struct OutputOptions {
   // comma-separated outputs to write
   std::string formats = "obj,glb,gltf,om,ifc,ply,las,svg,html,json";
-  bool plan_points = false;  // draw the labelled points faintly behind the SVG plans
+  bool plan_points = false;
   template <class V>
   void Visit(V& v) {
     v("formats", formats,

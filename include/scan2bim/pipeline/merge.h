@@ -15,13 +15,13 @@
 namespace scan2bim {
 
 struct MergeOptions {
-  double wall_angle_deg = 5.0;         // wall pieces this close to parallel may be one wall
-  double wall_offset_m = 0.1;          // ... when their axis lines are this close
-  double wall_thickness_tol_m = 0.05;  // ... their thicknesses differ by at most this
-  double wall_gap_m = 0.3;             // ... and they overlap or leave at most this gap
-  double level_tol_m = 0.3;            // same storey: floor / wall foot levels this close
-  double opening_dup_m = 0.3;          // one door / window: centres this close on one wall
-  double overlap_share = 0.2;          // rooms / slabs: intersection share of the smaller
+  double wall_angle_deg = 5.0;
+  double wall_offset_m = 0.1;
+  double wall_thickness_tol_m = 0.05;
+  double wall_gap_m = 0.3;
+  double level_tol_m = 0.3;
+  double opening_dup_m = 0.3;
+  double overlap_share = 0.2;
   template <class V>
   void Visit(V& v) {
     v("wall_angle_deg", wall_angle_deg, Ge(0), "wall pieces of two parts: max angle between them");

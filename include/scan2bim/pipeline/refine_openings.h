@@ -19,37 +19,40 @@
 namespace scan2bim {
 
 struct RefineOptions {
-  double margin_m = 0.25;  // dense points kept this far around the opening rectangle
-  double front_m = 0.3;    // ... and this far in front of the wall face (sill boards)
-  double back_m =
-      0.25;  // ... and this far behind the modelled far face (one-sided walls get 15 cm)
-  double voxel_m = 0.004;           // resampling of the dense cloud (paper: 2 mm; Kinect v2 ~3 mm)
-  bool icp = true;                  // refine the given pose by ICP onto the TLS points
-  double icp_start_dist_m = 0.03;   // ICP: first correspondence distance (the given pose is close)
-  double icp_min_dist_m = 0.008;    // ICP: smallest correspondence distance
-  double plane_distance_m = 0.005;  // region growing: point-to-plane distance (Kinect v2 noise)
-  double plane_angle_deg = 15.0;    // region growing: normal deviation
-  int plane_min_points = 40;        // smallest plane kept (a 2 cm face at 4 mm voxels)
-  double snap_deg = 15.0;           // planes within this of a local axis are snapped onto it
-  double face_tol_m = 0.015;        // a plane this close to q = 0 is the wall face / touches it
-  double min_step_m = 0.008;        // reveal and frame side faces at least this far apart
-  double fit_max_m = 0.02;          // points farther from the mesh are outliers in the accuracy
+  double margin_m = 0.25;
+  double front_m = 0.3;
+  double back_m = 0.25;
+  double voxel_m = 0.004;
+  bool icp = true;
+  double icp_start_dist_m = 0.03;
+  double icp_min_dist_m = 0.008;
+  double plane_distance_m = 0.005;
+  double plane_angle_deg = 15.0;
+  int plane_min_points = 40;
+  double snap_deg = 15.0;
+  double face_tol_m = 0.015;
+  double min_step_m = 0.008;
+  double fit_max_m = 0.02;
   template <class V>
   void Visit(V& v) {
     v("refine_margin_m", margin_m, Gt(0), "dense points kept this far around the opening (metres)");
-    v("refine_front_m", front_m, Gt(0), "... and this far in front of the wall face (metres)");
-    v("refine_back_m", back_m, Ge(0), "... and this far behind the wall's far face (metres)");
-    v("refine_voxel_m", voxel_m, Gt(0), "voxel resampling of the dense cloud (metres)");
+    v("refine_front_m", front_m, Gt(0),
+      "... and this far in front of the wall face, for sill boards (metres)");
+    v("refine_back_m", back_m, Ge(0),
+      "... and this far behind the wall's far face; one-sided walls get 15 cm (metres)");
+    v("refine_voxel_m", voxel_m, Gt(0),
+      "voxel resampling of the dense cloud (metres; the paper: 2 mm, Kinect v2 ~3 mm)");
     v("refine_icp", icp, "refine the given pose of each dense cloud by ICP onto the TLS points");
     v("refine_icp_start_dist_m", icp_start_dist_m, Gt(0),
-      "ICP first correspondence distance (metres)");
+      "ICP first correspondence distance, small: the given pose is close (metres)");
     v("refine_icp_min_dist_m", icp_min_dist_m, Gt(0),
       "ICP smallest correspondence distance (metres)");
     v("refine_plane_distance_m", plane_distance_m, Gt(0),
-      "plane growing: point-to-plane distance (metres)");
+      "plane growing: point-to-plane distance, about the Kinect v2 noise (metres)");
     v("refine_plane_angle_deg", plane_angle_deg, Gt(0).Lt(90),
       "plane growing: normal deviation (degrees)");
-    v("refine_plane_min_points", plane_min_points, Ge(3), "smallest plane kept (points)");
+    v("refine_plane_min_points", plane_min_points, Ge(3),
+      "smallest plane kept (points; a 2 cm face at 4 mm voxels)");
     v("refine_snap_deg", snap_deg, Gt(0).Lt(45),
       "planes within this of a local axis are snapped onto it (degrees)");
     v("refine_face_tol_m", face_tol_m, Gt(0),

@@ -16,15 +16,15 @@
 namespace scan2bim {
 
 struct SplitOptions {
-  std::string by = "storey";  // storey or tile
-  double tile_m = 30.0;       // tile side in the working plan (metres)
-  double overlap_m = 1.0;     // tiles: each part reaches this far past its tile
-  double level_bin_m = 0.05;  // storeys: bin of the height histogram
+  std::string by = "storey";
+  double tile_m = 30.0;
+  double overlap_m = 1.0;
+  double level_bin_m = 0.05;
   // Storeys: a height bin with fewer points than this share of the mean bin
   // is empty (the inside of a slab between a ceiling and the floor above).
   double slab_empty_share = 0.1;
-  double slab_max_m = 2.0;           // an empty height run longer than this is not a slab
-  double min_storey_height_m = 1.8;  // storeys lower than this are not split apart
+  double slab_max_m = 2.0;
+  double min_storey_height_m = 1.8;
   template <class V>
   void Visit(V& v) {
     v("by", by, OneOf({"storey", "tile"}),

@@ -16,24 +16,24 @@
 namespace scan2bim {
 
 struct RegistrationOptions {
-  double voxel_m = 0.03;       // resampling of both clouds for ICP
-  double coarse_cell_m = 0.2;  // floor-plan search cell, refined to fine_cell_m
+  double voxel_m = 0.03;
+  double coarse_cell_m = 0.2;
   double fine_cell_m = 0.05;
-  double wall_min_height_m = 0.5;  // a floor-plan cell is "wall" with this much vertical extent
-  int coarse_candidates = 8;       // coarse poses refined by a short ICP
-  std::string robust = "huber";    // huber or tukey
-  double robust_k_m = 0.02;        // robust kernel width (grows with the search distance)
-  double icp_start_dist_m = 0.5;   // first correspondence distance
-  double icp_min_dist_m = 0.08;    // smallest correspondence distance
+  double wall_min_height_m = 0.5;
+  int coarse_candidates = 8;
+  std::string robust = "huber";
+  double robust_k_m = 0.02;
+  double icp_start_dist_m = 0.5;
+  double icp_min_dist_m = 0.08;
   int icp_max_iterations = 60;
-  bool vertical = false;         // rotate about the up axis only
-  double overlap_dist_m = 0.05;  // a point overlaps when its match is this close
-  double min_overlap = 0.25;     // below: registration failed
-  double max_rms_m = 0.03;       // above: registration failed
-  double max_conflict = 0.1;     // share of points in the target's free space, above: failed
-  double free_voxel_m = 0.1;     // free-space voxel
-  double merge_voxel_m = 0.0;    // resampling of merged.ply, 0 = off
-  uint64_t seed = 1;             // subsampling seed
+  bool vertical = false;
+  double overlap_dist_m = 0.05;
+  double min_overlap = 0.25;
+  double max_rms_m = 0.03;
+  double max_conflict = 0.1;
+  double free_voxel_m = 0.1;
+  double merge_voxel_m = 0.0;
+  uint64_t seed = 1;
   template <class V>
   void Visit(V& v) {
     v("reg_voxel_m", voxel_m, Gt(0), "voxel resampling of the clouds for ICP (metres)");
@@ -43,7 +43,8 @@ struct RegistrationOptions {
       "vertical extent that makes a floor-plan cell a wall cell (metres)");
     v("reg_coarse_candidates", coarse_candidates, Ge(1), "coarse poses ranked by a short ICP");
     v("reg_robust", robust, OneOf({"huber", "tukey"}), "ICP robust weights: huber or tukey");
-    v("reg_robust_k_m", robust_k_m, Gt(0), "robust kernel width (metres)");
+    v("reg_robust_k_m", robust_k_m, Gt(0),
+      "robust kernel width, grown with the search distance (metres)");
     v("reg_icp_start_dist_m", icp_start_dist_m, Gt(0),
       "first ICP correspondence distance (metres)");
     v("reg_icp_min_dist_m", icp_min_dist_m, Gt(0), "smallest ICP correspondence distance (metres)");

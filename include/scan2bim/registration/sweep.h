@@ -13,8 +13,8 @@
 namespace scan2bim {
 
 struct SweepOptions {
-  double tilt_axis_m = 0.03;  // camera centre above the motor's tilt axis
-  double voxel_m = 0.0;       // resampling of the composed cloud (0 = keep every point)
+  double tilt_axis_m = 0.03;
+  double voxel_m = 0.0;
   template <class V>
   void Visit(V& v) {
     v("sweep_tilt_axis_m", tilt_axis_m, Ge(0).Lt(1),

@@ -13,18 +13,18 @@
 namespace scan2bim::sim {
 
 struct SimulateOptions {
-  std::string sensor = "tls";       // tls or kinect
-  uint64_t seed = 1;                // random seed (noise, dropouts)
-  double tls_step_deg = 0.25;       // TLS angular step, both axes
-  double tls_max_range_m = 30.0;    // TLS range limit
-  double tls_noise_m = 0.003;       // TLS range noise (1 sigma)
-  double kinect_min_range_m = 0.5;  // Kinect v1 near limit
-  double kinect_max_range_m = 4.5;  // Kinect v1 far limit
-  double kinect_noise_coeff = 0.0015;  // depth sigma = coeff * z^2 (metres)
-  int kinect_pixel_stride = 2;      // use every n-th pixel (1 = full 640x480)
-  double tls_min_elevation_deg = -85.0;  // TLS vertical field of view
+  std::string sensor = "tls";
+  uint64_t seed = 1;
+  double tls_step_deg = 0.25;
+  double tls_max_range_m = 30.0;
+  double tls_noise_m = 0.003;
+  double kinect_min_range_m = 0.5;
+  double kinect_max_range_m = 4.5;
+  double kinect_noise_coeff = 0.0015;
+  int kinect_pixel_stride = 2;
+  double tls_min_elevation_deg = -85.0;
   double tls_max_elevation_deg = 85.0;
-  double kinect_tilt_axis_m = 0.03;  // camera centre above the tilt axis (paper 000 eqs. 1-3)
+  double kinect_tilt_axis_m = 0.03;
   // Kinect v2 (sensor "kinect2", time of flight, 512x424, 70.6x60 deg, range
   // kinect_min/max_range_m): depth sigma = base + per_m2 * z^2 (about 1.4 mm
   // at 1 m, 3.6 mm at 4 m); one frame per pan x tilt (default one, 0/0), no
@@ -32,12 +32,12 @@ struct SimulateOptions {
   double kinect2_noise_base_m = 0.0012;
   double kinect2_noise_per_m2 = 0.00015;
   int kinect2_pixel_stride = 1;
-  int sim_threads = 2;                 // ray-casting threads (output does not depend on it)
+  int sim_threads = 2;
   // Scene selection (applied before scanning; the truth follows it).
-  std::string storey;      // mesh scenes: storey name or index; empty = all
-  std::string stations;    // comma-separated station indices to keep; empty = all
-  int max_stations = 0;    // keep at most this many (evenly spread); 0 = all
-  std::string door_state;  // open, closed or mixed (mesh scenes); empty = the scene's own
+  std::string storey;
+  std::string stations;
+  int max_stations = 0;
+  std::string door_state;
   template <class V>
   void Visit(V& v) {
     v("sensor", sensor, OneOf({"tls", "kinect", "kinect2"}),
@@ -48,14 +48,16 @@ struct SimulateOptions {
     v("tls_noise_m", tls_noise_m, Ge(0), "TLS range noise sigma (metres)");
     v("kinect_min_range_m", kinect_min_range_m, Ge(0), "Kinect minimum range (metres)");
     v("kinect_max_range_m", kinect_max_range_m, Gt(0), "Kinect maximum range (metres)");
-    v("kinect_noise_coeff", kinect_noise_coeff, Ge(0), "Kinect depth sigma per squared metre");
-    v("kinect_pixel_stride", kinect_pixel_stride, Ge(1).Le(64), "use every n-th Kinect pixel");
+    v("kinect_noise_coeff", kinect_noise_coeff, Ge(0),
+      "Kinect depth sigma per squared metre (depth sigma = coeff * z^2)");
+    v("kinect_pixel_stride", kinect_pixel_stride, Ge(1).Le(64),
+      "use every n-th Kinect pixel (1 = full 640x480)");
     v("tls_min_elevation_deg", tls_min_elevation_deg, Ge(-90).Le(90),
       "TLS lowest elevation (degrees)");
     v("tls_max_elevation_deg", tls_max_elevation_deg, Ge(-90).Le(90),
       "TLS highest elevation (degrees)");
     v("kinect_tilt_axis_m", kinect_tilt_axis_m, Ge(0).Lt(1),
-      "Kinect camera centre above its tilt axis (metres)");
+      "Kinect camera centre above its tilt axis; paper 000 eqs. 1-3 (metres)");
     v("kinect2_noise_base_m", kinect2_noise_base_m, Ge(0),
       "Kinect v2 depth sigma at zero range (metres)");
     v("kinect2_noise_per_m2", kinect2_noise_per_m2, Ge(0),
@@ -64,12 +66,12 @@ struct SimulateOptions {
       "use every n-th Kinect v2 pixel (1 = 512x424)");
     v("sim_threads", sim_threads, Ge(1).Le(256),
       "ray-casting threads (results do not depend on it)");
-    v("storey", storey, "mesh scenes: scan only this storey (name or index)");
-    v("stations", stations, "keep only these stations (comma-separated indices)");
+    v("storey", storey, "mesh scenes: scan only this storey (name or index; empty = all)");
+    v("stations", stations, "keep only these stations (comma-separated indices; empty = all)");
     v("max_stations", max_stations, Ge(0),
       "keep at most this many stations, evenly spread (0 = all)");
     v("door_state", door_state, OneOf({"", "open", "closed", "mixed"}),
-      "override door states: open, closed or mixed (seeded)");
+      "override door states: open, closed or mixed (seeded; empty = the scene's own)");
   }
   void Check() const;
 };
