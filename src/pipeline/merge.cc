@@ -11,6 +11,7 @@
 #include "scan2bim/core/atomic_file.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
+#include "scan2bim/core/math.h"
 #include "scan2bim/core/options.h"
 #include "scan2bim/pipeline/convert.h"
 
@@ -29,7 +30,6 @@ namespace bg = boost::geometry;
 using BgPoint = bg::model::d2::point_xy<double>;
 using BgPolygon = bg::model::polygon<BgPoint, false>;  // counter-clockwise
 using BgMulti = bg::model::multi_polygon<BgPolygon>;
-constexpr double kDeg = M_PI / 180.0;
 
 BgPolygon ToBg(const std::vector<Eigen::Vector2d>& poly) {
   BgPolygon out;

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <map>
 
+#include "scan2bim/core/math.h"
+
 namespace scan2bim::reg {
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 Eigen::Matrix4d Rt(const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();

@@ -7,12 +7,12 @@
 #include <sstream>
 
 #include "scan2bim/core/error.h"
+#include "scan2bim/core/math.h"
 #include "scan2bim/core/options.h"
 #include "scan2bim/registration/kdtree.h"
 
 namespace scan2bim {
 namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 std::string Resolve(const std::string& list, const std::string& file) {
   if (file.empty() || file[0] == '/') return file;

@@ -5,12 +5,10 @@
 
 #include "raycast.h"
 #include "scan2bim/core/error.h"
+#include "scan2bim/core/math.h"
 #include "scene_mesh.h"
 
 namespace scan2bim::sim {
-namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-}
 
 std::vector<KinectFrame> SimulateKinectFrames(const Scene& scene, const SimulateOptions& o,
                                               int station) {

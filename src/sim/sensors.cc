@@ -10,6 +10,7 @@
 #include "raycast.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
+#include "scan2bim/core/math.h"
 #include "scan2bim/sim/simulate.h"
 #include "scene_mesh.h"
 #include "truth.h"
@@ -21,8 +22,6 @@ using Eigen::Vector3d;
 using internal::LabelledTriangle;
 using internal::RayCaster;
 using internal::RayHit;
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 
 // Depth camera intrinsics (pixels).
 struct Pinhole {
