@@ -11,14 +11,9 @@ namespace {
 
 nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-}  // namespace
-
-nlohmann::json MakeReport(const PointCloud& input, const ConvertResult& r,
-                          const ConvertOptions& options, const std::vector<StageTiming>& extra) {
+// "input": what was read, and which sensor origins were kept.
+nlohmann::json InputJson(const PointCloud& input, const ConvertResult& r) {
   using nlohmann::json;
-  const Frame& f = r.model.frame;
-  json report;
-  report["scan2bim_version"] = SCAN2BIM_VERSION;
   json in;
   in["path"] = input.source_path;
   in["format"] = input.format;
@@ -42,8 +37,13 @@ nlohmann::json MakeReport(const PointCloud& input, const ConvertResult& r,
     if (!r.origins.reason.empty()) in["sensor_origins_reason"] = r.origins.reason;
   }
   in["warnings"] = input.warnings;
-  report["input"] = in;
+  return in;
+}
 
+// "frame": units, up axis and the map to the working frame.
+nlohmann::json FrameJson(const ConvertResult& r) {
+  using nlohmann::json;
+  const Frame& f = r.model.frame;
   json fr;
   fr["units"] = f.units;
   fr["units_reason"] = r.frame.units_reason;
@@ -59,13 +59,14 @@ nlohmann::json MakeReport(const PointCloud& input, const ConvertResult& r,
   fr["manhattan_found"] = f.manhattan_found;
   if (f.manhattan_found) fr["manhattan_deg"] = f.manhattan_deg;
   fr["median_spacing"] = r.frame.median_spacing;
-  report["frame"] = fr;
-  report["working_points"] = r.working_points;
-  json views = json::array();
-  for (const auto& v : r.virtual_viewpoints) views.push_back(Vec(v));
-  report["virtual_viewpoints"] = views;
+  return fr;
+}
 
-  // Planes in the input frame and units (n . p = offset), plus working-frame extents.
+// "planes" in the input frame and units (n . p = offset), plus working-frame
+// extents, and "plane_counts" / "point_counts" per class.
+void AddPlanes(const ConvertResult& r, nlohmann::json* report) {
+  using nlohmann::json;
+  const Frame& f = r.model.frame;
   json planes = json::array();
   std::array<size_t, kNumPointClasses> plane_counts{};
   for (const Plane& p : r.model.planes) {
@@ -88,7 +89,7 @@ nlohmann::json MakeReport(const PointCloud& input, const ConvertResult& r,
     planes.push_back(jp);
     ++plane_counts[static_cast<int>(p.cls)];
   }
-  report["planes"] = planes;
+  (*report)["planes"] = planes;
   std::array<size_t, kNumPointClasses> point_counts{};
   for (int32_t c : r.point_class) ++point_counts[c];
   json counts, pcounts;
@@ -96,13 +97,17 @@ nlohmann::json MakeReport(const PointCloud& input, const ConvertResult& r,
     counts[PointClassName(static_cast<PointClass>(c))] = plane_counts[c];
     pcounts[PointClassName(static_cast<PointClass>(c))] = point_counts[c];
   }
-  report["plane_counts"] = counts;
-  report["point_counts"] = pcounts;
-  // Every element with its identity, host and dimensions (meshes go to OBJ/glTF).
-  json elements = json::array();
+  (*report)["plane_counts"] = counts;
+  (*report)["point_counts"] = pcounts;
+}
+
+// "elements" with identity, host and dimensions (meshes go to OBJ/glTF),
+// "element_counts" and the "room_graph".
+void AddElements(const BuildingModel& model, nlohmann::json* report) {
+  nlohmann::json elements = nlohmann::json::array();
   std::map<std::string, size_t> element_counts;
-  for (const Element& e : ListElements(r.model)) {
-    json je = e.props;
+  for (const Element& e : ListElements(model)) {
+    nlohmann::json je = e.props;
     je["id"] = e.id;
     je["index"] = e.index;
     je["class"] = e.cls;
@@ -112,11 +117,14 @@ nlohmann::json MakeReport(const PointCloud& input, const ConvertResult& r,
     elements.push_back(je);
     ++element_counts[e.cls];
   }
-  report["elements"] = elements;
-  report["room_graph"] = RoomGraph(r.model);
-  report["element_counts"] = element_counts;
-  report["options"] = options.ToJson();
-  json timings = json::object();
+  (*report)["elements"] = elements;
+  (*report)["room_graph"] = RoomGraph(model);
+  (*report)["element_counts"] = element_counts;
+}
+
+// "timings_s": seconds per stage and their total.
+nlohmann::json TimingsJson(const ConvertResult& r, const std::vector<StageTiming>& extra) {
+  nlohmann::json timings = nlohmann::json::object();
   double total = 0;
   for (const auto* list : {&r.timings, &extra})
     for (const StageTiming& t : *list) {
@@ -124,7 +132,25 @@ nlohmann::json MakeReport(const PointCloud& input, const ConvertResult& r,
       total += t.seconds;
     }
   timings["total"] = total;
-  report["timings_s"] = timings;
+  return timings;
+}
+
+}  // namespace
+
+nlohmann::json MakeReport(const PointCloud& input, const ConvertResult& r,
+                          const ConvertOptions& options, const std::vector<StageTiming>& extra) {
+  nlohmann::json report;
+  report["scan2bim_version"] = SCAN2BIM_VERSION;
+  report["input"] = InputJson(input, r);
+  report["frame"] = FrameJson(r);
+  report["working_points"] = r.working_points;
+  nlohmann::json views = nlohmann::json::array();
+  for (const auto& v : r.virtual_viewpoints) views.push_back(Vec(v));
+  report["virtual_viewpoints"] = views;
+  AddPlanes(r, &report);
+  AddElements(r.model, &report);
+  report["options"] = options.ToJson();
+  report["timings_s"] = TimingsJson(r, extra);
   return report;
 }
 
