@@ -74,6 +74,107 @@ void WriteJson(const std::string& path, const nlohmann::json& j) {
   WriteFileAtomically(path, "register", [&](std::ostream& os) { os << j.dump(1) << "\n"; });
 }
 
+// Reads a cloud or, for .png/.pgm/.tif, a depth image with the intrinsics.
+class Loader {
+ public:
+  Loader(const ReadOptions& read, const DepthIntrinsics& intr) : read_(read), intr_(intr) {}
+  PointCloud operator()(const std::string& path) const {
+    return IsDepthImage(path) ? DepthToCloud(ReadDepthImage(path), intr_)
+                              : ReadPointCloud(path, read_);
+  }
+
+ private:
+  const ReadOptions& read_;
+  const DepthIntrinsics& intr_;
+};
+
+// --depth-to-cloud: one depth image -> OUT.ply.
+void WriteDepthCloud(const std::string& depth_path, const DepthIntrinsics& intr,
+                     const std::string& out) {
+  PointCloud c = DepthToCloud(ReadDepthImage(depth_path), intr);
+  c.source_path = depth_path;
+  WritePointCloudPly(out, c);
+  if (GetLogLevel() != LogLevel::kQuiet) std::cout << c.size() << " points -> " << out << "\n";
+}
+
+// --sweep: composes the listed captures into OUTDIR/merged.ply + transforms.json.
+void WriteSweep(const std::string& sweep_path, const SweepOptions& sweep, const Loader& load,
+                const std::string& out) {
+  std::vector<SweepCapture> caps;
+  nlohmann::json tr = {{"inputs", nlohmann::json::array()},
+                       {"transforms", nlohmann::json::array()}};
+  for (const SweepEntry& e : ReadSweepList(sweep_path)) {
+    SweepCapture c{e.file, e.tilt_deg, e.pan_deg, load(e.file)};
+    tr["inputs"].push_back(e.file);
+    tr["transforms"].push_back(RowMajor(SweepPose(e.tilt_deg, e.pan_deg, sweep.tilt_axis_m)));
+    caps.push_back(std::move(c));
+  }
+  const PointCloud merged = ComposeSweep(caps, sweep);
+  tr["frame"] = "0/0 capture, optical (x right, y down, z forward)";
+  tr["options"] = OptionsToJson(sweep);
+  AtomicFileGroup outputs;  // both files or neither, even when interrupted
+  WriteJson(out + "/transforms.json", tr);
+  WritePointCloudPly(out + "/merged.ply", merged);
+  outputs.Commit();
+  if (GetLogLevel() != LogLevel::kQuiet)
+    std::cout << caps.size() << " captures, " << merged.size() << " points -> " << out << "\n";
+}
+
+// The stations to register: the inputs, or the scans of one multi-scan input
+// (then *inputs becomes their names).
+std::vector<PointCloud> LoadStations(const Loader& load, std::vector<std::string>* inputs) {
+  std::vector<PointCloud> clouds;
+  if (inputs->size() == 1) {
+    PointCloud c = load((*inputs)[0]);
+    if (c.scans.size() < 2 || c.origin_index.size() != c.size())
+      throw Error("register", (*inputs)[0],
+                  "one input must be a multi-scan file (E57, PTX); give at least two inputs "
+                  "(or --sweep, --depth-to-cloud)");
+    clouds = SplitStations(c, inputs);
+  } else if (inputs->size() < 2) {
+    throw Error("register", "", "give at least two inputs (or --sweep, --depth-to-cloud)");
+  } else {
+    for (const std::string& p : *inputs) {
+      clouds.push_back(load(p));
+      clouds.back().source_path = p;
+    }
+  }
+  for (size_t i = 0; i < clouds.size(); ++i)
+    if (clouds[i].empty()) throw Error("register", (*inputs)[i], "the cloud is empty");
+  return clouds;
+}
+
+// Writes registration.json, then (every pair registered) transforms.json and
+// merged.ply; throws after writing registration.json when a pair failed.
+void WriteRegistration(const std::vector<const PointCloud*>& clouds,
+                       const std::vector<std::string>& inputs, const RegistrationResult& r,
+                       const RegistrationOptions& reg, double seconds, const std::string& out) {
+  nlohmann::json rj = RegistrationToJson(r);
+  rj["inputs"] = inputs;
+  rj["options"] = OptionsToJson(reg);
+  rj["time_s"] = seconds;
+  nlohmann::json tj = {
+      {"inputs", inputs}, {"frame", inputs[0]}, {"transforms", nlohmann::json::array()}};
+  for (const auto& T : r.transforms) tj["transforms"].push_back(RowMajor(T));
+  rj["transforms"] = tj["transforms"];
+  AtomicFileGroup outputs;  // every file or none, even when interrupted
+  WriteJson(out + "/registration.json", rj);
+  for (const PairResult& p : r.pairs) {
+    if (p.ok) continue;
+    outputs.Commit();  // the report of the failure is kept
+    throw Error("register", inputs[p.source],
+                "registration failed: " + p.reason + " (see " + out + "/registration.json)");
+  }
+  WriteJson(out + "/transforms.json", tj);
+  const PointCloud merged = MergeClouds(clouds, r.transforms, reg.merge_voxel_m);
+  WritePointCloudPly(out + "/merged.ply", merged);
+  outputs.Commit();
+  if (GetLogLevel() != LogLevel::kQuiet)
+    for (const PairResult& p : r.pairs)
+      std::printf("input %d -> %s (%s): RMS %.4f m, overlap %.3f, confidence %.3f\n", p.source,
+                  p.target.c_str(), p.method.c_str(), p.rms_m, p.overlap, p.confidence);
+}
+
 }  // namespace
 
 int RunRegister(const Args& args) {
@@ -105,61 +206,18 @@ int RunRegister(const Args& args) {
   if (out.empty())
     throw Error("register", "", "no output given: use -o (see scan2bim register --help)");
   if (!intrinsics_path.empty()) ReadIntrinsicsJson(intrinsics_path, &intr);
-  auto load = [&](const std::string& path) {
-    return IsDepthImage(path) ? DepthToCloud(ReadDepthImage(path), intr)
-                              : ReadPointCloud(path, read);
-  };
-
+  const Loader load(read, intr);
   if (!depth_path.empty()) {
-    PointCloud c = DepthToCloud(ReadDepthImage(depth_path), intr);
-    c.source_path = depth_path;
-    WritePointCloudPly(out, c);
-    if (GetLogLevel() != LogLevel::kQuiet) std::cout << c.size() << " points -> " << out << "\n";
+    WriteDepthCloud(depth_path, intr, out);
     return 0;
   }
-
   MakeDirectories(out, "register");
   RemoveStaleTemporaries(out);  // a killed earlier run's
   if (!sweep_path.empty()) {
-    std::vector<SweepCapture> caps;
-    nlohmann::json tr = {{"inputs", nlohmann::json::array()},
-                         {"transforms", nlohmann::json::array()}};
-    for (const SweepEntry& e : ReadSweepList(sweep_path)) {
-      SweepCapture c{e.file, e.tilt_deg, e.pan_deg, load(e.file)};
-      tr["inputs"].push_back(e.file);
-      tr["transforms"].push_back(RowMajor(SweepPose(e.tilt_deg, e.pan_deg, sweep.tilt_axis_m)));
-      caps.push_back(std::move(c));
-    }
-    const PointCloud merged = ComposeSweep(caps, sweep);
-    tr["frame"] = "0/0 capture, optical (x right, y down, z forward)";
-    tr["options"] = OptionsToJson(sweep);
-    AtomicFileGroup outputs;  // both files or neither, even when interrupted
-    WriteJson(out + "/transforms.json", tr);
-    WritePointCloudPly(out + "/merged.ply", merged);
-    outputs.Commit();
-    if (GetLogLevel() != LogLevel::kQuiet)
-      std::cout << caps.size() << " captures, " << merged.size() << " points -> " << out << "\n";
+    WriteSweep(sweep_path, sweep, load, out);
     return 0;
   }
-
-  std::vector<PointCloud> clouds;
-  if (inputs.size() == 1) {
-    PointCloud c = load(inputs[0]);
-    if (c.scans.size() < 2 || c.origin_index.size() != c.size())
-      throw Error("register", inputs[0],
-                  "one input must be a multi-scan file (E57, PTX); give at least two inputs "
-                  "(or --sweep, --depth-to-cloud)");
-    clouds = SplitStations(c, &inputs);
-  } else if (inputs.size() < 2) {
-    throw Error("register", "", "give at least two inputs (or --sweep, --depth-to-cloud)");
-  } else {
-    for (const std::string& p : inputs) {
-      clouds.push_back(load(p));
-      clouds.back().source_path = p;
-    }
-  }
-  for (size_t i = 0; i < clouds.size(); ++i)
-    if (clouds[i].empty()) throw Error("register", inputs[i], "the cloud is empty");
+  const std::vector<PointCloud> clouds = LoadStations(load, &inputs);
   std::vector<const PointCloud*> ptrs;
   for (const PointCloud& c : clouds) ptrs.push_back(&c);
   const std::vector<PointPair> pairs =
@@ -169,30 +227,7 @@ int RunRegister(const Args& args) {
       throw Error("register", pairs_path, "pair indices must satisfy 0 <= TO < FROM < inputs");
   Timer timer;
   const RegistrationResult r = RegisterClouds(ptrs, pairs, reg, frame);
-  nlohmann::json rj = RegistrationToJson(r);
-  rj["inputs"] = inputs;
-  rj["options"] = OptionsToJson(reg);
-  rj["time_s"] = timer.Seconds();
-  nlohmann::json tj = {
-      {"inputs", inputs}, {"frame", inputs[0]}, {"transforms", nlohmann::json::array()}};
-  for (const auto& T : r.transforms) tj["transforms"].push_back(RowMajor(T));
-  rj["transforms"] = tj["transforms"];
-  AtomicFileGroup outputs;  // every file or none, even when interrupted
-  WriteJson(out + "/registration.json", rj);
-  for (const PairResult& p : r.pairs) {
-    if (p.ok) continue;
-    outputs.Commit();  // the report of the failure is kept
-    throw Error("register", inputs[p.source],
-                "registration failed: " + p.reason + " (see " + out + "/registration.json)");
-  }
-  WriteJson(out + "/transforms.json", tj);
-  const PointCloud merged = MergeClouds(ptrs, r.transforms, reg.merge_voxel_m);
-  WritePointCloudPly(out + "/merged.ply", merged);
-  outputs.Commit();
-  if (GetLogLevel() != LogLevel::kQuiet)
-    for (const PairResult& p : r.pairs)
-      std::printf("input %d -> %s (%s): RMS %.4f m, overlap %.3f, confidence %.3f\n", p.source,
-                  p.target.c_str(), p.method.c_str(), p.rms_m, p.overlap, p.confidence);
+  WriteRegistration(ptrs, inputs, r, reg, timer.Seconds(), out);
   return 0;
 }
 
