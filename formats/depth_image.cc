@@ -9,6 +9,7 @@
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -90,6 +91,18 @@ DepthImage ReadTiff(const std::string& path) {
   std::string err;
   if (spp != 1 || !(u16 || f32) || TIFFIsTiled(tif) || w == 0 || h == 0 || w > 100000 || h > 100000)
     err = "not a one-channel 16-bit unsigned or 32-bit float strip TIFF";
+  // A raster larger than the file can hold is a lying header (the fuzzer's
+  // 33544 x 65535 image in 218 bytes asked for 4.4 GB): uncompressed strips
+  // hold their bytes, LZW packs at most ~2730:1 (12-bit codes of 4096 bytes).
+  uint16_t compression = COMPRESSION_NONE;
+  TIFFGetFieldDefaulted(tif, TIFFTAG_COMPRESSION, &compression);
+  if (err.empty()) {
+    std::error_code ec;
+    const uint64_t file_size = std::filesystem::file_size(path, ec);
+    const uint64_t need = uint64_t{w} * h * (bits / 8);
+    const uint64_t ratio = compression == COMPRESSION_NONE ? 1 : 2730;
+    if (!ec && need > ratio * file_size + 4096) err = "TIFF size exceeds its data";
+  }
   DepthImage img;
   if (err.empty()) {
     img.width = static_cast<int>(w);
