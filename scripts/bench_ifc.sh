@@ -7,6 +7,8 @@
 #
 #   scripts/bench_ifc.sh [--quick] [--door-state open|closed|mixed] [NAME...]
 #                                  (NAME: IFC file stem, default all)
+#   scripts/bench_ifc.sh --rescore  (evaluate the outputs of the last run in
+#                                  BENCH_DIR again, e.g. after an evaluator change)
 #
 # Full: TLS 0.5 deg, at most 8 stations per scene; Kinect stride 4, 4 stations.
 # --quick: TLS 1 deg, 3 stations; Kinect stride 8, 2 stations (a few minutes).
@@ -27,15 +29,17 @@ if [ -n "${IFC_DIR:-}" ]; then :
 elif [ -n "${SCAN2BIM_DATA:-}" ]; then IFC_DIR=$SCAN2BIM_DATA/../ifc
 else IFC_DIR=$ROOT/../shared/data/ifc; fi
 QUICK=0
+RESCORE=0
 DOOR_STATE=
 NAMES=()
 while [ $# -gt 0 ]; do
     arg=$1; shift
     case $arg in
         --quick) QUICK=1 ;;
+        --rescore) RESCORE=1 ;;
         --door-state) DOOR_STATE=${1:-}; shift
             case $DOOR_STATE in open|closed|mixed) ;; *) echo "bench_ifc.sh: --door-state open|closed|mixed" >&2; exit 2 ;; esac ;;
-        -h|--help) sed -n '2,19s/^# \{0,1\}//p' "$0"; exit 0 ;;
+        -h|--help) sed -n '2,21s/^# \{0,1\}//p' "$0"; exit 0 ;;
         -*) echo "bench_ifc.sh: unknown option $arg" >&2; exit 2 ;;
         *) NAMES+=("$arg") ;;
     esac
@@ -56,7 +60,19 @@ if [ ${#NAMES[@]} -eq 0 ]; then
 fi
 mkdir -p "$DIR"
 RAW=$DIR/rows.tsv
-: > "$RAW"
+if [ $RESCORE = 1 ]; then
+    [ -s "$RAW" ] || die "--rescore: no $RAW of an earlier run"
+    NAMES=()  # no new scans: score the outputs listed in rows.tsv
+    while IFS=$'\t' read -r scene variant ev tf; do
+        [ "$ev" = FAILED ] && continue
+        out=$(dirname "$ev") src=tls
+        case $out in *kinect_out) src=kinect ;; esac
+        "$BIN" evaluate "$out" --truth "$(dirname "$out")/$src.ply" -q > "$out.eval.log" 2>&1 \
+            || echo "   evaluate failed (see $out.eval.log)"
+    done < "$RAW"
+else
+    : > "$RAW"
+fi
 
 # Storeys of a scene holding rooms, one "index<TAB>name" per line.
 storeys_with_rooms() {

@@ -268,6 +268,7 @@ json WallsJson(const WallScores& s, const std::vector<Wall>& truth, const std::v
           {"completeness", Opt(s.completeness)},
           {"completeness_observed", Opt(s.completeness_observed)},
           {"observed_length_m", s.observed_length_m},
+          {"correct_on_unlisted_walls_m", s.on_unlisted_walls_m},
           {"correctness", Opt(s.correctness)},
           {"completeness_area", Opt(s.completeness_area)},
           {"correctness_area", Opt(s.correctness_area)},
@@ -458,6 +459,10 @@ json Evaluate(const EvalInput& in, const EvaluateOptions& options) {
       seen.emplace();
       seen->observed = ObservedWallBins(tm->walls, tp->xyz, tp->cls,
                                         options.wall_observed_min_density_per_m2, seen->bin_m);
+      if (tp->element.size() == tp->xyz.size() && tp->cls.size() == tp->xyz.size())
+        for (size_t i = 0; i < tp->xyz.size(); ++i)
+          if (tp->cls[i] == static_cast<int32_t>(PointClass::kWall) && tp->element[i] < 0)
+            seen->unlisted_wall_points.push_back(tp->xyz[i]);
     }
     out["walls"] = WallsJson(ScoreWalls(tm->walls, rm->walls, wo, seen ? &*seen : nullptr),
                              tm->walls, rm->walls, wo);

@@ -36,6 +36,7 @@ LoadedCloud ReadLabels(const std::string& path) {
   };
   take("class", &out.labels.cls);
   take("room", &out.labels.room);
+  take("element", &out.labels.element);
   out.xyz.reserve(cloud.size());
   for (const auto& p : cloud.points) out.xyz.push_back(p.cast<double>() + cloud.offset);
   return out;

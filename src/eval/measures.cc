@@ -5,7 +5,9 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <tuple>
+#include <unordered_map>
 
 #include "scan2bim/core/error.h"
 
@@ -178,15 +180,63 @@ double UnionLength(std::vector<std::pair<double, double>> iv) {
   return total;
 }
 
+// Unlisted truth wall points (WallObservation) in a plan grid.
+class UnlistedWalls {
+ public:
+  UnlistedWalls(const std::vector<Eigen::Vector3d>& points, double cell)
+      : points_(points), cell_(cell) {
+    for (size_t i = 0; i < points.size(); ++i) grid_[Key(Cell(points[i].x()), Cell(points[i].y()))].push_back(i);
+  }
+  // The z extent of the points within `across` of the face point p (across
+  // the wall direction d) and `along` of it along d; none when fewer than
+  // kMinPoints (a stray point is no wall).
+  std::optional<std::pair<double, double>> Near(const Eigen::Vector2d& p, const Eigen::Vector2d& d,
+                                                double across, double along) const {
+    const double r = std::max(across, along);
+    int n = 0;
+    double z0 = std::numeric_limits<double>::infinity(), z1 = -z0;
+    for (int64_t i = Cell(p.x() - r); i <= Cell(p.x() + r); ++i)
+      for (int64_t j = Cell(p.y() - r); j <= Cell(p.y() + r); ++j) {
+        auto it = grid_.find(Key(i, j));
+        if (it == grid_.end()) continue;
+        for (size_t k : it->second) {
+          const Eigen::Vector2d q = points_[k].head<2>() - p;
+          if (std::abs(q.dot(d)) > along || std::abs(q.x() * d.y() - q.y() * d.x()) > across)
+            continue;
+          ++n;
+          z0 = std::min(z0, points_[k].z());
+          z1 = std::max(z1, points_[k].z());
+        }
+      }
+    if (n < kMinPoints) return std::nullopt;
+    return std::make_pair(z0, z1);
+  }
+
+ private:
+  static constexpr int kMinPoints = 3;
+  int64_t Cell(double v) const { return static_cast<int64_t>(std::floor(v / cell_)); }
+  static int64_t Key(int64_t i, int64_t j) { return i * 73856093 ^ j * 19349663; }
+  const std::vector<Eigen::Vector3d>& points_;
+  double cell_;
+  std::unordered_map<int64_t, std::vector<size_t>> grid_;
+};
+
+// Half the length along a predicted face over which unlisted wall points
+// support a sample: coarse scans sample far walls every 20-40 cm.
+constexpr double kUnlistedAlongM = 0.25;
+
 struct Coverage {
   double covered_length = 0, total_length = 0;
+  double on_unlisted_length = 0;
   double covered_area = 0, total_area = 0;
   std::vector<double> distances;  // per sample, to the nearest other wall
 };
 
-// Covers samples of `from` walls by `to` walls (by their faces when to_faces).
+// Covers samples of `from` walls by `to` walls (by their faces when to_faces),
+// or by unlisted truth wall points when given.
 Coverage Cover(const std::vector<Wall>& from, const std::vector<Sample>& samples,
-               const std::vector<Wall>& to, bool to_faces, double buffer) {
+               const std::vector<Wall>& to, bool to_faces, double buffer,
+               const UnlistedWalls* unlisted = nullptr) {
   Coverage c;
   std::vector<std::pair<double, double>> iv;
   for (const Sample& s : samples) {
@@ -201,6 +251,16 @@ Coverage Cover(const std::vector<Wall>& from, const std::vector<Sample>& samples
     }
     c.distances.push_back(dmin);
     c.total_length += s.weight;
+    if (dmin > buffer && unlisted) {
+      const Eigen::Vector2d d = (w.end - w.start).normalized();
+      auto z = unlisted->Near(s.pos, d, buffer, kUnlistedAlongM);
+      if (!z) z = unlisted->Near(s.alt, d, buffer, kUnlistedAlongM);
+      if (z) {
+        iv.emplace_back(std::max(w.bottom_z, z->first), std::min(w.top_z, z->second));
+        c.covered_length += s.weight;
+        c.on_unlisted_length += s.weight;
+      }
+    }
     if (dmin <= buffer) c.covered_length += s.weight;
     c.total_area += s.weight * std::max(0.0, w.Height());
     c.covered_area += s.weight * UnionLength(iv);
@@ -245,7 +305,11 @@ WallScores ScoreWalls(const std::vector<Wall>& truth, const std::vector<Wall>& p
   std::vector<Sample> ts = SampleWalls(truth, opt.sample_step_m, false);
   std::vector<Sample> ps = SampleWalls(pred, opt.sample_step_m, faces);
   Coverage tc = Cover(truth, ts, pred, faces, opt.buffer_m);
-  Coverage pc = Cover(pred, ps, truth, false, opt.buffer_m);
+  std::optional<UnlistedWalls> unlisted;
+  if (observation && !observation->unlisted_wall_points.empty())
+    unlisted.emplace(observation->unlisted_wall_points, 0.25);
+  Coverage pc = Cover(pred, ps, truth, false, opt.buffer_m, unlisted ? &*unlisted : nullptr);
+  s.on_unlisted_walls_m = pc.on_unlisted_length;
   s.truth_length_m = tc.total_length;
   s.pred_length_m = pc.total_length;
   if (!truth.empty()) s.completeness = Ratio(tc.covered_length, tc.total_length);

@@ -217,6 +217,27 @@ TEST(eval_walls, MissingAndExtraWalls) {
   EXPECT_EQ(s.unmatched_pred, std::vector<int>{1});
 }
 
+// A predicted wall on a real wall the truth does not list (one facing only
+// rooms outside the truth) is correct where that wall's points are, not
+// elsewhere; completeness is over the listed walls only.
+TEST(eval_walls, UnlistedTruthWallPointsMakeAPredictionCorrect) {
+  std::vector<Wall> truth = {MakeWall("a", 0, 0, 4, 0)};
+  std::vector<Wall> pred = {MakeWall("a'", 0, 0, 4, 0), MakeWall("x", 10, 10, 10, 12)};
+  WallObservation seen;
+  seen.observed = {std::vector<char>(16, 1)};
+  // Points of an unlisted wall along x = 10.03, y 10..11 (half of x), every
+  // 10 cm and 0.5 m high; and three stray points far from any wall.
+  for (int i = 0; i <= 10; ++i)
+    for (int k = 0; k <= 6; ++k) seen.unlisted_wall_points.push_back({10.03, 10 + 0.1 * i, 0.5 * k});
+  for (int i = 0; i < 3; ++i) seen.unlisted_wall_points.push_back({20.0 + i, 20.0, 1.0});
+  WallScores s = ScoreWalls(truth, pred, {}, &seen);
+  EXPECT_NEAR(*s.correctness, (4.0 + 1.25) / 6.0, 0.005);  // 1 m plus 0.25 m of support beyond
+  EXPECT_NEAR(s.on_unlisted_walls_m, 1.25, 0.03);  // samples every 2 cm
+  EXPECT_NEAR(*s.completeness, 1.0, 1e-9);
+  WallScores without = ScoreWalls(truth, pred, {});
+  EXPECT_NEAR(*without.correctness, 4.0 / 6.0, 0.003);
+}
+
 TEST(eval_walls, EmptySides) {
   std::vector<Wall> truth = {MakeWall("a", 0, 0, 4, 0)};
   WallScores s = ScoreWalls(truth, {}, {});

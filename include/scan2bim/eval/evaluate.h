@@ -57,6 +57,7 @@ struct PointLabels {
   size_t count = 0;
   std::vector<int32_t> cls;
   std::vector<int32_t> room;
+  std::vector<int32_t> element;      // truth element index, -1 none (truth cloud only)
   std::vector<Eigen::Vector3d> xyz;  // file coordinates (truth cloud only)
 };
 

@@ -109,6 +109,8 @@ struct WallScores {
   // Completeness over the truth wall pieces the scan observed, and their length.
   std::optional<double> completeness_observed;
   double observed_length_m = 0.0;
+  // Predicted length counted correct because it lies on unlisted truth wall points.
+  double on_unlisted_walls_m = 0.0;
   // Surface (length x height) measures, ISPRS style: a sample covers the part
   // of its height shared with walls within b. Null when some wall has no height.
   std::optional<double> completeness_area;
@@ -129,6 +131,11 @@ struct WallScores {
 struct WallObservation {
   double bin_m = 0.25;                     // piece length along the wall
   std::vector<std::vector<char>> observed;  // per truth wall, per piece
+  // Truth wall points of walls the truth does not list (the simulator lists
+  // the faces towards the rooms in its truth; an IFC wall facing only other
+  // rooms keeps its class but no element): a predicted face on them lies on
+  // a real wall, so correctness counts it.
+  std::vector<Eigen::Vector3d> unlisted_wall_points;
 };
 
 // With `observation`, also the completeness over the observed pieces.
