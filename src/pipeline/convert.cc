@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include "scan2bim/core/atomic_file.h"
 #include "scan2bim/core/checksum.h"
@@ -18,6 +19,37 @@
 
 namespace scan2bim {
 namespace {
+
+// The plane an input point q (merged into working point w) lies on: the one
+// w joined when q is close to it, else the nearest plane, within tolerance, of
+// w's neighbours. A voxel at a corner or beside a column mixes surfaces, and
+// its centroid joins one of them or none (wall points at the ceiling line and
+// beside columns of a coarse scan came out `other`). -1 if none fits.
+int32_t NearestPlaneAround(const WorkingCloud& cloud, const std::vector<Plane>& planes,
+                           const std::vector<int32_t>& plane_of, int32_t w,
+                           const Eigen::Vector3d& q, double tolerance, double k_sigma) {
+  auto distance = [&](int32_t pid) -> std::optional<double> {
+    const Plane& p = planes[pid];
+    const double tol = std::max(tolerance, k_sigma * p.noise_sigma_m + cloud.voxel_size_m);
+    const double d = std::abs(p.Distance(q));
+    if (d > tol) return std::nullopt;
+    return d;
+  };
+  if (plane_of[w] >= 0 && distance(plane_of[w])) return plane_of[w];
+  int32_t best = -1;
+  double best_d = 0;
+  if (cloud.neighbor_offsets.size() != cloud.size() + 1) return best;
+  for (uint32_t k = cloud.neighbor_offsets[w]; k < cloud.neighbor_offsets[w + 1]; ++k) {
+    const int32_t pid = plane_of[cloud.neighbors[k]];
+    if (pid < 0) continue;
+    const std::optional<double> d = distance(pid);
+    if (d && (best < 0 || *d < best_d)) {
+      best = pid;
+      best_d = *d;
+    }
+  }
+  return best;
+}
 
 // Labels every input point with the class of the plane its voxel joined, when
 // the point itself lies close to that plane (a corner voxel mixes surfaces);
@@ -59,14 +91,12 @@ void LabelInputPoints(const PointCloud& input, const WorkingCloud& cloud,
       r->point_element[i] = ix.opening[opening_of[w]];
       continue;
     }
-    if (plane_of[w] < 0) continue;
-    const Plane& p = planes[plane_of[w]];
-    Eigen::Vector3d q = frame.ToWorking(input.points[i].cast<double>() + input.offset);
-    const double tol = std::max(tolerance, k_sigma * p.noise_sigma_m + cloud.voxel_size_m);
-    if (std::abs(p.Distance(q)) > tol) continue;
-    r->point_plane[i] = p.id;
-    r->point_class[i] = static_cast<int32_t>(p.cls);
-    r->point_element[i] = element_of_plane[p.id];
+    const Eigen::Vector3d q = frame.ToWorking(input.points[i].cast<double>() + input.offset);
+    const int32_t pid = NearestPlaneAround(cloud, planes, plane_of, w, q, tolerance, k_sigma);
+    if (pid < 0) continue;
+    r->point_plane[i] = pid;
+    r->point_class[i] = static_cast<int32_t>(planes[pid].cls);
+    r->point_element[i] = element_of_plane[pid];
   }
 }
 

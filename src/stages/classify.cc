@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <limits>
 #include <map>
 #include <optional>
 #include <unordered_map>
@@ -22,7 +23,8 @@ void ClassifyOptions::Check() const {
   if (!(max_floor_step_m >= 0)) throw Error("classify", "", "max_floor_step_m must be >= 0");
   if (!(min_room_height_m > 0)) throw Error("classify", "", "min_room_height_m must be > 0");
   if (!(contact_m >= 0) || !(min_slab_area_m2 >= 0) || !(min_wall_area_m2 >= 0) ||
-      !(min_wall_length_m >= 0) || !(missing_wall_min_area_m2 >= 0))
+      !(min_wall_length_m >= 0) || !(missing_wall_min_area_m2 >= 0) ||
+      !(inline_wall_max_gap_m >= 0) || !(inline_wall_max_offset_m >= 0))
     throw Error("classify", "", "thresholds must be >= 0");
   if (!(max_ceiling_slope_deg >= horizontal_tol_deg && max_ceiling_slope_deg < 80))
     throw Error("classify", "", "max_ceiling_slope_deg must be in [horizontal_tol_deg, 80)");
@@ -53,6 +55,9 @@ constexpr double kBesideShare = 0.25;
 constexpr int64_t kBesideCells = 2;
 // Two horizontal planes this far apart over one footprint are a slab's faces.
 constexpr double kSlabMinM = 0.1, kSlabMaxM = 0.6;
+// A plane in line with a wall face has its normal within this angle (the
+// planes stage merges coplanar pieces within 5 degrees).
+constexpr double kInlineMaxAngleDeg = 5.0;
 
 // Plan cells (side `cell`) of a plane's inliers as sorted unique keys
 // (i << kCellShift) | j, so that neighbour cells differ by di * 2^kCellShift + dj.
@@ -506,6 +511,59 @@ std::vector<int> ClassifyWalls(const ClassifyOptions& o, const Levels& global,
   return wall_ids;
 }
 
+// The extent of a plane's inliers along the horizontal direction t.
+std::pair<double, double> Span(const WorkingCloud& cloud, const Plane& p,
+                               const Eigen::Vector2d& t) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (int32_t i : p.inliers) {
+    const double s = t.dot(cloud.points[i].head<2>().cast<double>());
+    lo = std::min(lo, s);
+    hi = std::max(hi, s);
+  }
+  return {lo, hi};
+}
+
+// Walls continue along their lines: a vertical plane coplanar with a wall
+// face, close to it along the face and spanning most of the storey is the
+// same wall's next piece (between columns, past a doorway), even where a far,
+// sparse scan leaves its contacts a sample spacing short. Chains repeat.
+void ExtendWallLines(const WorkingCloud& cloud, const ClassifyOptions& o,
+                     std::vector<Plane>* planes_ptr, std::vector<int>* wall_ids) {
+  std::vector<Plane>& planes = *planes_ptr;
+  const double sin_v = std::sin(o.vertical_tol_deg * kDeg);
+  const double cos_line = std::cos(kInlineMaxAngleDeg * kDeg);
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (Plane& p : planes) {
+      if (p.cls != PointClass::kOther || std::abs(p.normal.z()) > sin_v) continue;
+      if (std::hypot(p.max.x() - p.min.x(), p.max.y() - p.min.y()) < o.min_wall_length_m) continue;
+      const Eigen::Vector2d n = p.normal.head<2>().normalized();
+      const Eigen::Vector2d t(-n.y(), n.x());
+      std::optional<std::pair<double, double>> own;
+      for (size_t k = 0; k < wall_ids->size() && p.cls == PointClass::kOther; ++k) {
+        const Plane& w = planes[(*wall_ids)[k]];
+        if (w.normal.dot(p.normal) < cos_line) continue;
+        const double offset_tol =
+            std::max(o.inline_wall_max_offset_m, 2 * std::max(p.noise_sigma_m, w.noise_sigma_m));
+        if (std::abs(w.Distance(p.centroid)) > offset_tol) continue;
+        const double storey = w.level_ceiling_z - w.level_floor_z;
+        if (p.max.z() - p.min.z() < o.min_wall_height_ratio * storey) continue;
+        if (p.max.z() < w.level_floor_z || p.min.z() > w.level_ceiling_z) continue;
+        if (!own) own = Span(cloud, p, t);
+        const auto [wlo, whi] = Span(cloud, w, t);
+        const double gap = std::max(own->first - whi, wlo - own->second);
+        if (gap > o.inline_wall_max_gap_m) continue;
+        p.cls = PointClass::kWall;
+        p.reason = "vertical, in line with wall plane " + std::to_string(w.id);
+        p.level_floor_z = w.level_floor_z;
+        p.level_ceiling_z = w.level_ceiling_z;
+        wall_ids->push_back(p.id);
+        changed = true;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 void ClassifyPlanes(const WorkingCloud& cloud, const ClassifyOptions& o,
@@ -518,6 +576,7 @@ void ClassifyPlanes(const WorkingCloud& cloud, const ClassifyOptions& o,
   ClassifyCeilings(cloud, columns, facing, o, &planes);
   const Levels global = GlobalLevels(cloud, planes);
   std::vector<int> wall_ids = ClassifyWalls(o, global, &planes);
+  ExtendWallLines(cloud, o, &planes, &wall_ids);
   PromoteMissingWalls(cloud, o, global.floor, global.ceiling, &planes, &wall_ids);
   DemoteUnenclosedSlabs(cloud, wall_ids, &planes);
   LogVerbose("classify: " + std::to_string(wall_ids.size()) + " wall planes");

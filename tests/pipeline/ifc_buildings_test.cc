@@ -1,6 +1,7 @@
 // Real architects' buildings (IFC models scanned by the simulator), converted
 // with and without sensor origins: the sloped roof of IfcOpenHouse is
-// ceiling, every scanned room of an Office_A storey and of the Revit house is
+// ceiling, the structural frame's walls between columns are walls, every
+// scanned room of an Office_A storey and of the Revit house is
 // found, and the house's closed doors. Skipped without node, web-ifc or ../shared/data/ifc.
 #include <gtest/gtest.h>
 
@@ -26,14 +27,14 @@ struct Scan {
 // points as bare x y z text), or an empty path when the scene is unavailable.
 Scan Simulated(const std::string& ifc, const std::string& storey, int max_stations,
                const std::string& tag, const std::string& sensor = "tls",
-               const std::string& door_state = "") {
+               const std::string& door_state = "", double tls_step_deg = 0.7) {
   std::string why;
   const std::string scene_path = testing::ExportedIfcScene(ifc, &why);
   if (scene_path.empty()) return {};
   sim::SimulateOptions so;
   so.sensor = sensor;
   so.kinect_pixel_stride = 8;
-  so.tls_step_deg = 0.7;
+  so.tls_step_deg = tls_step_deg;
   so.storey = storey;
   so.max_stations = max_stations;
   so.door_state = door_state;
@@ -109,6 +110,26 @@ TEST(IfcBuildings, OfficeStoreyEveryScannedRoomFound) {
     EXPECT_GT(Iou(ev, "floor"), 0.95) << input;
     EXPECT_GT(Iou(ev, "ceiling"), 0.95) << input;
     EXPECT_GT(Iou(ev, "wall"), 0.9) << input;
+  }
+}
+
+// The structural frame's walls run between columns; scanned at 1 deg from
+// one end, the far pieces are sparse and lie behind column shadows, and half
+// the points of a coarse scan's wall foot and head share voxels with the
+// floor, the ceiling or a column. Both are wall points (0.87 of IoU before).
+TEST(IfcBuildings, StructuralFrameWallsBetweenColumns) {
+  const Scan s = Simulated("example.ifc", "0", 3, "frame", "tls", "", 1.0);
+  if (s.ply.empty()) GTEST_SKIP() << "IFC scenes unavailable";
+  for (const std::string& input : {s.ply, s.xyz}) {
+    const nlohmann::json ev = ConvertAndEvaluate(s, input, input == s.ply ? "ply" : "xyz");
+    const auto& w = ev["walls"];
+    std::printf("%s: IoU wall %.3f, wall completeness observed %.3f, correctness %.3f\n",
+                input.c_str(), Iou(ev, "wall"), w["completeness_observed"].get<double>(),
+                w["correctness"].get<double>());
+    EXPECT_GT(Iou(ev, "wall"), 0.91) << input;
+    EXPECT_GT(w["completeness_observed"].get<double>(), 0.98) << input;
+    EXPECT_GT(Iou(ev, "floor"), 0.97) << input;
+    EXPECT_GT(Iou(ev, "ceiling"), 0.97) << input;
   }
 }
 

@@ -25,6 +25,11 @@ struct ClassifyOptions {
   double min_wall_length_m = 0.3;  // narrower vertical planes are clutter
   double wall_max_slab_distance_m = 1.5;  // walls lie within this of a floor or ceiling (xy)
   double missing_wall_min_area_m2 = 0.5;  // missing-wall rule: smallest plane promoted
+  // A vertical plane in line with a wall face (coplanar) and within this gap
+  // of it along the face is wall, if tall enough: walls between columns, far
+  // and sparse, miss the contacts by a sample spacing.
+  double inline_wall_max_gap_m = 2.5;
+  double inline_wall_max_offset_m = 0.02;  // ... its offset from the face's plane
   template <class V>
   void Visit(V& v) {
     v("horizontal_tol_deg", horizontal_tol_deg, "max tilt of floors and ceilings (degrees)");
@@ -48,6 +53,11 @@ struct ClassifyOptions {
       "walls lie within this xy distance of some floor or ceiling (metres)");
     v("missing_wall_min_area_m2", missing_wall_min_area_m2,
       "missing-wall rule: smallest vertical plane promoted to wall on an empty side (m2)");
+    v("inline_wall_max_gap_m", inline_wall_max_gap_m,
+      "a vertical plane in line with a wall face, spanning min_wall_height_ratio of the "
+      "storey, within this gap of it along the face is wall (metres)");
+    v("inline_wall_max_offset_m", inline_wall_max_offset_m,
+      "... when it lies this close to the face's plane (metres)");
   }
   void Check() const;
 };
