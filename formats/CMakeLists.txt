@@ -15,6 +15,7 @@ find_package(TinyGLTF REQUIRED)
 find_package(OpenMesh CONFIG REQUIRED)  # not CGAL's FindOpenMesh, which fails with Debian's
 
 add_library(scan2bim_formats STATIC
+  chunk_reader.cc
   columns.cc
   depth_image.cc
   e57_pages.cc
@@ -40,6 +41,7 @@ add_library(scan2bim_formats STATIC
   ply_header.cc
   ply_reader.cc
   ply_writer.cc
+  point_stream.cc
   read_cloud.cc
   svg_plan.cc
   svg_util.cc

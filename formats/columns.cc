@@ -138,11 +138,17 @@ void StoreScalar(uint8_t* p, ScalarType t, double v) {
 }
 
 void DecodeColumns(const ColumnMap& map, size_t n, const Eigen::Vector3d& offset,
-                   PointCloud* cloud) {
+                   PointCloud* cloud, double* scale_io) {
   const bool normals = map.normal[0] && map.normal[1] && map.normal[2];
   const bool colors = map.color[0] && map.color[1] && map.color[2];
   const bool packed = !colors && map.packed_rgb;
-  const double color_scale = colors ? ColorScale(map, n, nullptr) : 1.0;
+  double color_scale = 1.0;
+  if (colors && scale_io && *scale_io > 0) {
+    color_scale = *scale_io;
+  } else if (colors) {
+    color_scale = ColorScale(map, n, nullptr);
+    if (scale_io) *scale_io = color_scale;
+  }
   cloud->points.resize(n);
   if (normals) cloud->normals.resize(n);
   if (colors || packed) cloud->colors.resize(n);

@@ -66,9 +66,11 @@ struct ColumnMap {
 
 // Decodes n records into cloud's attribute vectors (replacing them), subtracting
 // `offset` from positions. Records with non-finite positions are dropped and
-// counted in cloud->dropped_nonfinite.
+// counted in cloud->dropped_nonfinite. With `color_scale`, a scale > 0 is
+// used as given and one <= 0 is replaced by the scale these records imply
+// (so that the first chunk of a chunked read fixes it for the rest).
 void DecodeColumns(const ColumnMap& map, size_t n, const Eigen::Vector3d& offset,
-                   PointCloud* cloud);
+                   PointCloud* cloud, double* color_scale = nullptr);
 
 // Adds the warnings every reader reports and throws when no point survived.
 void FinishCloud(const std::string& path, PointCloud* cloud);

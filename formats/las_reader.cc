@@ -2,8 +2,10 @@
 // formats read as their base formats). LAZ is refused with a clear message.
 #include <cmath>
 #include <cstring>
+#include <memory>
 
 #include "bytes.h"
+#include "chunk_reader.h"
 #include "columns.h"
 #include "readers.h"
 #include "scan2bim/core/error.h"
@@ -108,9 +110,31 @@ int32_t LoadExtra(const uint8_t* r, int type) {
   }
 }
 
-}  // namespace
+struct LasLayout {
+  RecordLayout layout;
+  std::vector<ExtraField> extra;
+  size_t record_len = 0;
+  uint64_t count = 0;
+  uint64_t point_offset = 0;
+  double scale[3], off[3], bmin[3], bmax[3];
+};
 
-PointCloud ReadLas(const MappedFile& f) {
+class LasChunks : public ChunkReader {
+ public:
+  explicit LasChunks(const MappedFile& f);
+  bool Next(size_t max_records, PointCloud* chunk) override;
+
+ private:
+  void FirstChunk(const uint8_t* rec, size_t m);
+
+  const MappedFile& f_;
+  LasLayout l_;
+  uint64_t done_ = 0;
+  bool first_ = true;
+  int shift_bits_ = 0;  // 8 for 16-bit colours (first chunk)
+};
+
+LasChunks::LasChunks(const MappedFile& f) : f_(f) {
   const std::string& path = f.path();
   const uint8_t* d = f.data();
   const size_t size = f.size();
@@ -178,73 +202,109 @@ PointCloud ReadLas(const MappedFile& f) {
     }
   }
 
-  PointCloud cloud;
-  cloud.format = "las";
-  cloud.fields = {"x",          "y",           "z",
+  meta_.format = "las";
+  meta_.fields = {"x",          "y",           "z",
                   "intensity",  "return_byte", "classification",
                   "scan_angle", "user_data",   "point_source_id"};
-  if (layout.gps >= 0) cloud.fields.push_back("gps_time");
-  if (layout.rgb >= 0) cloud.fields.insert(cloud.fields.end(), {"red", "green", "blue"});
-  if (layout.nir >= 0) cloud.fields.push_back("nir");
+  if (layout.gps >= 0) meta_.fields.push_back("gps_time");
+  if (layout.rgb >= 0) meta_.fields.insert(meta_.fields.end(), {"red", "green", "blue"});
+  if (layout.nir >= 0) meta_.fields.push_back("nir");
   // Extra Bytes that do not fit in the record are ignored.
   while (!extra.empty() && extra.back().offset + extra.back().bytes > record_len) extra.pop_back();
-  for (const ExtraField& e : extra) cloud.fields.push_back(e.name);
+  for (const ExtraField& e : extra) meta_.fields.push_back(e.name);
 
-  const uint8_t* rec = d + point_offset;
+  l_.layout = layout;
+  l_.extra = std::move(extra);
+  l_.record_len = record_len;
+  l_.count = count;
+  l_.point_offset = point_offset;
+  for (int a = 0; a < 3; ++a) {
+    l_.scale[a] = scale[a], l_.off[a] = off[a], l_.bmin[a] = bmin[a], l_.bmax[a] = bmax[a];
+  }
+  declared_ = count;
+}
+
+// The offset (header bounds if sane, else the data's) and the colour depth.
+void LasChunks::FirstChunk(const uint8_t* rec, size_t m) {
+  const size_t record_len = l_.record_len;
   // The offset keeps float positions precise; header bounds if sane, else the data's.
-  Eigen::Vector3d lo(bmin[0], bmin[1], bmin[2]), hi(bmax[0], bmax[1], bmax[2]);
+  Eigen::Vector3d lo(l_.bmin[0], l_.bmin[1], l_.bmin[2]), hi(l_.bmax[0], l_.bmax[1], l_.bmax[2]);
   if (!lo.allFinite() || !hi.allFinite() || (lo.array() > hi.array()).any() ||
       (lo.isZero() && hi.isZero())) {
     lo.setConstant(INFINITY);
     hi.setConstant(-INFINITY);
-    for (uint64_t i = 0; i < count; ++i) {
+    for (uint64_t i = 0; i < m; ++i) {
       for (int a = 0; a < 3; ++a) {
-        double v = LoadLE<int32_t>(rec + i * record_len + 4 * a) * scale[a] + off[a];
+        double v = LoadLE<int32_t>(rec + i * record_len + 4 * a) * l_.scale[a] + l_.off[a];
         lo[a] = std::min(lo[a], v);
         hi[a] = std::max(hi[a], v);
       }
     }
   }
-  cloud.offset = ChooseOffset(lo, hi);
-
-  cloud.points.resize(count);
-  cloud.intensity.resize(count);
-  auto& cls = cloud.int_fields["classification"];
-  cls.resize(count);
-  double shift[3];
-  for (int a = 0; a < 3; ++a) shift[a] = off[a] - cloud.offset[a];
-  const uint8_t class_mask = layout.class_5bit ? 0x1F : 0xFF;
+  meta_.offset = ChooseOffset(lo, hi);
   uint16_t max_rgb = 0;
-  for (uint64_t i = 0; i < count; ++i) {
+  if (l_.layout.rgb >= 0) {
+    for (uint64_t i = 0; i < m; ++i)
+      for (int c = 0; c < 3; ++c)
+        max_rgb = std::max(max_rgb, LoadLE<uint16_t>(rec + i * record_len + l_.layout.rgb + 2 * c));
+  }
+  // The spec asks for 16-bit colours, but many writers store 8-bit values.
+  shift_bits_ = max_rgb > 255 ? 8 : 0;
+}
+
+bool LasChunks::Next(size_t max_records, PointCloud* chunk) {
+  ResetChunk(chunk);
+  const size_t m = static_cast<size_t>(std::min<uint64_t>(max_records, l_.count - done_));
+  if (m == 0 && !first_) return false;
+  const size_t record_len = l_.record_len;
+  const RecordLayout& layout = l_.layout;
+  const uint8_t* rec = f_.data() + l_.point_offset + done_ * record_len;
+  if (first_) FirstChunk(rec, m);
+  first_ = false;
+  chunk->points.resize(m);
+  chunk->intensity.resize(m);
+  auto& cls = chunk->int_fields["classification"];
+  cls.resize(m);
+  double shift[3];
+  for (int a = 0; a < 3; ++a) shift[a] = l_.off[a] - meta_.offset[a];
+  const uint8_t class_mask = layout.class_5bit ? 0x1F : 0xFF;
+  for (size_t i = 0; i < m; ++i) {
     const uint8_t* r = rec + i * record_len;
     for (int a = 0; a < 3; ++a) {
-      cloud.points[i][a] = ToFloat(LoadLE<int32_t>(r + 4 * a) * scale[a] + shift[a]);
+      chunk->points[i][a] = ToFloat(LoadLE<int32_t>(r + 4 * a) * l_.scale[a] + shift[a]);
     }
-    cloud.intensity[i] = LoadLE<uint16_t>(r + 12);
+    chunk->intensity[i] = LoadLE<uint16_t>(r + 12);
     cls[i] = r[layout.classification] & class_mask;
-    if (layout.rgb >= 0) {
-      for (int c = 0; c < 3; ++c)
-        max_rgb = std::max(max_rgb, LoadLE<uint16_t>(r + layout.rgb + 2 * c));
-    }
   }
-  for (const ExtraField& e : extra) {
-    std::vector<int32_t>& v = cloud.int_fields[e.name];
-    v.resize(count);
-    for (uint64_t i = 0; i < count; ++i) v[i] = LoadExtra(rec + i * record_len + e.offset, e.type);
+  for (const ExtraField& e : l_.extra) {
+    std::vector<int32_t>& v = chunk->int_fields[e.name];
+    v.resize(m);
+    for (size_t i = 0; i < m; ++i) v[i] = LoadExtra(rec + i * record_len + e.offset, e.type);
   }
   if (layout.rgb >= 0) {
-    // The spec asks for 16-bit colours, but many writers store 8-bit values.
-    const int shift_bits = max_rgb > 255 ? 8 : 0;
-    cloud.colors.resize(count);
-    for (uint64_t i = 0; i < count; ++i) {
+    chunk->colors.resize(m);
+    for (size_t i = 0; i < m; ++i) {
       const uint8_t* r = rec + i * record_len + layout.rgb;
       for (int c = 0; c < 3; ++c) {
-        cloud.colors[i][c] = static_cast<uint8_t>(LoadLE<uint16_t>(r + 2 * c) >> shift_bits);
+        chunk->colors[i][c] = static_cast<uint8_t>(LoadLE<uint16_t>(r + 2 * c) >> shift_bits_);
       }
     }
   }
-  FinishCloud(path, &cloud);
-  return cloud;
+  done_ += m;
+  f_.Release(static_cast<size_t>(l_.point_offset + done_ * record_len));
+  AfterChunk(chunk);
+  return m > 0;
+}
+
+}  // namespace
+
+PointCloud ReadLas(const MappedFile& f) {
+  LasChunks reader(f);
+  return ReadWhole(reader, f.path());
+}
+
+std::unique_ptr<ChunkReader> OpenLasChunks(const MappedFile& f) {
+  return std::make_unique<LasChunks>(f);
 }
 
 }  // namespace scan2bim::formats_internal

@@ -91,10 +91,47 @@ std::vector<std::string> SupportedInputExtensions() {
   return out;
 }
 
+}  // namespace scan2bim
+
+namespace scan2bim::formats_internal {
+
+std::string MappedFormat(const MappedFile& file, const std::string& ext, const ReadOptions& options,
+                         std::string* warning) {
+  if (options.format != "auto") return options.format;
+  if (ext == "laz") {
+    throw Error("read", file.path(), "LAZ compression is not supported; decompress with laszip");
+  }
+  const std::string sniffed = SniffFormat(file);
+  const bool known_ext = ext == "ply" || ext == "pcd" || ext == "las" || IsText(ext);
+  if (known_ext) {
+    const std::string by_ext = IsText(ext) ? "xyz" : ext;
+    if (sniffed.empty() || sniffed == by_ext) return ext;
+    *warning = "extension ." + ext + " but the content is " + sniffed + "; read as " + sniffed;
+    return sniffed;
+  }
+  if (sniffed.empty()) {
+    throw Error(
+        "read", file.path(),
+        "unknown format: extension '" + ext +
+            "' is not one of ply, pcd, las, e57, ptx, xyz, pts, txt, csv, asc and the content is "
+            "not recognisable");
+  }
+  return sniffed;
+}
+
+std::string UnmappedFormat(const std::string& path, const ReadOptions& options, std::string* ext) {
+  *ext = LowerExtension(path);
+  return StreamedFormat(path, *ext, options.format);
+}
+
+}  // namespace scan2bim::formats_internal
+
+namespace scan2bim {
+
 PointCloud ReadPointCloud(const std::string& path, const ReadOptions& options) {
   options.Check();
-  const std::string ext = LowerExtension(path);
-  const std::string streamed = StreamedFormat(path, ext, options.format);
+  std::string ext;
+  const std::string streamed = formats_internal::UnmappedFormat(path, options, &ext);
   if (streamed == "e57") {
     PointCloud cloud = formats_internal::ReadE57(path);
     if (ext != "e57" && options.format == "auto")
@@ -103,28 +140,10 @@ PointCloud ReadPointCloud(const std::string& path, const ReadOptions& options) {
   }
   if (streamed == "ptx") return formats_internal::ReadPtx(path);
   MappedFile file(path);  // throws for missing files, directories, empty files
-  if (options.format != "auto") return Dispatch(file, options.format);
-  if (ext == "laz") {
-    throw Error("read", path, "LAZ compression is not supported; decompress with laszip");
-  }
-  const std::string sniffed = SniffFormat(file);
-  const bool known_ext = ext == "ply" || ext == "pcd" || ext == "las" || IsText(ext);
-  if (known_ext) {
-    const std::string by_ext = IsText(ext) ? "xyz" : ext;
-    if (sniffed.empty() || sniffed == by_ext) return Dispatch(file, ext);
-    PointCloud cloud = Dispatch(file, sniffed);
-    cloud.warnings.push_back("extension ." + ext + " but the content is " + sniffed + "; read as " +
-                             sniffed);
-    return cloud;
-  }
-  if (sniffed.empty()) {
-    throw Error(
-        "read", path,
-        "unknown format: extension '" + ext +
-            "' is not one of ply, pcd, las, e57, ptx, xyz, pts, txt, csv, asc and the content is "
-            "not recognisable");
-  }
-  return Dispatch(file, sniffed);
+  std::string warning;
+  PointCloud cloud = Dispatch(file, formats_internal::MappedFormat(file, ext, options, &warning));
+  if (!warning.empty()) cloud.warnings.push_back(warning);
+  return cloud;
 }
 
 }  // namespace scan2bim

@@ -6,6 +6,7 @@
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
 #include "scan2bim/pipeline/convert.h"
+#include "scan2bim/pipeline/split.h"
 
 namespace scan2bim::app {
 
@@ -29,13 +30,17 @@ int RunConvert(const Args& args) {
   ConvertOptions options;
   ApplyConfigFiles(args, &options);
   std::string input, out_dir;
+  double max_memory_gb = 0;
   po::options_description desc("convert");
   AddCommonFlags(&desc);
   desc.add_options()("input", po::value<std::string>(&input), "input point cloud")(
       "output,o", po::value<std::string>(&out_dir), "output directory")(
       "config", po::value<std::vector<std::string>>(),
       "JSON or YAML file with options (flags override it)")(
-      "print-options", "print the resolved options as JSON and exit");
+      "print-options", "print the resolved options as JSON and exit")(
+      "max-memory-gb", po::value<double>(&max_memory_gb)->default_value(0),
+      "memory limit (GB; 0 = none): refused before work starts when the input's estimated need "
+      "is larger (then split it)");
   RegisterConvertOptions(&options, &desc);
   po::positional_options_description pos;
   pos.add("input", 1);
@@ -48,6 +53,8 @@ int RunConvert(const Args& args) {
   if (input.empty())
     throw Error("convert", "", "no input file given (see scan2bim convert --help)");
   if (out_dir.empty()) throw Error("convert", input, "no output directory given (-o OUTDIR)");
+  if (max_memory_gb < 0) throw Error("convert", "", "--max-memory-gb must be >= 0 (0: no limit)");
+  CheckConvertMemory(input, options.read, max_memory_gb);
   ConvertResult r = ConvertFile(input, out_dir, options);
   size_t counts[kNumPointClasses] = {};
   for (const Plane& p : r.model.planes) ++counts[static_cast<int>(p.cls)];

@@ -1,4 +1,5 @@
-// scan2bim split INPUT -o DIR --by storey|tile [--tile-m 30] [--overlap-m 1]:
+// scan2bim split INPUT -o DIR --by storey|tile [--tile-m 30] [--overlap-m 1]
+// [--max-memory-gb G]:
 // independent parts for separate convert jobs, and DIR/parts.json.
 #include <iostream>
 

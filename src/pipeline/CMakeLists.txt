@@ -11,6 +11,8 @@ add_library(scan2bim_pipeline STATIC
   refine_run.cc
   report.cc
   split.cc
+  split_memory.cc
+  split_stream.cc
   views.cc
 )
 target_link_libraries(scan2bim_pipeline PUBLIC scan2bim_registration scan2bim_stages scan2bim_formats scan2bim_core)

@@ -10,7 +10,8 @@
 #include "scan2bim/core/checksum.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
-#include "scan2bim/formats/write_ply.h"
+#include "scan2bim/formats/point_stream.h"
+#include "split_internal.h"
 
 namespace scan2bim {
 
@@ -20,6 +21,7 @@ void SplitOptions::Check() const {
   if (!(tile_m > 0) || !(level_bin_m > 0) || !(slab_max_m > 0) || !(min_storey_height_m > 0))
     fail("tile_m, level_bin_m, slab_max_m and min_storey_height_m must be > 0");
   if (!(overlap_m >= 0) || !(slab_empty_share >= 0)) fail("overlap_m and slab_empty_share >= 0");
+  if (!(max_memory_gb >= 0)) fail("max_memory_gb must be >= 0 (0: no limit)");
 }
 
 namespace {
@@ -27,12 +29,6 @@ namespace {
 struct Run {
   int lo = 0, hi = 0;  // empty bins [lo, hi)
 };
-
-std::string PartName(size_t k) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "part_%03zu", k);
-  return buf;
-}
 
 // The densest bin's centre in [lo, hi) (a floor or ceiling level).
 double DensestZ(const std::vector<size_t>& h, int lo, int hi, double z0, double bin) {
@@ -65,15 +61,35 @@ std::vector<Run> SlabRuns(const std::vector<size_t>& h, size_t total, const Spli
 
 }  // namespace
 
+void HeightHistogram::Add(float z) {
+  const int64_t b = static_cast<int64_t>(std::floor(static_cast<double>(z) / bin_));
+  if (h_.empty()) {
+    first_ = b;
+    h_.assign(1, 0);
+  } else if (b < first_) {
+    h_.insert(h_.begin(), static_cast<size_t>(first_ - b), 0);
+    first_ = b;
+  } else if (b - first_ >= static_cast<int64_t>(h_.size())) {
+    h_.resize(static_cast<size_t>(b - first_) + 1, 0);
+  }
+  ++h_[static_cast<size_t>(b - first_)];
+  ++total_;
+}
+
 std::vector<SplitPart> StoreyParts(const std::vector<float>& z, const SplitOptions& o) {
-  if (z.empty()) return {};
-  const auto [mn, mx] = std::minmax_element(z.begin(), z.end());
-  const double z0 = *mn, bin = o.level_bin_m;
-  std::vector<size_t> h(static_cast<size_t>((*mx - z0) / bin) + 1, 0);
-  for (float v : z) ++h[static_cast<size_t>((v - z0) / bin)];
-  std::vector<Run> runs = SlabRuns(h, z.size(), o);
+  HeightHistogram h(o.level_bin_m);
+  for (float v : z) h.Add(v);
+  return StoreyParts(h, o);
+}
+
+std::vector<SplitPart> StoreyParts(const HeightHistogram& hist, const SplitOptions& o) {
+  if (hist.total() == 0) return {};
+  const std::vector<size_t>& h = hist.counts();
+  const double z0 = hist.z0(), bin = hist.bin();
+  const size_t total = hist.total();
+  std::vector<Run> runs = SlabRuns(h, total, o);
   // The occupied height range (outliers above the roof or below the floor left out).
-  const double empty = o.slab_empty_share * static_cast<double>(z.size()) / h.size();
+  const double empty = o.slab_empty_share * static_cast<double>(total) / h.size();
   int first = 0, last = static_cast<int>(h.size());
   while (first < last - 1 && h[first] <= empty) ++first;
   while (last > first + 1 && h[last - 1] <= empty) --last;
@@ -114,48 +130,48 @@ std::vector<SplitPart> StoreyParts(const std::vector<float>& z, const SplitOptio
   return parts;
 }
 
-namespace {
+namespace split_internal {
 
 constexpr size_t kBoundsSample = 1000000;  // points sampled for the tile grid's bounds
 constexpr double kStrayShare = 0.01;       // share of points beyond the bounds on each side
 
-std::vector<SplitPart> TileParts(const std::vector<Eigen::Vector3f>& w, const SplitOptions& o) {
+TileGrid GridOf(const std::vector<Eigen::Vector3f>& w, const SplitOptions& o) {
   // The grid spans the bulk of the points (strays seen through windows far
   // outside left to the outer tiles, which own everything beyond).
-  Eigen::Vector2d mn, mx;
-  const size_t step = std::max<size_t>(1, w.size() / kBoundsSample);
+  TileGrid g;
+  g.tile_m = o.tile_m;
+  if (w.empty()) return g;
   for (int a = 0; a < 2; ++a) {
     std::vector<float> v;
-    for (size_t i = 0; i < w.size(); i += step) v.push_back(w[i][a]);
+    v.reserve(w.size());
+    for (const auto& p : w) v.push_back(p[a]);
     std::sort(v.begin(), v.end());
-    mn[a] = v[static_cast<size_t>(kStrayShare * (v.size() - 1))];
-    mx[a] = v[static_cast<size_t>((1 - kStrayShare) * (v.size() - 1))];
+    const double lo = v[static_cast<size_t>(kStrayShare * (v.size() - 1))];
+    const double hi = v[static_cast<size_t>((1 - kStrayShare) * (v.size() - 1))];
+    g.min[a] = lo;
+    (a == 0 ? g.nx : g.ny) = std::max(1, static_cast<int>(std::ceil((hi - lo) / o.tile_m)));
   }
-  const int nx = std::max(1, static_cast<int>(std::ceil((mx.x() - mn.x()) / o.tile_m)));
-  const int ny = std::max(1, static_cast<int>(std::ceil((mx.y() - mn.y()) / o.tile_m)));
-  std::vector<size_t> count(static_cast<size_t>(nx) * ny, 0);
-  for (const auto& p : w) {
-    const int i = std::clamp(static_cast<int>(std::floor((p.x() - mn.x()) / o.tile_m)), 0, nx - 1);
-    const int j = std::clamp(static_cast<int>(std::floor((p.y() - mn.y()) / o.tile_m)), 0, ny - 1);
-    ++count[static_cast<size_t>(j) * nx + i];
-  }
-  std::vector<SplitPart> parts;
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      if (!count[static_cast<size_t>(j) * nx + i]) continue;  // nothing owned: no part
-      SplitPart p;
-      p.core_min.head<2>() = mn + Eigen::Vector2d(i, j) * o.tile_m;
-      p.core_max.head<2>() = mn + Eigen::Vector2d(i + 1, j + 1) * o.tile_m;
-      // The outer tiles own everything beyond the bounds (float rounding).
-      if (i == 0) p.core_min.x() = -1e300;
-      if (j == 0) p.core_min.y() = -1e300;
-      if (i == nx - 1) p.core_max.x() = 1e300;
-      if (j == ny - 1) p.core_max.y() = 1e300;
-      p.min.head<2>() = p.core_min.head<2>().array() - o.overlap_m;
-      p.max.head<2>() = p.core_max.head<2>().array() + o.overlap_m;
-      parts.push_back(p);
-    }
-  return parts;
+  return g;
+}
+
+int TileGrid::Owner(const Eigen::Vector3f& p) const {
+  const int i = std::clamp(static_cast<int>(std::floor((p.x() - min.x()) / tile_m)), 0, nx - 1);
+  const int j = std::clamp(static_cast<int>(std::floor((p.y() - min.y()) / tile_m)), 0, ny - 1);
+  return j * nx + i;
+}
+
+SplitPart TileGrid::Part(int i, int j, double overlap_m) const {
+  SplitPart p;
+  p.core_min.head<2>() = min + Eigen::Vector2d(i, j) * tile_m;
+  p.core_max.head<2>() = min + Eigen::Vector2d(i + 1, j + 1) * tile_m;
+  // The outer tiles own everything beyond the bounds (float rounding).
+  if (i == 0) p.core_min.x() = -1e300;
+  if (j == 0) p.core_min.y() = -1e300;
+  if (i == nx - 1) p.core_max.x() = 1e300;
+  if (j == ny - 1) p.core_max.y() = 1e300;
+  p.min.head<2>() = p.core_min.head<2>().array() - overlap_m;
+  p.max.head<2>() = p.core_max.head<2>().array() + overlap_m;
+  return p;
 }
 
 bool Inside(const SplitPart& p, const Eigen::Vector3f& q) {
@@ -164,23 +180,15 @@ bool Inside(const SplitPart& p, const Eigen::Vector3f& q) {
   return true;
 }
 
-// The points of `in` whose working position lies in the part, every attribute kept.
-PointCloud Subset(const PointCloud& in, const std::vector<Eigen::Vector3f>& w, const SplitPart& p) {
-  PointCloud out;
-  out.offset = in.offset;
-  out.sensor_origins = in.sensor_origins;  // indices into them stay valid
-  for (const auto& [name, v] : in.int_fields) out.int_fields[name];
-  for (size_t i = 0; i < in.size(); ++i) {
-    if (!Inside(p, w[i])) continue;
-    out.points.push_back(in.points[i]);
-    if (in.has_normals()) out.normals.push_back(in.normals[i]);
-    if (in.has_colors()) out.colors.push_back(in.colors[i]);
-    if (!in.intensity.empty()) out.intensity.push_back(in.intensity[i]);
-    if (!in.origin_index.empty()) out.origin_index.push_back(in.origin_index[i]);
-    for (const auto& [name, v] : in.int_fields) out.int_fields[name].push_back(v[i]);
-  }
-  return out;
+std::string PartName(size_t k) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "part_%03zu", k);
+  return buf;
 }
+
+}  // namespace split_internal
+
+namespace {
 
 nlohmann::json Bound(const Eigen::Vector3d& v) {
   nlohmann::json j = nlohmann::json::array();
@@ -208,29 +216,35 @@ nlohmann::json FrameJson(const FrameResult& f) {
 nlohmann::json SplitFile(const std::string& input, const std::string& out_dir,
                          const SplitOptions& o, const ReadOptions& read, const FrameOptions& fo) {
   namespace fs = std::filesystem;
+  using namespace split_internal;
   o.Check();
   fo.Check();
-  const PointCloud cloud = ReadPointCloud(input, read);
-  if (cloud.empty()) throw Error("split", input, "no points");
-  LogInfo("split: read " + std::to_string(cloud.size()) + " points");
-  const FrameResult frame = DetectFrame(cloud, fo);
-  std::vector<Eigen::Vector3f> w(cloud.size());
-  for (size_t i = 0; i < cloud.size(); ++i)
-    w[i] = frame.frame.ToWorking(cloud.points[i].cast<double>() + cloud.offset).cast<float>();
+  const size_t chunk = ChunkPoints(input, o);
+  std::unique_ptr<PointStream> in = PointStream::Open(input, read);
+  const Survey survey = SurveyPass(*in, chunk, fo, o.by == "tile");
+  LogInfo("split: read " + std::to_string(survey.points) + " points" +
+          (in->streamed() ? " (in chunks of " + std::to_string(chunk) + ")" : ""));
+  for (const auto& w : survey.header.warnings) LogWarning("split: " + input + ": " + w);
+  const FrameResult frame = DetectFrame(survey.frame_sample, fo, survey.frame_thinning);
   std::vector<SplitPart> parts;
+  TileGrid grid;
   if (o.by == "storey") {
-    std::vector<float> z(w.size());
-    for (size_t i = 0; i < w.size(); ++i) z[i] = w[i].z();
-    parts = StoreyParts(z, o);
+    parts = StoreyParts(HeightPass(*in, chunk, frame.frame, o.level_bin_m), o);
   } else {
-    parts = TileParts(w, o);
+    std::vector<Eigen::Vector3f> w(survey.plan_sample.size());
+    for (size_t i = 0; i < w.size(); ++i)
+      w[i] = frame.frame.ToWorking(survey.plan_sample[i].cast<double>() + survey.header.offset)
+                 .cast<float>();
+    grid = GridOf(w, o);
   }
   MakeDirectories(out_dir, "split");
+  WritePass(*in, chunk, frame.frame, o.by == "tile" ? &grid : nullptr, o.overlap_m, out_dir,
+            &parts);
   nlohmann::json manifest;
   manifest["input"] = {{"path", input},
                        {"checksum", FileChecksum(input)},
-                       {"points", cloud.size()},
-                       {"sensor_origins", cloud.sensor_origins.size()}};
+                       {"points", survey.points},
+                       {"sensor_origins", survey.header.sensor_origins.size()}};
   manifest["by"] = o.by;
   manifest["overlap_m"] = o.overlap_m;
   if (o.by == "tile") manifest["tile_m"] = o.tile_m;
@@ -238,13 +252,8 @@ nlohmann::json SplitFile(const std::string& input, const std::string& out_dir,
   // Every part converts in the frame split found (one frame for merge).
   manifest["convert_flags"] = "--up " + frame.frame.up_axis + " --units " + frame.frame.units;
   nlohmann::json jparts = nlohmann::json::array(), levels = nlohmann::json::array();
-  for (size_t k = 0; k < parts.size(); ++k) {
-    SplitPart& p = parts[k];
-    p.name = PartName(k);
-    const PointCloud sub = Subset(cloud, w, p);
-    p.points = sub.size();
+  for (const SplitPart& p : parts) {
     const std::string file = p.name + ".ply";
-    WritePointCloudPly((fs::path(out_dir) / file).string(), sub);
     nlohmann::json jp = {{"name", p.name},
                          {"file", file},
                          {"points", p.points},

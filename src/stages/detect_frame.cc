@@ -453,7 +453,7 @@ void SetManhattan(const Directions& dirs, const std::vector<Eigen::Vector3f>& no
 
 }  // namespace
 
-FrameResult DetectFrame(const PointCloud& cloud, const FrameOptions& options) {
+FrameResult DetectFrame(const PointCloud& cloud, const FrameOptions& options, size_t thinning) {
   options.Check();
   if (cloud.size() < 10)
     throw Error("frame", cloud.source_path,
@@ -463,7 +463,8 @@ FrameResult DetectFrame(const PointCloud& cloud, const FrameOptions& options) {
   const std::vector<Eigen::Vector3f> sample = Sample(cloud, stride);
   CheckSpread(sample, cloud.source_path, cloud.size());
   // Spacing of a thinned surface sample grows with the square root of the thinning.
-  r.median_spacing = internal::MedianSpacing(sample, 20000) / std::sqrt(double(stride));
+  r.median_spacing =
+      internal::MedianSpacing(sample, 20000) / std::sqrt(double(stride) * double(thinning));
   SetUnits(sample, options, &r);
 
   std::vector<Eigen::Vector3f> normals;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -24,6 +25,7 @@ struct SplitOptions {
   double slab_empty_share = 0.1;
   double slab_max_m = 2.0;           // an empty height run longer than this is not a slab
   double min_storey_height_m = 1.8;  // storeys lower than this are not split apart
+  double max_memory_gb = 0;          // 0: no limit; else the chunk size is chosen to stay under it
   template <class V>
   void Visit(V& v) {
     v("by", by, "split by storey (cut inside the slabs) or tile (plan squares)");
@@ -37,6 +39,9 @@ struct SplitOptions {
     v("slab_max_m", slab_max_m, "an empty height run longer than this is not a slab (metres)");
     v("min_storey_height_m", min_storey_height_m,
       "storeys lower than this are not split apart (metres)");
+    v("max_memory_gb", max_memory_gb,
+      "memory limit (GB; 0 = none): the read chunk is sized to stay under it, refused when even "
+      "the smallest chunk does not fit");
   }
   void Check() const;
 };
@@ -55,13 +60,43 @@ struct SplitPart {
   size_t points = 0;
 };
 
-// Storey parts from the working-frame heights of the points: cut at the
+// Counts of working-frame heights in bins of `bin_m` aligned to multiples of
+// bin_m (so that a streaming pass can fill it without knowing the lowest
+// point first); grows to whatever range it sees.
+class HeightHistogram {
+ public:
+  explicit HeightHistogram(double bin_m) : bin_(bin_m) {}
+  void Add(float z);
+  double bin() const { return bin_; }
+  double z0() const { return static_cast<double>(first_) * bin_; }  // lower edge of bin 0
+  const std::vector<size_t>& counts() const { return h_; }
+  size_t total() const { return total_; }
+
+ private:
+  double bin_;
+  int64_t first_ = 0;  // bin index of counts()[0]
+  std::vector<size_t> h_;
+  size_t total_ = 0;
+};
+
+// Storey parts from the histogram of working-frame heights: cut at the
 // middle of each empty height run (a slab) between two storeys.
+std::vector<SplitPart> StoreyParts(const HeightHistogram& h, const SplitOptions& options);
 std::vector<SplitPart> StoreyParts(const std::vector<float>& z, const SplitOptions& options);
 
-// Reads `input`, detects its frame (or takes the given up axis / units),
-// writes DIR/part_NNN.ply (every attribute and the sensor origins kept, input
-// coordinates) and DIR/parts.json; returns the manifest.
+// Bytes per input point of a whole `convert` (measured, see split_memory.cc)
+// and the refusal when `max_memory_gb` (> 0) is below the estimate for
+// `input` (the header's point count, or a guess from the file size): a
+// clear Error("convert", input, ...) naming the estimate, the limit and split.
+void CheckConvertMemory(const std::string& input, const ReadOptions& read, double max_memory_gb);
+
+// Reads `input` in streaming passes of bounded memory (PLY, text, LAS; PCD,
+// E57, PTX are read whole): pass 1 counts the points and samples them for the
+// frame (and the tile grid), pass 2 (storeys) builds the height histogram,
+// the last writes each point to its parts. Detects the frame (or takes the
+// given up axis / units), writes DIR/part_NNN.ply (every attribute and the
+// sensor origins kept, input coordinates) and DIR/parts.json; returns the
+// manifest.
 nlohmann::json SplitFile(const std::string& input, const std::string& out_dir,
                          const SplitOptions& options, const ReadOptions& read,
                          const FrameOptions& frame);

@@ -33,6 +33,10 @@ struct FrameResult {
   std::string units_reason;
 };
 
-FrameResult DetectFrame(const PointCloud& cloud, const FrameOptions& options);
+// `thinning`: each point of `cloud` stands for that many input points (cloud
+// is every thinning-th point of a bigger one, as split's streaming sample):
+// the spacing that decides the units is scaled back to the full density.
+FrameResult DetectFrame(const PointCloud& cloud, const FrameOptions& options,
+                        size_t thinning = 1);
 
 }  // namespace scan2bim

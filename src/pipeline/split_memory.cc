@@ -1,0 +1,68 @@
+// Memory budgets: split's read chunk from --max-memory, and convert's
+// refusal before work starts when the input will not fit.
+#include <algorithm>
+#include <cstdio>
+
+#include "scan2bim/core/error.h"
+#include "scan2bim/formats/point_stream.h"
+#include "split_internal.h"
+
+namespace scan2bim {
+namespace {
+
+// Peak RSS of `convert` per input point, measured with /usr/bin/time on the
+// simulated two-storey scene at 16M points (scripts/bench_scale.sh on the
+// IFC storey gives similar figures): with sensor origins, and bare x y z
+// (origins estimated from the points, more memory).
+constexpr double kConvertBytesPerPoint = 260;
+constexpr double kConvertBytesPerPointNoOrigins = 330;
+
+// split: the fixed part (binary, frame and plan samples, histogram) and the
+// bytes per point of a read chunk (decoded chunk, working positions, rows
+// per part, write buffers), measured at two chunk sizes.
+constexpr double kSplitFixedBytes = 96.0 * (1 << 20);
+constexpr double kSplitBytesPerChunkPoint = 150;
+constexpr size_t kDefaultChunkPoints = size_t{1} << 20;
+constexpr size_t kMinChunkPoints = size_t{1} << 14;  // smaller chunks only add per-chunk overhead
+
+constexpr double kGiB = 1024.0 * 1024.0 * 1024.0;
+
+std::string Gb(double bytes) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f GB", bytes / kGiB);
+  return buf;
+}
+
+}  // namespace
+
+void CheckConvertMemory(const std::string& input, const ReadOptions& read, double max_gb) {
+  if (!(max_gb > 0)) return;
+  const CloudSize size = PeekCloudSize(input, read);
+  const double per_point = size.origins ? kConvertBytesPerPoint : kConvertBytesPerPointNoOrigins;
+  const double need = per_point * static_cast<double>(size.points);
+  if (need <= max_gb * kGiB) return;
+  throw Error("convert", input,
+              "needs about " + Gb(need) + " for " + std::to_string(size.points) + " points (" +
+                  (size.exact ? "the header's count" : "estimated from the file size") + ", " +
+                  std::to_string(static_cast<int>(per_point)) + " bytes/point" +
+                  (size.origins ? "" : " without sensor origins") + "), over --max-memory " +
+                  Gb(max_gb * kGiB) + "; cut it into parts first: scan2bim split " + input +
+                  " -o PARTS --by storey (or --by tile), then convert each part");
+}
+
+namespace split_internal {
+
+size_t ChunkPoints(const std::string& input, const SplitOptions& o) {
+  if (!(o.max_memory_gb > 0)) return kDefaultChunkPoints;
+  const double limit = o.max_memory_gb * kGiB;
+  const double room = (limit - kSplitFixedBytes) / kSplitBytesPerChunkPoint;
+  if (room < static_cast<double>(kMinChunkPoints)) {
+    throw Error("split", input,
+                "--max-memory " + Gb(limit) + " is below what split needs at the smallest chunk (" +
+                    Gb(kSplitFixedBytes + kSplitBytesPerChunkPoint * kMinChunkPoints) + ")");
+  }
+  return std::min(kDefaultChunkPoints, static_cast<size_t>(room));
+}
+
+}  // namespace split_internal
+}  // namespace scan2bim
