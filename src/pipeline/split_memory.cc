@@ -50,18 +50,30 @@ void CheckConvertMemory(const std::string& input, const ReadOptions& read, doubl
                   " -o PARTS --by storey (or --by tile), then convert each part");
 }
 
+size_t SplitChunkPoints(double max_memory_gb) {
+  if (!(max_memory_gb > 0)) return kDefaultChunkPoints;
+  const double limit = max_memory_gb * kGiB;
+  const double room = (limit - kSplitFixedBytes) / kSplitBytesPerChunkPoint;
+  if (room < static_cast<double>(kMinChunkPoints)) {
+    throw Error("split", "",
+                "--max-memory-gb " + Gb(limit) + " is below what split needs at the smallest "
+                "chunk (" + Gb(SplitMemoryGb(kMinChunkPoints) * kGiB) + ")");
+  }
+  return std::min(kDefaultChunkPoints, static_cast<size_t>(room));
+}
+
+double SplitMemoryGb(size_t chunk_points) {
+  return (kSplitFixedBytes + kSplitBytesPerChunkPoint * static_cast<double>(chunk_points)) / kGiB;
+}
+
 namespace split_internal {
 
 size_t ChunkPoints(const std::string& input, const SplitOptions& o) {
-  if (!(o.max_memory_gb > 0)) return kDefaultChunkPoints;
-  const double limit = o.max_memory_gb * kGiB;
-  const double room = (limit - kSplitFixedBytes) / kSplitBytesPerChunkPoint;
-  if (room < static_cast<double>(kMinChunkPoints)) {
-    throw Error("split", input,
-                "--max-memory " + Gb(limit) + " is below what split needs at the smallest chunk (" +
-                    Gb(kSplitFixedBytes + kSplitBytesPerChunkPoint * kMinChunkPoints) + ")");
+  try {
+    return SplitChunkPoints(o.max_memory_gb);
+  } catch (const Error& e) {
+    throw Error("split", input, e.cause());
   }
-  return std::min(kDefaultChunkPoints, static_cast<size_t>(room));
 }
 
 }  // namespace split_internal

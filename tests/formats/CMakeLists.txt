@@ -25,5 +25,6 @@ scan2bim_add_test(formats_ptx_test ptx_reader_test.cc LIBS scan2bim_formats scan
 add_executable(formats_scan_file_bench scan_file_bench.cc)
 target_link_libraries(formats_scan_file_bench PRIVATE scan2bim_formats scan2bim_sim)
 target_include_directories(formats_scan_file_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+scan2bim_add_test(formats_point_stream_test point_stream_test.cc LIBS scan2bim_formats)
 scan2bim_add_test(formats_degenerate_test degenerate_input_test.cc LIBS scan2bim_formats)
 scan2bim_add_test(formats_plan_writer_test plan_writer_test.cc LIBS scan2bim_formats)

@@ -24,4 +24,6 @@ scan2bim_add_test(pipeline_refine_openings_test refine_openings_test.cc
   LIBS scan2bim_pipeline scan2bim_sim scan2bim_formats)
 scan2bim_add_test(pipeline_split_merge_test split_merge_test.cc
   LIBS scan2bim_pipeline scan2bim_sim scan2bim_formats)
+scan2bim_add_test(pipeline_split_test split_test.cc
+  LIBS scan2bim_pipeline scan2bim_sim scan2bim_formats)
 scan2bim_add_test(pipeline_merge_test merge_test.cc LIBS scan2bim_pipeline)

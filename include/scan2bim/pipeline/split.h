@@ -84,6 +84,12 @@ class HeightHistogram {
 std::vector<SplitPart> StoreyParts(const HeightHistogram& h, const SplitOptions& options);
 std::vector<SplitPart> StoreyParts(const std::vector<float>& z, const SplitOptions& options);
 
+// split's read chunk (points) under a memory limit (0: the default chunk),
+// and the limit that gives a chunk: the estimate of split's peak memory.
+// Throws Error("split", "", ...) when even the smallest chunk does not fit.
+size_t SplitChunkPoints(double max_memory_gb);
+double SplitMemoryGb(size_t chunk_points);
+
 // Bytes per input point of a whole `convert` (measured, see split_memory.cc)
 // and the refusal when `max_memory_gb` (> 0) is below the estimate for
 // `input` (the header's point count, or a guess from the file size): a
