@@ -30,6 +30,10 @@ class ChunkReader {
   const PointCloud& meta() const { return meta_; }
   // Records the header declares (PLY, LAS, a PTS count line); 0 when unknown.
   uint64_t declared() const { return declared_; }
+  // The declared count, or (text without a count line) the data lines
+  // counted from the first one, blank and comment lines included: one quick
+  // pass over the file.
+  virtual uint64_t CountRecords() { return declared_; }
   // A guess of the records when none is declared (text: from line lengths).
   uint64_t estimated() const { return declared_ ? declared_ : estimated_; }
 

@@ -42,6 +42,7 @@ class ChunkedStream : public PointStream {
   const PointCloud& header() const override { return header_; }
   uint64_t declared_points() const override { return reader_->declared(); }
   uint64_t estimated_points() const override { return reader_->estimated(); }
+  uint64_t CountRecords() override { return reader_->CountRecords(); }
   bool streamed() const override { return true; }
 
  private:
@@ -93,6 +94,7 @@ class WholeStream : public PointStream {
   const PointCloud& header() const override { return header_; }
   uint64_t declared_points() const override { return cloud_.size(); }
   uint64_t estimated_points() const override { return cloud_.size(); }
+  uint64_t CountRecords() override { return cloud_.size(); }
   bool streamed() const override { return false; }
 
  private:

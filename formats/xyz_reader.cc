@@ -115,6 +115,7 @@ class TextChunks : public ChunkReader {
  public:
   TextChunks(const MappedFile& f, const std::string& format);
   bool Next(size_t max_records, PointCloud* chunk) override;
+  uint64_t CountRecords() override;
 
  private:
   Line NextLine(const char* from) const {
@@ -130,7 +131,8 @@ class TextChunks : public ChunkReader {
   const MappedFile& f_;
   const char* begin_;
   const char* end_;
-  const char* p_ = nullptr;  // the next line
+  const char* p_ = nullptr;     // the next line
+  const char* data_ = nullptr;  // the first data line
   std::vector<std::string> names_;
   bool have_header_ = false, have_count_ = false;
   size_t ncols_ = 0;
@@ -229,7 +231,7 @@ void TextChunks::SetRoles(const char* data) {
 TextChunks::TextChunks(const MappedFile& f, const std::string& format)
     : f_(f), begin_(f.chars()), end_(f.chars() + f.size()) {
   meta_.format = format;
-  p_ = Preamble();
+  p_ = data_ = Preamble();
   SetRoles(p_);
   // A guess of the point count from the first lines' lengths.
   const char* q = p_;
@@ -310,6 +312,21 @@ void TextChunks::IntColumns(PointCloud* chunk) {
     }
     vals.clear();
   }
+}
+
+uint64_t TextChunks::CountRecords() {
+  if (have_count_) return declared_;
+  constexpr size_t kWindow = size_t{64} << 20;  // dropped behind the count (streams)
+  uint64_t n = 0;
+  for (const char* w = data_; w < end_;) {
+    const char* e = std::min(end_, w + kWindow);
+    for (const char* q = w; (q = static_cast<const char*>(std::memchr(q, '\n', e - q))); ++q) ++n;
+    w = e;
+    f_.Release(static_cast<size_t>(w - begin_));
+  }
+  if (end_ > data_ && end_[-1] != '\n') ++n;
+  f_.Restart();
+  return n;
 }
 
 bool TextChunks::Next(size_t max_records, PointCloud* chunk) {

@@ -31,6 +31,17 @@ t merge "$BIN" merge $dirs -o "$out/merged" -q
 echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
 for s in whole split $names merge; do row "$s"; done
 echo "parts converted in ${parts_s} s (2 at a time)"
+python3 - "$out/parts/parts.json" "$out/split.time" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1]))
+tv = dict(l.strip().rsplit(": ", 1) for l in open(sys.argv[2]) if ": " in l)
+h, mi, s = (["0", "0"] + tv["Elapsed (wall clock) time (h:mm:ss or m:ss)"].split(":"))[-3:]
+wall = int(h) * 3600 + int(mi) * 60 + float(s)
+rss = int(tv["Maximum resident set size (kbytes)"]) * 1024
+n = m["input"]["points"]
+print(f"split: {n:,} points, {wall:.2f} s, {n / wall:,.0f} points/s, peak RSS {rss / 2**20:.0f} MB, "
+      f"{rss / n:.1f} bytes/point")
+PY
 python3 - "$out/whole/report.json" "$out/merged/report.json" <<'PY'
 import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:])

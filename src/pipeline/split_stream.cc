@@ -28,8 +28,8 @@ void StrideSample::Add(uint64_t i, const Eigen::Vector3f& p, const int32_t* orig
 
 namespace {
 
-// Every n/target-th point when the header declares n (the stride of the
-// whole-cloud code, so the same sample), else adaptive.
+// Every n/target-th point for n records (the stride of the whole-cloud code,
+// so the same sample when no record is dropped), else adaptive.
 StrideSample SampleFor(uint64_t declared, size_t target) {
   StrideSample s;
   if (declared > 0) {
@@ -44,12 +44,12 @@ StrideSample SampleFor(uint64_t declared, size_t target) {
 
 Survey SurveyPass(PointStream& in, size_t chunk, const FrameOptions& fo, bool tiles) {
   Survey out;
-  const uint64_t declared = in.declared_points();
-  StrideSample frame = SampleFor(declared, static_cast<size_t>(fo.sample_points));
-  StrideSample plan = SampleFor(declared, kPlanSample);
+  in.Rewind();
+  const uint64_t records = in.CountRecords();
+  StrideSample frame = SampleFor(records, static_cast<size_t>(fo.sample_points));
+  StrideSample plan = SampleFor(records, kPlanSample);
   PointCloud c;
   uint64_t i = 0;
-  in.Rewind();
   while (in.Next(chunk, &c)) {
     const bool origins = !c.origin_index.empty();
     for (size_t k = 0; k < c.size(); ++k, ++i) {
@@ -60,9 +60,9 @@ Survey SurveyPass(PointStream& in, size_t chunk, const FrameOptions& fo, bool ti
   out.points = static_cast<size_t>(i);
   out.header = in.header();
   FinishStream(in, out.points, &out.header);  // throws when no point was kept
-  // The whole-cloud code sampled every (points / target)-th point; NaN drops
-  // make the declared count differ, a text input has no count: then the
-  // sample is as dense but not the same points.
+  // The whole-cloud code sampled every (points / target)-th point; NaN drops,
+  // blank or comment lines make the record count differ: then the sample is
+  // as dense but not quite the same points.
   PointCloud& s = out.frame_sample;
   s.points = std::move(frame.points);
   s.origin_index = std::move(frame.origin_index);

@@ -10,6 +10,7 @@
 #include "fuzz/fuzz_input.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/formats/depth_image.h"
+#include "scan2bim/formats/point_stream.h"
 #include "scan2bim/formats/read_cloud.h"
 
 namespace {
@@ -26,6 +27,32 @@ std::vector<uint8_t> SealE57Pages(const uint8_t* data, size_t size) {
     for (int b = 0; b < 4; ++b) out[at + kE57Payload + b] = uint8_t(c >> (8 * (3 - b)));
   }
   return out;
+}
+
+// The chunked parsers (PLY, text, LAS) in chunks of 3 records must fail when
+// the whole read fails and keep the same points when it succeeds (unless the
+// first chunk chose another offset, which may move extreme values to Inf).
+void CheckChunked(const std::string& path, const scan2bim::ReadOptions& options) {
+  bool whole_ok = true, stream_ok = true;
+  scan2bim::PointCloud whole;
+  size_t kept = 0;
+  bool same_offset = true;
+  try {
+    whole = scan2bim::ReadPointCloud(path, options);
+  } catch (const scan2bim::Error&) {
+    whole_ok = false;
+  }
+  try {
+    auto s = scan2bim::PointStream::Open(path, options);
+    scan2bim::PointCloud c;
+    while (s->Next(3, &c)) kept += c.size();
+    scan2bim::PointCloud h = s->header();
+    scan2bim::FinishStream(*s, kept, &h);
+    same_offset = h.offset == whole.offset;
+  } catch (const scan2bim::Error&) {
+    stream_ok = false;
+  }
+  if (whole_ok != stream_ok || (whole_ok && same_offset && kept != whole.size())) __builtin_trap();
 }
 
 }  // namespace
@@ -45,6 +72,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     } else {
       scan2bim::ReadOptions options;
       options.format = format;
+      if (format == "ply" || format == "xyz" || format == "las") CheckChunked(path, options);
       scan2bim::ReadPointCloud(path, options);
     }
   } catch (const scan2bim::Error&) {

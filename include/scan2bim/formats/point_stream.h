@@ -39,6 +39,9 @@ class PointStream {
   virtual const PointCloud& header() const = 0;
   // Records the header declares (PLY, LAS, a PTS count line), else 0.
   virtual uint64_t declared_points() const = 0;
+  // declared_points(), or (text without a count line) the data lines
+  // counted, blank and comment lines included: one quick pass (memchr).
+  virtual uint64_t CountRecords() = 0;
   // declared_points(), or a guess from the file size (text).
   virtual uint64_t estimated_points() const = 0;
   // False when the format is read whole (PCD, E57, PTX).
