@@ -137,8 +137,8 @@ void StoreScalar(uint8_t* p, ScalarType t, double v) {
   }
 }
 
-void DecodeColumns(const ColumnMap& map, size_t n, const Eigen::Vector3d& offset,
-                   PointCloud* cloud, double* scale_io) {
+void DecodeColumns(const ColumnMap& map, size_t n, const Eigen::Vector3d& offset, PointCloud* cloud,
+                   double* scale_io) {
   const bool normals = map.normal[0] && map.normal[1] && map.normal[2];
   const bool colors = map.color[0] && map.color[1] && map.color[2];
   const bool packed = !colors && map.packed_rgb;

@@ -69,8 +69,8 @@ struct ColumnMap {
 // counted in cloud->dropped_nonfinite. With `color_scale`, a scale > 0 is
 // used as given and one <= 0 is replaced by the scale these records imply
 // (so that the first chunk of a chunked read fixes it for the rest).
-void DecodeColumns(const ColumnMap& map, size_t n, const Eigen::Vector3d& offset,
-                   PointCloud* cloud, double* color_scale = nullptr);
+void DecodeColumns(const ColumnMap& map, size_t n, const Eigen::Vector3d& offset, PointCloud* cloud,
+                   double* color_scale = nullptr);
 
 // Adds the warnings every reader reports and throws when no point survived.
 void FinishCloud(const std::string& path, PointCloud* cloud);

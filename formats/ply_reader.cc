@@ -203,8 +203,8 @@ PlyChunks::PlyChunks(const MappedFile& f) : f_(f), h_(ParsePlyHeader(f)) {
   for (const auto& p : ve_->props) {
     if (p.is_list) continue;
     axes |= (p.name == "x") | (p.name == "y") << 1 | (p.name == "z") << 2;
-    double_xyz_ |= (p.name == "x" || p.name == "y" || p.name == "z") &&
-                   p.type == ScalarType::kFloat64;
+    double_xyz_ |=
+        (p.name == "x" || p.name == "y" || p.name == "z") && p.type == ScalarType::kFloat64;
   }
   if (axes != 7) throw Error("read", f.path(), "PLY vertex element lacks an x, y or z property");
   for (const auto& c : h_.comments) {
@@ -305,8 +305,8 @@ void PlyChunks::SkipAscii() {
         double v;
         if (!NextAsciiValue(&v, "property", prop.name)) {
           throw Error("read", f_.path(),
-                      "truncated PLY data: header says " + std::to_string(e.count) + " " +
-                          e.name + " elements, found " + std::to_string(i));
+                      "truncated PLY data: header says " + std::to_string(e.count) + " " + e.name +
+                          " elements, found " + std::to_string(i));
         }
         if (!prop.is_list) continue;
         if (!(v >= 0) || v > 1e9 || v != std::floor(v)) {

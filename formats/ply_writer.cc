@@ -167,8 +167,7 @@ void WritePointCloudPly(const std::string& path, const PointCloud& cloud) {
   const auto ints = IntColumns(l, cloud, path);
   WriteFileAtomically(path, "write", [&](std::ostream& out) {
     out.write(h.data(), static_cast<std::streamsize>(h.size()));
-    WriteRecords(out, n, l.stride,
-                 [&](size_t i, uint8_t* d) { FillRecord(l, cloud, ints, i, d); });
+    WriteRecords(out, n, l.stride, [&](size_t i, uint8_t* d) { FillRecord(l, cloud, ints, i, d); });
   });
 }
 

@@ -254,7 +254,9 @@ bool TextChunks::ParseLine(const Line& l, PointCloud* chunk) {
                       " values of the first data line");
     }
     const char* e = ParseNumber(q, l.end, &v_[j]);
-    if (!e) throw Error("read", path, "line " + LineNo(q) + ": non-numeric value " + QuoteToken(q, l.end));
+    if (!e)
+      throw Error("read", path,
+                  "line " + LineNo(q) + ": non-numeric value " + QuoteToken(q, l.end));
     q = e;
   }
   if (j != ncols_) {

@@ -56,8 +56,10 @@ size_t SplitChunkPoints(double max_memory_gb) {
   const double room = (limit - kSplitFixedBytes) / kSplitBytesPerChunkPoint;
   if (room < static_cast<double>(kMinChunkPoints)) {
     throw Error("split", "",
-                "--max-memory-gb " + Gb(limit) + " is below what split needs at the smallest "
-                "chunk (" + Gb(SplitMemoryGb(kMinChunkPoints) * kGiB) + ")");
+                "--max-memory-gb " + Gb(limit) +
+                    " is below what split needs at the smallest "
+                    "chunk (" +
+                    Gb(SplitMemoryGb(kMinChunkPoints) * kGiB) + ")");
   }
   return std::min(kDefaultChunkPoints, static_cast<size_t>(room));
 }

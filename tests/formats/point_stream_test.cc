@@ -3,7 +3,6 @@
 #include "scan2bim/formats/point_stream.h"
 
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cmath>
@@ -176,8 +175,9 @@ TEST(formats_point_stream, BadDataFailsInTheChunkThatHoldsIt) {
     EXPECT_NE(std::string(e.what()).find("line 1001: non-numeric value"), std::string::npos);
   }
   // A lying header is refused when the stream opens, as by the whole read.
-  std::string ply = "ply\nformat binary_little_endian 1.0\nelement vertex 100\n"
-                    "property float x\nproperty float y\nproperty float z\nend_header\n";
+  std::string ply =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 100\n"
+      "property float x\nproperty float y\nproperty float z\nend_header\n";
   ply += std::string(12 * 10, '\0');
   const std::string lying = WriteFile(TempDir("stream_bad") + "/b.ply", ply);
   testing::ExpectReadError(lying, "truncated PLY data");

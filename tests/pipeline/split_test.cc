@@ -1,6 +1,8 @@
 // split in streaming passes: the parts do not depend on the read chunk, tile
 // cores partition the input, inputs without a point count (text) split too,
 // and the memory limits refuse clearly.
+#include "scan2bim/pipeline/split.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +13,6 @@
 #include "scan2bim/core/error.h"
 #include "scan2bim/formats/read_cloud.h"
 #include "scan2bim/formats/write_ply.h"
-#include "scan2bim/pipeline/split.h"
 #include "scan2bim/sim/scene.h"
 #include "scan2bim/sim/simulate.h"
 
@@ -27,8 +28,8 @@ const std::string& Scan() {
     sim::SimulateOptions so;
     so.tls_step_deg = 0.5;
     const PointCloud scan =
-        sim::Simulate(
-            sim::LoadScene(std::string(SCAN2BIM_SOURCE_DIR) + "/samples/two_storey.json"), so)
+        sim::Simulate(sim::LoadScene(std::string(SCAN2BIM_SOURCE_DIR) + "/samples/two_storey.json"),
+                      so)
             .cloud;
     WritePointCloudPly(dir + "/scan.ply", scan);
     return dir + "/scan.ply";
