@@ -1,4 +1,4 @@
-// scan2bim split INPUT -o DIR --by storey|tile [--tile-m 30] [--overlap-m 1]
+// scan2bim split INPUT -o DIR --by storey|tile|station [--tile-m 30] [--overlap-m 1]
 // [--max-memory-gb G]:
 // independent parts for separate convert jobs, and DIR/parts.json.
 #include <iostream>
@@ -26,7 +26,7 @@ int RunSplit(const Args& args) {
   po::positional_options_description pos;
   pos.add("input", 1);
   po::variables_map vm;
-  if (!ParseCommandLine("split", "INPUT -o DIR --by storey|tile [options]", args, desc, pos, &vm))
+  if (!ParseCommandLine("split", "INPUT -o DIR --by storey|tile|station [options]", args, desc, pos, &vm))
     return 0;
   if (input.empty()) throw Error("split", "", "no input file given (see scan2bim split --help)");
   if (out_dir.empty()) throw Error("split", input, "no output directory given (-o DIR)");

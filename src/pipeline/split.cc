@@ -17,7 +17,8 @@ namespace scan2bim {
 
 void SplitOptions::Check() const {
   auto fail = [](const std::string& why) { throw Error("split", "", why); };
-  if (by != "storey" && by != "tile") fail("--by must be storey or tile, not '" + by + "'");
+  if (by != "storey" && by != "tile" && by != "station")
+    fail("--by must be storey, tile or station, not '" + by + "'");
   if (!(tile_m > 0) || !(level_bin_m > 0) || !(slab_max_m > 0) || !(min_storey_height_m > 0))
     fail("tile_m, level_bin_m, slab_max_m and min_storey_height_m must be > 0");
   if (!(overlap_m >= 0) || !(slab_empty_share >= 0)) fail("overlap_m and slab_empty_share >= 0");
@@ -238,6 +239,15 @@ nlohmann::json SplitFile(const std::string& input, const std::string& out_dir,
     grid = GridOf(w, o);
   }
   MakeDirectories(out_dir, "split");
+  if (o.by == "station") {
+    if (survey.header.sensor_origins.empty()) {
+      throw Error("split", input,
+                  "--by station needs sensor origins (a PLY with sensor_origin comments and a "
+                  "station field, E57, PTX); this file has none");
+    }
+    parts.resize(survey.header.sensor_origins.size());
+    for (size_t k = 0; k < parts.size(); ++k) parts[k].station = static_cast<int>(k);
+  }
   WritePass(*in, chunk, frame.frame, o.by == "tile" ? &grid : nullptr, o.overlap_m, out_dir,
             &parts);
   nlohmann::json manifest;
@@ -261,6 +271,7 @@ nlohmann::json SplitFile(const std::string& input, const std::string& out_dir,
                          {"max_working", Bound(p.max)},
                          {"core_min_working", Bound(p.core_min)},
                          {"core_max_working", Bound(p.core_max)}};
+    if (p.station >= 0) jp["station"] = p.station;
     if (p.storey >= 0) {
       jp["storey"] = p.storey;
       jp["floor_z"] = p.floor_z;

@@ -53,7 +53,9 @@ TileGrid GridOf(const std::vector<Eigen::Vector3f>& plan_sample_working, const S
 bool Inside(const SplitPart& p, const Eigen::Vector3f& q);
 
 // Last pass: each point to the parts whose box holds it. Storeys: `parts`
-// given, named and written as they are. Tiles (`grid` given, parts empty):
+// given, named and written as they are. Stations (parts with station >= 0,
+// one per origin): each point to its origin's part; parts without points
+// dropped. Tiles (`grid` given, parts empty):
 // one part per tile that owns a point, named in row order. Sets each part's
 // point count.
 void WritePass(PointStream& in, size_t chunk, const Frame& frame, const TileGrid* grid,

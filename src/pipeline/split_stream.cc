@@ -159,6 +159,8 @@ void WritePass(PointStream& in, size_t chunk, const Frame& frame, const TileGrid
   } else {
     boxes = *parts;
   }
+  // Stations: every part's box is unbounded, the point's origin decides.
+  const bool stations = !grid && !boxes.empty() && boxes[0].station >= 0;
   std::vector<size_t> owned(boxes.size(), 0);
   PartWriters out(out_dir, boxes.size());
   PointCloud c, layout;
@@ -169,6 +171,12 @@ void WritePass(PointStream& in, size_t chunk, const Frame& frame, const TileGrid
     for (size_t k = 0; k < c.size(); ++k)
       w[k] = frame.ToWorking(c.points[k].cast<double>() + c.offset).cast<float>();
     for (size_t k = 0; k < c.size(); ++k) {
+      if (stations) {
+        const int32_t o = c.origin_index.empty() ? 0 : c.origin_index[k];
+        if (o >= 0 && static_cast<size_t>(o) < boxes.size())
+          out.rows(static_cast<size_t>(o)).push_back(static_cast<uint32_t>(k));
+        continue;
+      }
       if (!grid) {
         for (size_t p = 0; p < boxes.size(); ++p)
           if (Inside(boxes[p], w[k])) out.rows(p).push_back(static_cast<uint32_t>(k));
@@ -185,9 +193,10 @@ void WritePass(PointStream& in, size_t chunk, const Frame& frame, const TileGrid
     }
     out.Flush(c, in.header());
   }
-  if (grid) parts->clear();
+  std::vector<SplitPart> written;
   for (size_t t = 0, k = 0; t < boxes.size(); ++t) {
     if (grid && owned[t] == 0) continue;  // nothing owned: no part (its overlap file dropped)
+    if (stations && out.size(t) == 0) continue;  // an origin no point was scanned from
     SplitPart p = boxes[t];
     p.name = PartName(k++);
     p.points = out.size(t);
@@ -199,12 +208,9 @@ void WritePass(PointStream& in, size_t chunk, const Frame& frame, const TileGrid
       empty.sensor_origins = in.header().sensor_origins;
       WritePointCloudPly((std::filesystem::path(out_dir) / (p.name + ".ply")).string(), empty);
     }
-    if (grid) {
-      parts->push_back(p);
-    } else {
-      (*parts)[t] = p;
-    }
+    written.push_back(p);
   }
+  *parts = std::move(written);
 }
 
 }  // namespace scan2bim::split_internal

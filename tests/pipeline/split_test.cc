@@ -116,6 +116,34 @@ TEST(Split, TextInputWithoutCountSplitsByStorey) {
   EXPECT_LT(points - whole.size(), whole.size() / 1000);
 }
 
+TEST(Split, StationsGiveOnePartPerScan) {
+  const PointCloud whole = ReadPointCloud(Scan());
+  ASSERT_GE(whole.sensor_origins.size(), 2u);
+  std::vector<size_t> per(whole.sensor_origins.size(), 0);
+  for (int32_t o : whole.origin_index) ++per[o];
+  SplitOptions o;
+  o.by = "station";
+  const std::string dir = testing::TempDir("split_station");
+  const json m = SplitFile(Scan(), dir, o, ReadOptions(), FrameOptions());
+  ASSERT_EQ(m["parts"].size(), per.size());
+  for (const json& p : m["parts"]) {
+    const int k = p["station"];
+    EXPECT_EQ(p["points"].get<size_t>(), per[k]);
+    const PointCloud part = ReadPointCloud(dir + "/" + p["file"].get<std::string>());
+    ASSERT_EQ(part.size(), per[k]);
+    for (int32_t s : part.origin_index) EXPECT_EQ(s, k);
+  }
+  // Without origins there is nothing to split by.
+  const std::string xyz = dir + "/bare.xyz";
+  {
+    std::ofstream out(xyz);
+    for (size_t i = 0; i < whole.size(); i += 10)
+      out << whole.points[i].x() << " " << whole.points[i].y() << " " << whole.points[i].z()
+          << "\n";
+  }
+  EXPECT_THROW(SplitFile(xyz, dir + "/bare", o, ReadOptions(), FrameOptions()), Error);
+}
+
 TEST(Split, MemoryLimitsRefuseClearly) {
   SplitOptions o;
   o.max_memory_gb = 0.01;

@@ -1,5 +1,5 @@
-// `scan2bim split`: one cloud -> independent parts (one per storey or per
-// plan tile) that run as separate `convert` jobs, plus a parts manifest that
+// `scan2bim split`: one cloud -> independent parts (one per storey, plan
+// tile or scanner station) that run as separate `convert` jobs, plus a parts manifest that
 // `merge` and a scheduler (GNU parallel, a Slurm array) read.
 #pragma once
 
@@ -16,7 +16,7 @@
 namespace scan2bim {
 
 struct SplitOptions {
-  std::string by = "storey";  // storey or tile
+  std::string by = "storey";  // storey, tile or station
   double tile_m = 30.0;       // tile side in the working plan (metres)
   double overlap_m = 1.0;     // tiles: each part reaches this far past its tile
   double level_bin_m = 0.05;  // storeys: bin of the height histogram
@@ -28,7 +28,9 @@ struct SplitOptions {
   double max_memory_gb = 0;          // 0: no limit; else the chunk size is chosen to stay under it
   template <class V>
   void Visit(V& v) {
-    v("by", by, "split by storey (cut inside the slabs) or tile (plan squares)");
+    v("by", by,
+      "split by storey (cut inside the slabs), tile (plan squares) or station (one part per "
+      "sensor origin)");
     v("tile_m", tile_m, "tile side in the plan (metres)");
     v("overlap_m", overlap_m,
       "tiles: each part reaches this far past its tile (metres); storeys: at most this far past "
@@ -56,6 +58,7 @@ struct SplitPart {
   Eigen::Vector3d core_min = Eigen::Vector3d::Constant(-1e300);
   Eigen::Vector3d core_max = Eigen::Vector3d::Constant(1e300);
   int storey = -1;                        // storey parts: index from the bottom
+  int station = -1;                       // station parts: the sensor origin
   double floor_z = 0.0, ceiling_z = 0.0;  // storey parts: the levels seen (working z)
   size_t points = 0;
 };
