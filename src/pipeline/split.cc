@@ -62,7 +62,12 @@ std::vector<Run> SlabRuns(const std::vector<size_t>& h, size_t total, const Spli
 
 }  // namespace
 
+// Working heights beyond this (100 km) are strays, not storeys: left out of
+// the histogram, whose memory would otherwise grow with their distance.
+constexpr double kMaxHeightM = 1e5;
+
 void HeightHistogram::Add(float z) {
+  if (!(std::abs(z) <= kMaxHeightM)) return;
   const int64_t b = static_cast<int64_t>(std::floor(static_cast<double>(z) / bin_));
   if (h_.empty()) {
     first_ = b;
@@ -156,9 +161,11 @@ TileGrid GridOf(const std::vector<Eigen::Vector3f>& w, const SplitOptions& o) {
 }
 
 int TileGrid::Owner(const Eigen::Vector3f& p) const {
-  const int i = std::clamp(static_cast<int>(std::floor((p.x() - min.x()) / tile_m)), 0, nx - 1);
-  const int j = std::clamp(static_cast<int>(std::floor((p.y() - min.y()) / tile_m)), 0, ny - 1);
-  return j * nx + i;
+  // Clamped as doubles: a stray point far away must not overflow the int.
+  auto cell = [&](int a, int n) {
+    return static_cast<int>(std::clamp(std::floor((p[a] - min[a]) / tile_m), 0.0, n - 1.0));
+  };
+  return cell(1, ny) * nx + cell(0, nx);
 }
 
 SplitPart TileGrid::Part(int i, int j, double overlap_m) const {

@@ -10,18 +10,22 @@
 namespace scan2bim {
 namespace {
 
-// Peak RSS of `convert` per input point, measured with /usr/bin/time on the
-// simulated two-storey scene at 16M points (scripts/bench_scale.sh on the
-// IFC storey gives similar figures): with sensor origins, and bare x y z
-// (origins estimated from the points, more memory).
-constexpr double kConvertBytesPerPoint = 260;
-constexpr double kConvertBytesPerPointNoOrigins = 330;
+// Peak RSS of `convert` (main at cf0bd50, /usr/bin/time) on the simulated
+// two-storey scene: PLY with origins 565 MB at 3.9M points, 1263 MB at
+// 15.7M (~350 MB + 62 B/point); bare x y z 521 MB and 990 MB (~380 MB + 42
+// B/point). Rounded up by ~15% (busier scenes keep more planes).
+constexpr double kConvertFixedBytes = 400.0 * (1 << 20);
+constexpr double kConvertBytesPerPoint = 70;
+constexpr double kConvertBytesPerPointNoOrigins = 50;
 
 // split: the fixed part (binary, frame and plan samples, histogram) and the
-// bytes per point of a read chunk (decoded chunk, working positions, rows
-// per part, write buffers), measured at two chunk sizes.
-constexpr double kSplitFixedBytes = 96.0 * (1 << 20);
-constexpr double kSplitBytesPerChunkPoint = 150;
+// bytes per point of a read chunk (decoded chunk, its mapped file pages,
+// working positions, rows per part, write buffers). Measured peak RSS on a
+// simulated PLY (x y z + 4 int fields, origins), --by tile: 60 MB at 187k
+// points a chunk, 113 MB at 474k, 197 MB at 1M: ~25 MB + ~170 B a chunk
+// point; rounded up for richer records (normals, colours).
+constexpr double kSplitFixedBytes = 48.0 * (1 << 20);
+constexpr double kSplitBytesPerChunkPoint = 200;
 constexpr size_t kDefaultChunkPoints = size_t{1} << 20;
 constexpr size_t kMinChunkPoints = size_t{1} << 14;  // smaller chunks only add per-chunk overhead
 
@@ -39,14 +43,15 @@ void CheckConvertMemory(const std::string& input, const ReadOptions& read, doubl
   if (!(max_gb > 0)) return;
   const CloudSize size = PeekCloudSize(input, read);
   const double per_point = size.origins ? kConvertBytesPerPoint : kConvertBytesPerPointNoOrigins;
-  const double need = per_point * static_cast<double>(size.points);
+  const double need = kConvertFixedBytes + per_point * static_cast<double>(size.points);
   if (need <= max_gb * kGiB) return;
   throw Error("convert", input,
               "needs about " + Gb(need) + " for " + std::to_string(size.points) + " points (" +
-                  (size.exact ? "the header's count" : "estimated from the file size") + ", " +
-                  std::to_string(static_cast<int>(per_point)) + " bytes/point" +
-                  (size.origins ? "" : " without sensor origins") + "), over --max-memory " +
-                  Gb(max_gb * kGiB) + "; cut it into parts first: scan2bim split " + input +
+                  (size.exact ? "the header's count" : "estimated from the file size") + "; " +
+                  Gb(kConvertFixedBytes) + " + " + std::to_string(static_cast<int>(per_point)) +
+                  " bytes/point" + (size.origins ? "" : " without sensor origins") +
+                  "), over --max-memory-gb " + Gb(max_gb * kGiB) +
+                  "; cut it into parts first: scan2bim split " + input +
                   " -o PARTS --by storey (or --by tile), then convert each part");
 }
 

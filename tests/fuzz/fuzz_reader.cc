@@ -30,29 +30,37 @@ std::vector<uint8_t> SealE57Pages(const uint8_t* data, size_t size) {
 }
 
 // The chunked parsers (PLY, text, LAS) in chunks of 3 records must fail when
-// the whole read fails and keep the same points when it succeeds (unless the
-// first chunk chose another offset, which may move extreme values to Inf).
+// the whole read fails and keep the same points when it succeeds. Only the
+// offset may differ (taken on the first chunk for double PLY coordinates
+// without an offset comment): it can move extreme values to Inf, so then
+// the counts and a "no finite points" failure may differ.
 void CheckChunked(const std::string& path, const scan2bim::ReadOptions& options) {
-  bool whole_ok = true, stream_ok = true;
+  std::string whole_error, stream_error;
   scan2bim::PointCloud whole;
   size_t kept = 0;
-  bool same_offset = true;
+  bool same_offset = false;
   try {
     whole = scan2bim::ReadPointCloud(path, options);
-  } catch (const scan2bim::Error&) {
-    whole_ok = false;
+  } catch (const scan2bim::Error& e) {
+    whole_error = e.what();
   }
   try {
     auto s = scan2bim::PointStream::Open(path, options);
     scan2bim::PointCloud c;
     while (s->Next(3, &c)) kept += c.size();
     scan2bim::PointCloud h = s->header();
-    scan2bim::FinishStream(*s, kept, &h);
     same_offset = h.offset == whole.offset;
-  } catch (const scan2bim::Error&) {
-    stream_ok = false;
+    scan2bim::FinishStream(*s, kept, &h);
+  } catch (const scan2bim::Error& e) {
+    stream_error = e.what();
   }
-  if (whole_ok != stream_ok || (whole_ok && same_offset && kept != whole.size())) __builtin_trap();
+  auto offset_dependent = [](const std::string& e) {
+    return e.find("no finite points") != std::string::npos;
+  };
+  if (whole_error.empty() != stream_error.empty() && !offset_dependent(whole_error + stream_error))
+    __builtin_trap();
+  if (whole_error.empty() && stream_error.empty() && same_offset && kept != whole.size())
+    __builtin_trap();
 }
 
 }  // namespace

@@ -162,7 +162,7 @@ TEST(Split, MemoryLimitsRefuseClearly) {
     const std::string what = e.what();
     EXPECT_EQ(e.stage(), "convert");
     EXPECT_NE(what.find(Scan()), std::string::npos) << what;
-    EXPECT_NE(what.find("--max-memory"), std::string::npos) << what;
+    EXPECT_NE(what.find("--max-memory-gb"), std::string::npos) << what;
     EXPECT_NE(what.find("scan2bim split"), std::string::npos) << what;
   }
   EXPECT_NO_THROW(CheckConvertMemory(Scan(), ReadOptions(), 100.0));

@@ -65,7 +65,7 @@ struct SplitPart {
 
 // Counts of working-frame heights in bins of `bin_m` aligned to multiples of
 // bin_m (so that a streaming pass can fill it without knowing the lowest
-// point first); grows to whatever range it sees.
+// point first); grows to the range it sees (heights beyond 100 km ignored).
 class HeightHistogram {
  public:
   explicit HeightHistogram(double bin_m) : bin_(bin_m) {}
@@ -93,8 +93,8 @@ std::vector<SplitPart> StoreyParts(const std::vector<float>& z, const SplitOptio
 size_t SplitChunkPoints(double max_memory_gb);
 double SplitMemoryGb(size_t chunk_points);
 
-// Bytes per input point of a whole `convert` (measured, see split_memory.cc)
-// and the refusal when `max_memory_gb` (> 0) is below the estimate for
+// The memory a whole `convert` needs (a fixed part + bytes per input point,
+// measured, see split_memory.cc) and the refusal when `max_memory_gb` (> 0) is below the estimate for
 // `input` (the header's point count, or a guess from the file size): a
 // clear Error("convert", input, ...) naming the estimate, the limit and split.
 void CheckConvertMemory(const std::string& input, const ReadOptions& read, double max_memory_gb);
