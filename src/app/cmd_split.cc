@@ -26,7 +26,8 @@ int RunSplit(const Args& args) {
   po::positional_options_description pos;
   pos.add("input", 1);
   po::variables_map vm;
-  if (!ParseCommandLine("split", "INPUT -o DIR --by storey|tile|station [options]", args, desc, pos, &vm))
+  if (!ParseCommandLine("split", "INPUT -o DIR --by storey|tile|station [options]", args, desc, pos,
+                        &vm))
     return 0;
   if (input.empty()) throw Error("split", "", "no input file given (see scan2bim split --help)");
   if (out_dir.empty()) throw Error("split", input, "no output directory given (-o DIR)");

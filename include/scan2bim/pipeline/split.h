@@ -94,9 +94,9 @@ size_t SplitChunkPoints(double max_memory_gb);
 double SplitMemoryGb(size_t chunk_points);
 
 // The memory a whole `convert` needs (a fixed part + bytes per input point,
-// measured, see split_memory.cc) and the refusal when `max_memory_gb` (> 0) is below the estimate for
-// `input` (the header's point count, or a guess from the file size): a
-// clear Error("convert", input, ...) naming the estimate, the limit and split.
+// measured, see split_memory.cc) and the refusal when `max_memory_gb` (> 0) is below the estimate
+// for `input` (the header's point count, or a guess from the file size): a clear Error("convert",
+// input, ...) naming the estimate, the limit and split.
 void CheckConvertMemory(const std::string& input, const ReadOptions& read, double max_memory_gb);
 
 // Reads `input` in streaming passes of bounded memory (PLY, text, LAS; PCD,
