@@ -236,8 +236,11 @@ TextChunks::TextChunks(const MappedFile& f, const std::string& format)
   // A guess of the point count from the first lines' lengths.
   const char* q = p_;
   size_t lines = 0;
-  for (; q < end_ && lines < 1000; ++lines) q = NextLine(q).end + 1;
-  const double per_line = static_cast<double>(std::min(q, end_) - p_) / std::max<size_t>(1, lines);
+  for (; q < end_ && lines < 1000; ++lines) {
+    const char* e = NextLine(q).end;
+    q = e < end_ ? e + 1 : end_;
+  }
+  const double per_line = static_cast<double>(q - p_) / std::max<size_t>(1, lines);
   estimated_ = static_cast<uint64_t>(static_cast<double>(end_ - p_) / std::max(1.0, per_line));
 }
 
