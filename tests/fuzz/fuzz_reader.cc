@@ -10,6 +10,7 @@
 #include "fuzz/fuzz_input.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/formats/depth_image.h"
+#include "scan2bim/formats/point_stream.h"
 #include "scan2bim/formats/read_cloud.h"
 
 namespace {
@@ -26,6 +27,40 @@ std::vector<uint8_t> SealE57Pages(const uint8_t* data, size_t size) {
     for (int b = 0; b < 4; ++b) out[at + kE57Payload + b] = uint8_t(c >> (8 * (3 - b)));
   }
   return out;
+}
+
+// The chunked parsers (PLY, text, LAS) in chunks of 3 records must fail when
+// the whole read fails and keep the same points when it succeeds. Only the
+// offset may differ (taken on the first chunk for double PLY coordinates
+// without an offset comment): it can move extreme values to Inf, so then
+// the counts and a "no finite points" failure may differ.
+void CheckChunked(const std::string& path, const scan2bim::ReadOptions& options) {
+  std::string whole_error, stream_error;
+  scan2bim::PointCloud whole;
+  size_t kept = 0;
+  bool same_offset = false;
+  try {
+    whole = scan2bim::ReadPointCloud(path, options);
+  } catch (const scan2bim::Error& e) {
+    whole_error = e.what();
+  }
+  try {
+    auto s = scan2bim::PointStream::Open(path, options);
+    scan2bim::PointCloud c;
+    while (s->Next(3, &c)) kept += c.size();
+    scan2bim::PointCloud h = s->header();
+    same_offset = h.offset == whole.offset;
+    scan2bim::FinishStream(*s, kept, &h);
+  } catch (const scan2bim::Error& e) {
+    stream_error = e.what();
+  }
+  auto offset_dependent = [](const std::string& e) {
+    return e.find("no finite points") != std::string::npos;
+  };
+  if (whole_error.empty() != stream_error.empty() && !offset_dependent(whole_error + stream_error))
+    __builtin_trap();
+  if (whole_error.empty() && stream_error.empty() && same_offset && kept != whole.size())
+    __builtin_trap();
 }
 
 }  // namespace
@@ -45,6 +80,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     } else {
       scan2bim::ReadOptions options;
       options.format = format;
+      if (format == "ply" || format == "xyz" || format == "las") CheckChunked(path, options);
       scan2bim::ReadPointCloud(path, options);
     }
   } catch (const scan2bim::Error&) {
