@@ -14,7 +14,7 @@ struct PlaneOptions {
   int min_points = 60;            // smallest region kept
   double merge_angle_deg = 5.0;   // coplanar merge: normals within this angle
   double merge_distance_m = 0.05; // coplanar merge: offsets within this distance
-  double merge_gap_m = 1.2;       // coplanar merge: in-plane gap up to this (bridges doorways)
+  double merge_gap_m = 2.0;       // coplanar merge: in-plane gap up to this (doorways up to door_max_width_m)
   // Depth noise and quantisation per squared metre of range, widening the
   // distance thresholds far from the sensor; < 0 = auto: 0.003 for organized
   // depth-camera frames (Kinect v1 disparity steps), 0 for laser scans.
@@ -39,7 +39,8 @@ struct PlaneOptions {
     v("plane_min_points", min_points, "smallest plane kept (points)");
     v("merge_angle_deg", merge_angle_deg, "merge coplanar planes: max normal angle (degrees)");
     v("merge_distance_m", merge_distance_m, "merge coplanar planes: max offset difference");
-    v("merge_gap_m", merge_gap_m, "merge coplanar planes: max in-plane gap (metres)");
+    v("merge_gap_m", merge_gap_m,
+      "merge coplanar planes: max in-plane gap (metres; bridges doorways as wide as doors may be)");
     v("range_noise_per_m2", range_noise_per_m2,
       "distance thresholds grow by this times range^2 (m per m^2); <0 auto (0.003 for "
       "depth cameras, 0 for laser scans)");
