@@ -25,6 +25,7 @@ add_library(scan2bim_stages STATIC
   segment_rooms.cc
   sensor_origins.cc
   room_grid.cc
+  room_cells.cc
   room_footprint.cc
   room_slab_zone.cc
   room_space.cc

@@ -10,6 +10,7 @@
 #include <optional>
 #include <set>
 
+#include "internal/rooms_cells.h"
 #include "internal/rooms_footprint.h"
 #include "internal/rooms_graph.h"
 #include "internal/rooms_grid.h"
@@ -48,6 +49,7 @@ void RoomOptions::Check() const {
 
 namespace {
 
+using rooms::Cell2;
 using rooms::CellOf;
 using rooms::Key;
 using rooms::Pack;
@@ -81,6 +83,16 @@ double StructuringElementM(const VoxelGrid& g, const std::vector<Plane>& planes,
   }
   if (se <= 0) se = widest_any > 0 ? widest_any : o.room_default_door_width_m;
   return se;
+}
+
+// Half side r (voxels) of the erosion cube that closes a doorway se wide: the
+// doorway holds up to floor(se / v) whole free voxels side by side, and a cube
+// of 2r + 1 voxels removes a run of n only when 2r + 1 > n. (r = floor(se / 2v)
+// left a one-voxel thread through a door whose width is an odd number of
+// voxels, e.g. 0.98 m at 0.1 m, which joined the rooms on both sides.)
+int ErosionHalfSide(double se, double v) {
+  const int n = int(std::floor(se / v + 1e-9));
+  return std::max(1, (n + 1) / 2);
 }
 
 struct CoreLabels {
@@ -255,6 +267,41 @@ Groups KeepRooms(const WorkingCloud& cloud, const std::vector<Key>& inside,
   return out;
 }
 
+// Footprint cells: each room's observed cells, the unobserved space it
+// encloses added, the cells inside walls removed.
+void CompleteFootprintCells(const std::vector<Key>& inside, const std::vector<Key>& occupied,
+                            const std::vector<Storey>& storeys, const std::vector<Plane>& planes,
+                            const std::vector<Opening>& doors, const rooms::WallTest& walls,
+                            const RoomOptions& o, Groups* groups) {
+  const double v = o.room_voxel_m;
+  std::vector<Cell2> walls_and_doors =
+      rooms::DoorwayCells(planes, doors, 0.5 * (o.room_wall_gap_m + v), v);
+  const std::vector<Cell2> faces = rooms::FaceCells(walls.walls, v);
+  walls_and_doors.insert(walls_and_doors.end(), faces.begin(), faces.end());
+  size_t filled = 0, dropped = 0;
+  for (size_t s = 0; s < storeys.size(); ++s) {
+    std::vector<std::set<Cell2>*> cells;
+    std::vector<char> kept;
+    for (size_t l = 0; l < groups->cells.size(); ++l)
+      if (groups->storey_of[l] == int(s)) {
+        cells.push_back(&groups->cells[l]);
+        kept.push_back(groups->room_of[l] >= 0);
+      }
+    std::vector<Cell2> barrier = rooms::StoreyPlanCells(occupied, storeys[s], true, v);
+    barrier.insert(barrier.end(), walls_and_doors.begin(), walls_and_doors.end());
+    filled += rooms::FillShadows(rooms::StoreyPlanCells(inside, storeys[s], false, v), barrier,
+                                 kept, cells);
+  }
+  const double cos_parallel = std::cos(o.room_snap_angle_deg * kDeg);
+  const std::vector<double> thickness =
+      rooms::FaceThickness(walls.walls, o.room_wall_gap_m, cos_parallel);
+  for (size_t l = 0; l < groups->cells.size(); ++l)
+    if (groups->room_of[l] >= 0)
+      dropped += rooms::DropWallCells(walls.walls, thickness, v, v, &groups->cells[l]);
+  LogVerbose("rooms: footprints: " + std::to_string(filled) + " unobserved cells enclosed, " +
+             std::to_string(dropped) + " cells inside walls removed");
+}
+
 // Heights of the floor and ceiling plane points of each room.
 struct SlabHeights {
   std::vector<std::vector<double>> floor_z, ceiling_z;
@@ -353,7 +400,7 @@ RoomResult SegmentRooms(const WorkingCloud& cloud, const std::vector<Plane>& pla
 
   const double se = StructuringElementM(g, planes, doors, o);
   result.se_m = se;
-  const int r = std::max(1, int(std::floor(se / (2 * v))));
+  const int r = ErosionHalfSide(se, v);
   const int r2 = std::max(1, int(std::floor(r * o.room_small_se_ratio)));
   const CoreLabels labels = LabelCores(inside, storeys, r, r2, o, &g);
   const rooms::WallTest walls = WallLines(planes, o);
@@ -367,7 +414,8 @@ RoomResult SegmentRooms(const WorkingCloud& cloud, const std::vector<Plane>& pla
     rooms::Grow(&g, inside, rooms::kUnseen, o.room_connectivity, r);
   }
 
-  const Groups kept = KeepRooms(cloud, inside, storeys, groups, o, &g);
+  Groups kept = KeepRooms(cloud, inside, storeys, groups, o, &g);
+  CompleteFootprintCells(inside, occupied, storeys, planes, doors, walls, o, &kept);
   std::vector<char> by_probe;
   result.point_room = rooms::LabelPoints(cloud, g, v, o.room_probe_m, &by_probe);
   result.rooms = DescribeRooms(cloud, planes, result.point_room, storeys, kept, walls, o);
