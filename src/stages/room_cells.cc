@@ -26,6 +26,23 @@ struct Raster {
 };
 
 // Raster over the inside cells plus a one-cell border, outside everywhere.
+// The wall face facing room cell c that passes between it and free cell f
+// (behind the face, c in front of it or holding it): the room lies behind a
+// wall there whose other side was not seen (a face's extent is the part
+// observed; its line goes on); -1 if none.
+int AcrossFace(const std::vector<WallLine>& faces, double cos_angle, double cell_m, const Cell2& f,
+               const Cell2& c) {
+  const Eigen::Vector2d step(c.first - f.first, c.second - f.second);
+  const Eigen::Vector2d pf = cell_m * Eigen::Vector2d(f.first + 0.5, f.second + 0.5);
+  const Eigen::Vector2d pc = pf + cell_m * step;
+  for (size_t k = 0; k < faces.size(); ++k) {
+    const WallLine& w = faces[k];
+    if (w.n.dot(step) >= cos_angle && w.n.dot(pf) - w.d < 0 && w.n.dot(pc) - w.d >= -0.5 * cell_m)
+      return int(k);
+  }
+  return -1;
+}
+
 Raster RasterOver(const std::vector<Cell2>& inside) {
   Raster r;
   int i1 = inside[0].first, j1 = inside[0].second;
@@ -82,7 +99,9 @@ std::vector<Cell2> DoorwayCells(const std::vector<Plane>& planes, const std::vec
 }
 
 size_t FillShadows(const std::vector<Cell2>& inside, const std::vector<Cell2>& barrier,
-                   const std::vector<char>& kept, std::vector<std::set<Cell2>*> rooms) {
+                   const std::vector<WallLine>& faces, const std::vector<double>& thickness,
+                   double cos_angle, double cell_m, const std::vector<char>& kept,
+                   std::vector<std::set<Cell2>*> rooms) {
   if (inside.empty()) return 0;
   Raster r = RasterOver(inside);
   for (const Cell2& c : inside) r.At(c.first, c.second) = kFreeCell;
@@ -107,6 +126,7 @@ size_t FillShadows(const std::vector<Cell2>& inside, const std::vector<Cell2>& b
       part.assign(1, {i, j});
       r.At(i, j) = kBarrierCell;  // visited
       std::map<int, int> sides;
+      std::set<int> crossed;  // faces between the part and a room behind them
       int total = 0;
       for (size_t q = 0; q < part.size(); ++q)
         for (int t = 0; t < 4; ++t) {
@@ -115,16 +135,27 @@ size_t FillShadows(const std::vector<Cell2>& inside, const std::vector<Cell2>& b
           if (o == kFreeCell) {
             r.At(a, b) = kBarrierCell;
             part.emplace_back(a, b);
-          } else if (o >= 0) {  // cells of several rooms (one above the other) are no evidence
-            ++sides[o], ++total;
+          } else if (o >= 0) {  // (cells of several rooms, one above the other, count not)
+            const int face = AcrossFace(faces, cos_angle, cell_m, part[q], {a, b});
+            if (face >= 0) crossed.insert(face);
+            if (face < 0) ++sides[o], ++total;
           }
         }
       int owner = -1;
       for (const auto& [l, n] : sides)
         if (n >= kEnclosingShare * total) owner = l;
       if (owner < 0 || !kept[owner]) continue;
-      rooms[owner]->insert(part.begin(), part.end());
-      added += part.size();
+      // The part ends at the faces it met: the cells behind one, less than its
+      // wall's thickness deep, are that wall.
+      for (const Cell2& c : part) {
+        const Eigen::Vector2d p = cell_m * Eigen::Vector2d(c.first + 0.5, c.second + 0.5);
+        bool in_wall = false;
+        for (int k : crossed) {
+          const double ahead = faces[k].n.dot(p) - faces[k].d;
+          in_wall = in_wall || (ahead < 0 && -ahead < thickness[k]);
+        }
+        if (!in_wall) added += rooms[owner]->insert(c).second;
+      }
     }
   return added;
 }

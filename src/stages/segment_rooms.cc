@@ -279,6 +279,9 @@ void CompleteFootprintCells(const std::vector<Key>& inside, const std::vector<Ke
   const std::vector<Cell2> faces = rooms::FaceCells(walls.walls, v);
   walls_and_doors.insert(walls_and_doors.end(), faces.begin(), faces.end());
   size_t filled = 0, dropped = 0;
+  const double cos_parallel = std::cos(o.room_snap_angle_deg * kDeg);
+  const std::vector<double> thickness =
+      rooms::FaceThickness(walls.walls, o.room_wall_gap_m, cos_parallel);
   for (size_t s = 0; s < storeys.size(); ++s) {
     std::vector<std::set<Cell2>*> cells;
     std::vector<char> kept;
@@ -290,11 +293,8 @@ void CompleteFootprintCells(const std::vector<Key>& inside, const std::vector<Ke
     std::vector<Cell2> barrier = rooms::StoreyPlanCells(occupied, storeys[s], true, v);
     barrier.insert(barrier.end(), walls_and_doors.begin(), walls_and_doors.end());
     filled += rooms::FillShadows(rooms::StoreyPlanCells(inside, storeys[s], false, v), barrier,
-                                 kept, cells);
+                                 walls.walls, thickness, walls.cos_angle, v, kept, cells);
   }
-  const double cos_parallel = std::cos(o.room_snap_angle_deg * kDeg);
-  const std::vector<double> thickness =
-      rooms::FaceThickness(walls.walls, o.room_wall_gap_m, cos_parallel);
   for (size_t l = 0; l < groups->cells.size(); ++l)
     if (groups->room_of[l] >= 0)
       dropped += rooms::DropWallCells(walls.walls, thickness, v, v, &groups->cells[l]);

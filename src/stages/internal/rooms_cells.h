@@ -23,11 +23,16 @@ std::vector<Cell2> DoorwayCells(const std::vector<Plane>& planes, const std::vec
 // Adds to each room the unobserved cells it encloses: the 4-connected parts
 // of `inside` that hold no room's observed cell and no barrier cell (occupied
 // columns, doorways) and border the observed cells of one room only (the
-// shadow of a door leaf or a cupboard). *rooms[l] are the observed cells of
-// group l of the storey; kept[l] false for the groups that are no room (a
-// part bordering one of them is left alone). Returns the cells added.
+// shadow of a door leaf or a cupboard): at least kEnclosingShare of its cell
+// sides shared with rooms, not counting the sides on the line of a wall face
+// facing the other room (normals within acos(cos_angle)); the cells behind
+// such a face, less than its wall's thickness deep, are left out. *rooms[l] are the observed cells
+// of group l of the storey; kept[l] false for the groups that are no room (a part bordering one of
+// them is left alone). Returns the cells added.
 size_t FillShadows(const std::vector<Cell2>& inside, const std::vector<Cell2>& barrier,
-                   const std::vector<char>& kept, std::vector<std::set<Cell2>*> rooms);
+                   const std::vector<WallLine>& faces, const std::vector<double>& thickness,
+                   double cos_angle, double cell_m, const std::vector<char>& kept,
+                   std::vector<std::set<Cell2>*> rooms);
 
 // The cells each wall face crosses within its extent (a face seen at a
 // grazing angle is sampled too sparsely to occupy every cell it crosses).
