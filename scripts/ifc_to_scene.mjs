@@ -6,6 +6,10 @@
 //   node scripts/ifc_to_scene.mjs MODEL.ifc -o SCENE.json [--name NAME]
 //        [--door-state open|closed|mixed]
 //
+// Doors: as --door-state says; without it, a door that scan2bim's own
+// model.ifc gives a detected state (Scan2BIM_Detection.State) keeps it, every
+// other door is open.
+//
 // Needs web-ifc 0.0.78 in tools/node (scripts/install-deps.sh).
 import fs from 'fs';
 import path from 'path';
@@ -18,15 +22,16 @@ import { deriveRooms } from './ifc_scene/derive_rooms.mjs';
 
 const MIN_ROOM_HEIGHT_M = 1.5;  // thinner IfcSpaces are not rooms (e.g. a beam modelled as a space)
 const MIN_ROOM_AREA_M2 = 0.5;
+const DETECTION_PSET = 'Scan2BIM_Detection';  // what formats/ifc_elements.cc writes per element
 const r4 = (x) => Math.round(x * 1e4) / 1e4;
 
 function parseArgs(argv) {
-  const a = { input: null, output: null, name: null, doorState: 'open' };
+  const a = { input: null, output: null, name: null, doorState: 'open', doorStateGiven: false };
   for (let i = 0; i < argv.length; ++i) {
     const k = argv[i];
     if (k === '-o' || k === '--output') a.output = argv[++i];
     else if (k === '--name') a.name = argv[++i];
-    else if (k === '--door-state') a.doorState = argv[++i];
+    else if (k === '--door-state') a.doorState = argv[++i], a.doorStateGiven = true;
     else if (k === '-h' || k === '--help') a.help = true;
     else if (k.startsWith('-')) throw new Error(`unknown option ${k}`);
     else a.input = k;
@@ -202,7 +207,10 @@ class Exporter {
   }
 
   // Doors and windows: sizes, opening (IfcRelFillsElement, else by geometry) and host wall.
-  openings(products, meshes) {
+  // keepStates: a door whose scan2bim detection set says open or closed is
+  // scanned so (a round trip scans the doors as they were found).
+  openings(products, meshes, keepStates) {
+    const detected = keepStates ? this.m.propertySet(DETECTION_PSET) : new Map();
     const openingIds = [...new Set([...this.open.host.keys(), ...this.open.fill.values()])].sort((a, b) => a - b);
     const openingMeshes = streamIds(this.api, this.m.id, openingIds);
     const filled = new Set(this.open.fill.values());
@@ -232,6 +240,8 @@ class Exporter {
                   bottom: b && p.storey >= 0 ? r4(b.min[2] - this.storeys[p.storey].elevation) : null };
       if (isWindow(p.ifc_class))
         e.glass_parts = this.descendants(p.eid).reduce((n, d) => n + (products.glass.get(products.index.get(d)) || []).length, 0);
+      const state = detected.get(p.eid)?.State;
+      if (isDoor(p.ifc_class) && (state === 'open' || state === 'closed')) e.state = state;
       (isDoor(p.ifc_class) ? out.doors : out.windows).push(e);
       if (e.host < 0) this.warnings.push(`${p.ifc_class} ${p.global_id} (${p.name}): no host wall found`);
     }
@@ -288,7 +298,7 @@ async function main() {
     const meshes = streamAll(api, modelID);
     const products = ex.products(meshes);
     const { rooms, skipped } = ex.rooms(products, meshes);
-    const { doors, windows } = ex.openings(products, meshes);
+    const { doors, windows } = ex.openings(products, meshes, !args.doorStateGiven);
     for (const s of skipped) warnings.push(`IfcSpace ${s.global_id} (${s.name}) is not a room: ${s.reason}`);
     return {
       format: 'scan2bim-mesh-scene', version: 1,

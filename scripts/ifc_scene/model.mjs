@@ -107,6 +107,24 @@ export class IfcModel {
     return { host, fill };
   }
 
+  // Element -> {property name: value} of the property set called `name`
+  // (IfcRelDefinesByProperties -> IfcPropertySet of IfcPropertySingleValue).
+  propertySet(name) {
+    const out = new Map();
+    for (const rid of this.ids(W.IFCRELDEFINESBYPROPERTIES)) {
+      const r = this.line(rid);
+      const def = this.line(ref(r.RelatingPropertyDefinition));
+      if (!def || !def.HasProperties || text(def.Name) !== name) continue;
+      const values = {};
+      for (const pid of refs(def.HasProperties)) {
+        const p = this.line(pid);
+        if (p && p.NominalValue) values[text(p.Name)] = ref(p.NominalValue);
+      }
+      for (const e of refs(r.RelatedObjects)) out.set(e, values);
+    }
+    return out;
+  }
+
   // Name, GlobalId, PredefinedType and, for doors / windows, OverallWidth / OverallHeight in metres.
   attributes(eid) {
     const l = this.line(eid);
