@@ -250,18 +250,13 @@ int Nearest(const json& b, const std::vector<json>& list, const json& a, const j
 // model.ifc -> IFC scene import (scripts/ifc_to_scene.mjs) -> simulate ->
 // convert, against the round trip: same counts, dimensions within
 // 2 cm. The import (the writer's part) gives back the exported rooms' polygons
-// and heights, doors and windows exactly (1 mm). The second conversion is a
-// new scan and a new detection: walls are asserted at 2 cm (they come back
-// within 1 mm); doors and windows at the same counts with sizes within 3 cm,
-// not 2: the opening detector's width and height vary by up to 2.3 cm
-// between two scans of the same opening (each element's 2 cm verdict is
-// printed). Rooms are segmented again: every exported room lies in a room
-// of the second conversion; their 2 cm verdicts are printed, not asserted:
-// at this density the living room and the corridor merge through the open
-// door, and the kitchen's footprint bulges through a window differently
-// (room segmentation, not the writer). The IFC scenes' simulator adds an
-// outside world (far walls 12 m around) that can show through the windows:
-// only walls within the original's extent count.
+// and heights, doors and windows exactly (1 mm), each door in its detected
+// state. The second conversion is a new scan (one station per exported room)
+// and a new detection: the same number of elements of every class; walls,
+// doors and windows at the nearest exported one's place and size within 2 cm;
+// every exported room's inside point in a room of the second conversion whose
+// footprint box and height are the exported room's within 2 cm and whose area
+// is within 2 cm times its perimeter.
 TEST(pipeline_ifc_export, ApartmentIfcRoundTripsThroughTheIfcSceneImport) {
   std::string why;
   const std::string web_ifc = WebIfcOrWhy(&why);
@@ -277,7 +272,7 @@ TEST(pipeline_ifc_export, ApartmentIfcRoundTripsThroughTheIfcSceneImport) {
   ConvertScene(dir + "/scene.json", dir + "/b");
   const json a = ReadJson(dir + "/a/report.json"), b = ReadJson(dir + "/b/report.json");
   const json scene = ReadJson(dir + "/scene.json");
-  const double kMm = 1e-3, kCm2 = 0.02, kCm3 = 0.03;
+  const double kMm = 1e-3, kCm2 = 0.02;
   // The import: what model.ifc carries.
   const std::vector<json> rooms_a = OfClass(a, "room"), rooms_b = OfClass(b, "room");
   ASSERT_EQ(scene["rooms"].size(), rooms_a.size());
@@ -310,16 +305,10 @@ TEST(pipeline_ifc_export, ApartmentIfcRoundTripsThroughTheIfcSceneImport) {
       EXPECT_NEAR(hb[k], ha[k], kMm) << cls;
     }
   }
-  // The second conversion. Walls: the round trip's inside the original
-  // walls' extent, one per original wall.
-  Eigen::AlignedBox2d extent;
-  for (const json& w : OfClass(a, "wall")) extent.extend(At(a, w));
-  extent.extend(extent.min() - Eigen::Vector2d(0.5, 0.5))
-      .extend(extent.max() + Eigen::Vector2d(0.5, 0.5));
-  std::vector<json> walls_b;
-  for (const json& w : OfClass(b, "wall"))
-    if (extent.contains(At(b, w))) walls_b.push_back(w);
-  EXPECT_EQ(walls_b.size(), OfClass(a, "wall").size());
+  // The second conversion: the same counts of every class.
+  for (const auto& [cls, n] : a["element_counts"].items())
+    EXPECT_EQ(b["element_counts"].value(cls, 0), n.get<int>()) << cls;
+  const std::vector<json> walls_b = OfClass(b, "wall");
   for (const json& w : OfClass(a, "wall")) {
     const int k = Nearest(b, walls_b, a, w);
     if (k < 0) break;
@@ -339,7 +328,7 @@ TEST(pipeline_ifc_export, ApartmentIfcRoundTripsThroughTheIfcSceneImport) {
       EXPECT_LT((At(b, m) - At(a, o)).norm(), kCm2) << o["id"];
       double dev = 0;
       for (const char* f : {"width", "height"}) {
-        EXPECT_NEAR(m[f].get<double>(), o[f].get<double>(), kCm3) << o["id"] << " " << f;
+        EXPECT_NEAR(m[f].get<double>(), o[f].get<double>(), kCm2) << o["id"] << " " << f;
         dev = std::max(dev, std::abs(m[f].get<double>() - o[f].get<double>()));
       }
       ++n, within += dev <= kCm2;
@@ -359,6 +348,11 @@ TEST(pipeline_ifc_export, ApartmentIfcRoundTripsThroughTheIfcSceneImport) {
     ASSERT_NE(m, nullptr) << r["id"] << " not found again";
     const double dev = std::max((BoxSize(Footprint(b, *m)) - BoxSize(fp)).cwiseAbs().maxCoeff(),
                                 std::abs((*m)["height"].get<double>() - r["height"].get<double>()));
+    double perimeter = 0;
+    for (size_t k = 0; k < fp.size(); ++k) perimeter += (fp[(k + 1) % fp.size()] - fp[k]).norm();
+    EXPECT_LE(dev, kCm2) << r["id"] << " -> " << (*m)["id"];
+    EXPECT_NEAR((*m)["area"].get<double>(), r["area"].get<double>(), kCm2 * perimeter)
+        << r["id"] << " -> " << (*m)["id"];
     within += dev <= kCm2;
     std::printf("%s %.2f m2 -> %s %.2f m2: footprint box / height %.3f m off (%s 2 cm)\n",
                 r["id"].get<std::string>().c_str(), r["area"].get<double>(),
@@ -379,10 +373,13 @@ TEST(pipeline_ifc_export, RealScansIfcPassesTheWebIfcCheck) {
   if (web_ifc.empty()) GTEST_SKIP() << why;
   int checked = 0;
   // At least this many walls, so that the file is not an empty shell. The
-  // TUM room has its floor and ceiling cropped: today's convert finds no
-  // wall there (detection), its file still holds a storey, a space and a slab.
+  // TUM rooms have their floor and ceiling cropped: today's convert may find
+  // no wall there (detection), their files still hold a storey, a space and
+  // a slab.
   const std::pair<const char*, int> kScans[] = {{"pcl_room_scans/room_scan1.pcd", 3},
-                                                {"tum_office_rooms/room1_gt_fine.pcd", 0}};
+                                                {"pcl_room_scans/room_scan2.pcd", 3},
+                                                {"tum_office_rooms/room1_gt_fine.pcd", 0},
+                                                {"tum_office_rooms/room2_gt_fine.pcd", 0}};
   for (const auto& [scan, min_walls] : kScans) {
     const std::string path = testing::RealData(scan);
     if (path.empty()) continue;
