@@ -164,6 +164,8 @@ rooms::WallTest WallLines(const std::vector<Plane>& planes, const RoomOptions& o
     w.d = (p.offset - p.normal.z() * p.centroid.z()) / n.norm();
     w.lo = p.min.head<2>();
     w.hi = p.max.head<2>();
+    w.z_lo = p.min.z();
+    w.z_hi = p.max.z();
     walls.walls.push_back(w);
   }
   return walls;
@@ -267,22 +269,25 @@ Groups KeepRooms(const WorkingCloud& cloud, const std::vector<Key>& inside,
   return out;
 }
 
-// Footprint cells: each room's observed cells, the unobserved space it
-// encloses added, the cells inside walls removed.
+// Footprint cells, storey by storey: each room's observed cells, the
+// unobserved space it encloses added, the cells inside its storey's walls
+// (faces spanning the storey's mid-height) removed.
 void CompleteFootprintCells(const std::vector<Key>& inside, const std::vector<Key>& occupied,
                             const std::vector<Storey>& storeys, const std::vector<Plane>& planes,
                             const std::vector<Opening>& doors, const rooms::WallTest& walls,
                             const RoomOptions& o, Groups* groups) {
   const double v = o.room_voxel_m;
-  std::vector<Cell2> walls_and_doors =
-      rooms::DoorwayCells(planes, doors, 0.5 * (o.room_wall_gap_m + v), v);
-  const std::vector<Cell2> faces = rooms::FaceCells(walls.walls, v);
-  walls_and_doors.insert(walls_and_doors.end(), faces.begin(), faces.end());
-  size_t filled = 0, dropped = 0;
   const double cos_parallel = std::cos(o.room_snap_angle_deg * kDeg);
-  const std::vector<double> thickness =
-      rooms::FaceThickness(walls.walls, o.room_wall_gap_m, cos_parallel);
+  const std::vector<Cell2> doorways =
+      rooms::DoorwayCells(planes, doors, 0.5 * (o.room_wall_gap_m + v), v);
+  size_t filled = 0, dropped = 0;
   for (size_t s = 0; s < storeys.size(); ++s) {
+    const double mid = 0.5 * (storeys[s].floor_z + storeys[s].ceiling_z);
+    std::vector<rooms::WallLine> faces;
+    for (const rooms::WallLine& w : walls.walls)
+      if (w.z_lo <= mid && w.z_hi >= mid) faces.push_back(w);
+    const std::vector<double> thickness =
+        rooms::FaceThickness(faces, o.room_wall_gap_m, cos_parallel);
     std::vector<std::set<Cell2>*> cells;
     std::vector<char> kept;
     for (size_t l = 0; l < groups->cells.size(); ++l)
@@ -291,13 +296,14 @@ void CompleteFootprintCells(const std::vector<Key>& inside, const std::vector<Ke
         kept.push_back(groups->room_of[l] >= 0);
       }
     std::vector<Cell2> barrier = rooms::StoreyPlanCells(occupied, storeys[s], true, v);
-    barrier.insert(barrier.end(), walls_and_doors.begin(), walls_and_doors.end());
+    const std::vector<Cell2> face_cells = rooms::FaceCells(faces, v);
+    barrier.insert(barrier.end(), face_cells.begin(), face_cells.end());
+    barrier.insert(barrier.end(), doorways.begin(), doorways.end());
     filled += rooms::FillShadows(rooms::StoreyPlanCells(inside, storeys[s], false, v), barrier,
-                                 walls.walls, thickness, walls.cos_angle, v, kept, cells);
+                                 faces, thickness, walls.cos_angle, v, kept, cells);
+    for (size_t l = 0; l < cells.size(); ++l)
+      if (kept[l]) dropped += rooms::DropWallCells(faces, thickness, v, v, cells[l]);
   }
-  for (size_t l = 0; l < groups->cells.size(); ++l)
-    if (groups->room_of[l] >= 0)
-      dropped += rooms::DropWallCells(walls.walls, thickness, v, v, &groups->cells[l]);
   LogVerbose("rooms: footprints: " + std::to_string(filled) + " unobserved cells enclosed, " +
              std::to_string(dropped) + " cells inside walls removed");
 }

@@ -12,9 +12,9 @@
 
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
+#include "scan2bim/formats/read_cloud.h"
 #include "scan2bim/sim/scene.h"
 #include "scan2bim/sim/simulate.h"
-#include "scan2bim/formats/read_cloud.h"
 #include "scan2bim/stages/classify.h"
 #include "scan2bim/stages/detect_frame.h"
 #include "scan2bim/stages/detect_planes.h"
@@ -253,6 +253,28 @@ TEST(RoomsTest, ApartmentWithDoorsGivesTheDoorGraph) {
   EXPECT_EQ(got, TruthAdjacency(p));
 }
 
+// Footprints end at the wall faces and take in what the room hides from its
+// station: the living room's open door leaf shadows about 1 m2 behind it,
+// the windows' embrasures and the doorways are wall. Every room's area is
+// its truth area within 2 cm times its perimeter.
+TEST(RoomsTest, ApartmentFootprintsReachTheWallsAndNoFurther) {
+  const sim::Scene scene = Sample("apartment.json");
+  const Prepared& p = Simulated(scene);
+  RoomResult r = SegmentRooms(p.cloud, p.planes, TruthDoors(p), RoomOptions());
+  Score s = ScoreRooms(p, r);
+  for (size_t t = 0; t < s.found.size(); ++t) {
+    const auto& e = p.truth["elements"][t];
+    ASSERT_GE(s.found[t], 0) << e["name"];
+    double perimeter = 0;
+    for (const sim::SceneRoom& sr : scene.rooms)
+      if (sr.name == e["name"].get<std::string>())
+        for (size_t k = 0; k < sr.polygon.size(); ++k)
+          perimeter += (sr.polygon[(k + 1) % sr.polygon.size()] - sr.polygon[k]).norm();
+    ASSERT_GT(perimeter, 0) << e["name"];
+    EXPECT_NEAR(r.rooms[s.found[t]].area_m2, e["area"].get<double>(), 0.02 * perimeter)
+        << e["name"];
+  }
+}
 
 TEST(RoomsTest, TwoStoreys) {
   const Prepared& p = Simulated(Sample("two_storey.json"));

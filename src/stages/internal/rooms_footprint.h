@@ -32,6 +32,7 @@ struct WallLine {
   Eigen::Vector2d n = Eigen::Vector2d::UnitX();
   double d = 0.0;
   Eigen::Vector2d lo = Eigen::Vector2d::Zero(), hi = Eigen::Vector2d::Zero();
+  double z_lo = 0.0, z_hi = 0.0;  // height extent of the face
 };
 
 // Moves every edge of a CCW polygon onto the wall face facing it within
