@@ -94,13 +94,15 @@ DepthImage ReadTiff(const std::string& path) {
   if (err.empty()) {
     img.width = static_cast<int>(w);
     img.height = static_cast<int>(h);
-    img.data.resize(static_cast<size_t>(w) * h);
+    // Rows are added as they are read: a header may promise 100000 x 100000
+    // over a few bytes (fuzz_tiff: 4.4 GB allocated before the first row).
     std::vector<uint8_t> line(TIFFScanlineSize(tif));
     for (uint32_t y = 0; y < h && err.empty(); ++y) {
       if (TIFFReadScanline(tif, line.data(), y) < 0) {
         err = "truncated TIFF (row " + std::to_string(y) + ")";
         break;
       }
+      img.data.resize(static_cast<size_t>(y + 1) * w);
       uint16_t* row = &img.data[static_cast<size_t>(y) * w];
       if (u16) {
         std::memcpy(row, line.data(), w * 2);  // libtiff delivers host byte order
