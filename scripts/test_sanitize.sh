@@ -35,7 +35,8 @@ fi
 ctest_filter=()
 [ ${#excluded[@]} -gt 0 ] && ctest_filter=(-E "^($(IFS='|'; echo "${excluded[*]}"))\$")
 # Leaks are findings too; halt_on_error keeps UBSan reports fatal as well.
-export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1}
+# The suppressions cover third-party code only (each with its reason).
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:suppressions=$PWD/scripts/sanitize-suppressions.txt}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 status=0
 log="$BUILD_DIR/ctest_sanitize.log"

@@ -1,6 +1,14 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Per-test timeout: ASan + UBSan at -O1 (scripts/test_sanitize.sh) run the
+# scene tests 2-5x slower than Release.
+if(SCAN2BIM_SANITIZE)
+  set(SCAN2BIM_TEST_TIMEOUT_S 1800)
+else()
+  set(SCAN2BIM_TEST_TIMEOUT_S 600)
+endif()
+
 # scan2bim_add_test(name source... LIBS lib...): one gtest binary per module test file.
 function(scan2bim_add_test name)
   cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
@@ -11,7 +19,7 @@ function(scan2bim_add_test name)
     SCAN2BIM_DATA_DIR="${SCAN2BIM_DATA_DIR}"
     SCAN2BIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SCAN2BIM_BINARY="$<TARGET_FILE:scan2bim>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${SCAN2BIM_TEST_TIMEOUT_S})
 endfunction()
 
 add_subdirectory(core)
