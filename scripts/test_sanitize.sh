@@ -11,6 +11,9 @@ BUILD_DIR=${BUILD_DIR:-build-asan}
 JOBS=${JOBS:-$(nproc)}
 start=$(date +%s)
 # -O1: the usual sanitizer level; the CGAL units compile far faster than at -O3.
+# The scene tests then run 8-18x slower than Release (stages Frame tests, 2
+# cores); detect_frame.cc and point_ops.cc alone at -O2 cut two of them by 17%
+# and 37%, so -O2 is the first thing to try for the scene modules in CI.
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSCAN2BIM_SANITIZE=ON \
   -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" >/dev/null
 targets=() excluded=()
@@ -36,8 +39,8 @@ ctest_filter=()
 [ ${#excluded[@]} -gt 0 ] && ctest_filter=(-E "^($(IFS='|'; echo "${excluded[*]}"))\$")
 # Leaks are findings too; halt_on_error keeps UBSan reports fatal as well.
 # The suppressions cover third-party code only (each with its reason).
-export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:suppressions=$PWD/scripts/sanitize-suppressions.txt}
-export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:suppressions=$PWD/scripts/sanitize-asan-suppressions.txt}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1:suppressions=$PWD/scripts/sanitize-ubsan-suppressions.txt}
 status=0
 log="$BUILD_DIR/ctest_sanitize.log"
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" ${ctest_filter[@]:+"${ctest_filter[@]}"} "$@" \
