@@ -25,7 +25,10 @@ class PointGrid2 {
   void ForEachIn(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, F&& f) const;
 
  private:
-  int64_t Key(int i, int j) const { return (int64_t(i) << 32) ^ uint32_t(j); }
+  // Shifted as unsigned: a negative i has no left shift before C++20.
+  int64_t Key(int i, int j) const {
+    return static_cast<int64_t>(static_cast<uint64_t>(int64_t(i)) << 32) ^ uint32_t(j);
+  }
   double cell_;
   std::vector<std::pair<int64_t, int32_t>> sorted_;  // (cell key, point), by key
 };
