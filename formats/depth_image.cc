@@ -9,6 +9,7 @@
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -91,17 +92,31 @@ DepthImage ReadTiff(const std::string& path) {
   std::string err;
   if (spp != 1 || !(u16 || f32) || TIFFIsTiled(tif) || w == 0 || h == 0 || w > 100000 || h > 100000)
     err = "not a one-channel 16-bit unsigned or 32-bit float strip TIFF";
+  // A raster larger than the file can hold is a lying header (the fuzzer's
+  // 33544 x 65535 image in 218 bytes asked for 4.4 GB): uncompressed strips
+  // hold their bytes, LZW packs at most ~2730:1 (12-bit codes of 4096 bytes).
+  uint16_t compression = COMPRESSION_NONE;
+  TIFFGetFieldDefaulted(tif, TIFFTAG_COMPRESSION, &compression);
+  if (err.empty()) {
+    std::error_code ec;
+    const uint64_t file_size = std::filesystem::file_size(path, ec);
+    const uint64_t need = uint64_t{w} * h * (bits / 8);
+    const uint64_t ratio = compression == COMPRESSION_NONE ? 1 : 2730;
+    if (!ec && need > ratio * file_size + 4096) err = "TIFF size exceeds its data";
+  }
   DepthImage img;
   if (err.empty()) {
     img.width = static_cast<int>(w);
     img.height = static_cast<int>(h);
-    img.data.resize(static_cast<size_t>(w) * h);
+    // Rows are added as they are read: a header may promise 100000 x 100000
+    // over a few bytes (fuzz_tiff: 4.4 GB allocated before the first row).
     std::vector<uint8_t> line(TIFFScanlineSize(tif));
     for (uint32_t y = 0; y < h && err.empty(); ++y) {
       if (TIFFReadScanline(tif, line.data(), y) < 0) {
         err = "truncated TIFF (row " + std::to_string(y) + ")";
         break;
       }
+      img.data.resize(static_cast<size_t>(y + 1) * w);
       uint16_t* row = &img.data[static_cast<size_t>(y) * w];
       if (u16) {
         std::memcpy(row, line.data(), w * 2);  // libtiff delivers host byte order

@@ -6,6 +6,7 @@
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
 #include "scan2bim/pipeline/convert.h"
+#include "scan2bim/pipeline/split.h"
 
 namespace scan2bim::app {
 
@@ -38,6 +39,7 @@ int RunConvert(const Args& args) {
   ConvertOptions options;
   ApplyConfigFiles(args, &options);
   std::string input, out_dir;
+  double max_memory_gb = 0;
   po::options_description desc("convert");
   AddCommonFlags(&desc);
   desc.add_options()("input", po::value<std::string>(&input), "input point cloud")(
@@ -46,7 +48,10 @@ int RunConvert(const Args& args) {
       "JSON or YAML file with options (flags override it)")(
       "print-options", po::value<std::string>()->implicit_value("json"),
       "print the resolved options and exit: as JSON, or with =markdown one table per stage "
-      "(option, default, unit, range, help; the defaults unless --config or flags change them)");
+      "(option, default, unit, range, help; the defaults unless --config or flags change them)")(
+      "max-memory-gb", po::value<double>(&max_memory_gb)->default_value(0),
+      "memory limit (GB; 0 = none): refused before work starts when the input's estimated need "
+      "is larger (then split it)");
   RegisterConvertOptions(&options, &desc);
   po::positional_options_description pos;
   pos.add("input", 1);
@@ -66,6 +71,8 @@ int RunConvert(const Args& args) {
   if (input.empty())
     throw Error("convert", "", "no input file given (see scan2bim convert --help)");
   if (out_dir.empty()) throw Error("convert", input, "no output directory given (-o OUTDIR)");
+  if (max_memory_gb < 0) throw Error("convert", "", "--max-memory-gb must be >= 0 (0: no limit)");
+  CheckConvertMemory(input, options.read, max_memory_gb);
   ConvertResult r = ConvertFile(input, out_dir, options);
   size_t counts[kNumPointClasses] = {};
   for (const Plane& p : r.model.planes) ++counts[static_cast<int>(p.cls)];

@@ -15,7 +15,7 @@ struct PlaneOptions {
   int min_points = 60;
   double merge_angle_deg = 5.0;
   double merge_distance_m = 0.05;
-  double merge_gap_m = 1.2;
+  double merge_gap_m = 2.0;
   // Depth noise and quantisation per squared metre of range, widening the
   // distance thresholds far from the sensor; < 0 = auto: 0.003 for organized
   // depth-camera frames (Kinect v1 disparity steps), 0 for laser scans.
