@@ -166,6 +166,8 @@ class PlyChunks : public ChunkReader {
   void SkipBinary();
   void SkipAscii();
   bool NextAsciiValue(double* v, const char* kind, const std::string& name);
+  Error Truncated(const PlyElement& e, uint64_t found) const;
+  void SkipAsciiList(double count, const PlyElement& e, const PlyProperty& prop, uint64_t i);
   VertexRecords BinaryChunk(size_t m);
   VertexRecords AsciiChunk(size_t m);
   void FirstChunk(const ColumnMap& map, size_t m);
@@ -268,6 +270,26 @@ VertexRecords PlyChunks::BinaryChunk(size_t m) {
 }
 
 // ASCII: `kind` and `name` only build the message of an error.
+Error PlyChunks::Truncated(const PlyElement& e, uint64_t found) const {
+  return Error("read", f_.path(),
+               "truncated PLY data: header says " + std::to_string(e.count) + " " + e.name +
+                   " elements, found " + std::to_string(found));
+}
+
+// An ASCII list of element i: its count (read as `count`) checked, its values skipped.
+void PlyChunks::SkipAsciiList(double count, const PlyElement& e, const PlyProperty& prop,
+                              uint64_t i) {
+  if (!(count >= 0) || count > 1e9 || count != std::floor(count)) {
+    throw Error("read", f_.path(),
+                "line " + std::to_string(LineNumberAt(f_.chars(), (const char*)p_)) +
+                    ": invalid list count " + std::to_string(count) + " for property '" +
+                    prop.name + "'");
+  }
+  double v;
+  for (size_t k = 0, n = static_cast<size_t>(count); k < n; ++k)
+    if (!NextAsciiValue(&v, "list", prop.name)) throw Truncated(e, i);
+}
+
 bool PlyChunks::NextAsciiValue(double* v, const char* kind, const std::string& name) {
   const char* begin = f_.chars();
   const char* end = begin + f_.size();
@@ -303,25 +325,8 @@ void PlyChunks::SkipAscii() {
     for (uint64_t i = 0; i < e.count; ++i) {
       for (const auto& prop : e.props) {
         double v;
-        if (!NextAsciiValue(&v, "property", prop.name)) {
-          throw Error("read", f_.path(),
-                      "truncated PLY data: header says " + std::to_string(e.count) + " " + e.name +
-                          " elements, found " + std::to_string(i));
-        }
-        if (!prop.is_list) continue;
-        if (!(v >= 0) || v > 1e9 || v != std::floor(v)) {
-          throw Error("read", f_.path(),
-                      "line " + std::to_string(LineNumberAt(f_.chars(), (const char*)p_)) +
-                          ": invalid list count " + std::to_string(v) + " for property '" +
-                          prop.name + "'");
-        }
-        for (size_t k = 0, n = static_cast<size_t>(v); k < n; ++k) {
-          if (!NextAsciiValue(&v, "list", prop.name)) {
-            throw Error("read", f_.path(),
-                        "truncated PLY data: header says " + std::to_string(e.count) + " " +
-                            e.name + " elements, found " + std::to_string(i));
-          }
-        }
+        if (!NextAsciiValue(&v, "property", prop.name)) throw Truncated(e, i);
+        if (prop.is_list) SkipAsciiList(v, e, prop, i);
       }
     }
   }
@@ -336,28 +341,15 @@ VertexRecords PlyChunks::AsciiChunk(size_t m) {
   for (size_t j = 0; j < m; ++j) {
     const uint64_t i = done_ + j;
     uint8_t* dst = out.storage.data() + j * out.stride;
-    auto truncated = [&]() {
-      return Error("read", f_.path(),
-                   "truncated PLY data: header says " + std::to_string(e.count) + " " + e.name +
-                       " elements, found " + std::to_string(i));
-    };
     for (const auto& prop : e.props) {
       double v;
-      if (!NextAsciiValue(&v, "property", prop.name)) throw truncated();
+      if (!NextAsciiValue(&v, "property", prop.name)) throw Truncated(e, i);
       if (!prop.is_list) {
         StoreScalar(dst, prop.type, v);
         dst += ScalarSize(prop.type);
         continue;
       }
-      if (!(v >= 0) || v > 1e9 || v != std::floor(v)) {
-        throw Error("read", f_.path(),
-                    "line " + std::to_string(LineNumberAt(f_.chars(), (const char*)p_)) +
-                        ": invalid list count " + std::to_string(v) + " for property '" +
-                        prop.name + "'");
-      }
-      for (size_t k = 0, n = static_cast<size_t>(v); k < n; ++k) {
-        if (!NextAsciiValue(&v, "list", prop.name)) throw truncated();
-      }
+      SkipAsciiList(v, e, prop, i);
     }
   }
   out.base = out.storage.data();
