@@ -30,7 +30,7 @@ const Command kCommands[] = {
     {"capture", "capture a tilt sweep from a Kinect v1 (libfreenect) and register it",
      scan2bim::app::RunCapture},
     {"batch", "convert many scans: parallel, resumable, with a summary", scan2bim::app::RunBatch},
-    {"split", "cut a cloud into storey or tile parts for separate convert jobs",
+    {"split", "cut a cloud into storey, tile or station parts for separate convert jobs",
      scan2bim::app::RunSplit},
     {"merge", "join the convert results of split parts into one building", scan2bim::app::RunMerge},
 };
