@@ -7,8 +7,8 @@
 #include <numeric>
 #include <optional>
 #include <tuple>
-#include <unordered_map>
 
+#include "internal/plan_buckets.h"
 #include "scan2bim/core/error.h"
 
 namespace scan2bim::eval {
@@ -47,8 +47,8 @@ int64_t ConfusionMatrix::total() const {
   return std::accumulate(counts.begin(), counts.end(), int64_t{0});
 }
 
-ConfusionMatrix PointConfusion(const std::vector<int32_t>& truth,
-                               const std::vector<int32_t>& pred, int num_classes) {
+ConfusionMatrix PointConfusion(const std::vector<int32_t>& truth, const std::vector<int32_t>& pred,
+                               int num_classes) {
   if (truth.size() != pred.size())
     throw Error("evaluate", "",
                 "class labels differ in length: " + std::to_string(truth.size()) + " truth vs " +
@@ -183,42 +183,30 @@ double UnionLength(std::vector<std::pair<double, double>> iv) {
 // Unlisted truth wall points (WallObservation) in a plan grid.
 class UnlistedWalls {
  public:
-  UnlistedWalls(const std::vector<Eigen::Vector3d>& points, double cell)
-      : points_(points), cell_(cell) {
-    for (size_t i = 0; i < points.size(); ++i) grid_[Key(Cell(points[i].x()), Cell(points[i].y()))].push_back(i);
-  }
+  UnlistedWalls(const std::vector<Eigen::Vector3d>& points, double cell_m)
+      : points_(points), buckets_(points, cell_m, [](size_t) { return true; }) {}
   // The z extent of the points within `across` of the face point p (across
   // the wall direction d) and `along` of it along d; none when fewer than
   // kMinPoints (a stray point is no wall).
   std::optional<std::pair<double, double>> Near(const Eigen::Vector2d& p, const Eigen::Vector2d& d,
                                                 double across, double along) const {
-    const double r = std::max(across, along);
     int n = 0;
     double z0 = std::numeric_limits<double>::infinity(), z1 = -z0;
-    for (int64_t i = Cell(p.x() - r); i <= Cell(p.x() + r); ++i)
-      for (int64_t j = Cell(p.y() - r); j <= Cell(p.y() + r); ++j) {
-        auto it = grid_.find(Key(i, j));
-        if (it == grid_.end()) continue;
-        for (size_t k : it->second) {
-          const Eigen::Vector2d q = points_[k].head<2>() - p;
-          if (std::abs(q.dot(d)) > along || std::abs(q.x() * d.y() - q.y() * d.x()) > across)
-            continue;
-          ++n;
-          z0 = std::min(z0, points_[k].z());
-          z1 = std::max(z1, points_[k].z());
-        }
-      }
+    buckets_.ForNear(p, std::max(across, along), [&](int32_t k) {
+      const Eigen::Vector2d q = points_[k].head<2>() - p;
+      if (std::abs(q.dot(d)) > along || std::abs(q.x() * d.y() - q.y() * d.x()) > across) return;
+      ++n;
+      z0 = std::min(z0, points_[k].z());
+      z1 = std::max(z1, points_[k].z());
+    });
     if (n < kMinPoints) return std::nullopt;
     return std::make_pair(z0, z1);
   }
 
  private:
   static constexpr int kMinPoints = 3;
-  int64_t Cell(double v) const { return static_cast<int64_t>(std::floor(v / cell_)); }
-  static int64_t Key(int64_t i, int64_t j) { return i * 73856093 ^ j * 19349663; }
   const std::vector<Eigen::Vector3d>& points_;
-  double cell_;
-  std::unordered_map<int64_t, std::vector<size_t>> grid_;
+  internal::PlanBuckets buckets_;
 };
 
 // Half the length along a predicted face over which unlisted wall points
@@ -247,7 +235,8 @@ Coverage Cover(const std::vector<Wall>& from, const std::vector<Sample>& samples
       const double h = HalfThickness(o, to_faces);
       double d = std::min(WallDistance(s.pos, o, h), WallDistance(s.alt, o, h));
       dmin = std::min(dmin, d);
-      if (d <= buffer) iv.emplace_back(std::max(w.bottom_z, o.bottom_z), std::min(w.top_z, o.top_z));
+      if (d <= buffer)
+        iv.emplace_back(std::max(w.bottom_z, o.bottom_z), std::min(w.top_z, o.top_z));
     }
     c.distances.push_back(dmin);
     c.total_length += s.weight;
@@ -315,8 +304,9 @@ WallScores ScoreWalls(const std::vector<Wall>& truth, const std::vector<Wall>& p
   if (!truth.empty()) s.completeness = Ratio(tc.covered_length, tc.total_length);
   if (!pred.empty()) s.correctness = Ratio(pc.covered_length, pc.total_length);
   if (observation) ScoreObservedLength(truth, ts, tc, opt.buffer_m, *observation, &s);
-  bool heights = std::all_of(truth.begin(), truth.end(), [](const Wall& w) { return w.HasHeight(); }) &&
-                 std::all_of(pred.begin(), pred.end(), [](const Wall& w) { return w.HasHeight(); });
+  bool heights =
+      std::all_of(truth.begin(), truth.end(), [](const Wall& w) { return w.HasHeight(); }) &&
+      std::all_of(pred.begin(), pred.end(), [](const Wall& w) { return w.HasHeight(); });
   if (heights) {
     if (!truth.empty()) s.completeness_area = Ratio(tc.covered_area, tc.total_area);
     if (!pred.empty()) s.correctness_area = Ratio(pc.covered_area, pc.total_area);
@@ -489,8 +479,8 @@ OpeningScores MatchOpenings(const std::vector<Opening>& truth, const std::vector
 
 // ---------------------------------------------------------------- rooms
 
-RoomScores ScoreRooms(const std::vector<int32_t>& truth_room,
-                      const std::vector<int32_t>& pred_room, double found_min_share) {
+RoomScores ScoreRooms(const std::vector<int32_t>& truth_room, const std::vector<int32_t>& pred_room,
+                      double found_min_share) {
   if (truth_room.size() != pred_room.size())
     throw Error("evaluate", "",
                 "room labels differ in length: " + std::to_string(truth_room.size()) +

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 
+#include "internal/plan_buckets.h"
 #include "scan2bim/core/point_cloud.h"
 
 namespace scan2bim::eval {
@@ -20,36 +20,13 @@ bool FrameClass(int32_t c) {
 constexpr double kBucketM = 1.0;     // xy buckets of the point index
 constexpr double kFloorGapM = 0.05;  // strips start this far above the sill / threshold
 
-// Shifted as unsigned: a negative i has no left shift before C++20.
-int64_t Key(int64_t i, int64_t j) {
-  return static_cast<int64_t>(static_cast<uint64_t>(i) << 32) ^ (j & 0xffffffff);
-}
+using internal::PlanBuckets;
 
-using Buckets = std::unordered_map<int64_t, std::vector<int32_t>>;
-
-Buckets BucketPoints(const std::vector<Eigen::Vector3d>& points,
-                     const std::vector<int32_t>& truth_class, bool (*keep)(int32_t)) {
-  Buckets buckets;
-  for (size_t i = 0; i < points.size(); ++i) {
-    if (i < truth_class.size() && !keep(truth_class[i])) continue;
-    buckets[Key(static_cast<int64_t>(std::floor(points[i].x() / kBucketM)),
-                static_cast<int64_t>(std::floor(points[i].y() / kBucketM)))]
-        .push_back(static_cast<int32_t>(i));
-  }
-  return buckets;
-}
-
-// Calls f(index) for the points bucketed within `reach` of c (a superset).
-template <class F>
-void ForNear(const Buckets& buckets, const Eigen::Vector2d& c, double reach, F f) {
-  for (int64_t i = static_cast<int64_t>(std::floor((c.x() - reach) / kBucketM));
-       i <= static_cast<int64_t>(std::floor((c.x() + reach) / kBucketM)); ++i)
-    for (int64_t j = static_cast<int64_t>(std::floor((c.y() - reach) / kBucketM));
-         j <= static_cast<int64_t>(std::floor((c.y() + reach) / kBucketM)); ++j) {
-      auto it = buckets.find(Key(i, j));
-      if (it == buckets.end()) continue;
-      for (int32_t idx : it->second) f(idx);
-    }
+// The points of the classes `keep` accepts (all when there are no classes).
+PlanBuckets BucketPoints(const std::vector<Eigen::Vector3d>& points,
+                         const std::vector<int32_t>& truth_class, bool (*keep)(int32_t)) {
+  return PlanBuckets(points, kBucketM,
+                     [&](size_t i) { return i >= truth_class.size() || keep(truth_class[i]); });
 }
 
 bool WallClass(int32_t c) { return c == static_cast<int32_t>(PointClass::kWall); }
@@ -60,7 +37,7 @@ std::vector<double> OpeningRingDensity(const std::vector<Opening>& openings,
                                        const std::vector<Eigen::Vector3d>& points,
                                        const std::vector<int32_t>& truth_class, double ring_m,
                                        double depth_m) {
-  const Buckets buckets = BucketPoints(points, truth_class, FrameClass);
+  const PlanBuckets buckets = BucketPoints(points, truth_class, FrameClass);
   std::vector<double> density(openings.size(), -1.0);
   for (size_t k = 0; k < openings.size(); ++k) {
     const Opening& o = openings[k];
@@ -71,7 +48,7 @@ std::vector<double> OpeningRingDensity(const std::vector<Opening>& openings,
     const double reach = half_w + ring_m + depth_m;
     const Eigen::Vector2d c = o.center.head<2>();
     size_t count = 0;
-    ForNear(buckets, c, reach, [&](int32_t idx) {
+    buckets.ForNear(c, reach, [&](int32_t idx) {
       const Eigen::Vector3d& p = points[idx];
       const Eigen::Vector2d d = p.head<2>() - c;
       const double du = std::abs(d.dot(u)), dn = std::abs(d.dot(n));
@@ -112,7 +89,7 @@ std::vector<std::vector<char>> ObservedWallBins(const std::vector<Wall>& walls,
                                                 const std::vector<int32_t>& truth_class,
                                                 double min_density_per_m2, double bin_m,
                                                 double depth_m) {
-  const Buckets buckets = BucketPoints(points, truth_class, WallClass);
+  const PlanBuckets buckets = BucketPoints(points, truth_class, WallClass);
   std::vector<std::vector<char>> out(walls.size());
   for (size_t w = 0; w < walls.size(); ++w) {
     const Wall& wall = walls[w];
@@ -122,7 +99,7 @@ std::vector<std::vector<char>> ObservedWallBins(const std::vector<Wall>& walls,
     const int bins = std::max(1, static_cast<int>(std::ceil(len / bin_m)));
     std::vector<int> count(bins, 0);
     const Eigen::Vector2d c = 0.5 * (wall.start + wall.end);
-    ForNear(buckets, c, 0.5 * len + depth_m, [&](int32_t idx) {
+    buckets.ForNear(c, 0.5 * len + depth_m, [&](int32_t idx) {
       const Eigen::Vector3d& p = points[idx];
       const Eigen::Vector2d d = p.head<2>() - wall.start;
       const double t = d.dot(u);
