@@ -27,6 +27,17 @@ std::string Dir() {
   return d;
 }
 
+// A depth image reader error naming the file and the cause.
+void ExpectDepthImageError(const std::string& path, const std::string& cause) {
+  try {
+    ReadDepthImage(path);
+    ADD_FAILURE() << "no error reading " << path;
+  } catch (const Error& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_NE(e.cause().find(cause), std::string::npos) << e.what();
+  }
+}
+
 std::string PlyHeader(const std::string& format) {
   return "ply\nformat " + format + " 1.0\nelement vertex " + std::to_string(kPromised) +
          "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
@@ -137,14 +148,7 @@ TEST(formats_degenerate, ZeroPointHeaders) {
 TEST(formats_degenerate, HugePgmHeader) {
   std::string pgm = "P5 44445 44442 65535\n";
   pgm += std::string(20, '\0');
-  const std::string path = WriteFile(Dir() + "/huge.pgm", pgm);
-  try {
-    ReadDepthImage(path);
-    ADD_FAILURE() << "no error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.file(), path);
-    EXPECT_NE(e.cause().find("truncated PGM raster"), std::string::npos) << e.what();
-  }
+  ExpectDepthImageError(WriteFile(Dir() + "/huge.pgm", pgm), "truncated PGM raster");
 }
 
 // Found by fuzz_tiff (CI, 18k executions): a 218-byte TIFF whose header
@@ -165,14 +169,8 @@ TEST(formats_degenerate, HugeTiffHeader) {
       "\xf6\x04\x09\x00\x00\x01\x03\x00\x01\x00\x00\x00\x08\x00\x00\x00"
       "\x01\x01\x03\x00\x01\x00\x00\x00\x06\x00\x00\x00\x02\x01\x03\x00"
       "\x01\x00\x00\x00\x10\x00\x00\x00\x03\x00";
-  const std::string path = WriteFile(Dir() + "/huge.tiff", std::string(kTiff, sizeof(kTiff) - 1));
-  try {
-    ReadDepthImage(path);
-    ADD_FAILURE() << "no error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.file(), path);
-    EXPECT_NE(e.cause().find("TIFF size exceeds its data"), std::string::npos) << e.what();
-  }
+  ExpectDepthImageError(WriteFile(Dir() + "/huge.tiff", std::string(kTiff, sizeof(kTiff) - 1)),
+                        "TIFF size exceeds its data");
 }
 
 }  // namespace
