@@ -34,3 +34,8 @@ add_subdirectory(batch)
 # docs/stages/*.md option tables match the binary's option definitions.
 add_test(NAME docs_option_tables
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/gen_option_docs.sh --check $<TARGET_FILE:scan2bim>)
+
+# batch prints the same resolved convert options as convert (one flag, one printer).
+add_test(NAME batch_print_options_same_as_convert
+         COMMAND bash -c "set -e; for f in json markdown; do diff <(\"$0\" convert --print-options=$f) <(\"$0\" batch --print-options=$f); done; \"$0\" batch --print-options | grep -q voxel_size_m"
+                 $<TARGET_FILE:scan2bim>)

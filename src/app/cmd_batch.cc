@@ -91,8 +91,8 @@ int RunBatch(const Args& args) {
   AddCommonFlags(&desc);
   desc.add_options()("input", po::value(&inputs), "input files, globs or directories")(
       "config", po::value<std::vector<std::string>>(),
-      "JSON or YAML (.yaml/.yml) file with convert options (flags override it)")(
-      "print-options", "print the resolved convert options as JSON and exit");
+      "JSON or YAML (.yaml/.yml) file with convert options (flags override it)");
+  AddPrintOptionsFlag(&desc);
   po::options_description batch_flags("batch");
   BatchRegistrar reg(&batch_flags);
   VisitOptions(options, reg);
@@ -105,7 +105,7 @@ int RunBatch(const Args& args) {
                         &vm))
     return 0;
   if (vm.count("print-options")) {
-    std::cout << base.ToJson().dump(2) << "\n";
+    PrintConvertOptions("batch", vm["print-options"].as<std::string>(), base);
     return 0;
   }
   options.Check();

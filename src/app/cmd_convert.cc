@@ -35,6 +35,24 @@ std::string OptionReferenceMarkdown(const ConvertOptions& options) {
   return s;
 }
 
+void AddPrintOptionsFlag(po::options_description* desc) {
+  desc->add_options()("print-options", po::value<std::string>()->implicit_value("json"),
+                      "print the resolved convert options and exit: as JSON, or with =markdown "
+                      "one table per stage (option, default, unit, range, help; the defaults "
+                      "unless --config or flags change them)");
+}
+
+void PrintConvertOptions(const std::string& command, const std::string& form,
+                         const ConvertOptions& options) {
+  if (form == "json") {
+    std::cout << options.ToJson().dump(2) << "\n";
+  } else if (form == "markdown") {
+    std::cout << OptionReferenceMarkdown(options);
+  } else {
+    throw Error(command, "", "--print-options takes json or markdown, not '" + form + "'");
+  }
+}
+
 int RunConvert(const Args& args) {
   ConvertOptions options;
   ApplyConfigFiles(args, &options);
@@ -46,26 +64,17 @@ int RunConvert(const Args& args) {
       "output,o", po::value<std::string>(&out_dir), "output directory")(
       "config", po::value<std::vector<std::string>>(),
       "JSON or YAML file with options (flags override it)")(
-      "print-options", po::value<std::string>()->implicit_value("json"),
-      "print the resolved options and exit: as JSON, or with =markdown one table per stage "
-      "(option, default, unit, range, help; the defaults unless --config or flags change them)")(
       "max-memory-gb", po::value<double>(&max_memory_gb)->default_value(0),
       "memory limit (GB; 0 = none): refused before work starts when the input's estimated need "
       "is larger (then split it)");
+  AddPrintOptionsFlag(&desc);
   RegisterConvertOptions(&options, &desc);
   po::positional_options_description pos;
   pos.add("input", 1);
   po::variables_map vm;
   if (!ParseCommandLine("convert", "INPUT -o OUTDIR [options]", args, desc, pos, &vm)) return 0;
   if (vm.count("print-options")) {
-    const std::string form = vm["print-options"].as<std::string>();
-    if (form == "json") {
-      std::cout << options.ToJson().dump(2) << "\n";
-    } else if (form == "markdown") {
-      std::cout << OptionReferenceMarkdown(options);
-    } else {
-      throw Error("convert", "", "--print-options takes json or markdown, not '" + form + "'");
-    }
+    PrintConvertOptions("convert", vm["print-options"].as<std::string>(), options);
     return 0;
   }
   if (input.empty())

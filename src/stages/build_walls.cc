@@ -3,11 +3,10 @@
 
 #include "internal/model_walls.h"
 #include "internal/wall_side.h"
+#include "scan2bim/core/math.h"
 
 namespace scan2bim::internal {
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 // A wall face as a segment of its plane's trace on the floor plan.
 struct Face {

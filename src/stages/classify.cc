@@ -10,6 +10,7 @@
 
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
+#include "scan2bim/core/math.h"
 #include "scan2bim/core/options.h"
 
 namespace scan2bim {
@@ -22,7 +23,32 @@ void ClassifyOptions::Check() const {
 
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Inliers sampled per plane by the facing, origin-over and enclosure tests:
+// enough for a vote, bounded cost on million-point planes.
+constexpr size_t kFacingSamples = 500;
+constexpr size_t kOriginSamples = 400;
+constexpr size_t kEnclosureSamples = 200;
+// Without origins a slab is seen from the side holding more points between
+// these heights from it: beyond furniture-top noise, within a storey.
+constexpr double kFacingMinDzM = 0.2;
+constexpr double kFacingMaxDzM = 1.5;
+// A side has a wall when a wall normal lies within this angle of it (missing-
+// wall rule) or has a cosine above kEnclosureSideCos (enclosure rule; about
+// 26 deg, the looser test of the two, kept as tuned).
+constexpr double kSideMaxAngleDeg = 20.0;
+constexpr double kEnclosureSideCos = 0.9;
+// A missing-wall candidate spans this share of the storey (a cabinet does not).
+constexpr double kMissingWallMinHeightShare = 0.4;
+// ... and lies within this of the scan's boundary on its side.
+constexpr double kMissingWallBoundaryM = 0.5;
+// A ray hits a wall segment extended by this share at both ends (corners
+// where two segments do not quite meet).
+constexpr double kRaySegmentSlack = 0.05;
+// Height quantiles that ignore stray points: the lowest point for sloped
+// ceilings (0.5%), the storey levels when no floor/ceiling plane (1%, 99%).
+constexpr double kLowestQuantile = 0.005;
+constexpr double kLevelQuantile = 0.01;
 // Slab planes smaller than this leave no mark in the columns (lamps, sills).
 constexpr double kMinColumnAreaM2 = 0.05;
 // An origin this close in plan to a slab's inliers stands over the slab.
@@ -93,7 +119,7 @@ std::vector<int> SlabFaces(const std::vector<Plane>& planes, const WorkingCloud&
 // of the scan within the plane's footprint (the sensor stood in the room).
 int FacingOf(const Plane& p, const WorkingCloud& cloud) {
   double vote = 0;
-  size_t step = std::max<size_t>(1, p.inliers.size() / 500);
+  size_t step = std::max<size_t>(1, p.inliers.size() / kFacingSamples);
   bool known = false;
   for (size_t k = 0; k < p.inliers.size(); k += step) {
     int32_t o = cloud.origin_index[p.inliers[k]];
@@ -107,8 +133,8 @@ int FacingOf(const Plane& p, const WorkingCloud& cloud) {
   for (const auto& q : cloud.points) {
     if (q.x() < p.min.x() || q.x() > p.max.x() || q.y() < p.min.y() || q.y() > p.max.y()) continue;
     double dz = q.z() - z;
-    if (dz > 0.2 && dz < 1.5) ++above;
-    if (dz < -0.2 && dz > -1.5) ++below;
+    if (dz > kFacingMinDzM && dz < kFacingMaxDzM) ++above;
+    if (dz < -kFacingMinDzM && dz > -kFacingMaxDzM) ++below;
   }
   return above >= below ? 1 : -1;
 }
@@ -148,19 +174,21 @@ void PromoteMissingWalls(const WorkingCloud& cloud, const ClassifyOptions& o, do
   Eigen::Vector3d a(largest->normal.x(), largest->normal.y(), 0);
   a.normalize();
   const Eigen::Vector3d sides[4] = {a, -a, {-a.y(), a.x(), 0}, {a.y(), -a.x(), 0}};
-  const double cos_side = std::cos(20.0 * kDeg);
+  const double cos_side = std::cos(kSideMaxAngleDeg * kDeg);
   const double storey = ceiling_z - floor_z;
   for (const Eigen::Vector3d& d : sides) {
     bool has_wall = false;
     for (int id : *walls) has_wall |= (*planes)[id].normal.dot(d) > cos_side;
     if (has_wall) continue;
-    double extreme = 1e300;  // the scan's boundary on this side
+    double extreme = kInf;  // the scan's boundary on this side
     for (const auto& q : cloud.points) extreme = std::min(extreme, d.dot(q.cast<double>()));
     Plane* best = nullptr;
     for (Plane& p : *planes) {
       if (p.cls != PointClass::kOther || p.normal.dot(d) < cos_side) continue;
-      if (p.area_m2 < o.missing_wall_min_area_m2 || p.max.z() - p.min.z() < 0.4 * storey) continue;
-      if (d.dot(p.centroid) > extreme + 0.5) continue;
+      if (p.area_m2 < o.missing_wall_min_area_m2 ||
+          p.max.z() - p.min.z() < kMissingWallMinHeightShare * storey)
+        continue;
+      if (d.dot(p.centroid) > extreme + kMissingWallBoundaryM) continue;
       if (!NearSlab(p, *planes, o.wall_max_slab_distance_m)) continue;
       if (!best || d.dot(p.centroid) < d.dot(best->centroid)) best = &p;
     }
@@ -176,7 +204,7 @@ void PromoteMissingWalls(const WorkingCloud& cloud, const ClassifyOptions& o, do
 // seen side, was scanned from inside its room, not through an opening: a
 // short-range camera in a large hall sees no walls around the floor it stands on.
 bool HasOriginOver(const WorkingCloud& cloud, const Plane& p) {
-  const size_t step = std::max<size_t>(1, p.inliers.size() / 400);
+  const size_t step = std::max<size_t>(1, p.inliers.size() / kOriginSamples);
   for (const Eigen::Vector3f& o : cloud.sensor_origins) {
     if ((o.z() - p.centroid.z()) * p.normal.z() <= 0) continue;
     if (o.x() < p.min.x() || o.x() > p.max.x() || o.y() < p.min.y() || o.y() > p.max.y()) continue;
@@ -204,7 +232,7 @@ void DemoteUnenclosedSlabs(const WorkingCloud& cloud, const std::vector<int>& wa
     Eigen::Vector2d n(w.normal.x(), w.normal.y());
     n.normalize();
     Eigen::Vector2d t(-n.y(), n.x());
-    double lo = 1e300, hi = -1e300;
+    double lo = kInf, hi = -kInf;
     for (int32_t i : w.inliers) {
       double s = t.dot(Eigen::Vector2d(cloud.points[i].x(), cloud.points[i].y()));
       lo = std::min(lo, s);
@@ -228,7 +256,7 @@ void DemoteUnenclosedSlabs(const WorkingCloud& cloud, const std::vector<int>& wa
       Eigen::Vector2d w = s.a - p;
       double t = (w.x() * e.y() - w.y() * e.x()) / den;  // along the ray
       double u = (w.x() * d.y() - w.y() * d.x()) / den;  // along the segment
-      if (t > 0 && u >= -0.05 && u <= 1.05) return true;
+      if (t > 0 && u >= -kRaySegmentSlack && u <= 1 + kRaySegmentSlack) return true;
     }
     return false;
   };
@@ -237,7 +265,8 @@ void DemoteUnenclosedSlabs(const WorkingCloud& cloud, const std::vector<int>& wa
   for (const auto& d : dirs) {
     bool any = false;
     for (int id : walls)
-      any |= Eigen::Vector2d((*planes)[id].normal.x(), (*planes)[id].normal.y()).dot(d) > 0.9;
+      any |= Eigen::Vector2d((*planes)[id].normal.x(), (*planes)[id].normal.y()).dot(d) >
+             kEnclosureSideCos;
     sides += any;
   }
   // Conservative: only slabs almost nowhere between two walls are outside;
@@ -246,7 +275,8 @@ void DemoteUnenclosedSlabs(const WorkingCloud& cloud, const std::vector<int>& wa
   for (Plane& p : *planes) {
     if (p.cls != PointClass::kFloor && p.cls != PointClass::kCeiling) continue;
     if (HasOriginOver(cloud, p)) continue;
-    size_t step = std::max<size_t>(1, p.inliers.size() / 200), tested = 0, enclosed = 0;
+    size_t step = std::max<size_t>(1, p.inliers.size() / kEnclosureSamples), tested = 0,
+           enclosed = 0;
     for (size_t k = 0; k < p.inliers.size(); k += step) {
       const auto& q = cloud.points[p.inliers[k]];
       Eigen::Vector2d xy(q.x(), q.y());
@@ -394,8 +424,7 @@ void ClassifyCeilings(const WorkingCloud& cloud, const Columns& columns,
   const double cos_h = std::cos(o.horizontal_tol_deg * kDeg);
   std::vector<float> z(cloud.size());
   for (size_t i = 0; i < z.size(); ++i) z[i] = cloud.points[i].z();
-  std::nth_element(z.begin(), z.begin() + z.size() / 200, z.end());
-  const double lowest = z[z.size() / 200];  // 0.5% quantile: below stray points
+  const double lowest = NthSmallest(&z, size_t(double(z.size()) * kLowestQuantile));
   for (Plane& p : planes) {
     if (facing[p.id] != -1 || p.area_m2 < o.min_slab_area_m2) continue;
     const bool level = std::abs(p.normal.z()) >= cos_h;
@@ -438,8 +467,9 @@ Levels GlobalLevels(const WorkingCloud& cloud, const std::vector<Plane>& planes)
     std::vector<float> z(cloud.size());
     for (size_t i = 0; i < z.size(); ++i) z[i] = cloud.points[i].z();
     std::sort(z.begin(), z.end());
-    if (!floor) floor = z[z.size() / 100];
-    if (!ceiling) ceiling = z[z.size() - 1 - z.size() / 100];
+    const size_t k = size_t(double(z.size()) * kLevelQuantile);
+    if (!floor) floor = z[k];
+    if (!ceiling) ceiling = z[z.size() - 1 - k];
   }
   return {*floor, *ceiling};
 }

@@ -2,13 +2,14 @@
 // clutter hid.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "internal/model_walls.h"
+#include "scan2bim/core/math.h"
 
 namespace scan2bim::internal {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 // Walls closer than this to parallel meet in no corner.
 constexpr double kMinCornerAngleDeg = 30.0;
 // A corner gap is an opening when at least this many points per metre of gap
@@ -116,7 +117,7 @@ void JoinWalls(const WallContext& ctx, const ModelOptions& o, std::vector<Wall>*
     for (int end = 0; end < 2; ++end) {
       const Eigen::Vector2d e = end ? wi.end : wi.start;
       const Eigen::Vector2d out = end ? di : Eigen::Vector2d(-di);
-      double best = 1e300;
+      double best = std::numeric_limits<double>::infinity();
       for (size_t j = 0; j < walls.size(); ++j) {
         const Wall& wj = walls[j];
         if (j == i || !ShareStorey(wi, wj)) continue;
