@@ -1,8 +1,8 @@
-#include "free_space.h"
+#include "internal/free_space.h"
 
 #include <cmath>
 
-namespace scan2bim::reg {
+namespace scan2bim::registration::internal {
 
 uint64_t FreeSpace::Key(const Eigen::Vector3f& p) const {
   const uint64_t ix = static_cast<uint64_t>(std::floor(p.x() / voxel_) + (1 << 20));
@@ -23,4 +23,4 @@ void FreeSpace::AddRays(const Eigen::Vector3f& origin, const std::vector<Eigen::
   }
 }
 
-}  // namespace scan2bim::reg
+}  // namespace scan2bim::registration::internal

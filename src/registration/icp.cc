@@ -1,4 +1,4 @@
-#include "icp.h"
+#include "internal/icp.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
@@ -8,7 +8,7 @@
 
 #include "scan2bim/core/math.h"
 
-namespace scan2bim::reg {
+namespace scan2bim::registration::internal {
 namespace {
 
 Eigen::Matrix4d Rt(const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
@@ -261,4 +261,4 @@ std::vector<CoarsePose> FloorPlanSearch(const std::vector<Eigen::Vector3f>& src,
   return all;
 }
 
-}  // namespace scan2bim::reg
+}  // namespace scan2bim::registration::internal

@@ -1,4 +1,4 @@
-#include "scan2bim/registration/kdtree.h"
+#include "internal/kdtree.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <unordered_map>
 
-namespace scan2bim::reg {
+namespace scan2bim::registration::internal {
 namespace {
 constexpr int kLeafSize = 10;
 }
@@ -163,4 +163,4 @@ std::vector<Eigen::Vector3f> EstimateNormals(const std::vector<Eigen::Vector3f>&
   return normals;
 }
 
-}  // namespace scan2bim::reg
+}  // namespace scan2bim::registration::internal

@@ -8,15 +8,18 @@
 #include <random>
 #include <sstream>
 
-#include "free_space.h"
-#include "icp.h"
+#include "internal/free_space.h"
+#include "internal/icp.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
 #include "scan2bim/core/math.h"
 #include "scan2bim/core/options.h"
-#include "scan2bim/registration/kdtree.h"
+#include "internal/kdtree.h"
 
 namespace scan2bim {
+// The registration module's private helpers (src/registration/internal/).
+namespace reg = registration::internal;
+
 namespace {
 
 using Eigen::Matrix4d;

@@ -9,9 +9,12 @@
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/math.h"
 #include "scan2bim/core/options.h"
-#include "scan2bim/registration/kdtree.h"
+#include "internal/kdtree.h"
 
 namespace scan2bim {
+// The registration module's private helpers (src/registration/internal/).
+namespace reg = registration::internal;
+
 namespace {
 
 std::string Resolve(const std::string& list, const std::string& file) {

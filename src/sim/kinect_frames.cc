@@ -3,10 +3,10 @@
 #include <cmath>
 #include <random>
 
-#include "raycast.h"
+#include "internal/raycast.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/math.h"
-#include "scene_mesh.h"
+#include "internal/scene_mesh.h"
 
 namespace scan2bim::sim {
 

@@ -1,15 +1,15 @@
 // Mesh scene -> labelled triangles and truth elements in the simulator's truth
 // format: rooms, floors, ceilings, walls (face runs), doors, windows, others.
-#include "mesh_model.h"
+#include "internal/mesh_model.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "mesh_prepare.h"
+#include "internal/mesh_prepare.h"
 #include "scan2bim/core/point_cloud.h"
-#include "scene_mesh.h"
+#include "internal/scene_mesh.h"
 
 namespace scan2bim::sim::internal {
 namespace {

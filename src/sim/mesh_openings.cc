@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <optional>
 
-#include "mesh_model.h"
+#include "internal/mesh_model.h"
 #include "scan2bim/core/point_cloud.h"
 
 namespace scan2bim::sim::internal {

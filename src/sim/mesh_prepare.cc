@@ -1,12 +1,12 @@
 // Mesh scene preparation: floor / ceiling probes, synthetic surfaces, stations.
-#include "mesh_prepare.h"
+#include "internal/mesh_prepare.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
-#include "mesh_rooms.h"
-#include "polygon.h"
+#include "internal/mesh_rooms.h"
+#include "internal/polygon.h"
 #include "scan2bim/core/point_cloud.h"
 
 namespace scan2bim::sim::internal {

@@ -1,5 +1,5 @@
 // Point -> room of a mesh scene.
-#include "mesh_rooms.h"
+#include "internal/mesh_rooms.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,14 +1,14 @@
 // Mesh scene JSON: parsing and checks, selection helpers.
-#include "mesh_scene.h"
+#include "internal/mesh_scene.h"
 
 #include <algorithm>
 #include <cmath>
 #include <set>
 
-#include "mesh_prepare.h"
+#include "internal/mesh_prepare.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/point_cloud.h"
-#include "scene_mesh.h"
+#include "internal/scene_mesh.h"
 
 namespace scan2bim::sim::internal {
 namespace {

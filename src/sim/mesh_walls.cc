@@ -1,5 +1,5 @@
 // Truth walls of mesh scenes: planar faces of wall products, split by room.
-#include "mesh_walls.h"
+#include "internal/mesh_walls.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>

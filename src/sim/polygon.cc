@@ -1,4 +1,4 @@
-#include "polygon.h"
+#include "internal/polygon.h"
 
 #include <algorithm>
 #include <cmath>

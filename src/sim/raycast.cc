@@ -1,6 +1,6 @@
 // The only CGAL translation unit of the simulator: an AABB tree of triangles
 // answering first-hit ray queries.
-#include "raycast.h"
+#include "internal/raycast.h"
 
 #include <Eigen/Geometry>
 

@@ -6,12 +6,12 @@
 #include <set>
 #include <sstream>
 
-#include "mesh_scene.h"
-#include "polygon.h"
+#include "internal/mesh_scene.h"
+#include "internal/polygon.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/options.h"
 #include "scan2bim/sim/simulate.h"
-#include "scene_mesh.h"
+#include "internal/scene_mesh.h"
 
 namespace scan2bim::sim {
 namespace {

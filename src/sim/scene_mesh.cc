@@ -1,7 +1,7 @@
 // Scene -> labelled triangles: floors, ceilings, wall faces with openings cut
 // out, reveals, exterior faces, door leaves, window frames, furniture and an
 // outside world (ground and far surfaces) seen through the windows.
-#include "scene_mesh.h"
+#include "internal/scene_mesh.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <limits>
 
-#include "polygon.h"
+#include "internal/polygon.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/math.h"
 #include "scan2bim/core/point_cloud.h"

@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <limits>
 
-#include "polygon.h"
+#include "internal/polygon.h"
 #include "scan2bim/core/error.h"
-#include "scene_mesh.h"
+#include "internal/scene_mesh.h"
 
 namespace scan2bim::sim::internal {
 namespace {

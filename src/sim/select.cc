@@ -2,11 +2,11 @@
 #include <algorithm>
 #include <sstream>
 
-#include "mesh_rooms.h"
-#include "mesh_scene.h"
+#include "internal/mesh_rooms.h"
+#include "internal/mesh_scene.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/sim/simulate.h"
-#include "scene_mesh.h"
+#include "internal/scene_mesh.h"
 
 namespace scan2bim::sim::internal {
 namespace {

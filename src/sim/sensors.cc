@@ -7,13 +7,13 @@
 #include <random>
 #include <thread>
 
-#include "raycast.h"
+#include "internal/raycast.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
 #include "scan2bim/core/math.h"
 #include "scan2bim/sim/simulate.h"
-#include "scene_mesh.h"
-#include "truth.h"
+#include "internal/scene_mesh.h"
+#include "internal/truth.h"
 
 namespace scan2bim::sim {
 namespace {

@@ -1,8 +1,8 @@
 // Ground truth of a scene: {"scene", "units", "up", "elements", ...}.
-#include "truth.h"
+#include "internal/truth.h"
 
 #include "scan2bim/sim/simulate.h"
-#include "scene_mesh.h"
+#include "internal/scene_mesh.h"
 
 namespace scan2bim::sim {
 namespace internal {

@@ -8,11 +8,12 @@
 #include <random>
 
 #include "scan2bim/core/error.h"
-#include "scan2bim/registration/kdtree.h"
+#include "internal/kdtree.h"
 #include "scan2bim/registration/register.h"
 #include "scan2bim/sim/simulate.h"
 
 namespace scan2bim {
+namespace reg = registration::internal;
 namespace {
 
 sim::Scene Office(const Eigen::Vector3d& station) {

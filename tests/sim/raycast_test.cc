@@ -3,8 +3,8 @@
 
 #include <random>
 
-#include "raycast.h"
-#include "scene_mesh.h"
+#include "internal/raycast.h"
+#include "internal/scene_mesh.h"
 #include "sim/sim_test_util.h"
 
 namespace scan2bim::sim::internal {

@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-namespace scan2bim::reg {
+namespace scan2bim::registration::internal {
 
 class KdTree {
  public:
@@ -40,4 +40,4 @@ std::vector<Eigen::Vector3f> VoxelDownsample(const std::vector<Eigen::Vector3f>&
 std::vector<Eigen::Vector3f> EstimateNormals(const std::vector<Eigen::Vector3f>& points,
                                              const KdTree& tree, int k);
 
-}  // namespace scan2bim::reg
+}  // namespace scan2bim::registration::internal

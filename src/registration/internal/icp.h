@@ -7,10 +7,10 @@
 #include <memory>
 #include <vector>
 
-#include "scan2bim/registration/kdtree.h"
+#include "kdtree.h"
 #include "scan2bim/registration/register.h"
 
-namespace scan2bim::reg {
+namespace scan2bim::registration::internal {
 
 struct IcpTarget {
   explicit IcpTarget(std::vector<Eigen::Vector3f> p);
@@ -52,4 +52,4 @@ std::vector<CoarsePose> FloorPlanSearch(const std::vector<Eigen::Vector3f>& src,
                                         const std::vector<double>& yaws_deg,
                                         const RegistrationOptions& o);
 
-}  // namespace scan2bim::reg
+}  // namespace scan2bim::registration::internal

@@ -8,7 +8,7 @@
 #include <unordered_set>
 #include <vector>
 
-namespace scan2bim::reg {
+namespace scan2bim::registration::internal {
 
 class FreeSpace {
  public:
@@ -25,4 +25,4 @@ class FreeSpace {
   std::unordered_set<uint64_t> free_;
 };
 
-}  // namespace scan2bim::reg
+}  // namespace scan2bim::registration::internal
