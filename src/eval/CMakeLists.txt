@@ -1,7 +1,9 @@
 # Evaluation against ground truth: pure measures (measures.cc), Evaluate() on
-# plain data (evaluate.cc), observed openings (observed.cc) and the file loader of `scan2bim evaluate` (load.cc).
+# plain data (evaluate.cc), its text summary (summary.cc), observed openings (observed.cc) and the file
+# loader of `scan2bim evaluate` (load.cc).
 add_library(scan2bim_eval STATIC
   evaluate.cc
+  summary.cc
   load.cc
   measures.cc
   observed.cc

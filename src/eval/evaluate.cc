@@ -1,9 +1,7 @@
 #include "scan2bim/eval/evaluate.h"
 
 #include <cmath>
-#include <cstdio>
 #include <map>
-#include <sstream>
 
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/options.h"
@@ -341,6 +339,108 @@ json RoomsJson(const RoomScores& s, const std::vector<int32_t>& pred_room,
       {"pred_rooms", pred_rooms}};
 }
 
+// The measures not evaluated (and why) and the warnings, in the order found.
+struct Notes {
+  json not_evaluated = json::array();
+  json warnings = json::array();
+};
+
+// Per point: class confusion and room scores (labels.ply against the truth cloud).
+void EvaluatePoints(const EvalInput& in, const EvaluateOptions& options, json* out, Notes* notes) {
+  const PointLabels* rp = in.result_points ? &*in.result_points : nullptr;
+  const PointLabels* tp = in.truth_points ? &*in.truth_points : nullptr;
+  if (!rp || !tp) {
+    std::string why = !rp ? "no labels.ply in the result" : "no truth point cloud";
+    notes->not_evaluated.push_back("points: " + why);
+    notes->not_evaluated.push_back("rooms: " + why);
+    return;
+  }
+  if (rp->count != tp->count)
+    throw Error("evaluate", rp->source,
+                "has " + std::to_string(rp->count) + " points but the truth cloud " + tp->source +
+                    " has " + std::to_string(tp->count) +
+                    " (labels.ply must hold the truth scan's points in the same order)");
+  if (!rp->cls.empty() && !tp->cls.empty()) {
+    try {
+      (*out)["points"] = ClassificationJson(
+          ScoreClassification(PointConfusion(tp->cls, rp->cls, kNumPointClasses)));
+    } catch (const Error& e) {
+      throw Error("evaluate", rp->source + " / " + tp->source, e.cause());
+    }
+  } else {
+    notes->not_evaluated.push_back(std::string("points: no int 'class' field in ") +
+                                   (rp->cls.empty() ? rp->source : tp->source));
+  }
+  if (!rp->room.empty() && !tp->room.empty()) {
+    RoomScores rs = ScoreRooms(tp->room, rp->room, options.room_found_min_share);
+    (*out)["rooms"] = RoomsJson(rs, rp->room, in.truth_model ? &*in.truth_model : nullptr,
+                                in.result_model ? &*in.result_model : nullptr);
+    if (rs.truth_ids.empty())
+      notes->warnings.push_back("rooms: the truth cloud labels no point with a room");
+  } else {
+    notes->not_evaluated.push_back(std::string("rooms: no int 'room' field in ") +
+                                   (rp->room.empty() ? rp->source : tp->source));
+  }
+}
+
+// Why the element scores cannot be had; empty when both models list elements.
+std::string MissingModel(const ModelElements* rm, const ModelElements* tm) {
+  if (!rm) return "no report.json in the result";
+  if (!rm->has_elements) return "no 'elements' in " + rm->source;
+  if (!tm) return "no truth JSON";
+  if (!tm->has_elements) return "no 'elements' in " + tm->source;
+  return "";
+}
+
+// Doors and windows matched, with recall over the openings the scan observed
+// when the truth cloud is there to measure each opening's ring density.
+json EvaluateOpenings(const ModelElements& tm, const ModelElements& rm, const PointLabels* tp,
+                      const EvaluateOptions& options) {
+  // Ring densities of doors then windows, in one pass over the truth points.
+  std::vector<double> density;
+  if (tp && !tp->xyz.empty()) {
+    std::vector<Opening> all = tm.doors;
+    all.insert(all.end(), tm.windows.begin(), tm.windows.end());
+    density = OpeningRingDensity(all, tp->xyz, tp->cls);
+  }
+  auto score = [&](const std::vector<Opening>& truth, const std::vector<Opening>& pred,
+                   size_t first) {
+    OpeningScores s =
+        MatchOpenings(truth, pred, options.opening_min_iou, options.opening_max_center_dist_m);
+    if (!density.empty())
+      ScoreObserved({density.begin() + first, density.begin() + first + truth.size()},
+                    options.opening_observed_min_density_per_m2, &s);
+    return OpeningsJson(s, truth, pred);
+  };
+  json op = json::object();
+  op["door"] = score(tm.doors, rm.doors, 0);
+  op["window"] = score(tm.windows, rm.windows, tm.doors.size());
+  return op;
+}
+
+// Walls by the ISPRS measures, completeness also over the observed wall parts.
+json EvaluateWalls(const ModelElements& tm, const ModelElements& rm, const PointLabels* tp,
+                   const EvaluateOptions& options) {
+  WallScoreOptions wo;
+  wo.buffer_m = options.wall_buffer_m;
+  wo.cutoff_m = options.wall_accuracy_cutoff_m;
+  wo.sample_step_m = options.wall_sample_step_m;
+  wo.match_min_overlap = options.wall_match_min_overlap;
+  wo.match_max_angle_deg = options.wall_match_max_angle_deg;
+  std::optional<WallObservation> seen;
+  if (tp && !tp->xyz.empty()) {
+    seen.emplace();
+    seen->observed = ObservedWallBins(tm.walls, tp->xyz, tp->cls,
+                                      options.wall_observed_min_density_per_m2, seen->bin_m);
+    if (tp->element.size() == tp->xyz.size() && tp->cls.size() == tp->xyz.size())
+      for (size_t i = 0; i < tp->xyz.size(); ++i)
+        if (tp->cls[i] == static_cast<int32_t>(PointClass::kWall) && tp->element[i] < 0)
+          seen->unlisted_wall_points.push_back(tp->xyz[i]);
+  }
+  return WallsJson(ScoreWalls(tm.walls, rm.walls, wo, seen ? &*seen : nullptr), tm.walls, rm.walls,
+                   wo);
+}
+
 }  // namespace
 
 json Evaluate(const EvalInput& in, const EvaluateOptions& options) {
@@ -352,223 +452,27 @@ json Evaluate(const EvalInput& in, const EvaluateOptions& options) {
   out["openings"] = nullptr;
   out["walls"] = nullptr;
   out["rooms"] = nullptr;
-  json not_evaluated = json::array();
-  json warnings = json::array();
-  for (const std::string& w : in.warnings) warnings.push_back(w);
+  Notes notes;
+  for (const std::string& w : in.warnings) notes.warnings.push_back(w);
+  EvaluatePoints(in, options, &out, &notes);
 
-  // ---- per point
-  const PointLabels* rp = in.result_points ? &*in.result_points : nullptr;
-  const PointLabels* tp = in.truth_points ? &*in.truth_points : nullptr;
-  if (rp && tp) {
-    if (rp->count != tp->count)
-      throw Error("evaluate", rp->source,
-                  "has " + std::to_string(rp->count) + " points but the truth cloud " + tp->source +
-                      " has " + std::to_string(tp->count) +
-                      " (labels.ply must hold the truth scan's points in the same order)");
-    if (!rp->cls.empty() && !tp->cls.empty()) {
-      try {
-        out["points"] = ClassificationJson(
-            ScoreClassification(PointConfusion(tp->cls, rp->cls, kNumPointClasses)));
-      } catch (const Error& e) {
-        throw Error("evaluate", rp->source + " / " + tp->source, e.cause());
-      }
-    } else {
-      not_evaluated.push_back(std::string("points: no int 'class' field in ") +
-                              (rp->cls.empty() ? rp->source : tp->source));
-    }
-    if (!rp->room.empty() && !tp->room.empty()) {
-      RoomScores rs = ScoreRooms(tp->room, rp->room, options.room_found_min_share);
-      out["rooms"] = RoomsJson(rs, rp->room, in.truth_model ? &*in.truth_model : nullptr,
-                               in.result_model ? &*in.result_model : nullptr);
-      if (rs.truth_ids.empty())
-        warnings.push_back("rooms: the truth cloud labels no point with a room");
-    } else {
-      not_evaluated.push_back(std::string("rooms: no int 'room' field in ") +
-                              (rp->room.empty() ? rp->source : tp->source));
-    }
-  } else {
-    std::string why = !rp ? "no labels.ply in the result" : "no truth point cloud";
-    not_evaluated.push_back("points: " + why);
-    not_evaluated.push_back("rooms: " + why);
-  }
-
-  // ---- elements
   const ModelElements* rm = in.result_model ? &*in.result_model : nullptr;
   const ModelElements* tm = in.truth_model ? &*in.truth_model : nullptr;
-  std::string missing_model;
-  if (!rm)
-    missing_model = "no report.json in the result";
-  else if (!rm->has_elements)
-    missing_model = "no 'elements' in " + rm->source;
-  else if (!tm)
-    missing_model = "no truth JSON";
-  else if (!tm->has_elements)
-    missing_model = "no 'elements' in " + tm->source;
+  const PointLabels* tp = in.truth_points ? &*in.truth_points : nullptr;
+  const std::string missing_model = MissingModel(rm, tm);
   if (missing_model.empty()) {
-    json op = json::object();
-    // Ring densities of doors then windows, in one pass over the truth points.
-    std::vector<double> density;
-    if (tp && !tp->xyz.empty()) {
-      std::vector<Opening> all = tm->doors;
-      all.insert(all.end(), tm->windows.begin(), tm->windows.end());
-      density = OpeningRingDensity(all, tp->xyz, tp->cls);
-    }
-    auto score = [&](const std::vector<Opening>& truth, const std::vector<Opening>& pred,
-                     size_t first) {
-      OpeningScores s =
-          MatchOpenings(truth, pred, options.opening_min_iou, options.opening_max_center_dist_m);
-      if (!density.empty())
-        ScoreObserved({density.begin() + first, density.begin() + first + truth.size()},
-                      options.opening_observed_min_density_per_m2, &s);
-      return OpeningsJson(s, truth, pred);
-    };
-    op["door"] = score(tm->doors, rm->doors, 0);
-    op["window"] = score(tm->windows, rm->windows, tm->doors.size());
-    out["openings"] = op;
-    WallScoreOptions wo;
-    wo.buffer_m = options.wall_buffer_m;
-    wo.cutoff_m = options.wall_accuracy_cutoff_m;
-    wo.sample_step_m = options.wall_sample_step_m;
-    wo.match_min_overlap = options.wall_match_min_overlap;
-    wo.match_max_angle_deg = options.wall_match_max_angle_deg;
-    std::optional<WallObservation> seen;
-    if (tp && !tp->xyz.empty()) {
-      seen.emplace();
-      seen->observed = ObservedWallBins(tm->walls, tp->xyz, tp->cls,
-                                        options.wall_observed_min_density_per_m2, seen->bin_m);
-      if (tp->element.size() == tp->xyz.size() && tp->cls.size() == tp->xyz.size())
-        for (size_t i = 0; i < tp->xyz.size(); ++i)
-          if (tp->cls[i] == static_cast<int32_t>(PointClass::kWall) && tp->element[i] < 0)
-            seen->unlisted_wall_points.push_back(tp->xyz[i]);
-    }
-    out["walls"] = WallsJson(ScoreWalls(tm->walls, rm->walls, wo, seen ? &*seen : nullptr),
-                             tm->walls, rm->walls, wo);
-    if (tm->walls.empty()) warnings.push_back("walls: the truth has no walls");
-    if (rm->walls.empty()) warnings.push_back("walls: the result has no walls");
+    out["openings"] = EvaluateOpenings(*tm, *rm, tp, options);
+    out["walls"] = EvaluateWalls(*tm, *rm, tp, options);
+    if (tm->walls.empty()) notes.warnings.push_back("walls: the truth has no walls");
+    if (rm->walls.empty()) notes.warnings.push_back("walls: the result has no walls");
     out["model_rooms"] = {{"truth_count", tm->rooms.size()}, {"pred_count", rm->rooms.size()}};
   } else {
-    not_evaluated.push_back("openings: " + missing_model);
-    not_evaluated.push_back("walls: " + missing_model);
+    notes.not_evaluated.push_back("openings: " + missing_model);
+    notes.not_evaluated.push_back("walls: " + missing_model);
   }
-  out["not_evaluated"] = not_evaluated;
-  out["warnings"] = warnings;
+  out["not_evaluated"] = notes.not_evaluated;
+  out["warnings"] = notes.warnings;
   return out;
-}
-
-namespace {
-
-std::string Pct(const json& v) {
-  if (!v.is_number()) return "  n/a";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%5.1f%%", 100.0 * v.get<double>());
-  return buf;
-}
-
-std::string Metres(const json& v) {
-  if (!v.is_number()) return "n/a";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3f m", v.get<double>());
-  return buf;
-}
-
-}  // namespace
-
-std::string FormatSummary(const json& ev) {
-  std::ostringstream os;
-  char buf[256];
-  const json& pts = ev.value("points", json());
-  if (pts.is_object()) {
-    os << "points: " << pts["count"].get<int64_t>() << ", overall accuracy "
-       << Pct(pts["overall_accuracy"]) << ", mean IoU " << Pct(pts["mean_iou"]) << "\n";
-    os << "  confusion (rows truth, cols predicted):\n  " << std::string(9, ' ');
-    for (const auto& n : pts["classes"]) {
-      std::snprintf(buf, sizeof buf, "%10s", n.get<std::string>().c_str());
-      os << buf;
-    }
-    os << "\n";
-    for (size_t r = 0; r < pts["classes"].size(); ++r) {
-      std::snprintf(buf, sizeof buf, "  %-9s", pts["classes"][r].get<std::string>().c_str());
-      os << buf;
-      for (const auto& c : pts["confusion"][r]) {
-        std::snprintf(buf, sizeof buf, "%10lld", static_cast<long long>(c.get<int64_t>()));
-        os << buf;
-      }
-      os << "\n";
-    }
-    os << "  class      precision  recall      F1     IoU\n";
-    for (const auto& n : pts["classes"]) {
-      const json& k = pts["per_class"][n.get<std::string>()];
-      std::snprintf(buf, sizeof buf, "  %-9s", n.get<std::string>().c_str());
-      os << buf << "    " << Pct(k["precision"]) << "  " << Pct(k["recall"]) << "  " << Pct(k["f1"])
-         << "  " << Pct(k["iou"]) << "\n";
-    }
-  }
-  const json& op = ev.value("openings", json());
-  if (op.is_object()) {
-    for (const char* c : {"door", "window"}) {
-      const json& o = op[c];
-      std::snprintf(buf, sizeof buf, "%ss: truth %d, predicted %d, TP %d FP %d FN %d", c,
-                    o["truth_count"].get<int>(), o["pred_count"].get<int>(), o["tp"].get<int>(),
-                    o["fp"].get<int>(), o["fn"].get<int>());
-      os << buf << ", P " << Pct(o["precision"]) << " R " << Pct(o["recall"]);
-      if (o.value("observed_count", json()).is_number())
-        os << " (R " << Pct(o["recall_observed"]) << " of the " << o["observed_count"].get<int>()
-           << " observed)";
-      os << " F1 " << Pct(o["f1"]) << "; width error median "
-         << Metres(o["median_abs_width_error_m"]) << " max " << Metres(o["max_abs_width_error_m"])
-         << ", height error median " << Metres(o["median_abs_height_error_m"]) << " max "
-         << Metres(o["max_abs_height_error_m"]) << "\n";
-    }
-  }
-  const json& w = ev.value("walls", json());
-  if (w.is_object()) {
-    std::snprintf(buf, sizeof buf, "walls: truth %d (%.2f m), predicted %d (%.2f m), matched %d",
-                  w["truth_count"].get<int>(), w["truth_length_m"].get<double>(),
-                  w["pred_count"].get<int>(), w["pred_length_m"].get<double>(),
-                  w["matched"].get<int>());
-    os << buf << "\n  buffer " << Metres(w["buffer_m"]) << ": completeness "
-       << Pct(w["completeness"]) << ", correctness " << Pct(w["correctness"])
-       << " (surface: " << Pct(w["completeness_area"]) << ", " << Pct(w["correctness_area"])
-       << "); completeness " << Pct(w.value("completeness_observed", json())) << " of the observed "
-       << Metres(w.value("observed_length_m", json()))
-       << "\n  accuracy (median truth->model within " << Metres(w["cutoff_m"]) << ") "
-       << Metres(w["accuracy_m"]) << ", median model->truth distance "
-       << Metres(w["median_distance_m"]) << "\n  matched walls: length error median "
-       << Metres(w["median_abs_length_error_m"]) << ", height error median "
-       << Metres(w["median_abs_height_error_m"]) << ", thickness error median "
-       << Metres(w["median_abs_thickness_error_m"]) << "\n";
-  }
-  const json& r = ev.value("rooms", json());
-  if (r.is_object()) {
-    std::snprintf(buf, sizeof buf, "rooms: truth %d, predicted %d, found %d",
-                  r["truth_count"].get<int>(), r["pred_count"].get<int>(),
-                  r["found_count"].get<int>());
-    os << buf << "; points in the right room " << Pct(r["correct_share"]) << ", over-segmentation "
-       << Pct(r["over_segmentation_share"]) << ", unlabelled " << Pct(r["unlabelled_share"])
-       << ", area error (median over found rooms) " << Pct(r["median_abs_area_rel_error"])
-       << "\n  row-normalised (rows truth):\n  " << std::string(14, ' ');
-    for (const auto& c : r["columns"]) {
-      std::string s = c.get<std::string>();
-      if (s == "over_segmentation") s = "over-seg";
-      std::snprintf(buf, sizeof buf, "%11.11s", s.c_str());
-      os << buf;
-    }
-    os << "\n";
-    for (size_t t = 0; t < r["matrix"].size(); ++t) {
-      std::snprintf(buf, sizeof buf, "  %-14.14s", r["columns"][t].get<std::string>().c_str());
-      os << buf;
-      for (const auto& v : r["matrix"][t]) {
-        std::snprintf(buf, sizeof buf, "%11.2f", v.get<double>());
-        os << buf;
-      }
-      os << "\n";
-    }
-  }
-  for (const auto& n : ev.value("not_evaluated", json::array()))
-    os << "not evaluated: " << n.get<std::string>() << "\n";
-  for (const auto& n : ev.value("warnings", json::array()))
-    os << "warning: " << n.get<std::string>() << "\n";
-  return os.str();
 }
 
 }  // namespace scan2bim::eval
