@@ -134,8 +134,15 @@ std::vector<int> ClassifyWalls(const ClassifyOptions& o, const Levels& global,
     const double storey = p.level_ceiling_z - p.level_floor_z;
     const double height = p.max.z() - p.min.z();
     const double length = std::hypot(p.max.x() - p.min.x(), p.max.y() - p.min.y());
-    if (length < o.min_wall_length_m) continue;
-    if (!NearSlab(p, planes, o.wall_max_slab_distance_m)) continue;
+    // A plane that stays clutter says which wall test it failed (report.json).
+    if (length < o.min_wall_length_m) {
+      p.reason = "vertical, narrower than min_wall_length_m";
+      continue;
+    }
+    if (!NearSlab(p, planes, o.wall_max_slab_distance_m)) {
+      p.reason = "vertical, beyond wall_max_slab_distance_m of every floor and ceiling";
+      continue;
+    }
     // The top of a wall is often thinly sampled (grazing rays near the
     // ceiling), so a tall wall may stop up to twice the contact short of it.
     const bool top = p.max.z() >= p.level_ceiling_z - o.contact_m;
@@ -153,6 +160,10 @@ std::vector<int> ClassifyWalls(const ClassifyOptions& o, const Levels& global,
                                              : "vertical, spans the storey")
                                    : "vertical, from the floor past the eaves of a sloped ceiling";
       wall_ids.push_back(p.id);
+    } else {
+      p.reason = !near_top ? "vertical, stops short of the ceiling"
+                           : "vertical, not floor to ceiling and too small a share of the storey "
+                             "(min_wall_height_ratio, min_wall_area_m2)";
     }
   }
   return wall_ids;

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -35,6 +36,42 @@ TEST(Classify, KinectInALargeHallKeepsItsFloor) {
   std::printf("hall without origins: floor %.3f ceiling %.3f\n", r.floor, r.ceiling);
   EXPECT_GT(r.floor, 0.9);
   EXPECT_GT(r.ceiling, 0.9);
+}
+
+// A plane that stays clutter says which wall test it failed, so a user can
+// see in report.json why a surface is not a wall: a 1.5 m cabinet stops
+// short of the ceiling; the room's four walls are walls.
+TEST(Classify, ClutterPlanesSayWhichWallTestTheyFailed) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "scan2bim_classify_reasons.json").string();
+  {
+    std::ofstream f(path);
+    f << R"({"name": "box", "wall_thickness_m": 0.2,
+      "rooms": [{"name": "room", "polygon": [[0, 0], [5, 0], [5, 4], [0, 4]],
+                 "floor_z": 0.0, "ceiling_z": 2.6}],
+      "boxes": [{"name": "cabinet", "min": [1.0, 3.4, 0.0], "max": [3.0, 4.0, 1.5]}],
+      "stations": [{"position": [2.5, 1.5, 1.4]}]})";
+  }
+  const sim::Scene scene = sim::LoadScene(path);
+  std::filesystem::remove(path);
+  sim::SimulateOptions tls;
+  tls.tls_step_deg = 0.5;
+  const PointCloud cloud = sim::Simulate(scene, tls).cloud;
+  const FrameResult fr = DetectFrame(cloud, FrameOptions());
+  const WorkingCloud wc = Preprocess(cloud, fr.frame, PreprocessOptions());
+  std::vector<Plane> planes = DetectPlanes(wc, PlaneOptions());
+  ClassifyPlanes(wc, ClassifyOptions(), &planes);
+  int walls = 0;
+  const Plane* front = nullptr;  // the cabinet's front, facing the station
+  for (const Plane& p : planes) {
+    walls += p.cls == PointClass::kWall;
+    const bool vertical = std::abs(p.normal.z()) < 0.2;
+    if (vertical && p.area_m2 > 1.5 && p.max.z() < 1.7 && p.max.z() > 1.3) front = &p;
+  }
+  EXPECT_EQ(walls, 4);
+  ASSERT_NE(front, nullptr);
+  EXPECT_EQ(front->cls, PointClass::kOther);
+  EXPECT_EQ(front->reason, "vertical, stops short of the ceiling");
 }
 
 }  // namespace
