@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <ostream>
 
 #include "bytes.h"
@@ -173,6 +174,7 @@ void WritePointCloudPly(const std::string& path, const PointCloud& cloud) {
 
 struct PlyChunkWriter::Impl {
   std::string path, records_path;
+  std::unique_ptr<ScratchFile> scratch;  // records_path, removed however the run ends
   CloudLayout layout;
   std::FILE* records = nullptr;
   std::vector<uint8_t> buf;
@@ -182,8 +184,8 @@ struct PlyChunkWriter::Impl {
 PlyChunkWriter::PlyChunkWriter(const std::string& path, const PointCloud& layout)
     : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
-  // A name RemoveStaleTemporaries does not take for its own.
-  impl_->records_path = path + ".records." + std::to_string(::getpid());
+  impl_->scratch = std::make_unique<ScratchFile>(path + ".records");
+  impl_->records_path = impl_->scratch->path();
   impl_->layout = LayoutOf(layout, layout.size());
   impl_->records = std::fopen(impl_->records_path.c_str(), "wb");
   if (!impl_->records) {
@@ -194,7 +196,6 @@ PlyChunkWriter::PlyChunkWriter(const std::string& path, const PointCloud& layout
 
 PlyChunkWriter::~PlyChunkWriter() {
   if (impl_->records) std::fclose(impl_->records);
-  std::remove(impl_->records_path.c_str());
 }
 
 size_t PlyChunkWriter::size() const { return impl_->n; }
@@ -229,7 +230,7 @@ void PlyChunkWriter::Finish(const std::string& final_path) {
       out.write(block.data(), static_cast<std::streamsize>(got));
     std::fclose(in);
   });
-  std::remove(w.records_path.c_str());
+  w.scratch.reset();
 }
 
 void WriteLabelsPly(

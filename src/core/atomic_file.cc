@@ -18,8 +18,10 @@ namespace {
 
 // Temporaries in flight, for the signal handler: fixed slots, because a
 // handler may not allocate or lock. A write that finds no free slot still
-// works; only its cleanup on a signal is lost.
-constexpr int kSlots = 64;
+// works; only its cleanup on a signal is lost. A split holds up to two per
+// part until it publishes (a part's records and its file): 1024 slots (4 MB,
+// untouched until used) cover 512 parts.
+constexpr int kSlots = 1024;
 constexpr size_t kPathMax = 4096;
 struct Slot {
   std::atomic<bool> claimed{false};  // owned by a write
@@ -58,6 +60,11 @@ constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP};
 
 thread_local AtomicFileGroup* t_group = nullptr;
 
+std::string TemporaryName(const std::string& path) {
+  static std::atomic<int> counter{0};
+  return path + ".tmp." + std::to_string(getpid()) + "." + std::to_string(counter++);
+}
+
 }  // namespace
 
 void RemoveTemporariesOnSignals() {
@@ -69,8 +76,7 @@ void RemoveTemporariesOnSignals() {
 
 void WriteFileAtomically(const std::string& path, const std::string& stage,
                          const std::function<void(std::ostream&)>& write) {
-  static std::atomic<int> counter{0};
-  std::string tmp = path + ".tmp." + std::to_string(getpid()) + "." + std::to_string(counter++);
+  const std::string tmp = TemporaryName(path);
   const int slot = Track(tmp);
   try {
     {
@@ -106,6 +112,14 @@ AtomicFileGroup::~AtomicFileGroup() {
 }
 
 void AtomicFileGroup::Commit() {
+  if (outer_) {  // published with the outer group
+    outer_->files_.insert(outer_->files_.end(), files_.begin(), files_.end());
+    outer_->slots_.insert(outer_->slots_.end(), slots_.begin(), slots_.end());
+    outer_->stage_ = stage_;
+    files_.clear();
+    slots_.clear();
+    return;
+  }
   // Held back, a stop signal arrives after the last rename.
   sigset_t block, old;
   sigemptyset(&block);
@@ -124,6 +138,15 @@ void AtomicFileGroup::Commit() {
   slots_.clear();
   pthread_sigmask(SIG_SETMASK, &old, nullptr);
   if (!failed.empty()) throw Error(stage_, failed, "cannot rename into place: " + why);
+}
+
+ScratchFile::ScratchFile(const std::string& path) : path_(TemporaryName(path)) {
+  slot_ = Track(path_);
+}
+
+ScratchFile::~ScratchFile() {
+  std::remove(path_.c_str());
+  Untrack(slot_);
 }
 
 namespace {

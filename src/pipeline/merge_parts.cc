@@ -73,11 +73,14 @@ nlohmann::json MergeParts(const std::vector<std::string>& dirs, const std::strin
   none.source_path = (std::filesystem::path(out_dir) / "merged").string();
   ConvertOptions write = options;
   write.output.formats = "obj,glb,gltf,om,ifc,svg";
+  // The model files (WriteOutputs' group) and report.json are published together.
+  AtomicFileGroup outputs;
   WriteOutputs(out_dir, none, r, write);
   nlohmann::json report = MakeReport(none, r, options);
   report["merge"] = summary;
   WriteFileAtomically((std::filesystem::path(out_dir) / "report.json").string(), "merge",
                       [&](std::ostream& s) { s << report.dump(2) << "\n"; });
+  outputs.Commit();
   return summary;
 }
 

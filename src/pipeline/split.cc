@@ -246,6 +246,10 @@ nlohmann::json SplitFile(const std::string& input, const std::string& out_dir,
     grid = GridOf(w, o);
   }
   MakeDirectories(out_dir, "split");
+  RemoveStaleTemporaries(out_dir);  // a killed earlier run's
+  // The parts and parts.json are published together: an interrupted split
+  // leaves none of them (only temporaries after a SIGKILL).
+  AtomicFileGroup outputs;
   if (o.by == "station") {
     if (survey.header.sensor_origins.empty()) {
       throw Error("split", input,
@@ -292,6 +296,7 @@ nlohmann::json SplitFile(const std::string& input, const std::string& out_dir,
   if (o.by == "storey") manifest["storey_elevations_working_z"] = levels;
   WriteFileAtomically((fs::path(out_dir) / "parts.json").string(), "split",
                       [&](std::ostream& s) { s << manifest.dump(2) << "\n"; });
+  outputs.Commit();
   return manifest;
 }
 

@@ -78,8 +78,10 @@ bool ExpectCleanEnd(pid_t pid, int sig, const std::string& out, bool temporaries
   }
   int present = 0;
   for (const char* f : kOutputs) present += fs::exists(out + "/" + f);
-  EXPECT_EQ(present, stopped ? 0 : static_cast<int>(std::size(kOutputs)))
-      << "partial result in " << out;
+  // Stopped: none, or all when the signal came during the publishing renames
+  // (held back until they are done).
+  const int all = static_cast<int>(std::size(kOutputs));
+  EXPECT_TRUE(present == all || (stopped && present == 0)) << "partial result in " << out;
   if (!temporaries_allowed) {
     EXPECT_FALSE(testing::HasTemporary(out)) << "temporary left in " << out;
   }

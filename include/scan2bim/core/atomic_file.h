@@ -20,7 +20,9 @@ void WriteFileAtomically(const std::string& path, const std::string& stage,
 // atomic writes of its thread stay under their temporary names; Commit()
 // renames them all with SIGINT, SIGTERM and SIGHUP held back, so an
 // interrupted command leaves every new output or none. A group destroyed
-// uncommitted (an error) removes its temporaries.
+// uncommitted (an error) removes its temporaries. A group created while
+// another lives on the thread hands its files to that outer group on Commit
+// (a command adding a file to what WriteOutputs writes publishes them together).
 class AtomicFileGroup {
  public:
   AtomicFileGroup();
@@ -36,6 +38,23 @@ class AtomicFileGroup {
   std::vector<std::pair<std::string, std::string>> files_;  // temporary, target
   std::vector<int> slots_;                                  // signal-handler entries
   AtomicFileGroup* outer_;
+};
+
+// A scratch file beside `path` (a part's records before its header is known),
+// named like a temporary (`<path>.tmp.<pid>.<n>`) so that nothing takes it for
+// an output: removed by the destructor, by a stop signal and, after a SIGKILL,
+// by the next RemoveStaleTemporaries in its directory.
+class ScratchFile {
+ public:
+  explicit ScratchFile(const std::string& path);
+  ~ScratchFile();
+  ScratchFile(const ScratchFile&) = delete;
+  ScratchFile& operator=(const ScratchFile&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  int slot_;
 };
 
 // Makes SIGINT, SIGTERM and SIGHUP remove the temporary files being written
