@@ -201,22 +201,49 @@ TEST(pipeline_degenerate, MillimetreAndCentimetreUnits) {
   }
 }
 
+// `convert` on each refused case: exit 1, "scan2bim: error: STAGE: FILE: CAUSE"
+// on stderr, no output directory.
 TEST(pipeline_degenerate, CliExitsNonZeroWithoutOutput) {
   const std::string dir = testing::TempDir("degenerate_cli");
-  PointCloud c = Cloud("", std::vector<Eigen::Vector3f>(50000, {1.f, 2.f, 3.f}));
-  const std::string in = dir + "/same.ply", out = dir + "/out", log = dir + "/log.txt";
-  WritePointCloudPly(in, c);
-  const std::string cmd =
-      std::string(SCAN2BIM_BINARY) + " convert " + in + " -o " + out + " > " + log + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(rc));
-  EXPECT_EQ(WEXITSTATUS(rc), 1);
-  std::ifstream f(log);
-  const std::string text((std::istreambuf_iterator<char>(f)), {});
-  EXPECT_NE(text.find("scan2bim: error: frame: " + in + ": all 50000 points lie at one position"),
-            std::string::npos)
-      << text;
-  EXPECT_FALSE(fs::exists(out));
+  struct Case {
+    std::string file, text, error;  // error: what follows "error: "
+  };
+  std::vector<Case> cases;
+  const std::string same = dir + "/same.ply";
+  WritePointCloudPly(same, Cloud("", std::vector<Eigen::Vector3f>(50000, {1.f, 2.f, 3.f})));
+  cases.push_back({same, "", "frame: " + same + ": all 50000 points lie at one position"});
+  std::string line, seven;
+  for (int i = 0; i < 2000; ++i)
+    line += std::to_string(0.001 * i) + " " + std::to_string(0.002 * i) + " 0.5\n";
+  for (int i = 0; i < 7; ++i)
+    seven += std::to_string(i % 3) + " " + std::to_string(i / 3) + " " + std::to_string(i) + "\n";
+  cases.push_back(
+      {dir + "/line.xyz", line, "frame: " + dir + "/line.xyz: the points lie along one line"});
+  cases.push_back({dir + "/seven.xyz", seven, "frame: " + dir + "/seven.xyz: too few points (7"});
+  // A header promising 100M points over 10 points of data.
+  std::string huge =
+      "ply\nformat ascii 1.0\nelement vertex 100000000\nproperty float x\nproperty float y\n"
+      "property float z\nend_header\n";
+  for (int i = 0; i < 10; ++i) huge += std::to_string(i) + " 1 2\n";
+  cases.push_back({dir + "/huge.ply", huge, dir + "/huge.ply: "});
+  for (const Case& k : cases) {
+    if (!k.text.empty()) std::ofstream(k.file) << k.text;
+    const std::string out = k.file + ".out", log = k.file + ".log";
+    const std::string cmd =
+        std::string(SCAN2BIM_BINARY) + " convert " + k.file + " -o " + out + " > " + log + " 2>&1";
+    const int rc = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(rc)) << k.file;
+    EXPECT_EQ(WEXITSTATUS(rc), 1) << k.file;
+    std::ifstream f(log);
+    const std::string text((std::istreambuf_iterator<char>(f)), {});
+    EXPECT_NE(text.find("scan2bim: error: "), std::string::npos) << text;
+    EXPECT_NE(text.find(k.error), std::string::npos) << "expected '" << k.error << "' in: " << text;
+    EXPECT_FALSE(fs::exists(out)) << out;
+  }
+  // The huge header's error names the count it promised.
+  std::ifstream f(dir + "/huge.ply.log");
+  EXPECT_NE(std::string((std::istreambuf_iterator<char>(f)), {}).find("100000000"),
+            std::string::npos);
   fs::remove_all(dir);
 }
 
