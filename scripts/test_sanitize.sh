@@ -10,12 +10,12 @@ cd "$(dirname "$0")/.."
 BUILD_DIR=${BUILD_DIR:-build-asan}
 JOBS=${JOBS:-$(nproc)}
 start=$(date +%s)
-# -O1: the usual sanitizer level; the CGAL units compile far faster than at -O3.
-# The scene tests then run 8-18x slower than Release (stages Frame tests, 2
-# cores); detect_frame.cc and point_ops.cc alone at -O2 cut two of them by 17%
-# and 37%, so -O2 is the first thing to try for the scene modules in CI.
+# -O2 (SANITIZE_OPT overrides): at -O1, the usual sanitizer level, the scene
+# tests ran 8-18x slower than Release (stages Frame tests, 2 cores), and
+# detect_frame.cc and point_ops.cc alone at -O2 cut two of them by 17% and 37%.
+SANITIZE_OPT=${SANITIZE_OPT:--O2}
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSCAN2BIM_SANITIZE=ON \
-  -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" >/dev/null
+  -DCMAKE_CXX_FLAGS_RELEASE="$SANITIZE_OPT -g1 -DNDEBUG" >/dev/null
 targets=() excluded=()
 if [ -n "${SANITIZE_MODULES:-}" ]; then
   modules=$(echo "$SANITIZE_MODULES" | tr ' ,' '||')
