@@ -1,105 +1,186 @@
-// The CGAL kd-tree translation unit of the point stages.
+// The neighbour searches of the point stages (a compact kd-tree) and CGAL MST orientation.
 #include "internal/point_ops.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Orthogonal_k_neighbor_search.h>
-#include <CGAL/Search_traits_3.h>
-#include <CGAL/Search_traits_adapter.h>
 #include <CGAL/mst_orient_normals.h>
 #include <CGAL/property_map.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <memory>
+#include <string>
 #include <tuple>
 
+#include "scan2bim/core/log.h"
+
 namespace scan2bim::internal {
-namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point3 = Kernel::Point_3;
 using Vector3 = Kernel::Vector_3;
-// Tree over indices, so neighbours come back as indices into the input.
-using IndexMap = CGAL::Pointer_property_map<Point3>::type;
-using Traits = CGAL::Search_traits_adapter<std::size_t, IndexMap, CGAL::Search_traits_3<Kernel>>;
-using Search = CGAL::Orthogonal_k_neighbor_search<Traits>;
-using Tree = Search::Tree;
 
-// CGAL's sliding-midpoint split cannot separate coincident points: n copies of
-// one position build a tree n levels deep (a stack overflow for a cloud whose
-// points are all the same, or for the zero points of a depth camera). The tree
-// holds each distinct position once; a query expands positions into points.
+// A compact kd-tree over float positions (int32 indices, 16 bytes per node,
+// leaves of up to kLeafSize points stored contiguously): neighbour searches
+// were most of the preprocess stage with CGAL's Orthogonal_k_neighbor_search
+// over double points, and its tree cost about 70 bytes per point. Distances
+// are computed in double from the float coordinates as CGAL's were, and ties
+// are broken by position index, so results do not depend on the traversal.
+class PointKdTree {
+ public:
+  explicit PointKdTree(std::vector<Eigen::Vector3f> pts) : pts_(std::move(pts)) {
+    id_.resize(pts_.size());
+    for (size_t i = 0; i < id_.size(); ++i) id_[i] = static_cast<int32_t>(i);
+    nodes_.reserve(2 * pts_.size() / kLeafSize + 2);
+    if (!pts_.empty()) Build(0, static_cast<int32_t>(pts_.size()));
+    // Leaves read their positions in tree order (cache friendly).
+    std::vector<Eigen::Vector3f> ordered(pts_.size());
+    for (size_t i = 0; i < id_.size(); ++i) ordered[i] = pts_[id_[i]];
+    pts_.swap(ordered);
+  }
+  size_t size() const { return pts_.size(); }
+  // The k nearest positions to q by (squared distance, index), nearest first.
+  // Positions with ok[index] == 0 are skipped when `ok` is given.
+  void Knn(const Eigen::Vector3f& q, size_t k, const std::vector<uint8_t>* ok,
+           std::vector<std::pair<double, int32_t>>* best) const {
+    best->clear();
+    if (pts_.empty() || k == 0) return;
+    const double qd[3] = {q.x(), q.y(), q.z()};
+    double off[3] = {0, 0, 0};
+    Visit(0, qd, k, ok, 0.0, off, best);
+  }
+
+ private:
+  static constexpr int32_t kLeafSize = 8;
+  struct Node {
+    int32_t a, b;  // leaf: positions [a, b); inner: right child b (left is the next node)
+    float split;
+    int32_t dim;  // -1 for a leaf
+  };
+
+  int32_t Build(int32_t b, int32_t e) {
+    const int32_t self = static_cast<int32_t>(nodes_.size());
+    nodes_.push_back({b, e, 0.f, -1});
+    if (e - b <= kLeafSize) return self;
+    Eigen::Vector3f lo = pts_[id_[b]], hi = lo;
+    for (int32_t i = b + 1; i < e; ++i) {
+      lo = lo.cwiseMin(pts_[id_[i]]);
+      hi = hi.cwiseMax(pts_[id_[i]]);
+    }
+    int dim;
+    (hi - lo).maxCoeff(&dim);
+    const int32_t mid = b + (e - b) / 2;
+    std::nth_element(id_.begin() + b, id_.begin() + mid, id_.begin() + e,
+                     [&](int32_t x, int32_t y) { return pts_[x][dim] < pts_[y][dim]; });
+    // Left holds coordinates <= split, right >= split.
+    nodes_[self].split = pts_[id_[mid]][dim];
+    nodes_[self].dim = dim;
+    Build(b, mid);
+    nodes_[self].b = Build(mid, e);
+    return self;
+  }
+
+  // Keeps `best` sorted ascending, at most k long (k is small: an insertion
+  // beats a heap).
+  static void Push(std::pair<double, int32_t> c, size_t k,
+                   std::vector<std::pair<double, int32_t>>* best) {
+    if (best->size() == k) {
+      if (!(c < best->back())) return;
+      best->pop_back();
+    }
+    best->push_back(c);
+    for (size_t j = best->size() - 1; j > 0 && c < (*best)[j - 1]; --j) std::swap((*best)[j], (*best)[j - 1]);
+  }
+
+  // `mindist` is the squared distance from q to the node's cell, `off` its
+  // per-axis parts (nanoflann's incremental bound).
+  void Visit(int32_t node, const double q[3], size_t k, const std::vector<uint8_t>* ok,
+             double mindist, double off[3], std::vector<std::pair<double, int32_t>>* best) const {
+    const Node& nd = nodes_[node];
+    if (nd.dim < 0) {
+      for (int32_t i = nd.a; i < nd.b; ++i) {
+        if (ok && !(*ok)[id_[i]]) continue;
+        const double dx = q[0] - double(pts_[i].x()), dy = q[1] - double(pts_[i].y()),
+                     dz = q[2] - double(pts_[i].z());
+        Push({dx * dx + dy * dy + dz * dz, id_[i]}, k, best);
+      }
+      return;
+    }
+    const double diff = q[nd.dim] - double(nd.split);
+    const int32_t near = diff < 0 ? node + 1 : nd.b, far = diff < 0 ? nd.b : node + 1;
+    Visit(near, q, k, ok, mindist, off, best);
+    const double saved = off[nd.dim];
+    const double far_dist = mindist - saved * saved + diff * diff;
+    // Ties may reach into the far side (they are broken by index); the slack
+    // covers the rounding of the incremental bound.
+    if (best->size() < k || far_dist * (1 - 1e-9) <= best->back().first) {
+      off[nd.dim] = diff;
+      Visit(far, q, k, ok, far_dist, off, best);
+      off[nd.dim] = saved;
+    }
+  }
+
+  std::vector<Eigen::Vector3f> pts_;  // tree order
+  std::vector<int32_t> id_;           // tree order -> position index
+  std::vector<Node> nodes_;
+};
+
+// A kd-tree split cannot separate coincident points: the tree holds each
+// distinct position once and a query expands positions into points (n copies
+// of one position, as a depth camera's zero points, stay one leaf entry).
 struct IndexedTree {
-  std::vector<Point3> pts;            // distinct positions
-  std::vector<std::size_t> group_of;  // input point -> its position
-  std::vector<std::size_t> first;     // CSR: points of position g are
-  std::vector<std::size_t> members;   //   members[first[g] .. first[g + 1])
-  IndexMap map;
-  std::unique_ptr<Tree> tree;
+  std::vector<int32_t> group_of;  // input point -> its position
+  std::vector<int32_t> first;     // CSR: points of position g are
+  std::vector<int32_t> members;   //   members[first[g] .. first[g + 1])
+  std::unique_ptr<PointKdTree> tree;
+  std::vector<Eigen::Vector3f> distinct;  // until the tree takes them
   explicit IndexedTree(const std::vector<Eigen::Vector3f>& points) {
-    std::vector<std::size_t> order(points.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    auto key = [&](std::size_t i) {
+    std::vector<int32_t> order(points.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int32_t>(i);
+    auto key = [&](int32_t i) {
       return std::make_tuple(points[i].x(), points[i].y(), points[i].z(), i);
     };
-    std::sort(order.begin(), order.end(),
-              [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+    std::sort(order.begin(), order.end(), [&](int32_t a, int32_t b) { return key(a) < key(b); });
     group_of.resize(points.size());
     members.reserve(points.size());
     for (std::size_t k = 0; k < order.size(); ++k) {
       const Eigen::Vector3f& p = points[order[k]];
       if (k == 0 || p != points[order[k - 1]]) {
-        first.push_back(members.size());
-        pts.emplace_back(p.x(), p.y(), p.z());
+        first.push_back(static_cast<int32_t>(members.size()));
+        distinct.push_back(p);
       }
-      group_of[order[k]] = pts.size() - 1;
+      group_of[order[k]] = static_cast<int32_t>(distinct.size() - 1);
       members.push_back(order[k]);
     }
-    first.push_back(members.size());
-    std::vector<std::size_t> idx(pts.size());
-    for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
-    map = CGAL::make_property_map(pts);
-    tree = std::make_unique<Tree>(idx.begin(), idx.end(), Tree::Splitter(), Traits(map));
-    tree->build();
+    first.push_back(static_cast<int32_t>(members.size()));
+    tree = std::make_unique<PointKdTree>(std::move(distinct));
   }
-  // The k nearest points to point i (i itself first), nearest first;
+  std::vector<uint8_t> keep;          // when not empty: the points later queries see
+  std::vector<uint8_t> position_kept;  // positions with a kept point
+  void Keep(const std::vector<uint8_t>& k) {
+    keep = k;
+    position_kept.assign(first.size() - 1, 0);
+    for (size_t i = 0; i < keep.size(); ++i)
+      if (keep[i]) position_kept[group_of[i]] = 1;
+  }
+  // The k nearest (kept) points to point i (i itself first), nearest first;
   // coincident points in input order.
-  void Knn(std::size_t i, int k, std::vector<std::size_t>* out) const {
+  void Knn(const std::vector<Eigen::Vector3f>& points, std::size_t i, int k,
+           std::vector<std::size_t>* out) const {
+    thread_local std::vector<std::pair<double, int32_t>> nearest;
     out->clear();
     const std::size_t want = static_cast<std::size_t>(k);
     out->push_back(i);
-    Search search(*tree, pts[group_of[i]], static_cast<unsigned>(k), 0, true,
-                  Search::Distance(map));
-    for (const auto& it : search) {
-      for (std::size_t m = first[it.first]; m < first[it.first + 1] && out->size() < want; ++m)
-        if (members[m] != i) out->push_back(members[m]);
+    tree->Knn(points[i], want, keep.empty() ? nullptr : &position_kept, &nearest);
+    for (const auto& h : nearest) {
+      for (int32_t m = first[h.second]; m < first[h.second + 1] && out->size() < want; ++m) {
+        const std::size_t j = std::size_t(members[m]);
+        if (j != i && (keep.empty() || keep[j])) out->push_back(j);
+      }
       if (out->size() >= want) break;
     }
   }
 };
 
-}  // namespace
-
-std::vector<float> MeanNeighborDistance(const std::vector<Eigen::Vector3f>& points, int k) {
-  std::vector<float> mean(points.size(), 0.f);
-  if (points.size() < 2) return mean;
-  IndexedTree tree(points);
-  ParallelFor(points.size(), [&](size_t b, size_t e) {
-    std::vector<std::size_t> nb;
-    for (size_t i = b; i < e; ++i) {
-      tree.Knn(i, k + 1, &nb);
-      double sum = 0;
-      int n = 0;
-      for (std::size_t j : nb) {
-        if (j == i) continue;
-        sum += (points[j] - points[i]).norm();
-        ++n;
-      }
-      mean[i] = n ? static_cast<float>(sum / n) : 0.f;
-    }
-  });
-  return mean;
-}
 
 void Pca(const std::vector<Eigen::Vector3f>& points, const std::vector<std::size_t>& nb,
          Eigen::Vector3f* normal, float* curvature, double* middle_share) {
@@ -118,35 +199,141 @@ void Pca(const std::vector<Eigen::Vector3f>& points, const std::vector<std::size
   *middle_share = sum > 0 ? es.eigenvalues()(1) / sum : 0.0;
 }
 
+NeighbourTable::NeighbourTable(const std::vector<Eigen::Vector3f>& points, int k)
+    : points_(points), k_(std::max(1, k)), tree_(std::make_unique<IndexedTree>(points)) {
+  const size_t n = points.size();
+  table_.assign(n * size_t(k_), -1);
+  ParallelFor(n, [&](size_t b, size_t e) {
+    std::vector<std::size_t> nb;
+    for (size_t i = b; i < e; ++i) {
+      tree_->Knn(points_, i, k_, &nb);
+      for (size_t m = 0; m < nb.size(); ++m) table_[i * k_ + m] = static_cast<int32_t>(nb[m]);
+    }
+  });
+}
+
+NeighbourTable::~NeighbourTable() = default;
+
+std::vector<float> NeighbourTable::MeanDistance(int k) const {
+  const size_t n = points_.size();
+  std::vector<float> mean(n, 0.f);
+  const size_t want = std::min<size_t>(size_t(k) + 1, size_t(k_));
+  ParallelFor(n, [&](size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i) {
+      double sum = 0;
+      int count = 0;
+      for (size_t m = 0; m < want; ++m) {
+        const int32_t j = table_[i * k_ + m];
+        if (j < 0 || size_t(j) == i) continue;
+        sum += (points_[j] - points_[i]).norm();
+        ++count;
+      }
+      mean[i] = count ? static_cast<float>(sum / count) : 0.f;
+    }
+  });
+  return mean;
+}
+
+// The k nearest kept points of point i (i first), from its table row when
+// that holds k of them (the kept points keep their order), else queried.
+bool NeighbourTable::KeptNearest(size_t i, int k, std::vector<std::size_t>* nb) const {
+  nb->clear();
+  const int32_t* row = &table_[i * k_];
+  const bool full_row = row[k_ - 1] >= 0;  // a shorter row holds every point
+  for (int m = 0; m < k_ && nb->size() < size_t(k); ++m)
+    if (row[m] >= 0 && (keep_.empty() || keep_[row[m]])) nb->push_back(size_t(row[m]));
+  if (nb->size() == size_t(k) || !full_row) return false;
+  tree_->Knn(points_, i, k, nb);
+  return true;
+}
+
+// PCA normal of point i over its k nearest kept points, widened to 2k and 4k
+// where they lie on a line (the 2k nearest are a prefix of the 4k nearest).
+// Returns whether `nb` needed a query beyond the table.
+bool NeighbourTable::NormalOf(size_t i, int k, std::vector<std::size_t>* nb,
+                              std::vector<std::size_t>* wide, Eigen::Vector3f* normal,
+                              float* curvature) const {
+  bool queried = KeptNearest(i, k, nb);
+  if (nb->size() < 3) return queried;
+  double middle = 0;
+  Pca(points_, *nb, normal, curvature, &middle);
+  if (middle >= 0.02 || nb->size() < size_t(k)) return queried;  // not a line
+  tree_->Knn(points_, i, 4 * k, wide);
+  for (int kk = 2 * k; kk <= 4 * k; kk *= 2) {
+    nb->assign(wide->begin(), wide->begin() + std::min<size_t>(kk, wide->size()));
+    Pca(points_, *nb, normal, curvature, &middle);
+    if (middle >= 0.02 || nb->size() < static_cast<size_t>(kk)) break;  // not a line
+  }
+  return true;
+}
+
+void NeighbourTable::PcaNormals(const std::vector<uint8_t>& keep, int k,
+                                std::vector<Eigen::Vector3f>* normals,
+                                std::vector<float>* curvature, std::vector<uint32_t>* offsets,
+                                std::vector<int32_t>* neighbors) {
+  const size_t n_all = points_.size();
+  std::vector<int32_t> kept, remap(n_all, -1);  // kept -> point, point -> kept
+  for (size_t i = 0; i < n_all; ++i)
+    if (keep.empty() || keep[i]) {
+      remap[i] = static_cast<int32_t>(kept.size());
+      kept.push_back(static_cast<int32_t>(i));
+    }
+  if (kept.size() < n_all) {
+    keep_ = keep;
+    tree_->Keep(keep);
+  }
+  const size_t n = kept.size();
+  normals->assign(n, Eigen::Vector3f::UnitZ());
+  curvature->assign(n, 1.f);
+  if (n < 3) {
+    if (offsets) offsets->assign(n + 1, 0);
+    return;
+  }
+  // Pass 1: normals and list sizes; pass 2 writes the lists into one array
+  // (no list per point), querying again the few that needed the tree.
+  std::vector<uint32_t> size(offsets ? n : 0);
+  std::vector<uint8_t> queried(offsets ? n : 0, 0);
+  ParallelFor(n, [&](size_t b, size_t e) {
+    std::vector<std::size_t> nb, wide;
+    for (size_t j = b; j < e; ++j) {
+      const bool q = NormalOf(size_t(kept[j]), k, &nb, &wide, &(*normals)[j], &(*curvature)[j]);
+      if (!offsets) continue;
+      size[j] = static_cast<uint32_t>(nb.size());
+      queried[j] = q;
+    }
+  });
+  if (!offsets) return;
+  LogVerbose("normals: " + std::to_string(std::count(queried.begin(), queried.end(), 1)) + " of " +
+             std::to_string(n) + " neighbourhoods widened or queried again");
+  offsets->assign(n + 1, 0);
+  for (size_t j = 0; j < n; ++j) (*offsets)[j + 1] = (*offsets)[j] + size[j];
+  std::vector<uint32_t>().swap(size);
+  neighbors->resize(offsets->back());
+  ParallelFor(n, [&](size_t b, size_t e) {
+    std::vector<std::size_t> nb, wide;
+    Eigen::Vector3f normal;
+    float c;
+    for (size_t j = b; j < e; ++j) {
+      if (queried[j])
+        NormalOf(size_t(kept[j]), k, &nb, &wide, &normal, &c);
+      else
+        KeptNearest(size_t(kept[j]), k, &nb);
+      int32_t* out = neighbors->data() + (*offsets)[j];
+      for (std::size_t i : nb) *out++ = remap[i];
+    }
+  });
+}
+
 void PcaNormals(const std::vector<Eigen::Vector3f>& points, int k,
                 std::vector<Eigen::Vector3f>* normals, std::vector<float>* curvature,
                 std::vector<uint32_t>* offsets, std::vector<int32_t>* neighbors) {
-  const size_t n = points.size();
-  normals->assign(n, Eigen::Vector3f::UnitZ());
-  curvature->assign(n, 1.f);
-  std::vector<std::vector<int32_t>> lists(offsets ? n : 0);
-  if (n >= 3) {
-    IndexedTree tree(points);
-    ParallelFor(n, [&](size_t b, size_t e) {
-      std::vector<std::size_t> nb;
-      for (size_t i = b; i < e; ++i) {
-        double middle = 0;
-        for (int kk = k; kk <= 4 * k; kk *= 2) {
-          tree.Knn(i, kk, &nb);
-          if (nb.size() < 3) break;
-          Pca(points, nb, &(*normals)[i], &(*curvature)[i], &middle);
-          if (middle >= 0.02 || nb.size() < static_cast<size_t>(kk)) break;  // not a line
-        }
-        if (offsets) lists[i].assign(nb.begin(), nb.end());
-      }
-    });
+  if (points.size() < 3) {
+    normals->assign(points.size(), Eigen::Vector3f::UnitZ());
+    curvature->assign(points.size(), 1.f);
+    if (offsets) offsets->assign(points.size() + 1, 0);
+    return;
   }
-  if (!offsets) return;
-  offsets->assign(n + 1, 0);
-  for (size_t i = 0; i < n; ++i) (*offsets)[i + 1] = (*offsets)[i] + lists[i].size();
-  neighbors->resize(offsets->back());
-  for (size_t i = 0; i < n; ++i)
-    std::copy(lists[i].begin(), lists[i].end(), neighbors->begin() + (*offsets)[i]);
+  NeighbourTable(points, k).PcaNormals({}, k, normals, curvature, offsets, neighbors);
 }
 
 bool OrientNormalsMst(const std::vector<Eigen::Vector3f>& points, int k,
@@ -178,7 +365,7 @@ double MedianSpacing(const std::vector<Eigen::Vector3f>& points, size_t sample) 
   std::vector<std::size_t> nb;
   for (size_t i = 0; i < points.size(); i += stride) {
     // Duplicated points (common in merged scans) are not the spacing.
-    tree.Knn(i, 8, &nb);
+    tree.Knn(points, i, 8, &nb);
     for (std::size_t j : nb) {
       double dist = (points[j] - points[i]).norm();
       if (dist > 1e-9) {

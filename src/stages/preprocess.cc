@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 
 #include "internal/point_ops.h"
 #include "scan2bim/core/error.h"
@@ -34,6 +33,14 @@ constexpr size_t kMinRefitPoints = 6;
 constexpr double kMinPlaneMiddleShare = 0.02;
 constexpr double kMinSheetGapVoxels = 3.0;
 
+constexpr uint64_t kNoKey = ~uint64_t(0);  // keys use 63 bits
+// A 64-bit finaliser (splitmix64): neighbouring voxels' keys differ in few bits.
+inline uint64_t Mix(uint64_t x) {
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
 // Voxel centroids with the map from every input point to its voxel. CGAL's
 // grid_simplify_point_set keeps one input point per cell but no such map,
 // which the per-point labels of the output need.
@@ -42,9 +49,36 @@ void VoxelGrid(const PointCloud& in, const Frame& frame, double voxel, WorkingCl
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     int count = 0;
   };
-  std::unordered_map<uint64_t, int32_t> index;
-  index.reserve(in.size() / 4 + 16);
+  // Open addressing (linear probing, at most half full): std::unordered_map's
+  // node per voxel made this loop a second of the preprocess stage.
+  size_t slots = 1024;
+  while (slots < in.size() / 2) slots *= 2;
+  std::vector<uint64_t> slot_key(slots, kNoKey);
+  std::vector<int32_t> slot_cell(slots);
   std::vector<Cell> cells;
+  auto find_or_add = [&](uint64_t key) -> std::pair<int32_t, bool> {
+    for (size_t h = Mix(key) & (slots - 1);; h = (h + 1) & (slots - 1)) {
+      if (slot_key[h] == key) return {slot_cell[h], false};
+      if (slot_key[h] != kNoKey) continue;
+      slot_key[h] = key;
+      slot_cell[h] = static_cast<int32_t>(cells.size());
+      return {slot_cell[h], true};
+    }
+  };
+  auto grow = [&] {
+    std::vector<uint64_t> prev_key(slots * 2, kNoKey);
+    std::vector<int32_t> prev_cell(slots * 2);
+    prev_key.swap(slot_key);  // slot_* are now the doubled, empty table
+    prev_cell.swap(slot_cell);
+    slots *= 2;
+    for (size_t h = 0; h < prev_key.size(); ++h) {
+      if (prev_key[h] == kNoKey) continue;
+      size_t g = Mix(prev_key[h]) & (slots - 1);
+      while (slot_key[g] != kNoKey) g = (g + 1) & (slots - 1);
+      slot_key[g] = prev_key[h];
+      slot_cell[g] = prev_cell[h];
+    }
+  };
   out->of_input.resize(in.size());
   const double inv = 1.0 / voxel;
   Progress progress("preprocess: voxel grid", in.size());
@@ -56,27 +90,28 @@ void VoxelGrid(const PointCloud& in, const Frame& frame, double voxel, WorkingCl
       return static_cast<uint64_t>(std::floor(x * inv) + (1 << 20)) & 0x1FFFFF;
     };
     uint64_t key = key_of(p.x()) | (key_of(p.y()) << 21) | (key_of(p.z()) << 42);
-    auto [it, inserted] = index.emplace(key, static_cast<int32_t>(cells.size()));
+    if (2 * (cells.size() + 1) > slots) grow();
+    const auto [cell, inserted] = find_or_add(key);
     if (inserted) {
       cells.emplace_back();
       const Eigen::Vector3f* o = in.OriginOf(i);
       int32_t oi = o ? (in.origin_index.empty() ? 0 : in.origin_index[i]) : -1;
       out->origin_index.push_back(oi);
     }
-    Cell& c = cells[it->second];
+    Cell& c = cells[cell];
     c.sum += p;
     ++c.count;
-    out->of_input[i] = it->second;
+    out->of_input[i] = cell;
   }
   out->points.resize(cells.size());
   for (size_t k = 0; k < cells.size(); ++k)
     out->points[k] = (cells[k].sum / cells[k].count).cast<float>();
 }
 
-// Statistical outlier removal on the voxel centroids (paper 000 §3.1).
-void RemoveOutliers(int k, double std_ratio, WorkingCloud* cloud) {
-  if (k <= 0 || cloud->size() <= static_cast<size_t>(k) + 1) return;
-  std::vector<float> mean = internal::MeanNeighborDistance(cloud->points, k);
+// Statistical outlier removal on the voxel centroids (paper 000 §3.1): the
+// points whose mean distance to their k nearest lies above mean + ratio sigma.
+std::vector<uint8_t> Inliers(const internal::NeighbourTable& table, int k, double std_ratio) {
+  const std::vector<float> mean = table.MeanDistance(k);
   double s = 0, ss = 0;
   for (float m : mean) {
     s += m;
@@ -85,10 +120,17 @@ void RemoveOutliers(int k, double std_ratio, WorkingCloud* cloud) {
   double n = static_cast<double>(mean.size());
   double mu = s / n, sigma = std::sqrt(std::max(0.0, ss / n - mu * mu));
   double limit = mu + std_ratio * sigma;
+  std::vector<uint8_t> keep(mean.size());
+  for (size_t i = 0; i < mean.size(); ++i) keep[i] = mean[i] <= limit;
+  return keep;
+}
+
+// Drops the points without keep[i] (their input points map to none).
+void Compact(const std::vector<uint8_t>& keep, WorkingCloud* cloud) {
   std::vector<int32_t> remap(cloud->size(), -1);
   size_t kept = 0;
   for (size_t i = 0; i < cloud->size(); ++i) {
-    if (mean[i] > limit) continue;
+    if (!keep[i]) continue;
     remap[i] = static_cast<int32_t>(kept);
     cloud->points[kept] = cloud->points[i];
     cloud->origin_index[kept] = cloud->origin_index[i];
@@ -99,6 +141,33 @@ void RemoveOutliers(int k, double std_ratio, WorkingCloud* cloud) {
   cloud->origin_index.resize(kept);
   for (int32_t& v : cloud->of_input)
     if (v >= 0) v = remap[v];
+}
+
+// Outlier removal and PCA normals on one kd-tree and one query per point.
+void OutliersAndNormals(const PreprocessOptions& o, const std::string& path, WorkingCloud* out) {
+  const int k = o.outlier_k;
+  const bool remove = k > 0 && out->size() > static_cast<size_t>(k) + 1;
+  std::vector<uint8_t> keep;
+  std::vector<Eigen::Vector3f> normals;
+  std::vector<float> curvature;
+  std::vector<uint32_t> offsets;
+  std::vector<int32_t> neighbors;
+  {
+    internal::NeighbourTable table(out->points, std::max(remove ? k + 1 : 0, o.normal_k));
+    if (remove) keep = Inliers(table, k, o.outlier_std_ratio);
+    const size_t kept = remove ? size_t(std::count(keep.begin(), keep.end(), 1)) : out->size();
+    if (kept < 3)
+      throw Error("preprocess", path,
+                  std::to_string(kept) + " voxels of " + std::to_string(o.voxel_size_m) +
+                      " m left after the voxel grid and outlier removal, at least 3 needed (is "
+                      "the cloud smaller than a few voxels, or in other units than detected?)");
+    table.PcaNormals(keep, o.normal_k, &normals, &curvature, &offsets, &neighbors);
+  }
+  if (remove) Compact(keep, out);
+  out->normals = std::move(normals);
+  out->curvature = std::move(curvature);
+  out->neighbor_offsets = std::move(offsets);
+  out->neighbors = std::move(neighbors);
 }
 
 // Whether point j was seen from a sensor that saw point i: the same real
@@ -212,14 +281,7 @@ WorkingCloud Preprocess(const PointCloud& cloud, const Frame& frame,
   for (const auto& o : cloud.sensor_origins)
     out.sensor_origins.push_back(frame.ToWorking(o.cast<double>() + cloud.offset).cast<float>());
   VoxelGrid(cloud, frame, options.voxel_size_m, &out);
-  RemoveOutliers(options.outlier_k, options.outlier_std_ratio, &out);
-  if (out.size() < 3)
-    throw Error("preprocess", cloud.source_path,
-                std::to_string(out.size()) + " voxels of " + std::to_string(options.voxel_size_m) +
-                    " m left after the voxel grid and outlier removal, at least 3 needed (is the "
-                    "cloud smaller than a few voxels, or in other units than detected?)");
-  internal::PcaNormals(out.points, options.normal_k, &out.normals, &out.curvature,
-                       &out.neighbor_offsets, &out.neighbors);
+  OutliersAndNormals(options, cloud.source_path, &out);
 
   const bool any_origin = std::any_of(out.origin_index.begin(), out.origin_index.end(),
                                       [](int32_t o) { return o >= 0; });

@@ -1,15 +1,14 @@
-// Neighbourhood operations on plain point arrays (CGAL kd-tree inside).
+// Neighbourhood operations on plain point arrays (a compact kd-tree inside).
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "parallel_for.h"  // ParallelFor, used with these helpers
 
 namespace scan2bim::internal {
-
-// Mean distance of each point to its k nearest neighbours (itself excluded).
-std::vector<float> MeanNeighborDistance(const std::vector<Eigen::Vector3f>& points, int k);
 
 // PCA of the neighbourhood `nb`: unit normal (unoriented), surface variation
 // lambda_min / sum and the middle eigenvalue's share (near 0 for a line).
@@ -26,6 +25,37 @@ void PcaNormals(const std::vector<Eigen::Vector3f>& points, int k,
                 std::vector<Eigen::Vector3f>* normals, std::vector<float>* curvature,
                 std::vector<uint32_t>* offsets = nullptr,
                 std::vector<int32_t>* neighbors = nullptr);
+
+struct IndexedTree;
+
+// One kd-tree and one k-nearest query per point for the outlier statistics
+// and the normals of the points kept (a kept point's normal neighbours come
+// from its row unless the removed points leave fewer than k there): the
+// preprocess stage built two trees and queried every point twice. Rows are
+// int32, n * k of them; the points must outlive the table.
+class NeighbourTable {
+ public:
+  NeighbourTable(const std::vector<Eigen::Vector3f>& points, int k);
+  ~NeighbourTable();
+  // Mean distance of each point to its k nearest neighbours (itself
+  // excluded); k + 1 must not exceed the table's k.
+  std::vector<float> MeanDistance(int k) const;
+  // PcaNormals (below) of the points with keep[i] (all when empty), over the
+  // kept points only, in their order; neighbours are kept-point indices.
+  void PcaNormals(const std::vector<uint8_t>& keep, int k, std::vector<Eigen::Vector3f>* normals,
+                  std::vector<float>* curvature, std::vector<uint32_t>* offsets,
+                  std::vector<int32_t>* neighbors);
+
+ private:
+  bool KeptNearest(size_t i, int k, std::vector<std::size_t>* nb) const;
+  bool NormalOf(size_t i, int k, std::vector<std::size_t>* nb, std::vector<std::size_t>* wide,
+                Eigen::Vector3f* normal, float* curvature) const;
+  const std::vector<Eigen::Vector3f>& points_;
+  int k_;
+  std::unique_ptr<IndexedTree> tree_;
+  std::vector<int32_t> table_;  // row i: its k nearest (i first), -1 past the last
+  std::vector<uint8_t> keep_;
+};
 
 // Orients normals consistently by CGAL's minimum spanning tree propagation.
 // Returns false when CGAL could not orient every point.
