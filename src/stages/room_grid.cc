@@ -17,6 +17,17 @@ Voxel* VoxelGrid::Find(int i, int j, int k) {
   return &(*last_)[Local(i, j, k)];
 }
 
+Voxel* VoxelGrid::Find(int i, int j, int k, Cursor* c) {
+  Key bk = Pack(i >> 3, j >> 3, k >> 3);
+  if (bk != c->key) {
+    auto it = index_.find(bk);
+    if (it == index_.end()) return nullptr;
+    c->key = bk;
+    c->block = blocks_[it->second].get();
+  }
+  return &(*static_cast<Block*>(c->block))[Local(i, j, k)];
+}
+
 Voxel& VoxelGrid::At(int i, int j, int k) {
   Key bk = Pack(i >> 3, j >> 3, k >> 3);
   auto it = index_.find(bk);

@@ -6,6 +6,7 @@
 #include <optional>
 #include <set>
 
+#include "internal/parallel_for.h"
 #include "internal/rooms_footprint.h"
 #include "internal/rooms_slab_zone.h"
 #include "internal/rooms_space.h"
@@ -80,16 +81,28 @@ std::vector<Cell2> StoreyCells(const WorkingCloud& cloud, const std::vector<Plan
   return KeepInSlabZone(cloud, planes, zone, std::move(cells));
 }
 
-// Marks the empty voxels on the line of sight from origin oi to point i seen.
-void CarveRay(const WorkingCloud& cloud, size_t i, int32_t oi, double v, VoxelGrid* g) {
+// Marks the empty voxels on the line of sight from origin oi to point i seen
+// (from several threads: the grid is only read, the mark is an atomic or).
+void CarveRay(const WorkingCloud& cloud, size_t i, int32_t oi, double v, VoxelGrid* g,
+              VoxelGrid::Cursor* cursor) {
   if (oi < 0 || oi >= int32_t(cloud.sensor_origins.size())) return;
   const Eigen::Vector3d a = cloud.sensor_origins[oi].cast<double>();
   const Eigen::Vector3d d = cloud.points[i].cast<double>() - a;
   const double len = d.norm();
+  int last[3] = {0, 0, 0};
+  bool any = false;
   for (double t = 0; t < len - 0.5 * v; t += 0.5 * v) {
     Eigen::Vector3d q = a + (t / len) * d;
-    Voxel* w = g->Find(CellOf(q.x(), v), CellOf(q.y(), v), CellOf(q.z(), v));
-    if (w && w->state == kEmpty) w->mask |= kSeen;
+    const int c[3] = {CellOf(q.x(), v), CellOf(q.y(), v), CellOf(q.z(), v)};
+    // Steps are half a voxel: most repeat the last voxel.
+    if (any && c[0] == last[0] && c[1] == last[1] && c[2] == last[2]) continue;
+    std::copy(c, c + 3, last);
+    any = true;
+    Voxel* w = g->Find(c[0], c[1], c[2], cursor);
+    // Most voxels near a viewpoint are crossed by many rays: read before the
+    // (cache-line contended) write.
+    if (w && w->state == kEmpty && !(__atomic_load_n(&w->mask, __ATOMIC_RELAXED) & kSeen))
+      __atomic_fetch_or(&w->mask, uint8_t(kSeen), __ATOMIC_RELAXED);
   }
 }
 
@@ -199,14 +212,17 @@ std::vector<Key> SplitUnseen(const WorkingCloud& cloud, double v, VoxelGrid* g,
   // Virtual viewpoints: each point carves the lines of sight of every
   // viewpoint that sees it (view_offsets), real origins the one ray measured.
   const bool all_views = !cloud.view_offsets.empty();
-  for (size_t i = 0; i < cloud.size(); ++i) {
-    if (!all_views) {
-      CarveRay(cloud, i, cloud.origin_index[i], v, g);
-      continue;
+  internal::ParallelFor(cloud.size(), [&](size_t b, size_t e) {
+    VoxelGrid::Cursor cursor;
+    for (size_t i = b; i < e; ++i) {
+      if (!all_views) {
+        CarveRay(cloud, i, cloud.origin_index[i], v, g, &cursor);
+        continue;
+      }
+      for (uint32_t k = cloud.view_offsets[i]; k < cloud.view_offsets[i + 1]; ++k)
+        CarveRay(cloud, i, cloud.views[k], v, g, &cursor);
     }
-    for (uint32_t k = cloud.view_offsets[i]; k < cloud.view_offsets[i + 1]; ++k)
-      CarveRay(cloud, i, cloud.views[k], v, g);
-  }
+  });
   std::vector<Key> unseen;
   size_t kept = 0;
   for (Key key : *inside) {

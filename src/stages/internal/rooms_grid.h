@@ -54,6 +54,14 @@ class VoxelGrid {
     return const_cast<VoxelGrid*>(this)->Find(i, j, k);
   }
   Voxel& At(int i, int j, int k);  // allocates the block when needed
+  // The caller's last block, so that concurrent readers share no state.
+  struct Cursor {
+    Key key = -1;
+    void* block = nullptr;
+  };
+  // Find with the caller's cursor: safe from several threads while no
+  // block is added.
+  Voxel* Find(int i, int j, int k, Cursor* c);
   size_t blocks() const { return blocks_.size(); }
   size_t bytes() const { return blocks_.size() * (sizeof(Block) + 32); }
 
