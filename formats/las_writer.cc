@@ -54,11 +54,12 @@ struct Quantizer {
   Eigen::Vector3d lo, hi, offset, scale;
 };
 
-Quantizer ChooseQuantizer(const std::vector<Eigen::Vector3d>& points) {
+Quantizer ChooseQuantizer(const Positions& points) {
   Quantizer q;
-  q.lo.setConstant(points.empty() ? 0.0 : INFINITY);
-  q.hi.setConstant(points.empty() ? 0.0 : -INFINITY);
-  for (const auto& p : points) {
+  q.lo.setConstant(points.size() == 0 ? 0.0 : INFINITY);
+  q.hi.setConstant(points.size() == 0 ? 0.0 : -INFINITY);
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d p = points[i];
     q.lo = q.lo.cwiseMin(p);
     q.hi = q.hi.cwiseMax(p);
   }
@@ -107,7 +108,7 @@ uint8_t LasClassCode(int32_t point_class) {
   return static_cast<uint8_t>(kUserClassBase + point_class - 1);
 }
 
-void WriteLabelsLas(const std::string& path, const std::vector<Eigen::Vector3d>& points,
+void WriteLabelsLas(const std::string& path, const Positions& points,
                     const std::vector<int32_t>& point_class,
                     const std::vector<std::pair<std::string, const std::vector<int32_t>*>>& extra) {
   const size_t n = points.size();
@@ -131,9 +132,9 @@ void WriteLabelsLas(const std::string& path, const std::vector<Eigen::Vector3d>&
       for (size_t j = 0; j < m; ++j) {
         uint8_t* r = rec.data() + j * stride;
         const size_t i = start + j;
+        const Eigen::Vector3d p = points[i];
         for (int a = 0; a < 3; ++a)
-          StoreLE(r + 4 * a,
-                  static_cast<int32_t>(std::llround((points[i][a] - q.offset[a]) / q.scale[a])));
+          StoreLE(r + 4 * a, static_cast<int32_t>(std::llround((p[a] - q.offset[a]) / q.scale[a])));
         r[14] = 0x11;  // return 1 of 1
         r[16] = LasClassCode(point_class[i]);
         for (size_t f = 0; f < extra.size(); ++f)

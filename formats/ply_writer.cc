@@ -233,12 +233,12 @@ void PlyChunkWriter::Finish(const std::string& final_path) {
 }
 
 void WriteLabelsPly(
-    const std::string& path, const std::vector<Eigen::Vector3d>& points,
+    const std::string& path, const Positions& points,
     const std::vector<std::pair<std::string, const std::vector<int32_t>*>>& fields) {
   const size_t n = points.size();
   // Georeferenced coordinates (beyond 10 km) need doubles to keep millimetres.
   bool doubles = false;
-  for (const Eigen::Vector3d& p : points) doubles = doubles || p.cwiseAbs().maxCoeff() > 1e4;
+  for (size_t i = 0; i < n && !doubles; ++i) doubles = points[i].cwiseAbs().maxCoeff() > 1e4;
   const std::string pos_type = doubles ? "double" : "float";
   std::string h =
       "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(n) + "\n";
@@ -256,12 +256,13 @@ void WriteLabelsPly(
   WriteFileAtomically(path, "write", [&](std::ostream& out) {
     out.write(h.data(), static_cast<std::streamsize>(h.size()));
     WriteRecords(out, n, stride, [&](size_t i, uint8_t* d) {
+      const Eigen::Vector3d p = points[i];
       for (int a = 0; a < 3; ++a) {
         if (doubles) {
-          StoreLE(d, points[i][a]);
+          StoreLE(d, p[a]);
           d += 8;
         } else {
-          StoreLE(d, formats_internal::ToFloat(points[i][a]));
+          StoreLE(d, formats_internal::ToFloat(p[a]));
           d += 4;
         }
       }

@@ -202,9 +202,7 @@ void WriteOutputs(const std::string& out_dir, const PointCloud& input, const Con
     return path;
   };
   if (wants("ply") || wants("las")) {
-    std::vector<Eigen::Vector3d> pts(input.size());
-    for (size_t i = 0; i < input.size(); ++i)
-      pts[i] = input.points[i].cast<double>() + input.offset;
+    const Positions pts(input.points, input.offset);
     if (wants("ply"))
       WriteLabelsPly(target("labels.ply"), pts,
                      {{"class", &result.point_class},

@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "scan2bim/formats/positions.h"
+
 namespace scan2bim {
 
 // LAS Classification code of a PointClass: 1 (ASPRS "unclassified") for
@@ -20,7 +22,7 @@ uint8_t LasClassCode(int32_t point_class);
 // int32 Extra Bytes described by a LASF_Spec record 4 VLR (no_data -1).
 // Scale 0.1 mm of the file unit unless the extent needs coarser. Atomic;
 // throws Error("write", path, ...).
-void WriteLabelsLas(const std::string& path, const std::vector<Eigen::Vector3d>& points,
+void WriteLabelsLas(const std::string& path, const Positions& points,
                     const std::vector<int32_t>& point_class,
                     const std::vector<std::pair<std::string, const std::vector<int32_t>*>>& extra);
 

@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "scan2bim/formats/positions.h"
+
 #include "scan2bim/core/point_cloud.h"
 
 namespace scan2bim {
@@ -44,7 +46,7 @@ class PlyChunkWriter {
 // 10 km: georeferenced input) then the named int fields as `int scalar_<name>`
 // (CloudCompare's scalar-field convention; ReadPly reads them back as <name>),
 // in the given order, one vertex per point. Atomic.
-void WriteLabelsPly(const std::string& path, const std::vector<Eigen::Vector3d>& points,
+void WriteLabelsPly(const std::string& path, const Positions& points,
                     const std::vector<std::pair<std::string, const std::vector<int32_t>*>>& fields);
 
 }  // namespace scan2bim
