@@ -200,8 +200,13 @@ void Pca(const std::vector<Eigen::Vector3f>& points, const std::vector<std::size
 }
 
 NeighbourTable::NeighbourTable(const std::vector<Eigen::Vector3f>& points, int k)
-    : points_(points), k_(std::max(1, k)), tree_(std::make_unique<IndexedTree>(points)) {
-  const size_t n = points.size();
+    : points_(points), tree_(std::make_unique<IndexedTree>(points)) {
+  Fill(std::max(1, k));
+}
+
+void NeighbourTable::Fill(int k) {
+  k_ = k;
+  const size_t n = points_.size();
   table_.assign(n * size_t(k_), -1);
   ParallelFor(n, [&](size_t b, size_t e) {
     std::vector<std::size_t> nb;
@@ -278,6 +283,7 @@ void NeighbourTable::PcaNormals(const std::vector<uint8_t>& keep, int k,
       remap[i] = static_cast<int32_t>(kept.size());
       kept.push_back(static_cast<int32_t>(i));
     }
+  if (k > k_) Fill(k);  // (not from preprocess: there k + 1 <= the table's k)
   if (kept.size() < n_all) {
     keep_ = keep;
     tree_->Keep(keep);
@@ -287,10 +293,11 @@ void NeighbourTable::PcaNormals(const std::vector<uint8_t>& keep, int k,
   curvature->assign(n, 1.f);
   if (n < 3) {
     if (offsets) offsets->assign(n + 1, 0);
+    if (neighbors) neighbors->clear();
     return;
   }
-  // Pass 1: normals and list sizes; pass 2 writes the lists into one array
-  // (no list per point), querying again the few that needed the tree.
+  // Normals and list sizes on all cores; then the lists in one array (no
+  // list per point), querying again the few that needed the tree.
   std::vector<uint32_t> size(offsets ? n : 0);
   std::vector<uint8_t> queried(offsets ? n : 0, 0);
   ParallelFor(n, [&](size_t b, size_t e) {
@@ -305,23 +312,64 @@ void NeighbourTable::PcaNormals(const std::vector<uint8_t>& keep, int k,
   if (!offsets) return;
   LogVerbose("normals: " + std::to_string(std::count(queried.begin(), queried.end(), 1)) + " of " +
              std::to_string(n) + " neighbourhoods widened or queried again");
-  offsets->assign(n + 1, 0);
-  for (size_t j = 0; j < n; ++j) (*offsets)[j + 1] = (*offsets)[j] + size[j];
-  std::vector<uint32_t>().swap(size);
-  neighbors->resize(offsets->back());
-  ParallelFor(n, [&](size_t b, size_t e) {
-    std::vector<std::size_t> nb, wide;
-    Eigen::Vector3f normal;
-    float c;
-    for (size_t j = b; j < e; ++j) {
-      if (queried[j])
-        NormalOf(size_t(kept[j]), k, &nb, &wide, &normal, &c);
-      else
-        KeptNearest(size_t(kept[j]), k, &nb);
-      int32_t* out = neighbors->data() + (*offsets)[j];
-      for (std::size_t i : nb) *out++ = remap[i];
+  ListsInPlace(kept, remap, k, size, queried, offsets, neighbors);
+}
+
+// The rows become the CSR lists in place (the table and a copy of it were
+// the preprocess stage's peak): forward, each kept point's list moves to
+// slot j * k (never past its own row, never onto a later one); the lists
+// that needed the tree are recomputed on the way (their rows are intact
+// then) and kept aside; backward, every list moves to its offset.
+void NeighbourTable::ListsInPlace(const std::vector<int32_t>& kept,
+                                  const std::vector<int32_t>& remap, int k,
+                                  const std::vector<uint32_t>& size,
+                                  const std::vector<uint8_t>& queried,
+                                  std::vector<uint32_t>* offsets,
+                                  std::vector<int32_t>* neighbors) {
+  const size_t n = kept.size(), kk = size_t(k);
+  std::vector<std::pair<size_t, std::vector<int32_t>>> aside;
+  std::vector<std::size_t> nb, wide;
+  Eigen::Vector3f normal;
+  float c;
+  for (size_t j = 0; j < n; ++j) {
+    if (queried[j]) {
+      NormalOf(size_t(kept[j]), k, &nb, &wide, &normal, &c);
+      aside.emplace_back(j, std::vector<int32_t>());
+      for (std::size_t i : nb) aside.back().second.push_back(remap[i]);
+      continue;
     }
-  });
+    KeptNearest(size_t(kept[j]), k, &nb);
+    int32_t* out = table_.data() + j * kk;
+    for (std::size_t i : nb) *out++ = remap[i];
+  }
+  offsets->assign(n + 1, 0);
+  bool in_place = true;  // every list starts at or after its slot
+  for (size_t j = 0; j < n; ++j) {
+    in_place = in_place && (*offsets)[j] >= j * kk;
+    (*offsets)[j + 1] = (*offsets)[j] + size[j];
+  }
+  const size_t total = offsets->back();
+  std::vector<int32_t> fresh;
+  if (!in_place) fresh.resize(total);
+  if (in_place && total > table_.size()) table_.resize(total);  // many lines, few outliers
+  int32_t* dst = in_place ? table_.data() : fresh.data();
+  size_t a = aside.size();
+  for (size_t j = n; j-- > 0;) {
+    if (a > 0 && aside[a - 1].first == j) {
+      const std::vector<int32_t>& l = aside[--a].second;
+      std::copy(l.begin(), l.end(), dst + (*offsets)[j]);
+    } else {
+      const int32_t* src = table_.data() + j * kk;
+      std::copy_backward(src, src + size[j], dst + (*offsets)[j] + size[j]);
+    }
+  }
+  if (in_place) {
+    table_.resize(total);
+    neighbors->swap(table_);
+  } else {
+    neighbors->swap(fresh);
+  }
+  std::vector<int32_t>().swap(table_);
 }
 
 void PcaNormals(const std::vector<Eigen::Vector3f>& points, int k,

@@ -42,11 +42,16 @@ class NeighbourTable {
   std::vector<float> MeanDistance(int k) const;
   // PcaNormals (below) of the points with keep[i] (all when empty), over the
   // kept points only, in their order; neighbours are kept-point indices.
+  // Once: the table's rows become the neighbour lists.
   void PcaNormals(const std::vector<uint8_t>& keep, int k, std::vector<Eigen::Vector3f>* normals,
                   std::vector<float>* curvature, std::vector<uint32_t>* offsets,
                   std::vector<int32_t>* neighbors);
 
  private:
+  void Fill(int k);
+  void ListsInPlace(const std::vector<int32_t>& kept, const std::vector<int32_t>& remap, int k,
+                    const std::vector<uint32_t>& size, const std::vector<uint8_t>& queried,
+                    std::vector<uint32_t>* offsets, std::vector<int32_t>* neighbors);
   bool KeptNearest(size_t i, int k, std::vector<std::size_t>* nb) const;
   bool NormalOf(size_t i, int k, std::vector<std::size_t>* nb, std::vector<std::size_t>* wide,
                 Eigen::Vector3f* normal, float* curvature) const;
