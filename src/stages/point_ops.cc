@@ -88,7 +88,8 @@ class PointKdTree {
       best->pop_back();
     }
     best->push_back(c);
-    for (size_t j = best->size() - 1; j > 0 && c < (*best)[j - 1]; --j) std::swap((*best)[j], (*best)[j - 1]);
+    for (size_t j = best->size() - 1; j > 0 && c < (*best)[j - 1]; --j)
+      std::swap((*best)[j], (*best)[j - 1]);
   }
 
   // `mindist` is the squared distance from q to the node's cell, `off` its
@@ -154,7 +155,7 @@ struct IndexedTree {
     first.push_back(static_cast<int32_t>(members.size()));
     tree = std::make_unique<PointKdTree>(std::move(distinct));
   }
-  std::vector<uint8_t> keep;          // when not empty: the points later queries see
+  std::vector<uint8_t> keep;           // when not empty: the points later queries see
   std::vector<uint8_t> position_kept;  // positions with a kept point
   void Keep(const std::vector<uint8_t>& k) {
     keep = k;
@@ -180,7 +181,6 @@ struct IndexedTree {
     }
   }
 };
-
 
 void Pca(const std::vector<Eigen::Vector3f>& points, const std::vector<std::size_t>& nb,
          Eigen::Vector3f* normal, float* curvature, double* middle_share) {
@@ -324,8 +324,7 @@ void NeighbourTable::ListsInPlace(const std::vector<int32_t>& kept,
                                   const std::vector<int32_t>& remap, int k,
                                   const std::vector<uint32_t>& size,
                                   const std::vector<uint8_t>& queried,
-                                  std::vector<uint32_t>* offsets,
-                                  std::vector<int32_t>* neighbors) {
+                                  std::vector<uint32_t>* offsets, std::vector<int32_t>* neighbors) {
   const size_t n = kept.size(), kk = size_t(k);
   std::vector<std::pair<size_t, std::vector<int32_t>>> aside;
   std::vector<std::size_t> nb, wide;
