@@ -3,6 +3,7 @@
 // the IFC models' door linings stand 1-4 cm proud of the face around it.
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "internal/openings_trim.h"
 #include "scan2bim/core/math.h"
@@ -29,6 +30,9 @@ constexpr double kPanelMaxThrough = 0.1;
 constexpr double kHeadShare = 0.4;
 constexpr int kHeadSearchCells = 6;
 
+// Median absolute deviation to a Gaussian's sigma.
+constexpr double kMadToSigma = 1.4826;
+
 // A cell is trim when this share of its points stands proud.
 constexpr double kProudShare = 0.4;
 
@@ -47,8 +51,13 @@ std::vector<int8_t> ProudCells(const WorkingCloud& cloud, const Plane& w, const 
   std::vector<int8_t> proud(static_cast<size_t>(r.nu) * r.nv, -1);
   if (all.empty()) return proud;
   const double face = NthSmallest(&all, all.size() / 2);
-  // Noisy faces (depth cameras) need a trim clearly above their spread.
-  const double lo = std::max(o.door_trim_min_m, 2.0 * w.noise_sigma_m);
+  // Noisy faces (depth cameras) need a trim clearly above their spread: the
+  // face's own robust spread (MAD), not the plane's noise_sigma_m, which is
+  // its worst tile's (a corner, a column or the trim itself may give 3 cm on
+  // a laser-scanned wall of 3 mm noise).
+  for (float& x : all) x = std::abs(x - static_cast<float>(face));
+  const double spread = kMadToSigma * NthSmallest(&all, all.size() / 2);
+  const double lo = std::max(o.door_trim_min_m, 2.0 * spread);
   if (!(lo < o.door_trim_max_m)) return proud;
   std::vector<std::vector<float>> d(proud.size());
   for (const auto* set : {&w.inliers, &w.band})
@@ -184,15 +193,32 @@ std::vector<TrimDoor> TrimDoors(const WorkingCloud& cloud, const Plane& w, const
   if (!(o.door_trim_max_m > 0) || r.nu < 3 || r.nv < 3) return out;
   const std::vector<int8_t> proud = ProudCells(cloud, w, r, o);
   const std::vector<Jamb> jambs = FindJambs(proud, r, o);
-  // Each jamb pairs with the nearest one to its right that closes a door.
+  // Jamb pairs that close a door, narrowest first: of two doors side by side
+  // whose shared-wall jamb was seen poorly, the pair around the other door
+  // is a door, the pair spanning both doors and the wall between is not.
+  // Each jamb belongs to one door; doors do not overlap.
+  std::vector<std::pair<size_t, size_t>> pairs;
+  std::vector<TrimDoor> doors;
   for (size_t i = 0; i + 1 < jambs.size(); ++i)
     for (size_t j = i + 1; j < jambs.size(); ++j) {
       TrimDoor d;
       if (!DoorBetween(proud, r, w, jambs[i], jambs[j], o, &d)) continue;
-      out.push_back(std::move(d));
-      i = j;  // its right jamb is taken: the next door starts after it
-      break;
+      pairs.emplace_back(i, j);
+      doors.push_back(std::move(d));
     }
+  std::vector<size_t> order(doors.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return doors[a].opening.width_m < doors[b].opening.width_m;
+  });
+  std::vector<char> used(jambs.size(), 0);
+  for (size_t k : order) {
+    const auto [i, j] = pairs[k];
+    if (std::any_of(used.begin() + i, used.begin() + j + 1, [](char u) { return u != 0; }))
+      continue;
+    std::fill(used.begin() + i, used.begin() + j + 1, 1);
+    out.push_back(std::move(doors[k]));
+  }
   return out;
 }
 
