@@ -147,7 +147,7 @@ bool PierBetween(const WorkingCloud& cloud, const std::vector<Plane>& planes, co
 void AttachDoorLeaves(const std::vector<Plane>& planes, const OpeningOptions& o,
                       const std::vector<std::array<double, 4>>& sigma,
                       std::vector<Opening>* openings) {
-  std::vector<char> taken(planes.size(), 0);
+  std::vector<char> taken(planes.size(), 0), glimpse(openings->size(), 0);
   const double poor = 0.5 * o.opening_cell_m;
   const double sin_tilt = std::sin(o.opening_parallel_tol_deg * kDeg);  // leaves are vertical
   for (size_t d = 0; d < openings->size(); ++d) {
@@ -159,6 +159,12 @@ void AttachDoorLeaves(const std::vector<Plane>& planes, const OpeningOptions& o,
     const bool hidden_door = door.cls == PointClass::kWindow && sigma[d][2] >= poor &&
                              top - floor_z >= o.door_min_height_m &&
                              top - floor_z <= o.door_max_height_m;
+    // Of those, one whose sill may lie anywhere down to the floor (no wall
+    // closes it, no shadow explains it) and as wide as a door is the upper
+    // part of a doorway seen past what hid its foot: a door when its leaf is
+    // found, else dropped (no window there either).
+    glimpse[d] = hidden_door && sigma[d][2] >= door.bottom_m - o.door_floor_contact_m &&
+                 door.width_m >= o.door_min_width_m && door.width_m <= o.door_max_width_m;
     if (!(door.cls == PointClass::kDoor && door.state == "open") && !hidden_door) continue;
     if (door.host_plane < 0) continue;
     const Plane* host = PlaneWithId(planes, door.host_plane);
@@ -220,6 +226,7 @@ void AttachDoorLeaves(const std::vector<Plane>& planes, const OpeningOptions& o,
     const Plane& p = planes[best];
     AddInliers(p.inliers, &door);
     if (hidden_door) {
+      glimpse[d] = 0;
       door.cls = PointClass::kDoor;
       door.state = "open";
       door.parts = 1;
@@ -231,6 +238,13 @@ void AttachDoorLeaves(const std::vector<Plane>& planes, const OpeningOptions& o,
     door.center.head<2>() += t * (0.5 * (lo + hi) - uc);
     door.width_m = hi - lo;
   }
+  size_t kept = 0;
+  for (size_t d = 0; d < openings->size(); ++d) {
+    if (glimpse[d]) continue;
+    if (kept != d) (*openings)[kept] = std::move((*openings)[d]);
+    ++kept;
+  }
+  openings->resize(kept);
 }
 
 }  // namespace
@@ -264,6 +278,12 @@ std::vector<Opening> DetectOpenings(const WorkingCloud& cloud, const std::vector
       Opening op;
       std::array<double, 4> sigma;
       if (internal::FitOpening(r, w, c, options, &op, &sigma)) add(std::move(op), c.support, sigma);
+    }
+    for (const CellRect& c : internal::BlindDoorways(r, options)) {
+      Opening op;
+      std::array<double, 4> sigma;
+      if (internal::FitOpening(r, w, c, options, &op, &sigma) && op.cls == PointClass::kDoor)
+        add(std::move(op), 0, sigma);
     }
     // Trim edges are sharp: a cell's half as their uncertainty.
     const double half = 0.5 * r.cell;

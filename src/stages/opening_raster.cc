@@ -14,6 +14,9 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// Furniture that could hide a wall stands within this of it (its depth).
+constexpr double kNearM = 1.0;
+
 // Auto range noise of depth cameras, the planes stage's value (Kinect v1 disparity steps).
 constexpr double kDepthCameraNoisePerM2 = 0.003;
 
@@ -193,7 +196,7 @@ WallRaster EmptyRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
   r.nu = std::max(1, static_cast<int>(std::ceil((u1 - r.u0) / r.cell)));
   r.nv = std::max(1, static_cast<int>(std::ceil((r.ceiling_z - r.floor_z) / r.cell)));
   const size_t cells = static_cast<size_t>(r.nu) * r.nv;
-  for (auto* v : {&r.wall, &r.edge, &r.face, &r.through, &r.shadow, &r.leaf, &r.frame})
+  for (auto* v : {&r.wall, &r.edge, &r.face, &r.through, &r.shadow, &r.leaf, &r.frame, &r.near})
     v->assign(cells, 0);
   r.through_by.assign(cells, 0);
   r.shadow_by.assign(cells, 0);
@@ -316,6 +319,9 @@ void CountNearFace(size_t i, const Eigen::Vector2d& uv, double dp, int iu, int i
 void ScanPoints(const WorkingCloud& cloud, const Plane& w, const std::vector<Plane>& planes,
                 const std::vector<int>& plane_of, const OpeningOptions& o, const RayVoter& vote,
                 FineColumns* fine, WallRaster* r, std::vector<BandPoint>* band) {
+  int own = -1;  // this wall's index in planes
+  for (size_t k = 0; k < planes.size(); ++k)
+    if (&planes[k] == &w) own = static_cast<int>(k);
   auto slab = [&](size_t i) {
     const int k = plane_of[i];
     return k >= 0 && (planes[k].cls == PointClass::kFloor || planes[k].cls == PointClass::kCeiling);
@@ -334,8 +340,12 @@ void ScanPoints(const WorkingCloud& cloud, const Plane& w, const std::vector<Pla
     const double dp = side * w.Distance(p);
     int iu, iv;
     const Eigen::Vector2d uv(r->t.dot(p.head<2>()), p.z());
-    if (r->Cell(uv.x(), uv.y(), &iu, &iv))
+    if (r->Cell(uv.x(), uv.y(), &iu, &iv)) {
       CountNearFace(i, uv, dp, iu, iv, slab(i), o, fine, r, band);
+      const double a = std::abs(dp);
+      if (a >= o.opening_occluder_min_m && a <= kNearM && !slab(i) && plane_of[i] != own)
+        ++r->near[r->Index(iu, iv)];
+    }
     const double range2 = oi < 0 ? 0.0 : (p - D(cloud.sensor_origins[oi])).squaredNorm();
     // Unassigned points on the face mark edges too: next to an opening the
     // normals tilt towards the reveal and region growing leaves the last

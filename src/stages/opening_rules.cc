@@ -10,12 +10,53 @@
 namespace scan2bim::internal {
 namespace {
 
+// The wall around an opening: a strip this wide on each side (a few of the
+// sparsest sample spacings of a far 1-degree scan, 20-30 cm) ...
+constexpr double kSurroundM = 0.3;
+// ... whose density of wall points the opening's inside stays below this
+// share of: a real opening holds (almost) no face points, while a sparsely
+// sampled wall, whose gaps between scan lines exceed the alpha radius and let
+// virtual viewpoints' lines of sight through, is as dense inside as around.
+constexpr double kMaxInsideDensityShare = 0.1;
+
+// Wall points per cell inside [iu0, iu1] x [iv0, iv1] and in the strip
+// around it (cells of the raster only); false when no wall point lies around.
+bool InsideAndAround(const WallRaster& r, int iu0, int iu1, int iv0, int iv1, double* inside,
+                     double* around) {
+  const int k = std::max(1, static_cast<int>(std::lround(kSurroundM / r.cell)));
+  int64_t in_pts = 0, in_cells = 0, out_pts = 0, out_cells = 0;
+  for (int iv = std::max(0, iv0 - k); iv <= std::min(r.nv - 1, iv1 + k); ++iv)
+    for (int iu = std::max(0, iu0 - k); iu <= std::min(r.nu - 1, iu1 + k); ++iu) {
+      const bool in = iu >= iu0 && iu <= iu1 && iv >= iv0 && iv <= iv1;
+      (in ? in_pts : out_pts) += r.wall[r.Index(iu, iv)];
+      ++(in ? in_cells : out_cells);
+    }
+  *inside = in_cells ? static_cast<double>(in_pts) / in_cells : 0;
+  *around = out_cells ? static_cast<double>(out_pts) / out_cells : 0;
+  return out_pts > 0;
+}
+
+// Cells [iu0, iu1] x [iv0, iv1] hold few wall points: in fewer than
+// opening_max_fill_ratio of the cells (paper 000) and, where wall points lie
+// around, at most kMaxInsideDensityShare of the density around.
+bool FewWallPoints(const WallRaster& r, int iu0, int iu1, int iv0, int iv1,
+                   const OpeningOptions& o) {
+  int64_t walled = 0;
+  for (int iv = iv0; iv <= iv1; ++iv)
+    for (int iu = iu0; iu <= iu1; ++iu) walled += r.wall[r.Index(iu, iv)] > 0;
+  const int64_t cells = static_cast<int64_t>(iu1 - iu0 + 1) * (iv1 - iv0 + 1);
+  if (walled >= o.opening_max_fill_ratio * cells) return false;
+  double inside = 0, around = 0;
+  return !InsideAndAround(r, iu0, iu1, iv0, iv1, &inside, &around) ||
+         inside < kMaxInsideDensityShare * around;
+}
+
 // Cells of a strip: column iu over rows [a, b], or row iv over columns [a, b].
 // wall counts the points on the face outside any plane (the reveal's first
 // centimetres) too: they close a growing opening at its jamb; open is the
 // cells without wall inliers.
 struct Strip {
-  int cells = 0, wall = 0, open = 0, gap = 0, shadow = 0, shadow_only = 0;
+  int cells = 0, wall = 0, open = 0, gap = 0, shadow = 0, shadow_only = 0, seen = 0;
   int Known() const { return cells - shadow_only; }  // shadowed cells are unknown
 };
 
@@ -29,6 +70,7 @@ void Count(const WallRaster& r, int i, uint32_t seen_by, Strip* s) {
   s->open += r.wall[i] == 0;
   s->gap += r.gap[i] != 0;
   s->shadow += shadow;
+  s->seen += r.through[i] > 0;
   s->shadow_only += shadow && !wall && r.through[i] == 0;
 }
 
@@ -47,7 +89,7 @@ Strip Row(const WallRaster& r, int iv, int a, int b, uint32_t seen_by) {
 // Grows one side of the rectangle over gap cells without wall points (shadowed
 // or unseen); keeps the growth only when it ends at a strip mostly of wall
 // points (or, at the top, at the ceiling strip).
-void GrowSide(const WallRaster& r, const OpeningOptions& o, int side, uint32_t seen_by,
+bool GrowSide(const WallRaster& r, const OpeningOptions& o, int side, uint32_t seen_by,
               CellRect* c) {
   CellRect g = *c;
   auto strip = [&](const CellRect& x, int k, bool* inside) {
@@ -71,7 +113,7 @@ void GrowSide(const WallRaster& r, const OpeningOptions& o, int side, uint32_t s
     if (!inside || s.open < s.cells || s.gap < o.opening_enclosed_ratio * s.cells ||
         (s.Known() > 0 && s.wall >= o.opening_enclosed_ratio * s.Known()))
       break;
-    unseen = s.shadow > 0 ? 0 : unseen + 1;
+    unseen = s.shadow > 0 || s.seen > 0 ? 0 : unseen + 1;
     if (unseen > max_unseen) {
       inside = false;  // an unexplained hole beside the opening: not enclosed
       break;
@@ -81,16 +123,25 @@ void GrowSide(const WallRaster& r, const OpeningOptions& o, int side, uint32_t s
     if (side == 2) --g.iv0;
     if (side == 3) ++g.iv1;
   }
-  if (!inside) return;  // ran off the wall: not enclosed
+  if (!inside) return false;  // ran off the wall: not enclosed
   const Strip end = strip(g, 1, &inside);
   const bool ceiling = side == 3 && end.open == 0 && end.wall == 0;
   // Shadowed cells of the closing strip are unknown, neither wall nor opening.
-  if ((end.Known() > 0 && end.wall >= o.opening_enclosed_ratio * end.Known()) || ceiling) *c = g;
+  if ((end.Known() > 0 && end.wall >= o.opening_enclosed_ratio * end.Known()) || ceiling) {
+    *c = g;
+    return true;
+  }
+  // Not grown: closed by the wall's face (its alpha shape) next to it.
+  const Strip next = strip(*c, 1, &inside);
+  return inside && next.cells - next.gap >= o.opening_enclosed_ratio * next.cells;
 }
 
-// 8-connected components of the cells where cand is set; comp gets their ids.
+// Components of the cells where cand is set; comp gets their ids. Cells up
+// to reach apart in a row or a column join when the cells between are gap
+// cells too (reach 1: 8-connected): rays seen through a far wall cross it a
+// sample spacing apart, every second cell, not side by side.
 int Components(const WallRaster& r, const std::vector<char>& cand, std::vector<int>* comp,
-               std::vector<CellRect>* rects) {
+               std::vector<CellRect>* rects, int reach = 1) {
   comp->assign(cand.size(), -1);
   std::vector<int> stack;
   int n = 0;
@@ -106,12 +157,15 @@ int Components(const WallRaster& r, const std::vector<char>& cand, std::vector<i
       c.iu0 = std::min(c.iu0, iu), c.iu1 = std::max(c.iu1, iu);
       c.iv0 = std::min(c.iv0, iv), c.iv1 = std::max(c.iv1, iv);
       c.support += r.through[i];
-      for (int dv = -1; dv <= 1; ++dv)
-        for (int du = -1; du <= 1; ++du) {
+      for (int dv = -reach; dv <= reach; ++dv)
+        for (int du = -reach; du <= reach; ++du) {
           const int ju = iu + du, jv = iv + dv;
           if (ju < 0 || ju >= r.nu || jv < 0 || jv >= r.nv) continue;
           const int j = r.Index(ju, jv);
-          if (cand[j] && (*comp)[j] < 0) (*comp)[j] = n, stack.push_back(j);
+          if (!cand[j] || (*comp)[j] >= 0) continue;
+          const bool near = std::abs(du) <= 1 && std::abs(dv) <= 1;
+          if (!near && du != 0 && dv != 0) continue;  // skips along a row or column only
+          if (near || r.gap[r.Index(iu + du / 2, iv + dv / 2)]) (*comp)[j] = n, stack.push_back(j);
         }
     }
     if (rects) rects->push_back(c);
@@ -194,7 +248,40 @@ SideFit FitSide(const WallRaster& r, const double grid[4], int side) {
   return f;
 }
 
+// Wall face between two parts of a gap side by side (or one above the
+// other): a column (row) of the cells between them mostly covered by the
+// wall's alpha shape. A sparsely sampled wall between two windows is as
+// free of points as a frame bar, but its alpha shape covers it.
+bool FaceBetween(const WallRaster& r, const CellRect& a, const CellRect& b,
+                 const OpeningOptions& o) {
+  const CellRect& l = a.iu1 < b.iu0 ? a : b;
+  const CellRect& h = a.iu1 < b.iu0 ? b : a;
+  const int v0 = std::max(a.iv0, b.iv0), v1 = std::min(a.iv1, b.iv1);
+  if (l.iu1 < h.iu0 && v0 <= v1)
+    for (int iu = l.iu1 + 1; iu < h.iu0; ++iu) {
+      int face = 0;
+      for (int iv = v0; iv <= v1; ++iv) face += !r.gap[r.Index(iu, iv)];
+      if (face >= o.opening_enclosed_ratio * (v1 - v0 + 1)) return true;
+    }
+  const CellRect& lo = a.iv1 < b.iv0 ? a : b;
+  const CellRect& hi = a.iv1 < b.iv0 ? b : a;
+  const int u0 = std::max(a.iu0, b.iu0), u1 = std::min(a.iu1, b.iu1);
+  if (lo.iv1 < hi.iv0 && u0 <= u1)
+    for (int iv = lo.iv1 + 1; iv < hi.iv0; ++iv) {
+      int face = 0;
+      for (int iu = u0; iu <= u1; ++iu) face += !r.gap[r.Index(iu, iv)];
+      if (face >= o.opening_enclosed_ratio * (u1 - u0 + 1)) return true;
+    }
+  return false;
+}
+
 }  // namespace
+
+// A blind doorway's cells fill this share of its rectangle ...
+constexpr double kBlindMinFill = 0.6;
+// ... and at most this share of them was seen through or shadowed, or has
+// points within 1 m before or behind (an open leaf at its jamb, noise).
+constexpr double kBlindMaxEvidence = 0.1;
 
 // Candidate rectangles: the seen-through parts of each gap (or, without any
 // ray evidence on this wall, the gaps themselves: the size rules alone
@@ -213,7 +300,8 @@ std::vector<CellRect> Candidates(const WallRaster& r, const OpeningOptions& o) {
         r.gap[i] &&
         (!rays || (r.through[i] > 0 && r.through[i] >= o.opening_through_min_ratio * r.face[i]));
   std::vector<CellRect> rects;
-  Components(r, cand, &seen_comp, &rects);
+  const int reach = std::max(1, static_cast<int>(std::ceil(o.opening_alpha_radius_m / r.cell)));
+  Components(r, cand, &seen_comp, &rects, reach);
   std::vector<int> host(rects.size(), -1);
   for (size_t i = 0; i < cand.size(); ++i)
     if (seen_comp[i] >= 0) host[seen_comp[i]] = gap_comp[i];
@@ -226,9 +314,7 @@ std::vector<CellRect> Candidates(const WallRaster& r, const OpeningOptions& o) {
   std::vector<char> wall(r.wall.size());
   for (size_t i = 0; i < wall.size(); ++i) wall[i] = r.wall[i] > 0;
   auto cells = [](const CellRect& c) { return (c.iu1 - c.iu0 + 1) * (c.iv1 - c.iv0 + 1); };
-  auto walled = [&](const CellRect& c) {
-    return count(c, wall) < o.opening_max_fill_ratio * cells(c);
-  };
+  auto walled = [&](const CellRect& c) { return FewWallPoints(r, c.iu0, c.iu1, c.iv0, c.iv1, o); };
   // A component's cells may reach a little into the wall around it (jagged
   // boundary): border strips mostly of wall points are trimmed off.
   auto trim = [&](CellRect c) {
@@ -258,7 +344,7 @@ std::vector<CellRect> Candidates(const WallRaster& r, const OpeningOptions& o) {
     changed = false;
     for (size_t a = 0; a < rects.size() && !changed; ++a)
       for (size_t b = a + 1; b < rects.size() && !changed; ++b) {
-        if (host[a] != host[b] || host[a] < 0) continue;
+        if (host[a] != host[b] || host[a] < 0 || FaceBetween(r, rects[a], rects[b], o)) continue;
         CellRect u{std::min(rects[a].iu0, rects[b].iu0), std::max(rects[a].iu1, rects[b].iu1),
                    std::min(rects[a].iv0, rects[b].iv0), std::max(rects[a].iv1, rects[b].iv1),
                    rects[a].support + rects[b].support};
@@ -276,11 +362,49 @@ std::vector<CellRect> Candidates(const WallRaster& r, const OpeningOptions& o) {
   return out;
 }
 
+std::vector<CellRect> BlindDoorways(const WallRaster& r, const OpeningOptions& o) {
+  std::vector<CellRect> out;
+  const bool rays = std::any_of(r.through.begin(), r.through.end(), [](int32_t c) { return c; }) ||
+                    std::any_of(r.shadow.begin(), r.shadow.end(), [](int32_t c) { return c; });
+  if (!rays) return out;  // Candidates takes every gap then
+  std::vector<int> comp;
+  std::vector<CellRect> rects;
+  Components(r, r.gap, &comp, &rects);
+  std::vector<int64_t> cells(rects.size(), 0), seen(rects.size(), 0), near(rects.size(), 0);
+  for (size_t i = 0; i < comp.size(); ++i) {
+    if (comp[i] < 0) continue;
+    ++cells[comp[i]];
+    seen[comp[i]] += r.through[i] > 0 || r.shadow[i] > 0;
+    near[comp[i]] += r.near[i] > 0;
+  }
+  // The gap band's first and last rows (the floor and ceiling strips are no gap).
+  const int v_lo = static_cast<int>(std::ceil(o.opening_border_m / r.cell));
+  const int v_hi =
+      static_cast<int>(std::floor((r.ceiling_z - r.floor_z - o.opening_border_m) / r.cell)) - 1;
+  const double min_cells = o.door_min_width_m * o.door_min_height_m / (r.cell * r.cell);
+  for (size_t k = 0; k < rects.size(); ++k) {
+    const CellRect& c = rects[k];
+    // Enclosed by the wall but for the floor; its cells nearly all of the
+    // rectangle (a hole, not a ragged notch) and nothing in or before them.
+    if (c.iv0 > v_lo + 1 || c.iv1 >= v_hi || c.iu0 == 0 || c.iu1 == r.nu - 1) continue;
+    const int64_t area = static_cast<int64_t>(c.iu1 - c.iu0 + 1) * (c.iv1 - c.iv0 + 1);
+    if (cells[k] < min_cells || cells[k] < kBlindMinFill * area) continue;
+    if (seen[k] > kBlindMaxEvidence * cells[k] || near[k] > kBlindMaxEvidence * cells[k]) continue;
+    out.push_back(c);
+  }
+  return out;
+}
+
 namespace {
 
+// Sides of a window that wall (its alpha shape) must close: two (a window
+// in a corner or under the eaves has wall on two sides only).
+constexpr int kWindowMinClosedSides = 2;
+
 // Fits the grown rectangle c and applies the rules.
-bool FitRect(const WallRaster& r, const Plane& wall, const CellRect& c, const OpeningOptions& o,
-             Opening* out, std::array<double, 4>* sigma_m) {
+bool FitRect(const WallRaster& r, const Plane& wall, const CellRect& c,
+             const std::array<bool, 4>& closed, const OpeningOptions& o, Opening* out,
+             std::array<double, 4>* sigma_m) {
   const double cell = r.cell;
   const double grid[4] = {r.U(c.iu0), r.U(c.iu1 + 1), r.V(c.iv0), r.V(c.iv1 + 1)};
   double edge[4];
@@ -308,15 +432,13 @@ bool FitRect(const WallRaster& r, const Plane& wall, const CellRect& c, const Op
   int iv0 = std::max(0, static_cast<int>(std::ceil((vb - r.floor_z) / cell)));
   int iv1 = std::min(r.nv - 1, static_cast<int>(std::floor((vt - r.floor_z) / cell)) - 1);
   if (iu1 < iu0 || iv1 < iv0) return false;
-  int cells = 0, walled = 0, leafed = 0;
+  int cells = 0, leafed = 0;
   for (int iv = iv0; iv <= iv1; ++iv)
     for (int iu = iu0; iu <= iu1; ++iu) {
-      const int i = r.Index(iu, iv);
       ++cells;
-      walled += r.wall[i] > 0;
-      leafed += r.leaf[i] > 0;
+      leafed += r.leaf[r.Index(iu, iv)] > 0;
     }
-  if (walled >= o.opening_max_fill_ratio * cells) return false;
+  if (!FewWallPoints(r, iu0, iu1, iv0, iv1, o)) return false;
 
   const bool door = b <= o.door_floor_contact_m && h >= o.door_min_height_m &&
                     h <= o.door_max_height_m && w >= o.door_min_width_m && w <= o.door_max_width_m;
@@ -324,6 +446,20 @@ bool FitRect(const WallRaster& r, const Plane& wall, const CellRect& c, const Op
   const bool window = !door && b > o.door_floor_contact_m && w >= o.window_min_width_m &&
                       h >= o.window_min_height_m && vt - floor_z > top_needed;
   if (!door && !window) return false;
+  // A window is a hole in the wall: a glimpse through a doorway past what
+  // hides its foot, with no wall seen beside, above or below it, is none.
+  if (window && std::count(closed.begin(), closed.end(), true) < kWindowMinClosedSides)
+    return false;
+  // A sill neither wall closes nor a shadow explains (furniture below a
+  // window) is unknown: the opening may be a doorway whose foot nobody saw
+  // (see AttachDoorLeaves).
+  if (window && !closed[2] && sigma_m && c.iv0 > 0) {
+    int shadowed = 0;
+    for (int iu = c.iu0; iu <= c.iu1; ++iu) shadowed += r.shadow[r.Index(iu, c.iv0 - 1)] > 0;
+    // ... anywhere down to the floor.
+    if (shadowed < o.opening_enclosed_ratio * (c.iu1 - c.iu0 + 1))
+      (*sigma_m)[2] = std::max((*sigma_m)[2], b);
+  }
   Opening op;
   op.cls = door ? PointClass::kDoor : PointClass::kWindow;
   op.host_plane = wall.id;
@@ -362,9 +498,10 @@ bool FitOpening(const WallRaster& r, const Plane& wall, CellRect c, const Openin
     for (int iu = c.iu0; iu <= c.iu1; ++iu) seen_by |= r.through_by[r.Index(iu, iv)];
   CellRect g = c;
   // Twice: a side grown first may let another grow further.
+  std::array<bool, 4> closed{};
   for (int pass = 0; pass < 2; ++pass)
-    for (int side = 0; side < 4; ++side) GrowSide(r, o, side, seen_by, &g);
-  return FitRect(r, wall, g, o, out, sigma_m);
+    for (int side = 0; side < 4; ++side) closed[side] = GrowSide(r, o, side, seen_by, &g);
+  return FitRect(r, wall, g, closed, o, out, sigma_m);
 }
 
 }  // namespace scan2bim::internal

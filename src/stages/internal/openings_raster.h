@@ -40,10 +40,12 @@ struct WallRaster {
   std::vector<uint32_t> through_by, shadow_by;  // ... from which stations (bit: index % 32)
   std::vector<int32_t> leaf;                    // points a leaf offset from the face (closed door)
   std::vector<int32_t> frame;                   // points behind the face within the wall depth
-  std::vector<char> gap;                        // outside the wall's alpha shape
-  std::vector<Eigen::Vector2d> wall_uv;         // kept wall inliers in (u, v)
-  std::vector<Eigen::Vector2d> edge_uv;         // unassigned points on the face (edges of openings)
-  std::vector<Eigen::Vector2d> through_uv;      // where rays seen through crossed the face
+  std::vector<int32_t>
+      near;               // points off any slab or this wall 5 cm-1 m from the face (either side)
+  std::vector<char> gap;  // outside the wall's alpha shape
+  std::vector<Eigen::Vector2d> wall_uv;     // kept wall inliers in (u, v)
+  std::vector<Eigen::Vector2d> edge_uv;     // unassigned points on the face (edges of openings)
+  std::vector<Eigen::Vector2d> through_uv;  // where rays seen through crossed the face
 
   int Index(int iu, int iv) const { return iv * nu + iu; }
   bool Cell(double u, double v, int* iu, int* iv) const {
@@ -81,6 +83,12 @@ struct CellRect {
 
 // Candidate rectangles of one wall: the seen-through parts of its gaps.
 std::vector<CellRect> Candidates(const WallRaster& r, const OpeningOptions& o);
+
+// Door-sized holes of a wall with ray evidence elsewhere but none here: no
+// ray seen through, no shadow, nothing standing within 1 m in front or
+// behind. A doorway to a room nobody's line of sight reached (a far virtual
+// viewpoint, a depth camera's range) looks so; furniture does not.
+std::vector<CellRect> BlindDoorways(const WallRaster& r, const OpeningOptions& o);
 
 // Grows a see-through rectangle over shadowed cells up to enclosing wall
 // points (a window half hidden by furniture), then fits, tests and returns the
