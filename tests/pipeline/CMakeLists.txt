@@ -5,6 +5,8 @@ scan2bim_add_test(pipeline_end_to_end_test end_to_end_test.cc
 scan2bim_add_test(pipeline_model_test model_test.cc LIBS scan2bim_pipeline scan2bim_sim)
 scan2bim_add_test(pipeline_ifc_buildings_test ifc_buildings_test.cc
   LIBS scan2bim_pipeline scan2bim_sim scan2bim_eval scan2bim_formats)
+scan2bim_add_test(pipeline_ifc_openings_test ifc_openings_test.cc
+  LIBS scan2bim_pipeline scan2bim_sim scan2bim_eval scan2bim_formats)
 scan2bim_add_test(pipeline_closed_model_test closed_model_test.cc
   LIBS scan2bim_pipeline scan2bim_sim scan2bim_formats)
 scan2bim_add_test(pipeline_ifc_export_test ifc_export_test.cc LIBS scan2bim_pipeline scan2bim_sim)

@@ -1,0 +1,146 @@
+// Doors and windows of real architects' buildings (IFC models scanned by the
+// simulator at 1 degree from at most 3 stations, as scripts/bench_ifc.sh
+// --quick does): the openings rules that only such scans exercise. Skipped
+// without node, web-ifc or ../shared/data/ifc.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "ifc_test_util.h"
+#include "scan2bim/eval/evaluate.h"
+#include "scan2bim/formats/write_ply.h"
+#include "scan2bim/pipeline/convert.h"
+#include "scan2bim/sim/scene.h"
+#include "scan2bim/sim/simulate.h"
+#include "test_util.h"
+
+namespace scan2bim {
+namespace {
+
+struct Scan {
+  std::string dir, ply, xyz;
+};
+
+// The bench's quick TLS scan of one storey (PLY with origins and the same
+// points as bare x y z text), or empty paths when the scene is unavailable.
+Scan Simulated(const std::string& ifc, const std::string& storey, const std::string& tag,
+               const std::string& door_state = "", const std::string& sensor = "tls") {
+  std::string why;
+  const std::string scene_path = testing::ExportedIfcScene(ifc, &why);
+  if (scene_path.empty()) return {};
+  sim::SimulateOptions so;
+  so.sensor = sensor;
+  so.tls_step_deg = 1.0;
+  so.kinect_pixel_stride = 8;
+  so.storey = storey;
+  so.max_stations = sensor == "kinect" ? 2 : 3;
+  so.door_state = door_state;
+  sim::SimulateResult r = sim::Simulate(sim::LoadScene(scene_path), so);
+  Scan s;
+  s.dir = testing::TempDir("ifc_openings_" + tag);
+  s.ply = s.dir + "/scan.ply";
+  s.xyz = s.dir + "/scan.xyz";
+  WritePointCloudPly(s.ply, r.cloud);
+  std::ofstream(s.dir + "/scan.truth.json") << r.truth.dump();
+  std::ofstream xyz(s.xyz);
+  for (const auto& p : r.cloud.points) xyz << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+  return s;
+}
+
+// The openings part of the evaluation of converting `input` into s.dir/out.
+nlohmann::json Openings(const Scan& s, const std::string& input, const std::string& out) {
+  ConvertFile(input, s.dir + "/" + out, ConvertOptions());
+  const nlohmann::json ev =
+      eval::EvaluateFiles(s.dir + "/" + out, {s.ply}, eval::EvaluateOptions());
+  for (const char* c : {"door", "window"}) {
+    const auto& o = ev["openings"][c];
+    std::printf("%s %s: %d found, %d true of %d (%d observed), %d false\n", out.c_str(), c,
+                o["pred_count"].get<int>(), o["tp"].get<int>(), o["truth_count"].get<int>(),
+                o.value("observed_count", -1), o["fp"].get<int>());
+  }
+  return ev["openings"];
+}
+
+// Office_A level 2 without origins: far walls seen at grazing incidence are
+// sampled every 20-25 cm, wider than the 10 cm alpha radius, and a virtual
+// viewpoint behind such a wall sees through the gaps between its scan lines.
+// Their points are as dense inside such a "window" as around it: no window
+// (before: a 1.99 x 2.08 m and a 0.99 x 1.89 m one).
+TEST(IfcOpenings, OfficeSparseWallsAreNoWindows) {
+  const Scan s = Simulated("Office_A_20110811.ifc", "1", "office2");
+  if (s.ply.empty()) GTEST_SKIP() << "IFC scenes unavailable";
+  const nlohmann::json o = Openings(s, s.xyz, "xyz");
+  EXPECT_EQ(o["window"]["fp"].get<int>(), 0);
+  EXPECT_EQ(o["door"]["fp"].get<int>(), 0);
+  EXPECT_EQ(o["door"]["tp_observed"].get<int>(), o["door"]["observed_count"].get<int>());
+}
+
+// Office_A level 1: the rays through a doorway 3.4 m from the station cross
+// the face about 6 cm apart, every second 5 cm cell, in runs of three cells
+// vertically; the seen-through cells join across one cell (the alpha radius)
+// and the doorway is found whole (before: 6 of the 7 observed doors).
+TEST(IfcOpenings, OfficeDoorwaySeenThroughSparselyIsFound) {
+  const Scan s = Simulated("Office_A_20110811.ifc", "0", "office1");
+  if (s.ply.empty()) GTEST_SKIP() << "IFC scenes unavailable";
+  for (const std::string& input : {s.ply, s.xyz}) {
+    const nlohmann::json o = Openings(s, input, input == s.ply ? "ply" : "xyz");
+    EXPECT_EQ(o["door"]["tp_observed"].get<int>(), o["door"]["observed_count"].get<int>()) << input;
+    EXPECT_EQ(o["door"]["fp"].get<int>(), 0) << input;
+    EXPECT_EQ(o["window"]["fp"].get<int>(), 0) << input;
+  }
+}
+
+// IfcOpenHouse: three IfcWindows in a row share their jamb bars (one opening
+// of three panes, found as one window of 3 parts, 4.8-5.1 m), and a fourth
+// window stands 1.6 m of sparsely sampled wall away: its rays must not join
+// the ribbon's across that wall (the alpha shape covers it).
+TEST(IfcOpenings, OpenHouseRibbonWindowKeptApartFromItsNeighbour) {
+  const Scan s = Simulated("IfcOpenHouse_IFC4.ifc", "0", "openhouse");
+  if (s.ply.empty()) GTEST_SKIP() << "IFC scenes unavailable";
+  const nlohmann::json o = Openings(s, s.ply, "ply");
+  EXPECT_GE(o["window"]["tp"].get<int>(), 2);
+  EXPECT_EQ(o["window"]["fp"].get<int>(), 0);
+  std::ifstream in(s.dir + "/ply/report.json");
+  const nlohmann::json report = nlohmann::json::parse(in);
+  int ribbons = 0;
+  for (const auto& e : report["elements"])
+    if (e["class"] == "window" && e["width"].get<double>() > 4.5) {
+      ++ribbons;
+      EXPECT_EQ(e["parts"].get<int>(), 3);
+      EXPECT_LT(e["width"].get<double>(), 5.5);
+    }
+  EXPECT_EQ(ribbons, 1);
+}
+
+// Office_A level 2 with its doors closed: the flush leaves are framed by a
+// trim 2-3 cm proud. The wall's plane has a worst-tile noise of 3 cm (its
+// corner), so the trim must be judged against the face's own spread (3 mm);
+// of two doors side by side, one of whose jambs lies in a corner and is not
+// seen, the narrower pair of jambs is the door, not the 1.6 m pair around
+// both (before: no door).
+TEST(IfcOpenings, OfficeClosedFlushDoorByItsTrim) {
+  const Scan s = Simulated("Office_A_20110811.ifc", "1", "office2_closed", "closed");
+  if (s.ply.empty()) GTEST_SKIP() << "IFC scenes unavailable";
+  const nlohmann::json o = Openings(s, s.ply, "ply");
+  EXPECT_GE(o["door"]["tp"].get<int>(), 1);
+  EXPECT_EQ(o["door"]["fp"].get<int>(), 0);
+  EXPECT_EQ(o["window"]["fp"].get<int>(), 0);
+}
+
+// tested_sample_project's Kinect sweeps without origins: the door leads to
+// a space beyond the depth camera's range, so no ray is seen through it and
+// nothing stands before it; a door-sized hole reaching the floor with no
+// ray, shadow or point within 1 m is a doorway (before: missed, and its
+// upper part, seen past what hid its foot, was a 0.80 x 1.36 m window).
+TEST(IfcOpenings, TestedSampleKinectDoorwayNobodySawThrough) {
+  const Scan s = Simulated("tested_sample_project.ifc", "0", "tested_kinect", "", "kinect");
+  if (s.ply.empty()) GTEST_SKIP() << "IFC scenes unavailable";
+  const nlohmann::json o = Openings(s, s.xyz, "xyz");
+  EXPECT_EQ(o["door"]["tp"].get<int>(), 1);
+  EXPECT_EQ(o["door"]["fp"].get<int>(), 0);
+  EXPECT_EQ(o["window"]["fp"].get<int>(), 0);
+}
+
+}  // namespace
+}  // namespace scan2bim
