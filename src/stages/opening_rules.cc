@@ -382,8 +382,24 @@ std::vector<CellRect> BlindDoorways(const WallRaster& r, const OpeningOptions& o
   const int v_hi =
       static_cast<int>(std::floor((r.ceiling_z - r.floor_z - o.opening_border_m) / r.cell)) - 1;
   const double min_cells = o.door_min_width_m * o.door_min_height_m / (r.cell * r.cell);
+  // A notch of the hole at a corner (a skirting's shadow, a jamb's foot)
+  // widens its bounding rectangle: border strips mostly outside the hole are
+  // trimmed off.
+  auto in_hole = [&](int k, int u0, int u1, int v0, int v1) {
+    int n = 0, in = 0;
+    for (int iv = v0; iv <= v1; ++iv)
+      for (int iu = u0; iu <= u1; ++iu) ++n, in += comp[r.Index(iu, iv)] == k;
+    return in >= o.opening_enclosed_ratio * n;
+  };
   for (size_t k = 0; k < rects.size(); ++k) {
-    const CellRect& c = rects[k];
+    CellRect& c = rects[k];
+    const int id = static_cast<int>(k);
+    for (bool again = true; again && c.iu0 < c.iu1 && c.iv0 < c.iv1;) {
+      again = false;
+      if (!in_hole(id, c.iu0, c.iu0, c.iv0, c.iv1)) ++c.iu0, again = true;
+      if (c.iu0 < c.iu1 && !in_hole(id, c.iu1, c.iu1, c.iv0, c.iv1)) --c.iu1, again = true;
+      if (c.iv0 < c.iv1 && !in_hole(id, c.iu0, c.iu1, c.iv1, c.iv1)) --c.iv1, again = true;
+    }
     // Enclosed by the wall but for the floor; its cells nearly all of the
     // rectangle (a hole, not a ragged notch) and nothing in or before them.
     if (c.iv0 > v_lo + 1 || c.iv1 >= v_hi || c.iu0 == 0 || c.iu1 == r.nu - 1) continue;
