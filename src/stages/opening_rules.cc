@@ -464,8 +464,14 @@ bool FitRect(const WallRaster& r, const Plane& wall, const CellRect& c,
   if (!door && !window) return false;
   // A window is a hole in the wall: a glimpse through a doorway past what
   // hides its foot, with no wall seen beside, above or below it, is none.
-  if (window && std::count(closed.begin(), closed.end(), true) < kWindowMinClosedSides)
-    return false;
+  // One as high and wide as a doorway may be a doorway's upper part seen
+  // past its own open leaf (AttachDoorLeaves decides, as below).
+  const bool door_like = vt - floor_z >= o.door_min_height_m &&
+                         vt - floor_z <= o.door_max_height_m && w >= o.door_min_width_m &&
+                         w <= o.door_max_width_m;
+  const bool few_closed = std::count(closed.begin(), closed.end(), true) < kWindowMinClosedSides;
+  if (window && few_closed && !door_like) return false;
+  if (window && few_closed && sigma_m) (*sigma_m)[2] = std::max((*sigma_m)[2], b);
   // A sill neither wall closes nor a shadow explains (furniture below a
   // window) is unknown: the opening may be a doorway whose foot nobody saw
   // (see AttachDoorLeaves).
