@@ -10,11 +10,11 @@
 
 #include "internal/free_space.h"
 #include "internal/icp.h"
+#include "internal/kdtree.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
 #include "scan2bim/core/math.h"
 #include "scan2bim/core/options.h"
-#include "internal/kdtree.h"
 
 namespace scan2bim {
 // The registration module's private helpers (src/registration/internal/).

@@ -6,10 +6,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "internal/kdtree.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/math.h"
 #include "scan2bim/core/options.h"
-#include "internal/kdtree.h"
 
 namespace scan2bim {
 // The registration module's private helpers (src/registration/internal/).

@@ -4,9 +4,9 @@
 #include <random>
 
 #include "internal/raycast.h"
+#include "internal/scene_mesh.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/math.h"
-#include "internal/scene_mesh.h"
 
 namespace scan2bim::sim {
 

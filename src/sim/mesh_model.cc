@@ -8,8 +8,8 @@
 #include <cstdio>
 
 #include "internal/mesh_prepare.h"
-#include "scan2bim/core/point_cloud.h"
 #include "internal/scene_mesh.h"
+#include "scan2bim/core/point_cloud.h"
 
 namespace scan2bim::sim::internal {
 namespace {

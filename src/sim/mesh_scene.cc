@@ -6,9 +6,9 @@
 #include <set>
 
 #include "internal/mesh_prepare.h"
+#include "internal/scene_mesh.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/point_cloud.h"
-#include "internal/scene_mesh.h"
 
 namespace scan2bim::sim::internal {
 namespace {

@@ -7,8 +7,8 @@
 #include <limits>
 
 #include "internal/polygon.h"
-#include "scan2bim/core/error.h"
 #include "internal/scene_mesh.h"
+#include "scan2bim/core/error.h"
 
 namespace scan2bim::sim::internal {
 namespace {

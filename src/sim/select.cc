@@ -4,9 +4,9 @@
 
 #include "internal/mesh_rooms.h"
 #include "internal/mesh_scene.h"
+#include "internal/scene_mesh.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/sim/simulate.h"
-#include "internal/scene_mesh.h"
 
 namespace scan2bim::sim::internal {
 namespace {
