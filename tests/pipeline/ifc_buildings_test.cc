@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "ifc_scan_util.h"
 #include "ifc_test_util.h"
 #include "scan2bim/eval/evaluate.h"
 #include "scan2bim/formats/write_ply.h"
@@ -19,18 +20,13 @@
 namespace scan2bim {
 namespace {
 
-struct Scan {
-  std::string dir, ply, xyz;
-};
+using Scan = testing::IfcScan;
 
 // A coarse TLS scan of the IFC building (PLY with origins and the same
 // points as bare x y z text), or an empty path when the scene is unavailable.
 Scan Simulated(const std::string& ifc, const std::string& storey, int max_stations,
                const std::string& tag, const std::string& sensor = "tls",
                const std::string& door_state = "", double tls_step_deg = 0.7) {
-  std::string why;
-  const std::string scene_path = testing::ExportedIfcScene(ifc, &why);
-  if (scene_path.empty()) return {};
   sim::SimulateOptions so;
   so.sensor = sensor;
   so.kinect_pixel_stride = 8;
@@ -38,16 +34,7 @@ Scan Simulated(const std::string& ifc, const std::string& storey, int max_statio
   so.storey = storey;
   so.max_stations = max_stations;
   so.door_state = door_state;
-  sim::SimulateResult r = sim::Simulate(sim::LoadScene(scene_path), so);
-  Scan s;
-  s.dir = testing::TempDir("ifc_" + tag);
-  s.ply = s.dir + "/scan.ply";
-  s.xyz = s.dir + "/scan.xyz";
-  WritePointCloudPly(s.ply, r.cloud);
-  std::ofstream(s.dir + "/scan.truth.json") << r.truth.dump();
-  std::ofstream xyz(s.xyz);
-  for (const auto& p : r.cloud.points) xyz << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
-  return s;
+  return testing::SimulateIfc(ifc, so, "ifc_" + tag);
 }
 
 nlohmann::json ConvertAndEvaluate(const Scan& s, const std::string& input, const std::string& out) {

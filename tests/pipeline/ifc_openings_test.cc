@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "ifc_scan_util.h"
 #include "ifc_test_util.h"
 #include "scan2bim/eval/evaluate.h"
 #include "scan2bim/formats/write_ply.h"
@@ -18,17 +19,12 @@
 namespace scan2bim {
 namespace {
 
-struct Scan {
-  std::string dir, ply, xyz;
-};
+using Scan = testing::IfcScan;
 
 // The bench's quick TLS scan of one storey (PLY with origins and the same
 // points as bare x y z text), or empty paths when the scene is unavailable.
 Scan Simulated(const std::string& ifc, const std::string& storey, const std::string& tag,
                const std::string& door_state = "", const std::string& sensor = "tls") {
-  std::string why;
-  const std::string scene_path = testing::ExportedIfcScene(ifc, &why);
-  if (scene_path.empty()) return {};
   sim::SimulateOptions so;
   so.sensor = sensor;
   so.tls_step_deg = 1.0;
@@ -36,16 +32,7 @@ Scan Simulated(const std::string& ifc, const std::string& storey, const std::str
   so.storey = storey;
   so.max_stations = sensor == "kinect" ? 2 : 3;
   so.door_state = door_state;
-  sim::SimulateResult r = sim::Simulate(sim::LoadScene(scene_path), so);
-  Scan s;
-  s.dir = testing::TempDir("ifc_openings_" + tag);
-  s.ply = s.dir + "/scan.ply";
-  s.xyz = s.dir + "/scan.xyz";
-  WritePointCloudPly(s.ply, r.cloud);
-  std::ofstream(s.dir + "/scan.truth.json") << r.truth.dump();
-  std::ofstream xyz(s.xyz);
-  for (const auto& p : r.cloud.points) xyz << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
-  return s;
+  return testing::SimulateIfc(ifc, so, "ifc_openings_" + tag);
 }
 
 // The openings part of the evaluation of converting `input` into s.dir/out.
