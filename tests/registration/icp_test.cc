@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <random>
 
-#include "scan2bim/core/error.h"
 #include "internal/kdtree.h"
+#include "scan2bim/core/error.h"
 #include "scan2bim/registration/register.h"
 #include "scan2bim/sim/simulate.h"
 

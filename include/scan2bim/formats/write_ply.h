@@ -8,9 +8,8 @@
 #include <utility>
 #include <vector>
 
-#include "scan2bim/formats/positions.h"
-
 #include "scan2bim/core/point_cloud.h"
+#include "scan2bim/formats/positions.h"
 
 namespace scan2bim {
 
