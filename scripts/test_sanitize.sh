@@ -23,6 +23,10 @@ if [ -n "${SANITIZE_MODULES:-}" ]; then
     grep -oE "^($modules)_[a-z0-9_]+_test:" | tr -d ':' | sort -u)
   # The CLI tests (sim, pipeline, batch) run the scan2bim binary.
   [[ "$modules" =~ sim|pipeline|batch ]] && targets+=(scan2bim)
+  # The top-level tests (tests/CMakeLists.txt) run the binary too: without it
+  # they have nothing to run.
+  [[ "$modules" =~ sim|pipeline|batch ]] ||
+    excluded+=("docs_option_tables" "batch_print_options_same_as_convert")
   # Test binaries left unbuilt register a *_NOT_BUILT placeholder test.
   excluded+=(".*_NOT_BUILT")
   echo "sanitizer suite: modules $SANITIZE_MODULES (${#targets[@]} targets)"
