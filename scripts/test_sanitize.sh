@@ -16,17 +16,15 @@ start=$(date +%s)
 SANITIZE_OPT=${SANITIZE_OPT:--O2}
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSCAN2BIM_SANITIZE=ON \
   -DCMAKE_CXX_FLAGS_RELEASE="$SANITIZE_OPT -g1 -DNDEBUG" >/dev/null
-targets=() excluded=()
+targets=() excluded=() label_filter=()
 if [ -n "${SANITIZE_MODULES:-}" ]; then
   modules=$(echo "$SANITIZE_MODULES" | tr ' ,' '||')
   mapfile -t targets < <(ninja -C "$BUILD_DIR" -t targets all |
     grep -oE "^($modules)_[a-z0-9_]+_test:" | tr -d ':' | sort -u)
   # The CLI tests (sim, pipeline, batch) run the scan2bim binary.
   [[ "$modules" =~ sim|pipeline|batch ]] && targets+=(scan2bim)
-  # The top-level tests (tests/CMakeLists.txt) run the binary too: without it
-  # they have nothing to run.
-  [[ "$modules" =~ sim|pipeline|batch ]] ||
-    excluded+=("docs_option_tables" "batch_print_options_same_as_convert")
+  # Tests labelled runs_binary (tests/CMakeLists.txt) need it too.
+  [[ "$modules" =~ sim|pipeline|batch ]] || label_filter=(-LE runs_binary)
   # Test binaries left unbuilt register a *_NOT_BUILT placeholder test.
   excluded+=(".*_NOT_BUILT")
   echo "sanitizer suite: modules $SANITIZE_MODULES (${#targets[@]} targets)"
@@ -47,7 +45,8 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_strin
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1:suppressions=$PWD/scripts/sanitize-ubsan-suppressions.txt}
 status=0
 log="$BUILD_DIR/ctest_sanitize.log"
-ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" ${ctest_filter[@]:+"${ctest_filter[@]}"} "$@" \
+ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" ${ctest_filter[@]:+"${ctest_filter[@]}"} \
+  ${label_filter[@]:+"${label_filter[@]}"} "$@" \
   2>&1 | tee "$log" || status=$?
 summary=$(grep -E "tests passed|tests failed" "$log" | tail -1 || true)
 end=$(date +%s)

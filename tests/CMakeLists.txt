@@ -39,3 +39,8 @@ add_test(NAME docs_option_tables
 add_test(NAME batch_print_options_same_as_convert
          COMMAND bash -c "set -e; for f in json markdown; do diff <(\"$0\" convert --print-options=$f) <(\"$0\" batch --print-options=$f); done; \"$0\" batch --print-options | grep -q voxel_size_m"
                  $<TARGET_FILE:scan2bim>)
+
+# Tests that run the scan2bim binary itself (a module-limited sanitizer build
+# that does not build it leaves them out by this label).
+set_tests_properties(docs_option_tables batch_print_options_same_as_convert
+                     PROPERTIES LABELS runs_binary)
