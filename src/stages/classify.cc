@@ -166,12 +166,7 @@ void DemoteUnenclosedSlabs(const WorkingCloud& cloud, const std::vector<int>& wa
     Eigen::Vector2d n(w.normal.x(), w.normal.y());
     n.normalize();
     Eigen::Vector2d t(-n.y(), n.x());
-    double lo = kInfinity, hi = -kInfinity;
-    for (int32_t i : w.inliers) {
-      double s = t.dot(Eigen::Vector2d(cloud.points[i].x(), cloud.points[i].y()));
-      lo = std::min(lo, s);
-      hi = std::max(hi, s);
-    }
+    const auto [lo, hi] = internal::Span(cloud, w, t);
     Eigen::Vector2d c = n * (n.dot(Eigen::Vector2d(w.centroid.x(), w.centroid.y())));
     segs.push_back({c + t * lo, c + t * hi});
   }

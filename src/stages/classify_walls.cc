@@ -53,18 +53,6 @@ double PlaneZAt(const Plane& p, double x, double y, double cos_h) {
          (p.normal.x() * (x - p.centroid.x()) + p.normal.y() * (y - p.centroid.y())) / p.normal.z();
 }
 
-// The extent of a plane's inliers along the horizontal direction t.
-std::pair<double, double> Span(const WorkingCloud& cloud, const Plane& p,
-                               const Eigen::Vector2d& t) {
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (int32_t i : p.inliers) {
-    const double s = t.dot(cloud.points[i].head<2>().cast<double>());
-    lo = std::min(lo, s);
-    hi = std::max(hi, s);
-  }
-  return {lo, hi};
-}
-
 }  // namespace
 
 // The missing-wall rule: a room is closed, so a Manhattan side without any
@@ -208,6 +196,18 @@ void ExtendWallLines(const WorkingCloud& cloud, const ClassifyOptions& o,
       }
     }
   }
+}
+
+// The extent of a plane's inliers along the horizontal direction t.
+std::pair<double, double> Span(const WorkingCloud& cloud, const Plane& p,
+                               const Eigen::Vector2d& t) {
+  double lo = kInfinity, hi = -kInfinity;
+  for (int32_t i : p.inliers) {
+    const double s = t.dot(cloud.points[i].head<2>().cast<double>());
+    lo = std::min(lo, s);
+    hi = std::max(hi, s);
+  }
+  return {lo, hi};
 }
 
 }  // namespace scan2bim::internal

@@ -2,6 +2,7 @@
 // ClassifyPlanes after the floors and ceilings are known.
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "scan2bim/core/building_model.h"
@@ -29,5 +30,8 @@ void ExtendWallLines(const WorkingCloud& cloud, const ClassifyOptions& o,
 // A Manhattan side with no wall takes its outermost large vertical plane.
 void PromoteMissingWalls(const WorkingCloud& cloud, const ClassifyOptions& o, double floor_z,
                          double ceiling_z, std::vector<Plane>* planes, std::vector<int>* walls);
+
+// The extent of a plane's inliers along the horizontal direction t.
+std::pair<double, double> Span(const WorkingCloud& cloud, const Plane& p, const Eigen::Vector2d& t);
 
 }  // namespace scan2bim::internal
