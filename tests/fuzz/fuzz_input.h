@@ -10,10 +10,16 @@
 
 namespace scan2bim::fuzz {
 
+// The file is removed when the fuzzer exits normally (after -max_total_time
+// or -runs); a crash leaves it beside libFuzzer's own crash-* copy.
 inline const std::string& InputPath(const char* extension) {
-  static const std::string path =
-      "/tmp/scan2bim_fuzz_" + std::to_string(getpid()) + "." + extension;
-  return path;
+  struct RemovedAtExit {
+    std::string path;
+    ~RemovedAtExit() { std::remove(path.c_str()); }
+  };
+  static const RemovedAtExit file{"/tmp/scan2bim_fuzz_" + std::to_string(getpid()) + "." +
+                                  extension};
+  return file.path;
 }
 
 // False when the file cannot be written (the input is then skipped).

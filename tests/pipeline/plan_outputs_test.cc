@@ -3,6 +3,7 @@
 // labels.ply, and (when installed) headless Chromium and CloudCompare.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -72,6 +73,15 @@ std::string SharedConversion(const sim::Scene& scene) {
   std::error_code ec;
   fs::rename(tmp, dir, ec);  // fails when another test process published first
   if (ec) fs::remove_all(tmp);
+  // Earlier builds' conversions (170 MB each) are stale: drop those over an
+  // hour old (a younger one may be another checkout's suite, still reading).
+  const auto stale = fs::file_time_type::clock::now() - std::chrono::hours(1);
+  for (const auto& e : fs::directory_iterator(fs::temp_directory_path(), ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("scan2bim_plan_outputs_", 0) == 0 && e.path() != dir &&
+        fs::last_write_time(e.path(), ec) < stale)
+      fs::remove_all(e.path(), ec);
+  }
   return dir.string();
 }
 
