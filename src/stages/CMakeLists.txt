@@ -6,6 +6,7 @@ add_library(scan2bim_stages STATIC
   classify.cc
   classify_walls.cc
   detect_frame.cc
+  frame_directions.cc
   detect_planes.cc
   mesh_check.cc
   point_ops.cc

@@ -7,6 +7,7 @@
 #include <limits>
 #include <optional>
 
+#include "internal/frame_directions.h"
 #include "internal/point_ops.h"
 #include "internal/up_evidence.h"
 #include "scan2bim/core/error.h"
@@ -20,6 +21,10 @@ void FrameOptions::Check() const { CheckOptionRanges("frame", *this); }
 
 namespace {
 
+using internal::Direction;
+using internal::Directions;
+using internal::NearestDominant;
+
 // The up axis among the dominant directions: those whose horizontal surfaces
 // stand a storey apart in at least this share of the best one's cells ...
 constexpr double kStoreyShareRatio = 0.5;
@@ -30,12 +35,32 @@ constexpr double kMinSignScore = 0.2;
 // and 2.6 m high); another direction wins there by this much more evidence.
 constexpr double kAmbiguousExtent = 1.5;
 constexpr double kEvidenceMargin = 0.5;
+// Indoor scans span metres to a few hundred metres, sampled at mm to cm: the
+// units putting extent and spacing inside these ranges (metres) win.
+constexpr double kMinIndoorExtentM = 1.5, kMaxIndoorExtentM = 300.0;
+constexpr double kMinSpacingM = 0.0005, kMaxSpacingM = 0.08;
+// Scan-pattern histograms: bins finer than any scanner's angular step; points
+// nearer than kMinPatternRangeM to their station are skipped (the angle of a
+// short ray is all noise); below kMinPatternPoints there is no pattern to see.
+constexpr double kPatternBinDeg = 0.02;
+constexpr double kMinPatternRangeM = 0.3;
+constexpr size_t kMinPatternPoints = 2000;
+// The scan pattern shows up when one direction's bin occupancy is at most
+// kMaxPatternOccupancy and the next best is kPatternContrast times higher.
+constexpr double kMaxPatternOccupancy = 0.35;
+constexpr double kPatternContrast = 2.0;
+// Extent priors of the smallest-extent rule: z is the conventional up axis,
+// then y (depth cameras, some viewers); x rarely.
+constexpr double kPriorY = 1.3, kPriorX = 1.6;
+// An organized (depth-camera) frame's up is within this of its -y.
+constexpr double kCameraTiltDeg = 45.0;
 
 Eigen::Vector3d AxisVector(const std::string& name) {
   double s = name[0] == '-' ? -1.0 : 1.0;
   char c = name.back();
-  return s * (c == 'x' ? Eigen::Vector3d::UnitX()
-                       : c == 'y' ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ());
+  return s * (c == 'x'   ? Eigen::Vector3d::UnitX()
+              : c == 'y' ? Eigen::Vector3d::UnitY()
+                         : Eigen::Vector3d::UnitZ());
 }
 
 std::string AxisName(const Eigen::Vector3d& d) {
@@ -57,41 +82,6 @@ double RobustExtent(const std::vector<Eigen::Vector3f>& pts, const Eigen::Vector
   return h - l;
 }
 
-// A dominant normal direction and its support, refined by PCA of its supporters.
-struct Direction {
-  Eigen::Vector3d d = Eigen::Vector3d::Zero();
-  size_t support = 0;
-};
-
-Direction Dominant(const std::vector<Eigen::Vector3f>& normals, const Eigen::Vector3d* perp_to,
-                   double cos_tol) {
-  Direction best;
-  const size_t step = std::max<size_t>(1, normals.size() / 1500);
-  for (size_t c = 0; c < normals.size(); c += step) {
-    Eigen::Vector3d cand = normals[c].cast<double>();
-    if (perp_to) {
-      cand -= perp_to->dot(cand) * *perp_to;
-      if (cand.norm() < 0.9) continue;  // not close to perpendicular
-      cand.normalize();
-    }
-    size_t s = 0;
-    for (const auto& n : normals)
-      if (std::abs(cand.dot(n.cast<double>())) > cos_tol) ++s;
-    if (s > best.support) best = {cand, s};
-  }
-  if (best.support == 0) return best;
-  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
-  for (const auto& n : normals) {
-    Eigen::Vector3d v = n.cast<double>();
-    if (std::abs(best.d.dot(v)) > cos_tol) m += v * v.transpose();
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(m);
-  Eigen::Vector3d d = es.eigenvectors().col(2);
-  if (perp_to) d = (d - perp_to->dot(d) * *perp_to).normalized();
-  best.d = d.dot(best.d) < 0 ? -d : d;
-  return best;
-}
-
 // Units whose interpretation gives an indoor-plausible size and spacing.
 std::string DetectUnits(double max_extent, double spacing, std::string* reason) {
   struct U {
@@ -105,9 +95,8 @@ std::string DetectUnits(double max_extent, double spacing, std::string* reason) 
   std::string best = "m";
   double best_score = std::numeric_limits<double>::infinity();
   for (const U& u : units) {
-    // Indoor scans span metres to a few hundred metres, sampled at mm to cm.
-    double score = outside(max_extent * u.scale, 1.5, 300.0) +
-                   outside(spacing * u.scale, 0.0005, 0.08);
+    double score = outside(max_extent * u.scale, kMinIndoorExtentM, kMaxIndoorExtentM) +
+                   outside(spacing * u.scale, kMinSpacingM, kMaxSpacingM);
     if (score < best_score - 1e-9) {
       best_score = score;
       best = u.name;
@@ -128,7 +117,7 @@ std::string DetectUnits(double max_extent, double spacing, std::string* reason) 
 // `sample` is in metres, the cloud's origins in file units times `scale`.
 double ScanPatternOccupancy(const PointCloud& cloud, size_t stride, double scale,
                             const std::vector<Eigen::Vector3f>& sample, const Eigen::Vector3d& d) {
-  const double bin = Radians(0.02);
+  const double bin = Radians(kPatternBinDeg);
   Eigen::Vector3d b1 = d.unitOrthogonal(), b2 = d.cross(b1);
   std::vector<int64_t> elev, azim;
   for (size_t i = 0; i < sample.size(); ++i) {
@@ -136,19 +125,21 @@ double ScanPatternOccupancy(const PointCloud& cloud, size_t stride, double scale
     if (!o) continue;
     Eigen::Vector3d v = (sample[i] - static_cast<float>(scale) * *o).cast<double>();
     double n = v.norm();
-    if (n < 0.3) continue;
+    if (n < kMinPatternRangeM) continue;
     v /= n;
-    elev.push_back(static_cast<int64_t>(std::floor(std::asin(std::clamp(d.dot(v), -1.0, 1.0)) / bin)));
+    elev.push_back(
+        static_cast<int64_t>(std::floor(std::asin(std::clamp(d.dot(v), -1.0, 1.0)) / bin)));
     azim.push_back(static_cast<int64_t>(std::floor(std::atan2(b2.dot(v), b1.dot(v)) / bin)));
   }
-  if (elev.size() < 2000) return 1.0;
+  if (elev.size() < kMinPatternPoints) return 1.0;
   auto occupancy = [](std::vector<int64_t>* v) {
     std::sort(v->begin(), v->end());
     // Occupied bins over the central 90% of the range.
     size_t a = v->size() / 20, b = v->size() - 1 - v->size() / 20;
     int64_t span = (*v)[b] - (*v)[a] + 1;
     size_t used = std::unique(v->begin() + a, v->begin() + b + 1) - (v->begin() + a);
-    return std::min(1.0, static_cast<double>(used) / static_cast<double>(std::max<int64_t>(1, span)));
+    return std::min(1.0,
+                    static_cast<double>(used) / static_cast<double>(std::max<int64_t>(1, span)));
   };
   return std::min(occupancy(&elev), occupancy(&azim));
 }
@@ -170,7 +161,7 @@ bool ScanPatternUp(const PointCloud& cloud, size_t stride, double scale,
     if (k != best) second = std::min(second, q[k]);
   LogVerbose("frame: scan-pattern occupancy " + std::to_string(q[0]) + " " + std::to_string(q[1]) +
              " " + std::to_string(q[2]));
-  if (q[best] > 0.35 || second < 2.0 * q[best]) return false;
+  if (q[best] > kMaxPatternOccupancy || second < kPatternContrast * q[best]) return false;
   Eigen::Vector3d d = dirs[best].d;
   int i;
   d.cwiseAbs().maxCoeff(&i);
@@ -227,7 +218,7 @@ Eigen::Vector3d AutoUpAxis(const std::vector<Eigen::Vector3f>& sample,
     if (dirs[k].support == 0) continue;
     if (by_storey && share[k] < kStoreyShareRatio * best_share) continue;
     Eigen::Vector3d a = dirs[k].d.cwiseAbs();
-    double prior = a.z() >= a.maxCoeff() ? 1.0 : a.y() >= a.maxCoeff() ? 1.3 : 1.6;
+    double prior = a.z() >= a.maxCoeff() ? 1.0 : a.y() >= a.maxCoeff() ? kPriorY : kPriorX;
     extent[k] = RobustExtent(sample, dirs[k].d) * prior;
     if (best < 0 || *extent[k] < *extent[best]) best = k;
   }
@@ -328,60 +319,6 @@ void SetUnits(const std::vector<Eigen::Vector3f>& sample, const FrameOptions& op
   f.scale = f.units == "mm" ? 0.001 : f.units == "cm" ? 0.01 : 1.0;
 }
 
-// The normals that vote for directions: only flat neighbourhoods (all when
-// too few are flat), thinned to 20k votes, which fix the directions to a
-// fraction of a degree.
-std::vector<Eigen::Vector3f> DirectionVotes(const std::vector<Eigen::Vector3f>& normals,
-                                            const std::vector<float>& curvature) {
-  std::vector<Eigen::Vector3f> flat;
-  for (size_t i = 0; i < normals.size(); ++i)
-    if (curvature[i] < 0.02f) flat.push_back(normals[i]);
-  if (flat.size() < 100) flat = normals;
-  if (flat.size() > 20000) {
-    std::vector<Eigen::Vector3f> thin;
-    const size_t step = flat.size() / 20000 + 1;
-    for (size_t i = 0; i < flat.size(); i += step) thin.push_back(flat[i]);
-    flat.swap(thin);
-  }
-  return flat;
-}
-
-// The dominant direction, the dominant one perpendicular to it and their
-// cross product, each with its support among the votes.
-struct Directions {
-  Direction d[3];
-  bool manhattan = false;  // the second direction is well supported
-};
-
-Directions DominantDirections(const std::vector<Eigen::Vector3f>& flat) {
-  const double cos_tol = std::cos(Radians(10.0));
-  Direction d1 = Dominant(flat, nullptr, cos_tol);
-  Direction d2 = Dominant(flat, &d1.d, cos_tol);
-  Direction d3{d1.d.cross(d2.d).normalized(), 0};
-  for (const auto& n : flat)
-    if (std::abs(d3.d.dot(n.cast<double>())) > cos_tol) ++d3.support;
-  Directions out{{d1, d2, d3}};
-  out.manhattan = d2.support > flat.size() / 50;
-  return out;
-}
-
-// The supported direction nearest ref (signed like it) if within acos(min_cos), else ref.
-Eigen::Vector3d NearestDominant(const Direction dirs[3], const Eigen::Vector3d& ref,
-                                double min_cos) {
-  Eigen::Vector3d best = ref;
-  double best_cos = min_cos;
-  for (int k = 0; k < 3; ++k) {
-    const Direction& d = dirs[k];
-    if (d.support == 0) continue;
-    double c = std::abs(d.d.dot(ref));
-    if (c > best_cos) {
-      best_cos = c;
-      best = d.d.dot(ref) < 0 ? -d.d : d.d;
-    }
-  }
-  return best;
-}
-
 // The up axis in file coordinates: given, a depth camera's -y, or from the
 // scan's shape, its scan pattern and the evidence of standing on a floor.
 // The tests measure in metres (storey heights, furniture tops): `sample` is
@@ -398,7 +335,7 @@ Eigen::Vector3d ChooseUp(const PointCloud& cloud, size_t stride, double scale,
   if (cloud.organized()) {
     // A depth camera frame: y points down; a tilted camera is off by < 45 deg.
     *reason = "organized depth-camera frame (y down)";
-    return NearestDominant(dirs, -Eigen::Vector3d::UnitY(), std::cos(Radians(45.0)));
+    return NearestDominant(dirs, -Eigen::Vector3d::UnitY(), std::cos(Radians(kCameraTiltDeg)));
   }
   Eigen::Vector3d up = AutoUpAxis(sample, normals, dirs, reason);
   std::string why;
@@ -463,7 +400,8 @@ FrameResult DetectFrame(const PointCloud& cloud, const FrameOptions& options, si
   std::vector<Eigen::Vector3f> normals;
   std::vector<float> curvature;
   internal::PcaNormals(sample, options.normal_k, &normals, &curvature);
-  const Directions dirs = DominantDirections(DirectionVotes(normals, curvature));
+  const Directions dirs =
+      internal::DominantDirections(internal::DirectionVotes(normals, curvature));
   // A centimetre file measured in file units would see storeys and
   // furniture tops 100 times too small (scaling by 1 changes nothing).
   Frame& f = r.frame;
