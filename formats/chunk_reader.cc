@@ -1,8 +1,8 @@
-#include "chunk_reader.h"
+#include "internal/chunk_reader.h"
 
-#include "columns.h"
+#include "internal/columns.h"
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 
 void ChunkReader::ResetChunk(PointCloud* c) {
   c->points.clear();
@@ -40,4 +40,4 @@ PointCloud ReadWhole(ChunkReader& reader, const std::string& path) {
   return cloud;
 }
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

@@ -1,4 +1,4 @@
-#include "columns.h"
+#include "internal/columns.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "scan2bim/core/error.h"
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 namespace {
 
 template <class T, bool kSwap, class F>
@@ -291,4 +291,4 @@ void FinishCloud(const std::string& path, PointCloud* cloud) {
   }
 }
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

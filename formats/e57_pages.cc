@@ -1,12 +1,12 @@
-#include "e57_pages.h"
+#include "internal/e57_pages.h"
 
 #include <array>
 #include <cstring>
 
-#include "bytes.h"
+#include "internal/bytes.h"
 #include "scan2bim/core/error.h"
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 namespace {
 
 // Pages read per pread: 256 KiB, a bounded buffer whatever the file size.
@@ -137,4 +137,4 @@ void E57Pages::Read(uint64_t logical, size_t n, uint8_t* out) {
   }
 }
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

@@ -7,14 +7,14 @@
 #include <cmath>
 #include <functional>
 
-#include "columns.h"
-#include "e57_pages.h"
-#include "e57_stream.h"
-#include "e57_xml.h"
-#include "readers.h"
+#include "internal/columns.h"
+#include "internal/e57_pages.h"
+#include "internal/e57_stream.h"
+#include "internal/e57_xml.h"
+#include "internal/readers.h"
 #include "scan2bim/core/error.h"
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 namespace {
 
 enum Role {
@@ -308,4 +308,4 @@ PointCloud ReadE57(const std::string& path) {
   return cloud;
 }
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

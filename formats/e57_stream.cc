@@ -1,12 +1,12 @@
-#include "e57_stream.h"
+#include "internal/e57_stream.h"
 
 #include <algorithm>
 #include <cstring>
 
-#include "bytes.h"
+#include "internal/bytes.h"
 #include "scan2bim/core/error.h"
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 namespace {
 
 // Unconsumed bytestream bytes allowed across packets. libE57Format interleaves
@@ -187,4 +187,4 @@ void DecodeE57Scan(E57Pages* pages, const E57Scan& scan, size_t index, const E57
   ScanDecoder(pages, scan, index).Run(batch);
 }
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

@@ -1,4 +1,4 @@
-#include "e57_xml.h"
+#include "internal/e57_xml.h"
 
 #include <expat.h>
 
@@ -10,7 +10,7 @@
 
 #include "scan2bim/core/error.h"
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 namespace {
 
 // Deeper XML than this is not an E57 tree (the standard's is < 10 levels);
@@ -264,4 +264,4 @@ std::vector<E57Scan> ParseE57Xml(const std::string& path, const std::string& xml
   return scans;
 }
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "ifc_model.h"
+#include "internal/ifc_model.h"
 
-namespace scan2bim::ifc {
+namespace scan2bim::formats::internal::ifc {
 namespace {
 
 // A footprint edge runs along a wall when it is within ~10 degrees of the
@@ -200,4 +200,4 @@ void WriteSpaceBoundaries(Writer* w, const BuildingModel& m) {
   }
 }
 
-}  // namespace scan2bim::ifc
+}  // namespace scan2bim::formats::internal::ifc

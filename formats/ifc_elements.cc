@@ -4,9 +4,9 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "ifc_model.h"
+#include "internal/ifc_model.h"
 
-namespace scan2bim::ifc {
+namespace scan2bim::formats::internal::ifc {
 namespace {
 
 // Openings reach this far out of both wall faces so that they cut cleanly.
@@ -283,4 +283,4 @@ void WriteWallJoins(Writer* w, const BuildingModel& model, const std::vector<Ele
     }
 }
 
-}  // namespace scan2bim::ifc
+}  // namespace scan2bim::formats::internal::ifc

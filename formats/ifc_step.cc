@@ -1,11 +1,11 @@
-#include "ifc_step.h"
+#include "internal/ifc_step.h"
 
 #include <cmath>
 #include <cstdio>
 
 #include "scan2bim/version.h"
 
-namespace scan2bim::ifc {
+namespace scan2bim::formats::internal::ifc {
 namespace {
 
 __extension__ typedef unsigned __int128 U128;
@@ -152,4 +152,4 @@ void StepFile::Write(std::ostream& os, const std::string& file_name,
   os << "ENDSEC;\nEND-ISO-10303-21;\n";
 }
 
-}  // namespace scan2bim::ifc
+}  // namespace scan2bim::formats::internal::ifc

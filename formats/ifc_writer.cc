@@ -4,11 +4,11 @@
 #include <filesystem>
 #include <limits>
 
-#include "ifc_model.h"
+#include "internal/ifc_model.h"
 #include "scan2bim/core/atomic_file.h"
 #include "scan2bim/formats/write_ifc.h"
 
-namespace scan2bim::ifc {
+namespace scan2bim::formats::internal::ifc {
 
 int Writer::Point(const Eigen::Vector3d& p) {
   return f.Add("IFCCARTESIANPOINT", RealList({p.x(), p.y(), p.z()}));
@@ -219,9 +219,11 @@ void WriteSpatialRelations(Writer* w) {
   }
 }
 
-}  // namespace scan2bim::ifc
+}  // namespace scan2bim::formats::internal::ifc
 
 namespace scan2bim {
+
+namespace ifc = formats::internal::ifc;
 
 void WriteIfc(const std::string& path, const BuildingModel& model,
               const std::vector<Element>& elements, const IfcExportInfo& info) {

@@ -1,4 +1,4 @@
-#include "input_file.h"
+#include "internal/input_file.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -9,7 +9,7 @@
 
 #include "scan2bim/core/error.h"
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 
 InputFile::InputFile(const std::string& path) : path_(path) {
   fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -50,4 +50,4 @@ size_t InputFile::ReadAt(uint64_t offset, size_t n, uint8_t* out) const {
   return done;
 }
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

@@ -4,13 +4,13 @@
 #include <cstring>
 #include <memory>
 
-#include "bytes.h"
-#include "chunk_reader.h"
-#include "columns.h"
-#include "readers.h"
+#include "internal/bytes.h"
+#include "internal/chunk_reader.h"
+#include "internal/columns.h"
+#include "internal/readers.h"
 #include "scan2bim/core/error.h"
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 namespace {
 
 constexpr const char* kLazCause = "LAZ compression is not supported; decompress with laszip";
@@ -307,4 +307,4 @@ std::unique_ptr<ChunkReader> OpenLasChunks(const MappedFile& f) {
   return std::make_unique<LasChunks>(f);
 }
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

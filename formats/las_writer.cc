@@ -6,7 +6,7 @@
 #include <cstring>
 #include <ostream>
 
-#include "bytes.h"
+#include "internal/bytes.h"
 #include "scan2bim/core/atomic_file.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/point_cloud.h"
@@ -16,7 +16,7 @@
 namespace scan2bim {
 namespace {
 
-using formats_internal::StoreLE;
+using formats::internal::StoreLE;
 
 constexpr size_t kHeaderSize = 375;
 constexpr size_t kVlrHeaderSize = 54;

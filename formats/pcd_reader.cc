@@ -6,12 +6,12 @@
 #include <cmath>
 #include <string_view>
 
-#include "columns.h"
-#include "readers.h"
+#include "internal/columns.h"
+#include "internal/readers.h"
+#include "internal/text_scan.h"
 #include "scan2bim/core/error.h"
-#include "text_scan.h"
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 namespace {
 
 struct PcdField {
@@ -305,4 +305,4 @@ PointCloud ReadPcd(const MappedFile& f) {
   return cloud;
 }
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

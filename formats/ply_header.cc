@@ -1,10 +1,10 @@
-#include "ply_header.h"
+#include "internal/ply_header.h"
 
 #include <charconv>
 
 #include "scan2bim/core/error.h"
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 namespace {
 
 std::vector<std::string_view> SplitWords(std::string_view line) {
@@ -144,4 +144,4 @@ PlyHeader ParsePlyHeader(const MappedFile& file) {
   return h;
 }
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

@@ -5,14 +5,14 @@
 #include <memory>
 #include <sstream>
 
-#include "chunk_reader.h"
-#include "columns.h"
-#include "ply_header.h"
-#include "readers.h"
+#include "internal/chunk_reader.h"
+#include "internal/columns.h"
+#include "internal/ply_header.h"
+#include "internal/readers.h"
+#include "internal/text_scan.h"
 #include "scan2bim/core/error.h"
-#include "text_scan.h"
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 namespace {
 
 // The vertex data as fixed-size records of the scalar properties only.
@@ -412,4 +412,4 @@ std::unique_ptr<ChunkReader> OpenPlyChunks(const MappedFile& f) {
   return std::make_unique<PlyChunks>(f);
 }
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

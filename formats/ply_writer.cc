@@ -8,8 +8,8 @@
 #include <memory>
 #include <ostream>
 
-#include "bytes.h"
-#include "columns.h"
+#include "internal/bytes.h"
+#include "internal/columns.h"
 #include "scan2bim/core/atomic_file.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/formats/write_ply.h"
@@ -17,7 +17,7 @@
 namespace scan2bim {
 namespace {
 
-using formats_internal::StoreLE;
+using formats::internal::StoreLE;
 
 std::string Number(double v) {
   char buf[32];
@@ -263,7 +263,7 @@ void WriteLabelsPly(
           StoreLE(d, p[a]);
           d += 8;
         } else {
-          StoreLE(d, formats_internal::ToFloat(p[a]));
+          StoreLE(d, formats::internal::ToFloat(p[a]));
           d += 4;
         }
       }

@@ -5,32 +5,32 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "columns.h"
-#include "readers.h"
+#include "internal/columns.h"
+#include "internal/readers.h"
 #include "scan2bim/core/error.h"
 
 namespace scan2bim {
 namespace {
 
-using formats_internal::ChunkReader;
-using formats_internal::MappedFile;
+using formats::internal::ChunkReader;
+using formats::internal::MappedFile;
 
 class ChunkedStream : public PointStream {
  public:
   ChunkedStream(const std::string& path, const std::string& ext, const ReadOptions& o)
       : file_(path, MappedFile::Access::kStream) {
     path_ = path;
-    format_ = formats_internal::MappedFormat(file_, ext, o, &warning_);
+    format_ = formats::internal::MappedFormat(file_, ext, o, &warning_);
     Rewind();
   }
   void Rewind() override {
     file_.Restart();
     if (format_ == "ply") {
-      reader_ = formats_internal::OpenPlyChunks(file_);
+      reader_ = formats::internal::OpenPlyChunks(file_);
     } else if (format_ == "las") {
-      reader_ = formats_internal::OpenLasChunks(file_);
+      reader_ = formats::internal::OpenLasChunks(file_);
     } else {
-      reader_ = formats_internal::OpenTextChunks(file_, format_);
+      reader_ = formats::internal::OpenTextChunks(file_, format_);
     }
   }
   bool Next(size_t max_records, PointCloud* chunk) override {
@@ -108,13 +108,13 @@ class WholeStream : public PointStream {
 std::unique_ptr<PointStream> PointStream::Open(const std::string& path, const ReadOptions& o) {
   o.Check();
   std::string ext;
-  const std::string unmapped = formats_internal::UnmappedFormat(path, o, &ext);
+  const std::string unmapped = formats::internal::UnmappedFormat(path, o, &ext);
   if (!unmapped.empty()) return std::make_unique<WholeStream>(path, o);
   {
     // PCD has no chunked parser: whole read.
     std::string w;
     MappedFile probe(path, MappedFile::Access::kStream);
-    if (formats_internal::MappedFormat(probe, ext, o, &w) == "pcd")
+    if (formats::internal::MappedFormat(probe, ext, o, &w) == "pcd")
       return std::make_unique<WholeStream>(path, o);
   }
   return std::make_unique<ChunkedStream>(path, ext, o);
@@ -124,10 +124,10 @@ CloudSize PeekCloudSize(const std::string& path, const ReadOptions& o) {
   o.Check();
   std::string ext, w;
   CloudSize out;
-  const std::string unmapped = formats_internal::UnmappedFormat(path, o, &ext);
+  const std::string unmapped = formats::internal::UnmappedFormat(path, o, &ext);
   const bool whole = !unmapped.empty() || [&] {
     MappedFile probe(path, MappedFile::Access::kStream);
-    return formats_internal::MappedFormat(probe, ext, o, &w) == "pcd";
+    return formats::internal::MappedFormat(probe, ext, o, &w) == "pcd";
   }();
   if (whole) {
     constexpr uint64_t kBytesPerPoint = 16;  // float xyz + a little: an upper guess of the count
@@ -148,7 +148,7 @@ void FinishStream(const PointStream& stream, size_t points_kept, PointCloud* hea
   PointCloud probe;
   probe.dropped_nonfinite = header->dropped_nonfinite;
   if (points_kept > 0) probe.points.resize(1);  // FinishCloud only asks whether any was kept
-  formats_internal::FinishCloud(stream.path(), &probe);
+  formats::internal::FinishCloud(stream.path(), &probe);
   for (auto& w : probe.warnings) header->warnings.push_back(std::move(w));
   header->source_path = stream.path();
 }

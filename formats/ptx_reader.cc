@@ -10,13 +10,13 @@
 #include <string_view>
 #include <utility>
 
-#include "columns.h"
-#include "input_file.h"
-#include "readers.h"
+#include "internal/columns.h"
+#include "internal/input_file.h"
+#include "internal/readers.h"
+#include "internal/text_scan.h"
 #include "scan2bim/core/error.h"
-#include "text_scan.h"
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 namespace {
 
 // Bytes read per block; a line longer than this is not PTX.
@@ -289,4 +289,4 @@ class PtxParser {
 
 PointCloud ReadPtx(const std::string& path) { return PtxParser(path).Run(); }
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

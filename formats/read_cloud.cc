@@ -8,14 +8,14 @@
 #include <filesystem>
 #include <fstream>
 
-#include "mapped_file.h"
-#include "readers.h"
+#include "internal/mapped_file.h"
+#include "internal/readers.h"
 #include "scan2bim/core/error.h"
 
 namespace scan2bim {
 namespace {
 
-using formats_internal::MappedFile;
+using formats::internal::MappedFile;
 
 const char* const kTextExtensions[] = {"xyz", "pts", "txt", "csv", "asc"};
 
@@ -67,10 +67,10 @@ std::string StreamedFormat(const std::string& path, const std::string& ext,
 }
 
 PointCloud Dispatch(const MappedFile& f, const std::string& format) {
-  if (format == "ply") return formats_internal::ReadPly(f);
-  if (format == "pcd") return formats_internal::ReadPcd(f);
-  if (format == "las") return formats_internal::ReadLas(f);
-  return formats_internal::ReadText(f, format);
+  if (format == "ply") return formats::internal::ReadPly(f);
+  if (format == "pcd") return formats::internal::ReadPcd(f);
+  if (format == "las") return formats::internal::ReadLas(f);
+  return formats::internal::ReadText(f, format);
 }
 
 }  // namespace
@@ -93,7 +93,7 @@ std::vector<std::string> SupportedInputExtensions() {
 
 }  // namespace scan2bim
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 
 std::string MappedFormat(const MappedFile& file, const std::string& ext, const ReadOptions& options,
                          std::string* warning) {
@@ -124,24 +124,24 @@ std::string UnmappedFormat(const std::string& path, const ReadOptions& options, 
   return StreamedFormat(path, *ext, options.format);
 }
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal
 
 namespace scan2bim {
 
 PointCloud ReadPointCloud(const std::string& path, const ReadOptions& options) {
   options.Check();
   std::string ext;
-  const std::string streamed = formats_internal::UnmappedFormat(path, options, &ext);
+  const std::string streamed = formats::internal::UnmappedFormat(path, options, &ext);
   if (streamed == "e57") {
-    PointCloud cloud = formats_internal::ReadE57(path);
+    PointCloud cloud = formats::internal::ReadE57(path);
     if (ext != "e57" && options.format == "auto")
       cloud.warnings.push_back("extension ." + ext + " but the content is e57; read as e57");
     return cloud;
   }
-  if (streamed == "ptx") return formats_internal::ReadPtx(path);
+  if (streamed == "ptx") return formats::internal::ReadPtx(path);
   MappedFile file(path);  // throws for missing files, directories, empty files
   std::string warning;
-  PointCloud cloud = Dispatch(file, formats_internal::MappedFormat(file, ext, options, &warning));
+  PointCloud cloud = Dispatch(file, formats::internal::MappedFormat(file, ext, options, &warning));
   if (!warning.empty()) cloud.warnings.push_back(warning);
   return cloud;
 }

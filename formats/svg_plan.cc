@@ -5,15 +5,15 @@
 #include <cstdio>
 #include <sstream>
 
+#include "internal/svg_util.h"
 #include "scan2bim/core/point_cloud.h"
 #include "scan2bim/formats/write_plan.h"
-#include "svg_util.h"
 
 namespace scan2bim {
 namespace {
 
-using formats_internal::Num;
-using formats_internal::SvgPoint;
+using formats::internal::Num;
+using formats::internal::SvgPoint;
 using V2 = Eigen::Vector2d;
 
 // Plan cut height above the storey elevation: walls standing there are drawn.
@@ -231,9 +231,9 @@ void DrawPoints(const std::vector<PlanPoint>& points, const StoreyRange& r, size
 }
 
 // The drawing's extent: wall solids and room outlines, with a margin.
-formats_internal::Bounds PlanBounds(const std::vector<PlanWall>& walls,
-                                    const std::vector<const Element*>& rooms) {
-  formats_internal::Bounds box;
+formats::internal::Bounds PlanBounds(const std::vector<PlanWall>& walls,
+                                     const std::vector<const Element*>& rooms) {
+  formats::internal::Bounds box;
   for (const PlanWall& w : walls)
     for (const V2& p : {w.a, w.b}) {
       box.Add(p + w.n * w.thickness);
@@ -283,11 +283,11 @@ std::string FloorPlanSvg(const std::vector<Element>& elements, const PlanStorey&
   for (const Element& e : elements)
     if (e.cls == "room" && e.storey == storey.index) rooms.push_back(&e);
 
-  const formats_internal::Bounds box = PlanBounds(walls, rooms);
+  const formats::internal::Bounds box = PlanBounds(walls, rooms);
   const double x0 = box.lo.x(), x1 = box.hi.x(), y0 = box.lo.y() - kFootBandM,
                y1 = box.hi.y() + kTitleBandM;
   std::ostringstream os;
-  formats_internal::SvgHeader(x0, y0, x1, y1, os);
+  formats::internal::SvgHeader(x0, y0, x1, y1, os);
   os << "<rect x=\"" << Num(x0) << "\" y=\"" << Num(-y1) << "\" width=\"" << Num(x1 - x0)
      << "\" height=\"" << Num(y1 - y0) << "\" fill=\"#ffffff\"/>\n";
   if (!points.empty()) DrawPoints(points, range, options.max_points, os);
@@ -298,8 +298,8 @@ std::string FloorPlanSvg(const std::vector<Element>& elements, const PlanStorey&
   std::snprintf(title, sizeof title, "Storey %d \xc2\xb7 elevation %+.2f m \xc2\xb7 1:50",
                 storey.index, std::abs(storey.elevation_m) < 5e-3 ? 0.0 : storey.elevation_m);
   os << Text(V2(x0 + 0.3, y1 - 0.55), 0.3, title, " class=\"title\"", "start") << "\n";
-  formats_internal::ScaleBar(V2(x0 + 0.3, y0 + 0.45), x1 - x0, os);
-  formats_internal::FrameAxes(V2(x1 - 1.4, y0 + 0.45), frame, os);
+  formats::internal::ScaleBar(V2(x0 + 0.3, y0 + 0.45), x1 - x0, os);
+  formats::internal::FrameAxes(V2(x1 - 1.4, y0 + 0.45), frame, os);
   os << "</svg>\n";
   return os.str();
 }

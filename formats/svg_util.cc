@@ -1,4 +1,4 @@
-#include "svg_util.h"
+#include "internal/svg_util.h"
 
 #include <cmath>
 #include <cstdio>
@@ -40,7 +40,7 @@ void WriteTextFile(const std::string& path, const std::string& text) {
   WriteFileAtomically(path, "write", [&](std::ostream& os) { os << text; });
 }
 
-namespace formats_internal {
+namespace formats::internal {
 
 // The plan's print scale: 1 m of the viewBox is 20 mm on paper (1:50).
 constexpr double kMillimetresPerMetre = 20.0;
@@ -110,5 +110,5 @@ void FrameAxes(const Eigen::Vector2d& at, const Frame& frame, std::ostream& os) 
   os << "</g>\n";
 }
 
-}  // namespace formats_internal
+}  // namespace formats::internal
 }  // namespace scan2bim

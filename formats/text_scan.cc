@@ -1,11 +1,11 @@
-#include "text_scan.h"
+#include "internal/text_scan.h"
 
 #include <algorithm>
 #include <charconv>
 #include <cstdlib>
 #include <cstring>
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 
 const char* ParseNumber(const char* p, const char* end, double* out) {
   const char* start = p;
@@ -46,4 +46,4 @@ std::string QuoteToken(const char* p, const char* end) {
   return "'" + s + (static_cast<size_t>(e - p) > n ? "...'" : "'");
 }
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

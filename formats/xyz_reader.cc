@@ -8,13 +8,13 @@
 #include <cstring>
 #include <memory>
 
-#include "chunk_reader.h"
-#include "columns.h"
-#include "readers.h"
+#include "internal/chunk_reader.h"
+#include "internal/columns.h"
+#include "internal/readers.h"
+#include "internal/text_scan.h"
 #include "scan2bim/core/error.h"
-#include "text_scan.h"
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 namespace {
 
 enum class Role { kX, kY, kZ, kNx, kNy, kNz, kR, kG, kB, kIntensity, kExtra, kSkip };
@@ -378,4 +378,4 @@ std::unique_ptr<ChunkReader> OpenTextChunks(const MappedFile& f, const std::stri
   return std::make_unique<TextChunks>(f, format);
 }
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

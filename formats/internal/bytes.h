@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <cstring>
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 
 template <class T>
 inline T LoadNative(const uint8_t* p) {
@@ -42,4 +42,4 @@ inline void StoreLE(uint8_t* p, T v) {
   std::memcpy(p, &v, sizeof(T));
 }
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

@@ -12,7 +12,7 @@
 
 #include "scan2bim/core/point_cloud.h"
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 
 constexpr size_t kWholeFile = std::numeric_limits<size_t>::max();
 
@@ -51,4 +51,4 @@ class ChunkReader {
 // A whole-file read: one chunk of every record, finished by FinishCloud.
 PointCloud ReadWhole(ChunkReader& reader, const std::string& path);
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

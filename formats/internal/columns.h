@@ -16,7 +16,7 @@
 #include "bytes.h"
 #include "scan2bim/core/point_cloud.h"
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 
 enum class ScalarType : uint8_t {
   kInt8,
@@ -82,4 +82,4 @@ bool ColumnBounds(const ColumnMap& map, size_t n, Eigen::Vector3d* min, Eigen::V
 // whole metres when any coordinate exceeds 1e4 in magnitude, else zero.
 Eigen::Vector3d ChooseOffset(const Eigen::Vector3d& min, const Eigen::Vector3d& max);
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

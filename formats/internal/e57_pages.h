@@ -10,7 +10,7 @@
 
 #include "input_file.h"
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 
 constexpr uint64_t kE57PageSize = 1024;
 constexpr uint64_t kE57PagePayload = 1020;
@@ -51,4 +51,4 @@ class E57Pages {
   uint64_t chunk_first_ = 0, chunk_count_ = 0;
 };
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

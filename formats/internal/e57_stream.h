@@ -11,7 +11,7 @@
 #include "e57_pages.h"
 #include "e57_xml.h"
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 
 // Batches of records: columns[f][i] is field f of record i, i < n.
 using E57Batch = std::function<void(size_t n, const std::vector<std::vector<double>>& columns)>;
@@ -21,4 +21,4 @@ using E57Batch = std::function<void(size_t n, const std::vector<std::vector<doub
 // fewer records than promised.
 void DecodeE57Scan(E57Pages* pages, const E57Scan& scan, size_t index, const E57Batch& batch);
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 
 // One terminal field of a prototype, i.e. one bytestream of the binary section.
 struct E57Field {
@@ -41,4 +41,4 @@ struct E57Scan {
 // XML, a missing e57Root, unknown prototype types or unsupported codecs.
 std::vector<E57Scan> ParseE57Xml(const std::string& path, const std::string& xml);
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

@@ -12,7 +12,7 @@
 #include "scan2bim/core/building_model.h"
 #include "scan2bim/core/element.h"
 
-namespace scan2bim::ifc {
+namespace scan2bim::formats::internal::ifc {
 
 // One base quantity ('L' length, 'A' area, 'V' volume) or Pset property.
 struct Quantity {
@@ -90,4 +90,4 @@ void WriteSpaceBoundaries(Writer* w, const BuildingModel& model);
 // Containment and aggregation relations collected while writing products.
 void WriteSpatialRelations(Writer* w);
 
-}  // namespace scan2bim::ifc
+}  // namespace scan2bim::formats::internal::ifc

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace scan2bim::ifc {
+namespace scan2bim::formats::internal::ifc {
 
 // A STEP string literal with quotes: ' -> '', \ -> \\, every character
 // outside printable ASCII as \X2\HHHH\X0\ (or \X4\HHHHHHHH\X0\ beyond the
@@ -53,4 +53,4 @@ class StepFile {
   std::vector<std::string> lines_;
 };
 
-}  // namespace scan2bim::ifc
+}  // namespace scan2bim::formats::internal::ifc

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 
 class InputFile {
  public:
@@ -28,4 +28,4 @@ class InputFile {
   uint64_t size_ = 0;
 };
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 
 class MappedFile {
  public:
@@ -41,4 +41,4 @@ class MappedFile {
   mutable size_t released_ = 0;  // bytes [0, released_) dropped
 };
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

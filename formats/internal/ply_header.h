@@ -9,7 +9,7 @@
 #include "columns.h"
 #include "mapped_file.h"
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 
 struct PlyProperty {
   std::string name;
@@ -42,4 +42,4 @@ bool ParsePlyType(std::string_view name, ScalarType* out);
 // Throws Error("read", file.path(), ...) on a malformed header.
 PlyHeader ParsePlyHeader(const MappedFile& file);
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

@@ -9,7 +9,7 @@
 #include "scan2bim/core/point_cloud.h"
 #include "scan2bim/formats/read_cloud.h"
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 
 PointCloud ReadPly(const MappedFile& file);
 PointCloud ReadPcd(const MappedFile& file);
@@ -34,4 +34,4 @@ std::string UnmappedFormat(const std::string& path, const ReadOptions& options, 
 std::string MappedFormat(const MappedFile& file, const std::string& ext, const ReadOptions& options,
                          std::string* warning);
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

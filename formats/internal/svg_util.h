@@ -7,7 +7,7 @@
 
 #include "scan2bim/core/frame.h"
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 
 // Shortest decimal with millimetre precision ("1.25", "-3", "0.005").
 std::string Num(double v);
@@ -35,4 +35,4 @@ void ScaleBar(const Eigen::Vector2d& at, double width_m, std::ostream& os);
 // The input frame's axes as seen in the plan (those not along the up axis).
 void FrameAxes(const Eigen::Vector2d& at, const Frame& frame, std::ostream& os);
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

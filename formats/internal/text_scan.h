@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <string>
 
-namespace scan2bim::formats_internal {
+namespace scan2bim::formats::internal {
 
 // Field separators inside a line (the text formats accept all of them).
 inline bool IsSeparator(char c) {
@@ -46,4 +46,4 @@ size_t LineNumberAt(const char* begin, const char* p);
 // The token at p, quoted and shortened for error messages.
 std::string QuoteToken(const char* p, const char* end);
 
-}  // namespace scan2bim::formats_internal
+}  // namespace scan2bim::formats::internal

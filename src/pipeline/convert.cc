@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "internal/views.h"
 #include "scan2bim/core/atomic_file.h"
 #include "scan2bim/core/checksum.h"
 #include "scan2bim/core/error.h"
@@ -15,7 +16,6 @@
 #include "scan2bim/formats/write_plan.h"
 #include "scan2bim/formats/write_ply.h"
 #include "scan2bim/pipeline/elements.h"
-#include "views.h"
 
 namespace scan2bim {
 namespace {
@@ -214,11 +214,11 @@ void WriteOutputs(const std::string& out_dir, const PointCloud& input, const Con
   }
   const bool mesh_out = wants("obj") || wants("glb") || wants("gltf") || wants("om") ||
                         wants("ifc") || wants("svg") || wants("html");
-  std::vector<pipeline_internal::PlanFile> plans;
+  std::vector<pipeline::internal::PlanFile> plans;
   if (mesh_out) {
     std::vector<Element> elements = ListElements(result.model);
     if (wants("svg") || wants("html"))
-      plans = pipeline_internal::MakePlans(input, result, elements, options.output.plan_points);
+      plans = pipeline::internal::MakePlans(input, result, elements, options.output.plan_points);
     if (wants("svg"))
       for (const auto& p : plans) WriteTextFile(target(p.file_name), p.svg);
     // OBJ keeps the input's axes (in metres); glTF is y-up by its spec.
@@ -246,7 +246,8 @@ void WriteOutputs(const std::string& out_dir, const PointCloud& input, const Con
     const nlohmann::json report =
         MakeReport(input, result, options, {{"write", write_timer.Seconds()}});
     if (wants("html"))
-      WriteTextFile(target("report.html"), ReportHtml(report, pipeline_internal::PlanPairs(plans)));
+      WriteTextFile(target("report.html"),
+                    ReportHtml(report, pipeline::internal::PlanPairs(plans)));
     if (wants("json")) WriteTextFile(target("report.json"), report.dump(2) + "\n");
   }
   outputs.Commit();

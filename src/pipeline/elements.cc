@@ -61,8 +61,9 @@ nlohmann::json RoomGraph(const BuildingModel& m) {
   nlohmann::json links = nlohmann::json::array();
   for (const RoomLink& l : m.room_links) {
     nlohmann::json j = {{"a", Name("room", l.a)}, {"b", Name("room", l.b)}};
-    j["door"] = l.opening >= 0 && !opening_ids[l.opening].empty() ? nlohmann::json(opening_ids[l.opening])
-                                                                  : nlohmann::json(nullptr);
+    j["door"] = l.opening >= 0 && !opening_ids[l.opening].empty()
+                    ? nlohmann::json(opening_ids[l.opening])
+                    : nlohmann::json(nullptr);
     links.push_back(j);
   }
   return links;
@@ -137,8 +138,12 @@ std::vector<Element> ListElements(const BuildingModel& m) {
     e.host = Name("wall", o.host_wall);
     e.rooms = out[o.host_wall].rooms;
     e.storey = out[o.host_wall].storey;
-    e.props = {{"center", to_input(o.center)}, {"width", o.width_m},   {"height", o.height_m},
-               {"bottom", o.bottom_m},         {"state", o.state},     {"parts", o.parts},
+    e.props = {{"center", to_input(o.center)},
+               {"width", o.width_m},
+               {"height", o.height_m},
+               {"bottom", o.bottom_m},
+               {"state", o.state},
+               {"parts", o.parts},
                {"center_working", Vec3(o.center)}};
     e.mesh = o.mesh;
     out.push_back(std::move(e));

@@ -6,13 +6,13 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "internal/split.h"
 #include "scan2bim/core/atomic_file.h"
 #include "scan2bim/core/checksum.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
 #include "scan2bim/core/options.h"
 #include "scan2bim/formats/point_stream.h"
-#include "split_internal.h"
 
 namespace scan2bim {
 
@@ -129,7 +129,7 @@ std::vector<SplitPart> StoreyParts(const HeightHistogram& hist, const SplitOptio
   return parts;
 }
 
-namespace split_internal {
+namespace pipeline::internal {
 
 constexpr size_t kBoundsSample = 1000000;  // points sampled for the tile grid's bounds
 constexpr double kStrayShare = 0.01;       // share of points beyond the bounds on each side
@@ -187,7 +187,7 @@ std::string PartName(size_t k) {
   return buf;
 }
 
-}  // namespace split_internal
+}  // namespace pipeline::internal
 
 namespace {
 
@@ -217,7 +217,7 @@ nlohmann::json FrameJson(const FrameResult& f) {
 nlohmann::json SplitFile(const std::string& input, const std::string& out_dir,
                          const SplitOptions& o, const ReadOptions& read, const FrameOptions& fo) {
   namespace fs = std::filesystem;
-  using namespace split_internal;
+  using namespace pipeline::internal;
   o.Check();
   fo.Check();
   const size_t chunk = ChunkPoints(input, o);

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "internal/split.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/formats/point_stream.h"
-#include "split_internal.h"
 
 namespace scan2bim {
 namespace {
@@ -73,7 +73,7 @@ double SplitMemoryGb(size_t chunk_points) {
   return (kSplitFixedBytes + kSplitBytesPerChunkPoint * static_cast<double>(chunk_points)) / kGiB;
 }
 
-namespace split_internal {
+namespace pipeline::internal {
 
 size_t ChunkPoints(const std::string& input, const SplitOptions& o) {
   try {
@@ -83,5 +83,5 @@ size_t ChunkPoints(const std::string& input, const SplitOptions& o) {
   }
 }
 
-}  // namespace split_internal
+}  // namespace pipeline::internal
 }  // namespace scan2bim

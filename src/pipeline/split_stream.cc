@@ -3,11 +3,11 @@
 #include <cmath>
 #include <filesystem>
 
+#include "internal/split.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/formats/write_ply.h"
-#include "split_internal.h"
 
-namespace scan2bim::split_internal {
+namespace scan2bim::pipeline::internal {
 
 constexpr size_t kPlanSample = 1000000;  // points sampled for the tile grid (as TileParts did)
 
@@ -213,4 +213,4 @@ void WritePass(PointStream& in, size_t chunk, const Frame& frame, const TileGrid
   *parts = std::move(written);
 }
 
-}  // namespace scan2bim::split_internal
+}  // namespace scan2bim::pipeline::internal

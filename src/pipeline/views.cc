@@ -1,8 +1,8 @@
-#include "views.h"
+#include "internal/views.h"
 
 #include "scan2bim/formats/write_plan.h"
 
-namespace scan2bim::pipeline_internal {
+namespace scan2bim::pipeline::internal {
 
 std::vector<PlanFile> MakePlans(const PointCloud& input, const ConvertResult& result,
                                 const std::vector<Element>& elements, bool with_points) {
@@ -35,4 +35,4 @@ std::vector<std::pair<std::string, std::string>> PlanPairs(const std::vector<Pla
   return out;
 }
 
-}  // namespace scan2bim::pipeline_internal
+}  // namespace scan2bim::pipeline::internal

@@ -8,7 +8,7 @@
 #include <set>
 #include <sstream>
 
-#include "ifc_step.h"
+#include "internal/ifc_step.h"
 #include "scan2bim/formats/write_ifc.h"
 #include "scan2bim/pipeline/elements.h"
 #include "test_util.h"
@@ -16,6 +16,7 @@
 namespace scan2bim {
 namespace {
 
+namespace ifc = formats::internal::ifc;
 using ifc::Str;
 
 TEST(formats_ifc_step, StringsAreEscapedPerIso10303_21) {

@@ -13,7 +13,7 @@
 #include "scan2bim/formats/point_stream.h"
 #include "scan2bim/pipeline/split.h"
 
-namespace scan2bim::split_internal {
+namespace scan2bim::pipeline::internal {
 
 // Every stride-th point (of the finite points, in file order). With cap > 0
 // the stride starts at 1 and doubles whenever cap * 2 points are held, for
@@ -67,4 +67,4 @@ std::string PartName(size_t k);
 // max_memory_gb; throws when even the smallest chunk does not fit.
 size_t ChunkPoints(const std::string& input, const SplitOptions& o);
 
-}  // namespace scan2bim::split_internal
+}  // namespace scan2bim::pipeline::internal

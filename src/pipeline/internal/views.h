@@ -10,7 +10,7 @@
 #include "scan2bim/core/element.h"
 #include "scan2bim/pipeline/convert.h"
 
-namespace scan2bim::pipeline_internal {
+namespace scan2bim::pipeline::internal {
 
 // (storey label, file name, SVG text) of every storey's plan.
 struct PlanFile {
@@ -22,4 +22,4 @@ std::vector<PlanFile> MakePlans(const PointCloud& input, const ConvertResult& re
 // The plans as (label, SVG) pairs for ReportHtml.
 std::vector<std::pair<std::string, std::string>> PlanPairs(const std::vector<PlanFile>& plans);
 
-}  // namespace scan2bim::pipeline_internal
+}  // namespace scan2bim::pipeline::internal
