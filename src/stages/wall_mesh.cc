@@ -4,13 +4,14 @@
 #include <CGAL/Boolean_set_operations_2.h>
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_2.h>
 #include <CGAL/Polygon_set_2.h>
 #include <CGAL/Polygon_with_holes_2.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/convex_hull_2.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include <algorithm>
 #include <list>
 #include <map>
 
@@ -154,7 +155,10 @@ TriMesh WallSolidMesh(const WallFrame& f, const std::vector<Cut>& cuts, double* 
     add_side_quads(boundary);
     for (const Polygon2& h : holes) add_side_quads(h);
   }
-  if (cut_area) *cut_area = f.length * (f.top - f.bottom) - remaining;
+  // The face's area minus what is left: rounding leaves +-1e-15 of an uncut
+  // face, which the report would print as a negative area.
+  if (cut_area)
+    *cut_area = cuts.empty() ? 0.0 : std::max(0.0, f.length * (f.top - f.bottom) - remaining);
   return mesh;
 }
 
