@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "internal/svg_util.h"
+#include "scan2bim/core/math.h"
 #include "scan2bim/core/point_cloud.h"
 #include "scan2bim/formats/write_plan.h"
 
@@ -60,7 +61,7 @@ struct StoreyRange {
 };
 
 StoreyRange RangeOf(const PlanStorey& s, const std::vector<PlanStorey>& all) {
-  StoreyRange r{s.elevation_m - kStoreyBelowM, 1e300, s.elevation_m + kCutHeightM};
+  StoreyRange r{s.elevation_m - kStoreyBelowM, kInf, s.elevation_m + kCutHeightM};
   for (const PlanStorey& o : all)
     if (o.elevation_m > s.elevation_m) r.hi = std::min(r.hi, o.elevation_m - kStoreyBelowM);
   return r;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "scan2bim/core/frame.h"
+#include "scan2bim/core/math.h"
 
 namespace scan2bim::formats::internal {
 
@@ -15,7 +16,7 @@ std::string Num(double v);
 std::string SvgPoint(const Eigen::Vector2d& p);
 
 struct Bounds {
-  Eigen::Vector2d lo{1e300, 1e300}, hi{-1e300, -1e300};
+  Eigen::Vector2d lo{kInf, kInf}, hi{-kInf, -kInf};
   void Add(const Eigen::Vector2d& p) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);

@@ -5,6 +5,7 @@
 #include "cli_options.h"
 #include "commands.h"
 #include "scan2bim/core/error.h"
+#include "scan2bim/core/math.h"
 #include "scan2bim/formats/read_cloud.h"
 #include "scan2bim/stages/detect_frame.h"
 
@@ -28,7 +29,7 @@ int RunInfo(const Args& args) {
 
   PointCloud cloud = ReadPointCloud(input, read);
   FrameResult fr = DetectFrame(cloud, frame);
-  Eigen::Vector3d mn = Eigen::Vector3d::Constant(1e300), mx = -mn;
+  Eigen::Vector3d mn = Eigen::Vector3d::Constant(kInf), mx = -mn;
   for (const auto& p : cloud.points) {
     mn = mn.cwiseMin(p.cast<double>());
     mx = mx.cwiseMax(p.cast<double>());

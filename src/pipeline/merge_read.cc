@@ -4,6 +4,7 @@
 #include <map>
 
 #include "scan2bim/core/error.h"
+#include "scan2bim/core/math.h"
 #include "scan2bim/pipeline/merge.h"
 
 namespace scan2bim {
@@ -57,9 +58,9 @@ void ReadCore(const json& report, const Frame& common, PartModel* part) {
     if (p["name"] != input.stem().string()) continue;
     for (int a = 0; a < 3; ++a) {
       part->core_min[a] =
-          p["core_min_working"][a].is_null() ? -1e300 : p["core_min_working"][a].get<double>();
+          p["core_min_working"][a].is_null() ? -kInf : p["core_min_working"][a].get<double>();
       part->core_max[a] =
-          p["core_max_working"][a].is_null() ? 1e300 : p["core_max_working"][a].get<double>();
+          p["core_max_working"][a].is_null() ? kInf : p["core_max_working"][a].get<double>();
     }
     part->split_frame = ReadFrame(m["frame"]);
     part->common_frame = common;

@@ -11,6 +11,7 @@
 #include "scan2bim/core/checksum.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
+#include "scan2bim/core/math.h"
 #include "scan2bim/core/options.h"
 #include "scan2bim/formats/point_stream.h"
 
@@ -166,10 +167,10 @@ SplitPart TileGrid::Part(int i, int j, double overlap_m) const {
   p.core_min.head<2>() = min + Eigen::Vector2d(i, j) * tile_m;
   p.core_max.head<2>() = min + Eigen::Vector2d(i + 1, j + 1) * tile_m;
   // The outer tiles own everything beyond the bounds (float rounding).
-  if (i == 0) p.core_min.x() = -1e300;
-  if (j == 0) p.core_min.y() = -1e300;
-  if (i == nx - 1) p.core_max.x() = 1e300;
-  if (j == ny - 1) p.core_max.y() = 1e300;
+  if (i == 0) p.core_min.x() = -kInf;
+  if (j == 0) p.core_min.y() = -kInf;
+  if (i == nx - 1) p.core_max.x() = kInf;
+  if (j == ny - 1) p.core_max.y() = kInf;
   p.min.head<2>() = p.core_min.head<2>().array() - overlap_m;
   p.max.head<2>() = p.core_max.head<2>().array() + overlap_m;
   return p;
@@ -194,7 +195,7 @@ namespace {
 nlohmann::json Bound(const Eigen::Vector3d& v) {
   nlohmann::json j = nlohmann::json::array();
   for (int a = 0; a < 3; ++a)
-    j.push_back(std::abs(v[a]) >= 1e300 ? nlohmann::json(nullptr) : nlohmann::json(v[a]));
+    j.push_back(std::isinf(v[a]) ? nlohmann::json(nullptr) : nlohmann::json(v[a]));
   return j;
 }
 

@@ -9,6 +9,7 @@
 
 #include "internal/mesh_prepare.h"
 #include "internal/scene_mesh.h"
+#include "scan2bim/core/math.h"
 #include "scan2bim/core/point_cloud.h"
 
 namespace scan2bim::sim::internal {
@@ -100,8 +101,8 @@ void AddWalls(const MeshModelContext& c, json* el) {
 
 // Products of class other on the selected storey: one truth element each.
 void AddOthers(MeshModelContext* c, json* el) {
-  std::vector<Vector3d> lo(c->m.products.size(), Vector3d::Constant(1e300)),
-      hi(c->m.products.size(), Vector3d::Constant(-1e300));
+  std::vector<Vector3d> lo(c->m.products.size(), Vector3d::Constant(kInf)),
+      hi(c->m.products.size(), Vector3d::Constant(-kInf));
   for (size_t i = 0; i < c->m.triangles.size(); ++i)
     for (int k = 0; k < 3; ++k) {
       lo[c->m.tri_product[i]] =
@@ -145,7 +146,7 @@ void Quad(std::vector<LabelledTriangle>* out, const Vector3d& a, const Vector3d&
 
 // Ground 0.2 m below everything and far walls around, as the polygon scenes.
 void AddOutsideWorld(const MeshScene& m, std::vector<LabelledTriangle>* out) {
-  Vector3d lo = Vector3d::Constant(1e300), hi = Vector3d::Constant(-1e300);
+  Vector3d lo = Vector3d::Constant(kInf), hi = Vector3d::Constant(-kInf);
   for (const Vector3d& v : m.vertices) {
     lo = lo.cwiseMin(v);
     hi = hi.cwiseMax(v);

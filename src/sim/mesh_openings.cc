@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "internal/mesh_model.h"
+#include "scan2bim/core/math.h"
 #include "scan2bim/core/point_cloud.h"
 
 namespace scan2bim::sim::internal {
@@ -22,7 +23,7 @@ constexpr double kRevealMaxCos = 0.3;  // reveal faces are (near) perpendicular 
 constexpr double kRevealSlackM = 0.02;
 
 struct Extent {  // points in a run's face frame
-  double s0 = 1e300, s1 = -1e300, z0 = 1e300, z1 = -1e300;
+  double s0 = kInf, s1 = -kInf, z0 = kInf, z1 = -kInf;
 };
 
 Extent ExtentIn(const WallCluster& c, const std::vector<Vector3d>& pts) {
@@ -102,7 +103,7 @@ class OpeningResolver {
               bool host_only) const {
     if (host_only && host < 0) return -1;
     int best = -1;
-    double best_dist = 1e300;
+    double best_dist = kInf;
     for (size_t i = 0; i < f_.runs.size(); ++i) {
       const WallRun& r = f_.runs[i];
       const WallCluster& c = f_.clusters[r.cluster];

@@ -7,6 +7,7 @@
 
 #include "internal/mesh_rooms.h"
 #include "internal/polygon.h"
+#include "scan2bim/core/math.h"
 #include "scan2bim/core/point_cloud.h"
 
 namespace scan2bim::sim::internal {
@@ -178,7 +179,7 @@ class SurfaceBuilder {
 
 double PointTriangleDistance2(const Vector2d& p, const std::array<Vector2d, 3>& t) {
   if (InTriangle2(t, p)) return 0;
-  double d = 1e300;
+  double d = kInf;
   for (int k = 0; k < 3; ++k) d = std::min(d, PointSegmentDistance(p, t[k], t[(k + 1) % 3]));
   return d;
 }
@@ -220,7 +221,7 @@ SceneStation RoomStation(const MeshScene& m, const MeshRoom& room) {
       if (std::none_of(room.footprint.begin(), room.footprint.end(),
                        [&](const auto& t) { return InTriangle2(t, p); }))
         continue;
-      double score = 1e300;
+      double score = kInf;
       for (size_t k = 0, n = room.polygon.size(); k < n; ++k)
         score =
             std::min(score, PointSegmentDistance(p, room.polygon[k], room.polygon[(k + 1) % n]));

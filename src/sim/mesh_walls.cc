@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "scan2bim/core/math.h"
 #include "scan2bim/core/point_cloud.h"
 
 namespace scan2bim::sim::internal {
@@ -64,13 +65,13 @@ void ClusterProduct(int product, std::vector<Tri> tris, WallFaces* f,
       c.n = n;
       c.u = Vector2d(n.y(), -n.x());
       c.d = n.dot(centre);
-      c.z0 = 1e300;
-      c.z1 = -1e300;
+      c.z0 = kInf;
+      c.z1 = -kInf;
       f->clusters.push_back(c);
       spans.emplace_back();
     }
     WallCluster& c = f->clusters[k];
-    double s0 = 1e300, s1 = -1e300;
+    double s0 = kInf, s1 = -kInf;
     for (const Vector3d* v : {&t.a, &t.b, &t.c}) {
       s0 = std::min(s0, c.u.dot(v->head<2>()));
       s1 = std::max(s1, c.u.dot(v->head<2>()));

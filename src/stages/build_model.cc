@@ -7,6 +7,7 @@
 #include "internal/slab_outline.h"
 #include "internal/wall_mesh.h"
 #include "scan2bim/core/error.h"
+#include "scan2bim/core/math.h"
 #include "scan2bim/core/options.h"
 
 namespace scan2bim {
@@ -60,8 +61,8 @@ TriMesh OpeningMesh(const Opening& op, const Wall& w, const ModelOptions& o) {
       double um = u0 + op.width_m * k / parts - 0.5 * fw;
       m.Append(box(um, z0 + fw, fw, t, op.height_m - 2 * fw, -0.5 * t));
     }
-    m.Append(box(u0 + fw, z0 + fw, op.width_m - 2 * fw, o.glass_thickness_m,
-                 op.height_m - 2 * fw, -0.5 * o.glass_thickness_m));
+    m.Append(box(u0 + fw, z0 + fw, op.width_m - 2 * fw, o.glass_thickness_m, op.height_m - 2 * fw,
+                 -0.5 * o.glass_thickness_m));
   }
   return m;
 }
@@ -187,16 +188,16 @@ void BuildMeshes(const ModelOptions& options, BuildingModel* model) {
     // The wall piece holding the host plane whose axis extent is nearest
     // the opening's centre (walls are split at junctions).
     op.host_wall = -1;
-    double best = 1e300;
+    double best = kInf;
     for (size_t w = 0; w < model->walls.size(); ++w) {
       const Wall& wall = model->walls[w];
       if (std::find(wall.planes.begin(), wall.planes.end(), op.host_plane) == wall.planes.end())
         continue;
       Eigen::Vector2d u = (wall.end - wall.start).normalized();
       double s = (op.center.head<2>() - wall.start).dot(u);
-      double outside = std::max(0.0, std::max(-s, s - wall.length())) +
-                       std::max(0.0, std::max(wall.bottom_z - op.center.z(),
-                                              op.center.z() - wall.top_z));
+      double outside =
+          std::max(0.0, std::max(-s, s - wall.length())) +
+          std::max(0.0, std::max(wall.bottom_z - op.center.z(), op.center.z() - wall.top_z));
       if (outside < best) {
         best = outside;
         op.host_wall = static_cast<int>(w);

@@ -10,6 +10,7 @@
 #include "internal/region_growing.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
+#include "scan2bim/core/math.h"
 #include "scan2bim/core/options.h"
 
 namespace scan2bim {
@@ -43,7 +44,7 @@ void FitPlane(const std::vector<Eigen::Vector3f>& points,
   for (int32_t i : in) c += points[i].cast<double>();
   c /= static_cast<double>(in.size());
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d mn = Eigen::Vector3d::Constant(1e300), mx = -mn;
+  Eigen::Vector3d mn = Eigen::Vector3d::Constant(kInf), mx = -mn;
   double vote = 0;
   for (int32_t i : in) {
     Eigen::Vector3d d = points[i].cast<double>() - c;
@@ -99,7 +100,7 @@ double InPlaneGap(const Plane& a, const Plane& b, const std::vector<Eigen::Vecto
   Eigen::Vector3d u, v;
   internal::PlaneAxes(a.normal, &u, &v);
   auto range = [&](const Plane& p, Eigen::Vector4d* r) {
-    *r << 1e300, -1e300, 1e300, -1e300;
+    *r << kInf, -kInf, kInf, -kInf;
     for (int32_t i : p.inliers) {
       Eigen::Vector3d q = points[i].cast<double>();
       double x = u.dot(q), y = v.dot(q);
@@ -206,13 +207,13 @@ std::vector<Plane> MergeCoplanar(const WorkingCloud& cloud, const PlaneOptions& 
       const Plane &pa = planes[a], &pb = planes[b];
       const double cos_ab = pa.normal.dot(pb.normal);
       if (cos_ab < std::min(cos_merge, by_scale ? cos_band : 1.0)) continue;
-      double merge_dist = std::max(
-          options.merge_distance_m,
-          noise * std::min(RangeSq(cloud, pa.centroid), RangeSq(cloud, pb.centroid)));
+      double merge_dist =
+          std::max(options.merge_distance_m,
+                   noise * std::min(RangeSq(cloud, pa.centroid), RangeSq(cloud, pb.centroid)));
       if (by_scale)
-        merge_dist = std::max(merge_dist, options.merge_k_sigma *
-                                              std::min(scales[a].plane_sigma(),
-                                                       scales[b].plane_sigma()));
+        merge_dist =
+            std::max(merge_dist, options.merge_k_sigma *
+                                     std::min(scales[a].plane_sigma(), scales[b].plane_sigma()));
       // Cheap bounding-box rejection before the exact tests.
       Eigen::Vector3d gap = (pa.min - pb.max).cwiseMax(pb.min - pa.max).cwiseMax(0.0);
       if (gap.norm() > options.merge_gap_m + merge_dist) continue;
@@ -261,8 +262,8 @@ std::vector<Plane> MergeCoplanar(const WorkingCloud& cloud, const PlaneOptions& 
 std::vector<Plane> DetectPlanes(const WorkingCloud& cloud, const PlaneOptions& options) {
   options.Check();
   if (cloud.size() < static_cast<size_t>(options.min_points))
-    throw Error("planes", "", "too few points for plane detection (" +
-                                  std::to_string(cloud.size()) + ")");
+    throw Error("planes", "",
+                "too few points for plane detection (" + std::to_string(cloud.size()) + ")");
   std::vector<Plane> planes = GrowPlanes(cloud, options);
   const internal::NoiseParams np = MakeNoiseParams(cloud, options);
   std::vector<internal::PlaneScale> scales;
@@ -275,8 +276,9 @@ std::vector<Plane> DetectPlanes(const WorkingCloud& cloud, const PlaneOptions& o
                std::to_string(options.label_k_sigma) + " sigma");
     for (size_t i = 0; i < merged.size(); ++i) merged[i].noise_sigma_m = scales[i].max_sigma();
   }
-  std::stable_sort(merged.begin(), merged.end(),
-                   [](const Plane& a, const Plane& b) { return a.inliers.size() > b.inliers.size(); });
+  std::stable_sort(merged.begin(), merged.end(), [](const Plane& a, const Plane& b) {
+    return a.inliers.size() > b.inliers.size();
+  });
   for (size_t i = 0; i < merged.size(); ++i) merged[i].id = static_cast<int>(i);
   LogVerbose("planes: " + std::to_string(merged.size()) + " planes after merging");
   return merged;

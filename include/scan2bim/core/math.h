@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -12,6 +13,9 @@ namespace scan2bim {
 constexpr double kPi = 3.14159265358979323846;
 // Radians per degree: `angle_deg * kDeg`.
 constexpr double kDeg = kPi / 180.0;
+// No bound (a split part's open side), or the start of a min/max scan: a
+// comparison with it needs no special case, unlike a 1e300 stand-in.
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // deg * pi / 180 in this order: the same double as the `deg * M_PI / 180.0`
 // it replaces, which may differ from `deg * kDeg` in the last bit.

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "scan2bim/core/math.h"
 #include "scan2bim/core/option_range.h"
 #include "scan2bim/core/point_cloud.h"
 #include "scan2bim/formats/read_cloud.h"
@@ -54,12 +55,12 @@ struct SplitOptions {
 // One part: the points whose working-frame position lies in [min, max].
 struct SplitPart {
   std::string name;  // part_000, ...
-  Eigen::Vector3d min = Eigen::Vector3d::Constant(-1e300);
-  Eigen::Vector3d max = Eigen::Vector3d::Constant(1e300);
+  Eigen::Vector3d min = Eigen::Vector3d::Constant(-kInf);
+  Eigen::Vector3d max = Eigen::Vector3d::Constant(kInf);
   // The core the part owns (no overlap); merge keeps a duplicate from the
   // part whose core holds it.
-  Eigen::Vector3d core_min = Eigen::Vector3d::Constant(-1e300);
-  Eigen::Vector3d core_max = Eigen::Vector3d::Constant(1e300);
+  Eigen::Vector3d core_min = Eigen::Vector3d::Constant(-kInf);
+  Eigen::Vector3d core_max = Eigen::Vector3d::Constant(kInf);
   int storey = -1;                        // storey parts: index from the bottom
   int station = -1;                       // station parts: the sensor origin
   double floor_z = 0.0, ceiling_z = 0.0;  // storey parts: the levels seen (working z)
