@@ -137,29 +137,139 @@ void StoreScalar(uint8_t* p, ScalarType t, double v) {
   }
 }
 
-void DecodeColumns(const ColumnMap& map, size_t n, const Eigen::Vector3d& offset, PointCloud* cloud,
-                   double* scale_io) {
-  const bool normals = map.normal[0] && map.normal[1] && map.normal[2];
-  const bool colors = map.color[0] && map.color[1] && map.color[2];
-  const bool packed = !colors && map.packed_rgb;
+namespace {
+
+// What a ColumnMap fills besides positions.
+struct Fields {
+  bool normals = false, colors = false, packed = false;
   double color_scale = 1.0;
-  if (colors && scale_io && *scale_io > 0) {
-    color_scale = *scale_io;
-  } else if (colors) {
-    color_scale = ColorScale(map, n, nullptr);
-    if (scale_io) *scale_io = color_scale;
+  std::vector<int32_t*> ints;  // one output array per integer field
+};
+
+// The fields to decode, with every output array sized for n points.
+Fields PrepareFields(const ColumnMap& map, size_t n, PointCloud* cloud, double* scale_io) {
+  Fields f;
+  f.normals = map.normal[0] && map.normal[1] && map.normal[2];
+  f.colors = map.color[0] && map.color[1] && map.color[2];
+  f.packed = !f.colors && map.packed_rgb;
+  if (f.colors && scale_io && *scale_io > 0) {
+    f.color_scale = *scale_io;
+  } else if (f.colors) {
+    f.color_scale = ColorScale(map, n, nullptr);
+    if (scale_io) *scale_io = f.color_scale;
   }
   cloud->points.resize(n);
-  if (normals) cloud->normals.resize(n);
-  if (colors || packed) cloud->colors.resize(n);
+  if (f.normals) cloud->normals.resize(n);
+  if (f.colors || f.packed) cloud->colors.resize(n);
   if (map.intensity) cloud->intensity.resize(n);
-  std::vector<int32_t*> ints;
   for (const auto& [name, col] : map.ints) {
     auto& out = cloud->int_fields[name];
     out.resize(n);
-    ints.push_back(out.data());
+    f.ints.push_back(out.data());
   }
+  return f;
+}
 
+Column At(Column c, size_t record) {
+  c.base += record * c.stride;
+  return c;
+}
+
+// Decodes m records' positions into pts and moves the finite ones to the
+// front; returns how many are kept. Once one is dropped, *rows maps kept
+// points to their records (empty while none is).
+size_t DecodePositions(const ColumnMap& map, size_t b0, size_t m, const Eigen::Vector3d& offset,
+                       Eigen::Vector3f* pts, std::vector<size_t>* rows) {
+  for (int a = 0; a < 3; ++a) {
+    const double off = offset[a];
+    ForEachValue(At(map.xyz[a], b0), m, nullptr,
+                 [pts, a, off](size_t i, auto v) { pts[i][a] = ToFloat(double(v) - off); });
+  }
+  rows->clear();
+  bool dropped = false;
+  size_t kept = 0;
+  for (size_t i = 0; i < m; ++i) {
+    if (!pts[i].allFinite()) {
+      if (!dropped) {
+        dropped = true;
+        for (size_t j = 0; j < kept; ++j) rows->push_back(j);
+      }
+      continue;
+    }
+    if (dropped) {
+      rows->push_back(i);
+      pts[kept] = pts[i];
+    }
+    ++kept;
+  }
+  return kept;
+}
+
+// Decodes the other fields of the kept records of a block (rows: their
+// records, null when all are kept) to output index k on; returns the
+// number of non-finite normals it zeroed.
+size_t DecodeFields(const ColumnMap& map, const Fields& f, size_t b0, size_t kept, const size_t* r,
+                    size_t k, PointCloud* cloud) {
+  size_t bad_normals = 0;
+  if (f.normals) {
+    Eigen::Vector3f* out = cloud->normals.data() + k;
+    for (int a = 0; a < 3; ++a) {
+      ForEachValue(At(*map.normal[a], b0), kept, r,
+                   [out, a](size_t j, auto v) { out[j][a] = ToFloat(double(v)); });
+    }
+    for (size_t j = 0; j < kept; ++j) {
+      if (!out[j].allFinite()) {
+        out[j].setZero();
+        ++bad_normals;
+      }
+    }
+  }
+  if (f.colors) {
+    std::array<uint8_t, 3>* out = cloud->colors.data() + k;
+    const double scale = f.color_scale;
+    for (int a = 0; a < 3; ++a) {
+      ForEachValue(At(*map.color[a], b0), kept, r, [out, a, scale](size_t j, auto v) {
+        out[j][a] = ClampColor(double(v) * scale);
+      });
+    }
+  } else if (f.packed) {
+    std::array<uint8_t, 3>* out = cloud->colors.data() + k;
+    Column c = At(*map.packed_rgb, b0);
+    c.type = ScalarType::kUInt32;  // the bits, whatever the declared type
+    ForEachValue(c, kept, r, [out](size_t j, auto v) {
+      uint32_t u = static_cast<uint32_t>(v);
+      out[j] = {static_cast<uint8_t>(u >> 16), static_cast<uint8_t>(u >> 8),
+                static_cast<uint8_t>(u)};
+    });
+  }
+  if (map.intensity) {
+    float* out = cloud->intensity.data() + k;
+    ForEachValue(At(*map.intensity, b0), kept, r,
+                 [out](size_t j, auto v) { out[j] = ToFloat(double(v)); });
+  }
+  for (size_t i = 0; i < f.ints.size(); ++i) {
+    int32_t* out = f.ints[i] + k;
+    ForEachValue(At(map.ints[i].second, b0), kept, r, [out](size_t j, auto v) {
+      out[j] = static_cast<int32_t>(static_cast<int64_t>(v));
+    });
+  }
+  return bad_normals;
+}
+
+// Trims every output array to the k points kept.
+void ShrinkFields(const ColumnMap& map, const Fields& f, size_t k, PointCloud* cloud) {
+  cloud->points.resize(k);
+  if (f.normals) cloud->normals.resize(k);
+  if (f.colors || f.packed) cloud->colors.resize(k);
+  if (map.intensity) cloud->intensity.resize(k);
+  for (const auto& [name, col] : map.ints) cloud->int_fields[name].resize(k);
+}
+
+}  // namespace
+
+void DecodeColumns(const ColumnMap& map, size_t n, const Eigen::Vector3d& offset, PointCloud* cloud,
+                   double* scale_io) {
+  const Fields f = PrepareFields(map, n, cloud, scale_io);
   // Blocks of records small enough to stay in cache while every column is
   // gathered from them (the file itself is streamed once).
   constexpr size_t kBlock = 2048;
@@ -168,86 +278,13 @@ void DecodeColumns(const ColumnMap& map, size_t n, const Eigen::Vector3d& offset
   size_t bad_normals = 0;
   for (size_t b0 = 0; b0 < n; b0 += kBlock) {
     const size_t m = std::min(kBlock, n - b0);
-    auto at = [b0](Column c) {
-      c.base += b0 * c.stride;
-      return c;
-    };
-    Eigen::Vector3f* pts = cloud->points.data() + k;
-    for (int a = 0; a < 3; ++a) {
-      const double off = offset[a];
-      ForEachValue(at(map.xyz[a]), m, nullptr,
-                   [pts, a, off](size_t i, auto v) { pts[i][a] = ToFloat(double(v) - off); });
-    }
-    // Compact finite points; once one is dropped, `rows` maps kept points to records.
-    rows.clear();
-    bool dropped = false;
-    size_t kept = 0;
-    for (size_t i = 0; i < m; ++i) {
-      if (!pts[i].allFinite()) {
-        if (!dropped) {
-          dropped = true;
-          for (size_t j = 0; j < kept; ++j) rows.push_back(j);
-        }
-        continue;
-      }
-      if (dropped) {
-        rows.push_back(i);
-        pts[kept] = pts[i];
-      }
-      ++kept;
-    }
-    const size_t* r = dropped ? rows.data() : nullptr;
-
-    if (normals) {
-      Eigen::Vector3f* out = cloud->normals.data() + k;
-      for (int a = 0; a < 3; ++a) {
-        ForEachValue(at(*map.normal[a]), kept, r,
-                     [out, a](size_t j, auto v) { out[j][a] = ToFloat(double(v)); });
-      }
-      for (size_t j = 0; j < kept; ++j) {
-        if (!out[j].allFinite()) {
-          out[j].setZero();
-          ++bad_normals;
-        }
-      }
-    }
-    if (colors) {
-      std::array<uint8_t, 3>* out = cloud->colors.data() + k;
-      for (int a = 0; a < 3; ++a) {
-        ForEachValue(at(*map.color[a]), kept, r, [out, a, color_scale](size_t j, auto v) {
-          out[j][a] = ClampColor(double(v) * color_scale);
-        });
-      }
-    } else if (packed) {
-      std::array<uint8_t, 3>* out = cloud->colors.data() + k;
-      Column c = at(*map.packed_rgb);
-      c.type = ScalarType::kUInt32;  // the bits, whatever the declared type
-      ForEachValue(c, kept, r, [out](size_t j, auto v) {
-        uint32_t u = static_cast<uint32_t>(v);
-        out[j] = {static_cast<uint8_t>(u >> 16), static_cast<uint8_t>(u >> 8),
-                  static_cast<uint8_t>(u)};
-      });
-    }
-    if (map.intensity) {
-      float* out = cloud->intensity.data() + k;
-      ForEachValue(at(*map.intensity), kept, r,
-                   [out](size_t j, auto v) { out[j] = ToFloat(double(v)); });
-    }
-    for (size_t f = 0; f < ints.size(); ++f) {
-      int32_t* out = ints[f] + k;
-      ForEachValue(at(map.ints[f].second), kept, r, [out](size_t j, auto v) {
-        out[j] = static_cast<int32_t>(static_cast<int64_t>(v));
-      });
-    }
+    const size_t kept = DecodePositions(map, b0, m, offset, cloud->points.data() + k, &rows);
+    const size_t* r = rows.empty() ? nullptr : rows.data();
+    bad_normals += DecodeFields(map, f, b0, kept, r, k, cloud);
     k += kept;
   }
-
   cloud->dropped_nonfinite += n - k;
-  cloud->points.resize(k);
-  if (normals) cloud->normals.resize(k);
-  if (colors || packed) cloud->colors.resize(k);
-  if (map.intensity) cloud->intensity.resize(k);
-  for (const auto& [name, col] : map.ints) cloud->int_fields[name].resize(k);
+  ShrinkFields(map, f, k, cloud);
   if (bad_normals > 0) {
     cloud->warnings.push_back(std::to_string(bad_normals) + " non-finite normals set to zero");
   }

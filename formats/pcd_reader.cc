@@ -209,73 +209,86 @@ std::vector<uint8_t> AsciiRecords(const MappedFile& f, const PcdHeader& h) {
   return out;
 }
 
-}  // namespace
+// The records in memory: the file's own bytes (binary), parsed ascii, or the
+// decompressed block of binary_compressed (field-major: each field's column
+// contiguous).
+struct PcdRecords {
+  PcdRecords() = default;
+  PcdRecords(PcdRecords&&) = default;  // moves keep `storage`'s buffer, copies would not
+  PcdRecords(const PcdRecords&) = delete;
+  std::vector<uint8_t> storage;
+  const uint8_t* base = nullptr;
+  bool field_major = false;
+};
 
-PointCloud ReadPcd(const MappedFile& f) {
-  PcdHeader h = ParseHeader(f);
-  PointCloud cloud;
-  cloud.format = "pcd";
-  for (const auto& fd : h.fields) cloud.fields.push_back(fd.name);
-  if (h.height > 1) {
-    cloud.organized_width = static_cast<int>(h.width);
-    cloud.organized_height = static_cast<int>(h.height);
-  }
-
+// binary_compressed: one LZF block, its sizes checked against the header
+// before anything is allocated.
+void DecompressRecords(const MappedFile& f, const PcdHeader& h, PcdRecords* r) {
   const uint8_t* data = f.data() + h.data_offset;
   const size_t avail = f.size() - h.data_offset;
-  std::vector<uint8_t> storage;
-  const uint8_t* base = data;
-  bool field_major = false;  // binary_compressed stores each field's column contiguously
+  if (avail < 8) throw Error("read", f.path(), "truncated PCD data: no compressed block header");
+  uint32_t packed = LoadLE<uint32_t>(data), unpacked = LoadLE<uint32_t>(data + 4);
+  if (packed > avail - 8) {
+    throw Error("read", f.path(),
+                "truncated PCD data: compressed block of " + std::to_string(packed) +
+                    " bytes, the file holds " + std::to_string(avail - 8));
+  }
+  if (h.points > unpacked / h.record_bytes || unpacked != h.points * h.record_bytes) {
+    throw Error("read", f.path(),
+                "PCD compressed block holds " + std::to_string(unpacked) + " bytes but " +
+                    std::to_string(h.points) + " points need " +
+                    std::to_string(h.points * h.record_bytes));
+  }
+  // LZF expands at most ~90x, so a bigger claim is a lie: refuse before allocating.
+  if (unpacked / 100 > packed + 64) {
+    throw Error("read", f.path(), "corrupt PCD compressed block (implausible size)");
+  }
+  r->storage.resize(unpacked);
+  if (unpacked > 0 && lzf_decompress(data + 8, packed, r->storage.data(), unpacked) != unpacked) {
+    throw Error("read", f.path(), "corrupt PCD compressed block (LZF decompression failed)");
+  }
+  r->base = r->storage.data();
+  r->field_major = true;
+}
+
+PcdRecords LoadRecords(const MappedFile& f, const PcdHeader& h) {
+  PcdRecords r;
+  r.base = f.data() + h.data_offset;
   if (h.data == "ascii") {
-    storage = AsciiRecords(f, h);
-    base = storage.data();
+    r.storage = AsciiRecords(f, h);
+    r.base = r.storage.data();
   } else if (h.data == "binary") {
+    const size_t avail = f.size() - h.data_offset;
     if (h.points > avail / h.record_bytes) {
       throw Error("read", f.path(), TruncatedCause(h.points, avail / h.record_bytes));
     }
   } else {
-    if (avail < 8) throw Error("read", f.path(), "truncated PCD data: no compressed block header");
-    uint32_t packed = LoadLE<uint32_t>(data), unpacked = LoadLE<uint32_t>(data + 4);
-    if (packed > avail - 8) {
-      throw Error("read", f.path(),
-                  "truncated PCD data: compressed block of " + std::to_string(packed) +
-                      " bytes, the file holds " + std::to_string(avail - 8));
-    }
-    if (h.points > unpacked / h.record_bytes || unpacked != h.points * h.record_bytes) {
-      throw Error("read", f.path(),
-                  "PCD compressed block holds " + std::to_string(unpacked) + " bytes but " +
-                      std::to_string(h.points) + " points need " +
-                      std::to_string(h.points * h.record_bytes));
-    }
-    // LZF expands at most ~90x, so a bigger claim is a lie: refuse before allocating.
-    if (unpacked / 100 > packed + 64) {
-      throw Error("read", f.path(), "corrupt PCD compressed block (implausible size)");
-    }
-    storage.resize(unpacked);
-    if (unpacked > 0 && lzf_decompress(data + 8, packed, storage.data(), unpacked) != unpacked) {
-      throw Error("read", f.path(), "corrupt PCD compressed block (LZF decompression failed)");
-    }
-    base = storage.data();
-    field_major = true;
+    DecompressRecords(f, h, &r);
   }
+  return r;
+}
 
+// The columns of the fields scan2bim reads; *double_xyz when a coordinate is
+// stored as double (then the cloud gets an offset).
+ColumnMap MapFields(const MappedFile& f, const PcdHeader& h, const PcdRecords& r,
+                    bool* double_xyz) {
   ColumnMap map;
   bool has[3] = {false, false, false};
-  bool double_xyz = false;
+  *double_xyz = false;
   for (const auto& fd : h.fields) {
     // No points: no data either (a null base must not be offset).
-    const uint8_t* start = !base         ? nullptr
-                           : field_major ? base + h.points * fd.offset
-                                         : base + fd.offset;
-    Column c = field_major ? Column{start, fd.size * fd.count, fd.scalar, false}
-                           : Column{start, h.record_bytes, fd.scalar, false};
+    const uint8_t* start = !r.base         ? nullptr
+                           : r.field_major ? r.base + h.points * fd.offset
+                                           : r.base + fd.offset;
+    Column c = r.field_major ? Column{start, fd.size * fd.count, fd.scalar, false}
+                             : Column{start, h.record_bytes, fd.scalar, false};
     const std::string& n = fd.name;
     if (fd.count != 1 || n == "_") continue;  // padding and arrays (e.g. FPFH histograms)
     int axis = n == "x" ? 0 : n == "y" ? 1 : n == "z" ? 2 : -1;
     if (axis >= 0) {
       map.xyz[axis] = c;
       has[axis] = true;
-      double_xyz |= fd.scalar == ScalarType::kFloat64;
+      *double_xyz |= fd.scalar == ScalarType::kFloat64;
     } else if (n == "normal_x") {
       map.normal[0] = c;
     } else if (n == "normal_y") {
@@ -293,6 +306,23 @@ PointCloud ReadPcd(const MappedFile& f) {
   if (!has[0] || !has[1] || !has[2]) {
     throw Error("read", f.path(), "PCD file lacks an x, y or z field (of COUNT 1)");
   }
+  return map;
+}
+
+}  // namespace
+
+PointCloud ReadPcd(const MappedFile& f) {
+  PcdHeader h = ParseHeader(f);
+  PointCloud cloud;
+  cloud.format = "pcd";
+  for (const auto& fd : h.fields) cloud.fields.push_back(fd.name);
+  if (h.height > 1) {
+    cloud.organized_width = static_cast<int>(h.width);
+    cloud.organized_height = static_cast<int>(h.height);
+  }
+  const PcdRecords records = LoadRecords(f, h);
+  bool double_xyz = false;
+  const ColumnMap map = MapFields(f, h, records, &double_xyz);
   if (double_xyz) {
     Eigen::Vector3d lo, hi;
     if (ColumnBounds(map, h.points, &lo, &hi)) cloud.offset = ChooseOffset(lo, hi);
