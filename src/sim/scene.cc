@@ -8,10 +8,10 @@
 
 #include "internal/mesh_scene.h"
 #include "internal/polygon.h"
+#include "internal/scene_mesh.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/options.h"
 #include "scan2bim/sim/simulate.h"
-#include "internal/scene_mesh.h"
 
 namespace scan2bim::sim {
 namespace {
@@ -99,9 +99,12 @@ class Parser {
 
 const char* DoorStateName(DoorState s) {
   switch (s) {
-    case DoorState::kOpen: return "open";
-    case DoorState::kClosed: return "closed";
-    case DoorState::kAjar: return "ajar";
+    case DoorState::kOpen:
+      return "open";
+    case DoorState::kClosed:
+      return "closed";
+    case DoorState::kAjar:
+      return "ajar";
   }
   return "open";
 }
@@ -158,18 +161,11 @@ json ParseSimulateJson(const json& o, const std::string& source) {
 
 }  // namespace internal
 
-Scene SceneFromJson(const json& j, const std::string& source) {
-  if (internal::IsMeshSceneJson(j)) return internal::MeshSceneFromJson(j, source);
-  Parser p(source);
-  p.CheckKeys(j, "scene", {"name", "wall_thickness_m", "rooms", "doors", "windows", "boxes",
-                           "stations", "simulate", "description"});
-  Scene s;
-  s.name = p.String(j, "scene", "name", s.name);
-  s.wall_thickness_m = p.Positive(j, "scene", "wall_thickness_m", s.wall_thickness_m);
-  const json empty = json::array();
+namespace {
 
-  const json& rooms = p.Array(j, "rooms", empty);
+std::vector<SceneRoom> ParseRooms(Parser& p, const json& rooms) {
   if (rooms.empty()) p.Fail("", "the scene has no rooms");
+  std::vector<SceneRoom> out;
   std::set<std::string> names;
   for (size_t i = 0; i < rooms.size(); ++i) {
     const json& r = rooms[i];
@@ -187,38 +183,50 @@ Scene SceneFromJson(const json& j, const std::string& source) {
     }
     room.floor_z = p.Number(r, where, "floor_z", room.floor_z);
     room.ceiling_z = p.Number(r, where, "ceiling_z", room.ceiling_z);
-    s.rooms.push_back(room);
+    out.push_back(room);
   }
+  return out;
+}
 
-  const json& doors = p.Array(j, "doors", empty);
+std::vector<SceneDoor> ParseDoors(Parser& p, const json& doors) {
+  std::vector<SceneDoor> out;
   for (size_t i = 0; i < doors.size(); ++i) {
     const json& d = doors[i];
     std::string where = "doors[" + std::to_string(i) + "]";
-    p.CheckKeys(d, where, {"at", "width_m", "height_m", "state", "recess_m", "ajar_angle_deg",
-                           "bottom_m", "room", "lining_m"});
+    p.CheckKeys(d, where,
+                {"at", "width_m", "height_m", "state", "recess_m", "ajar_angle_deg", "bottom_m",
+                 "room", "lining_m"});
     SceneDoor door;
     door.at = p.Vec2(d, where, "at");
     door.width_m = p.Positive(d, where, "width_m", door.width_m);
     door.height_m = p.Positive(d, where, "height_m", door.height_m);
     std::string state = p.String(d, where, "state", "open");
-    if (state == "open") door.state = DoorState::kOpen;
-    else if (state == "closed") door.state = DoorState::kClosed;
-    else if (state == "ajar") door.state = DoorState::kAjar;
-    else p.Fail(where, "\"state\" must be open, closed or ajar, not \"" + state + "\"");
+    if (state == "open")
+      door.state = DoorState::kOpen;
+    else if (state == "closed")
+      door.state = DoorState::kClosed;
+    else if (state == "ajar")
+      door.state = DoorState::kAjar;
+    else
+      p.Fail(where, "\"state\" must be open, closed or ajar, not \"" + state + "\"");
     door.recess_m = p.Number(d, where, "recess_m", door.recess_m);
     door.ajar_angle_deg = p.Number(d, where, "ajar_angle_deg", door.ajar_angle_deg);
     door.bottom_m = p.Number(d, where, "bottom_m", door.bottom_m);
     door.room = p.String(d, where, "room", "");
     door.lining_m = p.Number(d, where, "lining_m", door.lining_m);
-    s.doors.push_back(door);
+    out.push_back(door);
   }
+  return out;
+}
 
-  const json& windows = p.Array(j, "windows", empty);
+std::vector<SceneWindow> ParseWindows(Parser& p, const json& windows) {
+  std::vector<SceneWindow> out;
   for (size_t i = 0; i < windows.size(); ++i) {
     const json& w = windows[i];
     std::string where = "windows[" + std::to_string(i) + "]";
-    p.CheckKeys(w, where, {"at", "width_m", "height_m", "sill_m", "frame_m", "mullions", "room",
-                           "frame_depth_m", "frame_offset_m", "sill_depth_m", "sill_thickness_m"});
+    p.CheckKeys(w, where,
+                {"at", "width_m", "height_m", "sill_m", "frame_m", "mullions", "room",
+                 "frame_depth_m", "frame_offset_m", "sill_depth_m", "sill_thickness_m"});
     SceneWindow win;
     win.at = p.Vec2(w, where, "at");
     win.width_m = p.Positive(w, where, "width_m", win.width_m);
@@ -226,17 +234,21 @@ Scene SceneFromJson(const json& j, const std::string& source) {
     win.sill_m = p.Number(w, where, "sill_m", win.sill_m);
     win.frame_m = p.Number(w, where, "frame_m", win.frame_m);
     double m = p.Number(w, where, "mullions", win.mullions);
-    if (m < 0 || m != std::floor(m) || m > 100) p.Fail(where, "\"mullions\" must be an integer >= 0");
+    if (m < 0 || m != std::floor(m) || m > 100)
+      p.Fail(where, "\"mullions\" must be an integer >= 0");
     win.mullions = static_cast<int>(m);
     win.room = p.String(w, where, "room", "");
     win.frame_depth_m = p.Number(w, where, "frame_depth_m", win.frame_depth_m);
     win.frame_offset_m = p.Number(w, where, "frame_offset_m", win.frame_offset_m);
     win.sill_depth_m = p.Number(w, where, "sill_depth_m", win.sill_depth_m);
     win.sill_thickness_m = p.Number(w, where, "sill_thickness_m", win.sill_thickness_m);
-    s.windows.push_back(win);
+    out.push_back(win);
   }
+  return out;
+}
 
-  const json& boxes = p.Array(j, "boxes", empty);
+std::vector<SceneBox> ParseBoxes(Parser& p, const json& boxes) {
+  std::vector<SceneBox> out;
   for (size_t i = 0; i < boxes.size(); ++i) {
     const json& b = boxes[i];
     std::string where = "boxes[" + std::to_string(i) + "]";
@@ -246,9 +258,27 @@ Scene SceneFromJson(const json& j, const std::string& source) {
     box.max = p.Vec3(b, where, "max");
     box.yaw_deg = p.Number(b, where, "yaw_deg", 0.0);
     box.name = p.String(b, where, "name", "");
-    s.boxes.push_back(box);
+    out.push_back(box);
   }
+  return out;
+}
 
+}  // namespace
+
+Scene SceneFromJson(const json& j, const std::string& source) {
+  if (internal::IsMeshSceneJson(j)) return internal::MeshSceneFromJson(j, source);
+  Parser p(source);
+  p.CheckKeys(j, "scene",
+              {"name", "wall_thickness_m", "rooms", "doors", "windows", "boxes", "stations",
+               "simulate", "description"});
+  Scene s;
+  s.name = p.String(j, "scene", "name", s.name);
+  s.wall_thickness_m = p.Positive(j, "scene", "wall_thickness_m", s.wall_thickness_m);
+  const json empty = json::array();
+  s.rooms = ParseRooms(p, p.Array(j, "rooms", empty));
+  s.doors = ParseDoors(p, p.Array(j, "doors", empty));
+  s.windows = ParseWindows(p, p.Array(j, "windows", empty));
+  s.boxes = ParseBoxes(p, p.Array(j, "boxes", empty));
   s.stations = internal::ParseStationsJson(p.Array(j, "stations", empty), source);
   if (j.count("simulate")) s.simulate = internal::ParseSimulateJson(j["simulate"], source);
 
@@ -285,7 +315,8 @@ void ValidateScene(const Scene& s, const std::string& source) {
     if (w.frame_offset_m >= 0 && w.frame_offset_m + w.frame_depth_m > s.wall_thickness_m)
       fail("window " + std::to_string(i) + ": frame_offset_m + frame_depth_m exceed the wall");
     if (w.sill_depth_m < 0 || !(w.sill_thickness_m > 0) || w.sill_thickness_m >= 0.5 * w.height_m)
-      fail("window " + std::to_string(i) + ": sill_depth_m must be >= 0, sill_thickness_m in (0, height/2)");
+      fail("window " + std::to_string(i) +
+           ": sill_depth_m must be >= 0, sill_thickness_m in (0, height/2)");
   }
   for (size_t i = 0; i < s.doors.size(); ++i) {
     const SceneDoor& d = s.doors[i];
@@ -313,9 +344,10 @@ json SceneToJson(const Scene& s) {
   }
   j["doors"] = json::array();
   for (const SceneDoor& d : s.doors) {
-    json o = {{"at", {d.at.x(), d.at.y()}}, {"width_m", d.width_m}, {"height_m", d.height_m},
-              {"state", DoorStateName(d.state)}, {"recess_m", d.recess_m},
-              {"ajar_angle_deg", d.ajar_angle_deg}, {"bottom_m", d.bottom_m}};
+    json o = {{"at", {d.at.x(), d.at.y()}}, {"width_m", d.width_m},
+              {"height_m", d.height_m},     {"state", DoorStateName(d.state)},
+              {"recess_m", d.recess_m},     {"ajar_angle_deg", d.ajar_angle_deg},
+              {"bottom_m", d.bottom_m}};
     if (!d.room.empty()) o["room"] = d.room;
     if (d.lining_m > 0) o["lining_m"] = d.lining_m;
     j["doors"].push_back(o);
@@ -323,7 +355,7 @@ json SceneToJson(const Scene& s) {
   j["windows"] = json::array();
   for (const SceneWindow& w : s.windows) {
     json o = {{"at", {w.at.x(), w.at.y()}}, {"width_m", w.width_m}, {"height_m", w.height_m},
-              {"sill_m", w.sill_m}, {"frame_m", w.frame_m}, {"mullions", w.mullions}};
+              {"sill_m", w.sill_m},         {"frame_m", w.frame_m}, {"mullions", w.mullions}};
     if (!w.room.empty()) o["room"] = w.room;
     if (w.frame_depth_m > 0) o["frame_depth_m"] = w.frame_depth_m;
     if (w.frame_offset_m >= 0) o["frame_offset_m"] = w.frame_offset_m;
