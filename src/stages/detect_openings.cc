@@ -46,6 +46,26 @@ struct Found {
   std::array<double, 4> sigma;  // edge uncertainty: left, right (along t), bottom, top
 };
 
+// Points within the wall's depth that may be trim, besides w's inliers and
+// band: on no plane, or on a small vertical plane that is no wall (a depth
+// camera's noisy trim strips grow into such pieces, their normals tilted).
+// Not the wall-ceiling junction's tilted pieces, nor another wall's points.
+std::vector<int32_t> TrimCandidates(const Plane& w, const std::vector<Plane>& planes,
+                                    const std::vector<int>& plane_of,
+                                    const std::vector<BandPoint>& band, const OpeningOptions& o) {
+  const double sin_tilt = std::sin(o.opening_parallel_tol_deg * kDeg);
+  std::vector<int32_t> out;
+  for (const BandPoint& b : band) {
+    const int k = plane_of[b.index];
+    if (k >= 0 && (&planes[k] == &w || planes[k].cls == PointClass::kWall ||
+                   std::abs(planes[k].normal.z()) > sin_tilt))
+      continue;
+    if (k < 0 && std::binary_search(w.band.begin(), w.band.end(), b.index)) continue;
+    out.push_back(b.index);
+  }
+  return out;
+}
+
 // Adds the points of `from` to an opening's inliers (sorted, each once).
 void AddInliers(const std::vector<int32_t>& from, Opening* to) {
   to->inliers.insert(to->inliers.end(), from.begin(), from.end());
@@ -264,7 +284,8 @@ std::vector<Opening> DetectOpenings(const WorkingCloud& cloud, const std::vector
     }
     // Trim edges are sharp: a cell's half as their uncertainty.
     const double half = 0.5 * r.cell;
-    for (internal::TrimDoor& d : internal::TrimDoors(cloud, w, r, options))
+    for (internal::TrimDoor& d : internal::TrimDoors(
+             cloud, w, r, TrimCandidates(w, planes, plane_of, band, options), options))
       add(std::move(d.opening), d.support, {half, half, half, half});
   };
   const size_t n_threads = std::min<size_t>(walls.size(), internal::WorkerThreads());

@@ -21,14 +21,19 @@ constexpr int kJambFootCells = 3;
 constexpr double kMaxJambWidthM = 0.2;
 // The panel between the jambs: seen over this share of its cells ...
 constexpr double kPanelMinSeen = 0.5;
-// ... trim (proud) in less than this share (else a board, a cupboard front) ...
-constexpr double kPanelMaxProud = 0.5;
+// ... trim (proud) in less than this share (else a board, a cupboard front,
+// or a far wall whose noise stands proud in cells all over: 37% on a Kinect
+// sweep's wall 3 m away, 3-13% on the closed leaves of the IFC scenes) ...
+constexpr double kPanelMaxProud = 0.2;
 // ... and seen through in less than this share (else an open doorway).
 constexpr double kPanelMaxThrough = 0.1;
 // A head trim row: this share of the panel's columns proud, within this
 // many rows below the jambs' top.
 constexpr double kHeadShare = 0.4;
 constexpr int kHeadSearchCells = 6;
+
+// Heights of rows compared as doubles: slack for rounding.
+constexpr double kRowSlackM = 1e-6;
 
 // Median absolute deviation to a Gaussian's sigma.
 constexpr double kMadToSigma = 1.4826;
@@ -44,7 +49,7 @@ struct Jamb {
 
 // Per raster cell: 1 trim (proud of the face), 0 face or recessed, -1 no point.
 std::vector<int8_t> ProudCells(const WorkingCloud& cloud, const Plane& w, const WallRaster& r,
-                               const OpeningOptions& o) {
+                               const std::vector<int32_t>& near_face, const OpeningOptions& o) {
   std::vector<float> all;
   for (int32_t i : w.inliers)
     all.push_back(static_cast<float>(w.Distance(cloud.points[i].cast<double>())));
@@ -60,7 +65,7 @@ std::vector<int8_t> ProudCells(const WorkingCloud& cloud, const Plane& w, const 
   const double lo = std::max(o.door_trim_min_m, 2.0 * spread);
   if (!(lo < o.door_trim_max_m)) return proud;
   std::vector<std::vector<float>> d(proud.size());
-  for (const auto* set : {&w.inliers, &w.band})
+  for (const auto* set : {&w.inliers, &w.band, &near_face})
     for (int32_t i : *set) {
       const Eigen::Vector3d p = cloud.points[i].cast<double>();
       int iu, iv;
@@ -127,8 +132,10 @@ std::vector<Jamb> FindJambs(const std::vector<int8_t>& cells, const WallRaster& 
       tops.push_back(t);
     }
     iu = j.iu1 + 1;
-    j.iu1 = std::min(j.iu1 + 1, r.nu - 1);       // the last pair's right column
-    if (j.iu1 - j.iu0 + 1 > max_cols) continue;  // a wide proud band: no trim
+    j.iu1 = std::min(j.iu1 + 1, r.nu - 1);  // the last pair's right column
+    // A wide proud band is no trim. The pairs add a column on either side of
+    // the proud ones (a 3-cell lining spans 5 columns here).
+    if (j.iu1 - j.iu0 - 1 > max_cols) continue;
     std::sort(tops.begin(), tops.end());
     j.top = tops[tops.size() / 2];
     for (int c = j.iu0; c <= j.iu1; ++c)
@@ -141,6 +148,9 @@ std::vector<Jamb> FindJambs(const std::vector<int8_t>& cells, const WallRaster& 
 // The door between two jambs, if the panel between them is a closed leaf.
 bool DoorBetween(const std::vector<int8_t>& proud, const WallRaster& r, const Plane& w,
                  const Jamb& a, const Jamb& b, const OpeningOptions& o, TrimDoor* out) {
+  // Trim stands proud of a face that goes on beyond it: a proud column at the
+  // face's end is the corner, the other wall seen at grazing incidence.
+  if (a.iu0 == 0 || b.iu1 == r.nu - 1) return false;
   const int c0 = a.iu1 + 1, c1 = b.iu0 - 1;
   const double width = r.cell * (c1 - c0 + 1);
   if (c1 < c0 || width < o.door_min_width_m || width > o.door_max_width_m) return false;
@@ -153,7 +163,10 @@ bool DoorBetween(const std::vector<int8_t>& proud, const WallRaster& r, const Pl
       ++cells;
       seen += proud[i] >= 0;
       trim += proud[i] == 1;
-      through += r.through[i] > 0;
+      // Seen through where the face showed nothing: a doorway. Rays "through"
+      // a leaf seen on the face are virtual viewpoints' lines of sight to its
+      // back face (a thin leaf blocks no cell of their occupancy grid).
+      through += r.through[i] > 0 && proud[i] < 0;
     }
   if (cells == 0 || seen < kPanelMinSeen * cells || trim >= kPanelMaxProud * seen ||
       through >= kPanelMaxThrough * cells)
@@ -172,6 +185,9 @@ bool DoorBetween(const std::vector<int8_t>& proud, const WallRaster& r, const Pl
   if (height < o.door_min_height_m || height > o.door_max_height_m) return false;
   double floor_z, ceiling_z;
   r.StoreyAt(r.floor_z, r.floor_z + height, o.door_floor_contact_m, &floor_z, &ceiling_z);
+  // A head in the ceiling strip is the wall-ceiling junction (its noisy
+  // pieces stand proud too), not a trim under the ceiling.
+  if (r.floor_z + height > ceiling_z - o.opening_border_m + kRowSlackM) return false;
   Opening& op = out->opening;
   op.cls = PointClass::kDoor;
   op.state = "closed";
@@ -188,10 +204,10 @@ bool DoorBetween(const std::vector<int8_t>& proud, const WallRaster& r, const Pl
 }  // namespace
 
 std::vector<TrimDoor> TrimDoors(const WorkingCloud& cloud, const Plane& w, const WallRaster& r,
-                                const OpeningOptions& o) {
+                                const std::vector<int32_t>& near_face, const OpeningOptions& o) {
   std::vector<TrimDoor> out;
   if (!(o.door_trim_max_m > 0) || r.nu < 3 || r.nv < 3) return out;
-  const std::vector<int8_t> proud = ProudCells(cloud, w, r, o);
+  const std::vector<int8_t> proud = ProudCells(cloud, w, r, near_face, o);
   const std::vector<Jamb> jambs = FindJambs(proud, r, o);
   // Jamb pairs that close a door, narrowest first: of two doors side by side
   // whose shared-wall jamb was seen poorly, the pair around the other door

@@ -18,7 +18,11 @@ struct TrimDoor {
 };
 
 // Doors of wall w from its trims, in the raster frame r (built by BuildRaster).
+// near_face: points near the face besides w's inliers and band that may be
+// trim (a depth camera's noisy trim strips grow into planes of their own, too
+// narrow for walls); no other wall's points (a wall ending beside a jamb
+// stands proud of the face from floor to ceiling).
 std::vector<TrimDoor> TrimDoors(const WorkingCloud& cloud, const Plane& w, const WallRaster& r,
-                                const OpeningOptions& o);
+                                const std::vector<int32_t>& near_face, const OpeningOptions& o);
 
 }  // namespace scan2bim::internal
