@@ -32,6 +32,18 @@ constexpr double kPanelMaxThrough = 0.1;
 constexpr double kHeadShare = 0.4;
 constexpr int kHeadSearchCells = 6;
 
+// A leaf standing uniformly proud of the face, no trim (a 1 cm step): a
+// laser scan's noise leaves about half of its seen cells proud (1 cm is 3-4
+// sigma), and scan lines a cell apart leave every other column unseen. Its
+// proud cells join across up to this many unseen cells in a row or column ...
+constexpr int kLeafBridgeCells = 2;
+// ... are this share of the seen cells of their rectangle ...
+constexpr double kLeafMinProud = 0.4;
+// ... and the face beside and above it is seen in this share of its cells,
+// proud in at most that share.
+constexpr double kLeafMinSeenAround = 0.3;
+constexpr double kLeafMaxProudAround = 0.15;
+
 // Heights of rows compared as doubles: slack for rounding.
 constexpr double kRowSlackM = 1e-6;
 
@@ -145,6 +157,27 @@ std::vector<Jamb> FindJambs(const std::vector<int8_t>& cells, const WallRaster& 
   return jambs;
 }
 
+// The closed door over columns [c0, c1] from the raster floor to height,
+// unless its head lies in the ceiling strip.
+bool ClosedDoor(const WallRaster& r, const Plane& w, int c0, int c1, double height,
+                const OpeningOptions& o, Opening* op) {
+  double floor_z, ceiling_z;
+  r.StoreyAt(r.floor_z, r.floor_z + height, o.door_floor_contact_m, &floor_z, &ceiling_z);
+  // A head in the ceiling strip is the wall-ceiling junction (its noisy
+  // pieces stand proud too), not a trim under the ceiling.
+  if (r.floor_z + height > ceiling_z - o.opening_border_m + kRowSlackM) return false;
+  const double width = r.cell * (c1 - c0 + 1);
+  op->cls = PointClass::kDoor;
+  op->state = "closed";
+  op->host_plane = w.id;
+  op->width_m = width;
+  op->height_m = height;
+  op->bottom_m = r.floor_z - floor_z;
+  op->center = r.ToWorld(r.U(c0) + 0.5 * width, r.floor_z + 0.5 * height);
+  op->parts = 1;
+  return true;
+}
+
 // The door between two jambs, if the panel between them is a closed leaf.
 bool DoorBetween(const std::vector<int8_t>& proud, const WallRaster& r, const Plane& w,
                  const Jamb& a, const Jamb& b, const OpeningOptions& o, TrimDoor* out) {
@@ -183,22 +216,102 @@ bool DoorBetween(const std::vector<int8_t>& proud, const WallRaster& r, const Pl
     }
   }
   if (height < o.door_min_height_m || height > o.door_max_height_m) return false;
-  double floor_z, ceiling_z;
-  r.StoreyAt(r.floor_z, r.floor_z + height, o.door_floor_contact_m, &floor_z, &ceiling_z);
-  // A head in the ceiling strip is the wall-ceiling junction (its noisy
-  // pieces stand proud too), not a trim under the ceiling.
-  if (r.floor_z + height > ceiling_z - o.opening_border_m + kRowSlackM) return false;
-  Opening& op = out->opening;
-  op.cls = PointClass::kDoor;
-  op.state = "closed";
-  op.host_plane = w.id;
-  op.width_m = width;
-  op.height_m = height;
-  op.bottom_m = r.floor_z - floor_z;
-  op.center = r.ToWorld(r.U(c0) + 0.5 * width, r.floor_z + 0.5 * height);
-  op.parts = 1;
+  if (!ClosedDoor(r, w, c0, c1, height, o, &out->opening)) return false;
   out->support = a.cells + b.cells;
   return true;
+}
+
+// Components of proud cells, joined across unseen cells (see kLeafBridgeCells).
+std::vector<CellRect> ProudComponents(const std::vector<int8_t>& proud, const WallRaster& r) {
+  std::vector<CellRect> out;
+  std::vector<char> done(proud.size(), 0);
+  std::vector<int> stack;
+  for (size_t s = 0; s < proud.size(); ++s) {
+    if (proud[s] != 1 || done[s]) continue;
+    CellRect c{r.nu, -1, r.nv, -1, 0};
+    stack = {static_cast<int>(s)};
+    done[s] = 1;
+    while (!stack.empty()) {
+      const int i = stack.back(), iu = i % r.nu, iv = i / r.nu;
+      stack.pop_back();
+      ++c.support;
+      c.iu0 = std::min(c.iu0, iu), c.iu1 = std::max(c.iu1, iu);
+      c.iv0 = std::min(c.iv0, iv), c.iv1 = std::max(c.iv1, iv);
+      for (int dv = -kLeafBridgeCells - 1; dv <= kLeafBridgeCells + 1; ++dv)
+        for (int du = -kLeafBridgeCells - 1; du <= kLeafBridgeCells + 1; ++du) {
+          const int ju = iu + du, jv = iv + dv;
+          if (ju < 0 || ju >= r.nu || jv < 0 || jv >= r.nv) continue;
+          const bool near = std::abs(du) <= 1 && std::abs(dv) <= 1;
+          if (!near && du != 0 && dv != 0) continue;  // bridges along a row or column
+          const int j = r.Index(ju, jv);
+          if (proud[j] != 1 || done[j]) continue;
+          bool open = true;  // the cells between are unseen
+          for (int k = 1; !near && k < std::abs(du) + std::abs(dv); ++k)
+            open =
+                open &&
+                proud[r.Index(iu + k * (du > 0) - k * (du < 0), iv + k * (dv > 0) - k * (dv < 0))] <
+                    0;
+          if (open) done[j] = 1, stack.push_back(j);
+        }
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
+// Proud and seen cells of [u0, u1] x [v0, v1].
+void CountProud(const std::vector<int8_t>& proud, const WallRaster& r, int u0, int u1, int v0,
+                int v1, int* seen, int* trim) {
+  *seen = *trim = 0;
+  for (int iv = v0; iv <= v1; ++iv)
+    for (int iu = u0; iu <= u1; ++iu) {
+      const int8_t c = proud[r.Index(iu, iv)];
+      *seen += c >= 0, *trim += c == 1;
+    }
+}
+
+// Closed leaves standing proud of the face by a trim's depth all over, with
+// no trim of their own: door-sized rectangles of proud cells from the floor,
+// the flush face seen on their sides and above.
+std::vector<TrimDoor> ProudLeaves(const std::vector<int8_t>& proud, const WallRaster& r,
+                                  const Plane& w, const OpeningOptions& o) {
+  std::vector<TrimDoor> out;
+  auto share = [&](int u0, int u1, int v0, int v1) {
+    int seen, trim;
+    CountProud(proud, r, u0, u1, v0, v1, &seen, &trim);
+    return seen > 0 ? static_cast<double>(trim) / seen : 0.0;
+  };
+  for (CellRect c : ProudComponents(proud, r)) {
+    // Its rectangle from the floor; edge columns straddling the face trimmed.
+    c.iv0 = 0;
+    while (c.iu0 < c.iu1 && share(c.iu0, c.iu0, 0, c.iv1) < kLeafMinProud) ++c.iu0;
+    while (c.iu0 < c.iu1 && share(c.iu1, c.iu1, 0, c.iv1) < kLeafMinProud) --c.iu1;
+    const double width = r.cell * (c.iu1 - c.iu0 + 1), height = r.cell * (c.iv1 + 1);
+    if (width < o.door_min_width_m || width > o.door_max_width_m || height < o.door_min_height_m ||
+        height > o.door_max_height_m)
+      continue;
+    // Proud all over, down to the floor (its lowest quarter too).
+    if (share(c.iu0, c.iu1, 0, c.iv1) < kLeafMinProud ||
+        share(c.iu0, c.iu1, 0, c.iv1 / 4) < kLeafMinProud)
+      continue;
+    // The face closes the leaf: two columns either side and two rows above
+    // (scan lines a cell apart leave every other one unseen).
+    auto face = [&](int u0, int u1, int v0, int v1) {
+      int n, t;
+      CountProud(proud, r, u0, u1, v0, v1, &n, &t);
+      return n >= kLeafMinSeenAround * (u1 - u0 + 1) * (v1 - v0 + 1) &&
+             t <= kLeafMaxProudAround * n;
+    };
+    if (c.iu0 < 2 || c.iu1 + 2 >= r.nu || c.iv1 + 2 >= r.nv ||
+        !face(c.iu0 - 2, c.iu0 - 1, 0, c.iv1) || !face(c.iu1 + 1, c.iu1 + 2, 0, c.iv1) ||
+        !face(c.iu0, c.iu1, c.iv1 + 1, c.iv1 + 2))
+      continue;
+    TrimDoor d;
+    if (!ClosedDoor(r, w, c.iu0, c.iu1, height, o, &d.opening)) continue;
+    d.support = c.support;
+    out.push_back(std::move(d));
+  }
+  return out;
 }
 
 }  // namespace
@@ -235,6 +348,7 @@ std::vector<TrimDoor> TrimDoors(const WorkingCloud& cloud, const Plane& w, const
     std::fill(used.begin() + i, used.begin() + j + 1, 1);
     out.push_back(std::move(doors[k]));
   }
+  for (TrimDoor& d : ProudLeaves(proud, r, w, o)) out.push_back(std::move(d));
   return out;
 }
 
