@@ -105,14 +105,49 @@ TEST(IfcOpenings, OpenHouseRibbonWindowKeptApartFromItsNeighbour) {
 // corner), so the trim must be judged against the face's own spread (3 mm);
 // of two doors side by side, one of whose jambs lies in a corner and is not
 // seen, the narrower pair of jambs is the door, not the 1.6 m pair around
-// both (before: no door).
+// both (before: no door). door_000's 8 cm lining, proud in three 5 cm
+// columns, is a jamb too (before session 9: counted five columns wide with
+// the neighbours its pairs add, wider than a trim; 1 of the 2 observed doors).
 TEST(IfcOpenings, OfficeClosedFlushDoorByItsTrim) {
   const Scan s = Simulated("Office_A_20110811.ifc", "1", "office2_closed", "closed");
   if (s.ply.empty()) GTEST_SKIP() << "IFC scenes unavailable";
   const nlohmann::json o = Openings(s, s.ply, "ply");
-  EXPECT_GE(o["door"]["tp"].get<int>(), 1);
+  EXPECT_GE(o["door"]["tp"].get<int>(), 2);
+  EXPECT_EQ(o["door"]["tp_observed"].get<int>(), o["door"]["observed_count"].get<int>());
   EXPECT_EQ(o["door"]["fp"].get<int>(), 0);
   EXPECT_EQ(o["window"]["fp"].get<int>(), 0);
+}
+
+// Ifc4_SampleHouse's Kinect sweeps without origins, doors closed: the leaves
+// are flush inside a 2 cm lining, under 3 sigma of the depth noise. The
+// lining's noisy strips grow into small tilted planes of their own, which the
+// trim test must still count, and the virtual viewpoints see the thin leaf's
+// back face through it (those rays are no doorway where the face shows the
+// leaf). Before: 1 of the 2 doors; the wall-ceiling junction's noisy pieces
+// made a false 2.2 m "door" head once the tilted pieces counted.
+TEST(IfcOpenings, SampleHouseKinectClosedDoorsByNoisyTrim) {
+  const Scan s =
+      Simulated("Ifc4_SampleHouse.ifc", "0", "samplehouse_kinect_closed", "closed", "kinect");
+  if (s.ply.empty()) GTEST_SKIP() << "IFC scenes unavailable";
+  const nlohmann::json o = Openings(s, s.xyz, "xyz");
+  EXPECT_EQ(o["door"]["tp"].get<int>(), o["door"]["truth_count"].get<int>());
+  EXPECT_EQ(o["door"]["fp"].get<int>(), 0);
+  EXPECT_EQ(o["window"]["fp"].get<int>(), 0);
+}
+
+// tested_sample_project scanned with its door closed: the leaf stands 1 cm
+// proud of the face all over, with no trim or lining; a door-sized rectangle
+// of proud cells from the floor, flush face beside and above, is a closed
+// door, with sensor origins and without (before: missed).
+TEST(IfcOpenings, TestedSampleClosedLeafProudOfTheFace) {
+  const Scan s = Simulated("tested_sample_project.ifc", "0", "tested_closed", "closed");
+  if (s.ply.empty()) GTEST_SKIP() << "IFC scenes unavailable";
+  for (const std::string& input : {s.ply, s.xyz}) {
+    const nlohmann::json o = Openings(s, input, input == s.ply ? "ply" : "xyz");
+    EXPECT_EQ(o["door"]["tp"].get<int>(), 1) << input;
+    EXPECT_EQ(o["door"]["fp"].get<int>(), 0) << input;
+    EXPECT_EQ(o["window"]["fp"].get<int>(), 0) << input;
+  }
 }
 
 // tested_sample_project's Kinect sweeps without origins: the door leads to
