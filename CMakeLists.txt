@@ -22,6 +22,7 @@ endif()
 # CGAL's own FindOpenMesh breaks with Debian's package: look OpenMesh up by config first.
 find_package(OpenMesh CONFIG QUIET)
 find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(nanoflann REQUIRED CONFIG)  # header-only kd-tree (libnanoflann-dev)
 find_package(nlohmann_json REQUIRED)
 find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(CGAL REQUIRED)

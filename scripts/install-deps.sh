@@ -7,7 +7,7 @@ PACKAGES=(
   libcgal-dev libeigen3-dev libboost-program-options-dev libboost-graph-dev
   nlohmann-json3-dev liblzf-dev libtbb-dev libgtest-dev
   libopenmesh-dev libtinygltf-dev libfreenect-dev libfreenect-bin
-  libyaml-cpp-dev libpng-dev libtiff-dev libexpat1-dev
+  libyaml-cpp-dev libpng-dev libtiff-dev libexpat1-dev libnanoflann-dev
   python3-numpy python3-pil assimp-utils clang-format-14
   clang-14 libclang-rt-14-dev  # libFuzzer harnesses (scripts/fuzz.sh)
 )

@@ -1,4 +1,4 @@
-// The neighbour searches of the point stages (a compact kd-tree) and CGAL MST orientation.
+// The neighbour searches of the point stages (nanoflann's kd-tree) and CGAL MST orientation.
 #include "internal/point_ops.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -7,7 +7,9 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <limits>
 #include <memory>
+#include <nanoflann.hpp>
 #include <string>
 #include <tuple>
 
@@ -19,110 +21,76 @@ using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point3 = Kernel::Point_3;
 using Vector3 = Kernel::Vector_3;
 
-// A compact kd-tree over float positions (int32 indices, 16 bytes per node,
-// leaves of up to kLeafSize points stored contiguously): neighbour searches
-// were most of the preprocess stage with CGAL's Orthogonal_k_neighbor_search
-// over double points, and its tree cost about 70 bytes per point. Distances
-// are computed in double from the float coordinates as CGAL's were, and ties
-// are broken by position index, so results do not depend on the traversal.
-class PointKdTree {
- public:
-  explicit PointKdTree(std::vector<Eigen::Vector3f> pts) : pts_(std::move(pts)) {
-    id_.resize(pts_.size());
-    for (size_t i = 0; i < id_.size(); ++i) id_[i] = static_cast<int32_t>(i);
-    nodes_.reserve(2 * pts_.size() / kLeafSize + 2);
-    if (!pts_.empty()) Build(0, static_cast<int32_t>(pts_.size()));
-    // Leaves read their positions in tree order (cache friendly).
-    std::vector<Eigen::Vector3f> ordered(pts_.size());
-    for (size_t i = 0; i < id_.size(); ++i) ordered[i] = pts_[id_[i]];
-    pts_.swap(ordered);
+// nanoflann's view of the distinct positions (float32, int32 indices).
+struct PositionCloud {
+  std::vector<Eigen::Vector3f> pts;
+  size_t kdtree_get_point_count() const { return pts.size(); }
+  float kdtree_get_pt(uint32_t i, size_t d) const { return pts[i][static_cast<int>(d)]; }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const {
+    return false;
   }
-  size_t size() const { return pts_.size(); }
-  // The k nearest positions to q by (squared distance, index), nearest first.
-  // Positions with ok[index] == 0 are skipped when `ok` is given.
-  void Knn(const Eigen::Vector3f& q, size_t k, const std::vector<uint8_t>* ok,
-           std::vector<std::pair<double, int32_t>>* best) const {
-    best->clear();
-    if (pts_.empty() || k == 0) return;
-    const double qd[3] = {q.x(), q.y(), q.z()};
-    double off[3] = {0, 0, 0};
-    Visit(0, qd, k, ok, 0.0, off, best);
+};
+
+// Squared distances in double from the float coordinates, as the CGAL search
+// that came before computed them (a float metric would round ties apart).
+struct L2Double {
+  using ElementType = float;
+  using DistanceType = double;
+  const PositionCloud& cloud;
+  explicit L2Double(const PositionCloud& c) : cloud(c) {}
+  double evalMetric(const float* q, uint32_t i, size_t) const {
+    const Eigen::Vector3f& p = cloud.pts[i];
+    const double dx = double(q[0]) - double(p.x()), dy = double(q[1]) - double(p.y()),
+                 dz = double(q[2]) - double(p.z());
+    return dx * dx + dy * dy + dz * dz;
+  }
+  template <typename U, typename V>
+  double accum_dist(U a, V b, size_t) const {
+    const double d = double(a) - double(b);
+    return d * d;
+  }
+};
+
+using PositionTree = nanoflann::KDTreeSingleIndexAdaptor<L2Double, PositionCloud, 3, uint32_t>;
+
+// Leaf size of the tree: larger leaves mean fewer 40-byte nodes per point.
+constexpr size_t kLeafSize = 10;
+
+// A nanoflann result set: the k nearest positions by (squared distance,
+// index), nearest first, skipping positions with ok[index] == 0 (removed
+// points). Ties are broken by index so results do not depend on the tree's
+// traversal; worstDist() carries a slack so ties at the k-th distance and the
+// rounding of nanoflann's incremental cell bound are still visited.
+class KeptNearest {
+ public:
+  KeptNearest(size_t k, const std::vector<uint8_t>* ok,
+              std::vector<std::pair<double, int32_t>>* best)
+      : k_(k), ok_(ok), best_(best) {
+    best_->clear();
+  }
+  bool full() const { return best_->size() == k_; }
+  double worstDist() const {
+    return full() ? best_->back().first * (1 + 1e-9) : std::numeric_limits<double>::infinity();
+  }
+  bool addPoint(double d, uint32_t i) {
+    if (ok_ && !(*ok_)[i]) return true;
+    const std::pair<double, int32_t> c(d, static_cast<int32_t>(i));
+    if (full()) {
+      if (!(c < best_->back())) return true;
+      best_->pop_back();
+    }
+    // k is small: an insertion beats a heap.
+    best_->push_back(c);
+    for (size_t j = best_->size() - 1; j > 0 && c < (*best_)[j - 1]; --j)
+      std::swap((*best_)[j], (*best_)[j - 1]);
+    return true;
   }
 
  private:
-  static constexpr int32_t kLeafSize = 8;
-  struct Node {
-    int32_t a, b;  // leaf: positions [a, b); inner: right child b (left is the next node)
-    float split;
-    int32_t dim;  // -1 for a leaf
-  };
-
-  int32_t Build(int32_t b, int32_t e) {
-    const int32_t self = static_cast<int32_t>(nodes_.size());
-    nodes_.push_back({b, e, 0.f, -1});
-    if (e - b <= kLeafSize) return self;
-    Eigen::Vector3f lo = pts_[id_[b]], hi = lo;
-    for (int32_t i = b + 1; i < e; ++i) {
-      lo = lo.cwiseMin(pts_[id_[i]]);
-      hi = hi.cwiseMax(pts_[id_[i]]);
-    }
-    int dim;
-    (hi - lo).maxCoeff(&dim);
-    const int32_t mid = b + (e - b) / 2;
-    std::nth_element(id_.begin() + b, id_.begin() + mid, id_.begin() + e,
-                     [&](int32_t x, int32_t y) { return pts_[x][dim] < pts_[y][dim]; });
-    // Left holds coordinates <= split, right >= split.
-    nodes_[self].split = pts_[id_[mid]][dim];
-    nodes_[self].dim = dim;
-    Build(b, mid);
-    nodes_[self].b = Build(mid, e);
-    return self;
-  }
-
-  // Keeps `best` sorted ascending, at most k long (k is small: an insertion
-  // beats a heap).
-  static void Push(std::pair<double, int32_t> c, size_t k,
-                   std::vector<std::pair<double, int32_t>>* best) {
-    if (best->size() == k) {
-      if (!(c < best->back())) return;
-      best->pop_back();
-    }
-    best->push_back(c);
-    for (size_t j = best->size() - 1; j > 0 && c < (*best)[j - 1]; --j)
-      std::swap((*best)[j], (*best)[j - 1]);
-  }
-
-  // `mindist` is the squared distance from q to the node's cell, `off` its
-  // per-axis parts (nanoflann's incremental bound).
-  void Visit(int32_t node, const double q[3], size_t k, const std::vector<uint8_t>* ok,
-             double mindist, double off[3], std::vector<std::pair<double, int32_t>>* best) const {
-    const Node& nd = nodes_[node];
-    if (nd.dim < 0) {
-      for (int32_t i = nd.a; i < nd.b; ++i) {
-        if (ok && !(*ok)[id_[i]]) continue;
-        const double dx = q[0] - double(pts_[i].x()), dy = q[1] - double(pts_[i].y()),
-                     dz = q[2] - double(pts_[i].z());
-        Push({dx * dx + dy * dy + dz * dz, id_[i]}, k, best);
-      }
-      return;
-    }
-    const double diff = q[nd.dim] - double(nd.split);
-    const int32_t near = diff < 0 ? node + 1 : nd.b, far = diff < 0 ? nd.b : node + 1;
-    Visit(near, q, k, ok, mindist, off, best);
-    const double saved = off[nd.dim];
-    const double far_dist = mindist - saved * saved + diff * diff;
-    // Ties may reach into the far side (they are broken by index); the slack
-    // covers the rounding of the incremental bound.
-    if (best->size() < k || far_dist * (1 - 1e-9) <= best->back().first) {
-      off[nd.dim] = diff;
-      Visit(far, q, k, ok, far_dist, off, best);
-      off[nd.dim] = saved;
-    }
-  }
-
-  std::vector<Eigen::Vector3f> pts_;  // tree order
-  std::vector<int32_t> id_;           // tree order -> position index
-  std::vector<Node> nodes_;
+  size_t k_;
+  const std::vector<uint8_t>* ok_;
+  std::vector<std::pair<double, int32_t>>* best_;
 };
 
 // A kd-tree split cannot separate coincident points: the tree holds each
@@ -132,8 +100,8 @@ struct IndexedTree {
   std::vector<int32_t> group_of;  // input point -> its position
   std::vector<int32_t> first;     // CSR: points of position g are
   std::vector<int32_t> members;   //   members[first[g] .. first[g + 1])
-  std::unique_ptr<PointKdTree> tree;
-  std::vector<Eigen::Vector3f> distinct;  // until the tree takes them
+  PositionCloud distinct;         // the tree's positions
+  std::unique_ptr<PositionTree> tree;
   explicit IndexedTree(const std::vector<Eigen::Vector3f>& points) {
     std::vector<int32_t> order(points.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int32_t>(i);
@@ -147,13 +115,14 @@ struct IndexedTree {
       const Eigen::Vector3f& p = points[order[k]];
       if (k == 0 || p != points[order[k - 1]]) {
         first.push_back(static_cast<int32_t>(members.size()));
-        distinct.push_back(p);
+        distinct.pts.push_back(p);
       }
-      group_of[order[k]] = static_cast<int32_t>(distinct.size() - 1);
+      group_of[order[k]] = static_cast<int32_t>(distinct.pts.size() - 1);
       members.push_back(order[k]);
     }
     first.push_back(static_cast<int32_t>(members.size()));
-    tree = std::make_unique<PointKdTree>(std::move(distinct));
+    tree = std::make_unique<PositionTree>(3, distinct,
+                                          nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize));
   }
   std::vector<uint8_t> keep;           // when not empty: the points later queries see
   std::vector<uint8_t> position_kept;  // positions with a kept point
@@ -171,7 +140,9 @@ struct IndexedTree {
     out->clear();
     const std::size_t want = static_cast<std::size_t>(k);
     out->push_back(i);
-    tree->Knn(points[i], want, keep.empty() ? nullptr : &position_kept, &nearest);
+    nearest.clear();
+    KeptNearest found(want, keep.empty() ? nullptr : &position_kept, &nearest);
+    if (want > 0) tree->findNeighbors(found, points[i].data(), nanoflann::SearchParams());
     for (const auto& h : nearest) {
       for (int32_t m = first[h.second]; m < first[h.second + 1] && out->size() < want; ++m) {
         const std::size_t j = std::size_t(members[m]);

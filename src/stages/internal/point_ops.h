@@ -1,4 +1,4 @@
-// Neighbourhood operations on plain point arrays (a compact kd-tree inside).
+// Neighbourhood operations on plain point arrays (a nanoflann kd-tree inside).
 #pragma once
 
 #include <Eigen/Core>
