@@ -239,10 +239,11 @@ std::vector<Opening> DetectOpenings(const WorkingCloud& cloud, const std::vector
   // Walls are independent: one worker per core takes every n-th wall; the
   // results keep the wall order, so they do not depend on the thread count.
   std::vector<std::vector<Found>> per_wall(walls.size());
+  const internal::RasterPointIndex index(cloud);
   auto one_wall = [&](size_t k) {
     const Plane& w = *walls[k];
     std::vector<BandPoint> band;
-    const WallRaster r = internal::BuildRaster(cloud, w, planes, plane_of, options, &band);
+    const WallRaster r = internal::BuildRaster(cloud, index, w, planes, plane_of, options, &band);
     auto add = [&](Opening op, int64_t support, const std::array<double, 4>& sigma) {
       const double u = r.t.dot(op.center.head<2>());
       const double h0 = op.center.z() - 0.5 * op.height_m;

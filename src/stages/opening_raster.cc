@@ -314,11 +314,13 @@ void CountNearFace(size_t i, const Eigen::Vector2d& uv, double dp, int iu, int i
         {static_cast<int32_t>(i), static_cast<float>(uv.x()), static_cast<float>(uv.y())});
 }
 
-// One pass over the points: counts near the face, face and edge points, and
-// the vote of each point's measured (or nearest virtual) ray.
+// One pass over the points (those of `points` that can touch the raster, in
+// index order): counts near the face, face and edge points, and the vote of
+// each point's measured (or nearest virtual) ray.
 void ScanPoints(const WorkingCloud& cloud, const Plane& w, const std::vector<Plane>& planes,
                 const std::vector<int>& plane_of, const OpeningOptions& o, const RayVoter& vote,
-                FineColumns* fine, WallRaster* r, std::vector<BandPoint>* band) {
+                const std::vector<int32_t>& points, FineColumns* fine, WallRaster* r,
+                std::vector<BandPoint>* band) {
   int own = -1;  // this wall's index in planes
   for (size_t k = 0; k < planes.size(); ++k)
     if (&planes[k] == &w) own = static_cast<int>(k);
@@ -326,7 +328,8 @@ void ScanPoints(const WorkingCloud& cloud, const Plane& w, const std::vector<Pla
     const int k = plane_of[i];
     return k >= 0 && (planes[k].cls == PointClass::kFloor || planes[k].cls == PointClass::kCeiling);
   };
-  for (size_t i = 0; i < cloud.size(); ++i) {
+  for (const int32_t index : points) {
+    const size_t i = static_cast<size_t>(index);
     const Eigen::Vector3d p = D(cloud.points[i]);
     const int32_t oi = cloud.origin_index.empty() ? -1 : cloud.origin_index[i];
     double side = 1;  // the face's normal points to the sensor when no origin is known
@@ -363,19 +366,20 @@ void ScanPoints(const WorkingCloud& cloud, const Plane& w, const std::vector<Pla
 
 // Virtual viewpoints: every other viewpoint that sees a point votes too
 // (the nearest one is often in the point's own room, the others see it
-// through the openings between).
+// through the openings between). `slots`: the views (indices into
+// cloud.views, ascending) whose ray can cross the raster.
 void VoteOtherViews(const WorkingCloud& cloud, const Plane& w, const OpeningOptions& o,
-                    const RayVoter& vote) {
-  if (cloud.view_offsets.empty()) return;
-  for (size_t i = 0; i < cloud.size(); ++i) {
+                    const RayVoter& vote, const std::vector<uint32_t>& slots) {
+  for (const uint32_t k : slots) {
+    const size_t i = static_cast<size_t>(
+        std::upper_bound(cloud.view_offsets.begin(), cloud.view_offsets.end(), k) -
+        cloud.view_offsets.begin() - 1);
     const Eigen::Vector3d p = D(cloud.points[i]);
-    for (uint32_t k = cloud.view_offsets[i] + 1; k < cloud.view_offsets[i + 1]; ++k) {
-      const int32_t oi = cloud.views[k];
-      const Eigen::Vector3d org = D(cloud.sensor_origins[oi]);
-      const double d_o = w.Distance(org);
-      if (std::abs(d_o) < o.opening_occluder_min_m) continue;
-      vote(i, p, oi, (d_o > 0 ? 1 : -1) * w.Distance(p), std::abs(d_o), (p - org).squaredNorm());
-    }
+    const int32_t oi = cloud.views[k];
+    const Eigen::Vector3d org = D(cloud.sensor_origins[oi]);
+    const double d_o = w.Distance(org);
+    if (std::abs(d_o) < o.opening_occluder_min_m) continue;
+    vote(i, p, oi, (d_o > 0 ? 1 : -1) * w.Distance(p), std::abs(d_o), (p - org).squaredNorm());
   }
 }
 
@@ -404,9 +408,9 @@ void KeepEdgesNotInFront(const FineColumns& fine, WallRaster* r) {
 
 // Builds the raster of one wall: alpha-shape gaps, ray evidence, leaf and
 // frame points. `band` gets the points within the wall depth (for inliers).
-WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vector<Plane>& planes,
-                       const std::vector<int>& plane_of, const OpeningOptions& o,
-                       std::vector<BandPoint>* band) {
+WallRaster BuildRaster(const WorkingCloud& cloud, const RasterPointIndex& index, const Plane& w,
+                       const std::vector<Plane>& planes, const std::vector<int>& plane_of,
+                       const OpeningOptions& o, std::vector<BandPoint>* band) {
   WallRaster r = EmptyRaster(cloud, w, planes, o);
   AddWallPoints(cloud, w, MergedLeafPoints(cloud, w, r, o), o, &r);
   const double noise = o.opening_range_noise_per_m2 >= 0 ? o.opening_range_noise_per_m2
@@ -416,8 +420,18 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
   const RayVoter vote{
       cloud, w, plane_of, no_shadow, o, noise, std::cos(o.opening_max_incidence_deg * kDeg), &r};
   FineColumns fine(r);
-  ScanPoints(cloud, w, planes, plane_of, o, vote, &fine, &r, band);
-  VoteOtherViews(cloud, w, o, vote);
+  // Only the points that can touch the raster (the index's candidates): the
+  // farthest from the face that counts there is the deepest of CountNearFace,
+  // the near band and the face band (grows with range squared).
+  const FaceRect face{r.n, r.t, r.u0, r.U(r.nu), r.floor_z, r.V(r.nv)};
+  const double depth = std::max({o.door_leaf_max_offset_m, o.opening_depth_max_m, kNearM,
+                                 o.opening_behind_min_m + noise * index.max_range2()});
+  std::vector<int32_t> points;
+  index.OwnCandidates(w, face, depth, o.opening_occluder_min_m, &points);
+  ScanPoints(cloud, w, planes, plane_of, o, vote, points, &fine, &r, band);
+  std::vector<uint32_t> slots;
+  index.ViewCandidates(w, face, o.opening_occluder_min_m, &slots);
+  VoteOtherViews(cloud, w, o, vote, slots);
   KeepEdgesNotInFront(fine, &r);
   const double v_lo = r.floor_z + o.opening_border_m, v_hi = r.ceiling_z - o.opening_border_m;
   const auto rings = WallGapRings(r.wall_uv, o.opening_alpha_radius_m,

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "openings_point_index.h"
 #include "scan2bim/core/building_model.h"
 #include "scan2bim/stages/detect_openings.h"
 
@@ -70,10 +71,11 @@ struct BandPoint {
 // Builds the raster of wall w (a plane of class wall): gaps of its alpha
 // shape, rays seen through or stopped in front, leaf, frame and edge points.
 // plane_of maps each point to its plane index (-1: none); band gets the
-// points within the wall's depth.
-WallRaster BuildRaster(const WorkingCloud& cloud, const Plane& w, const std::vector<Plane>& planes,
-                       const std::vector<int>& plane_of, const OpeningOptions& o,
-                       std::vector<BandPoint>* band);
+// points within the wall's depth. `index` (of `cloud`) finds the points near
+// the wall and the rays through it, so a wall does not visit every point.
+WallRaster BuildRaster(const WorkingCloud& cloud, const RasterPointIndex& index, const Plane& w,
+                       const std::vector<Plane>& planes, const std::vector<int>& plane_of,
+                       const OpeningOptions& o, std::vector<BandPoint>* band);
 
 // A candidate rectangle in cells [iu0, iu1] x [iv0, iv1] (inclusive).
 struct CellRect {
