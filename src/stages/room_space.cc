@@ -89,11 +89,19 @@ void CarveRay(const WorkingCloud& cloud, size_t i, int32_t oi, double v, VoxelGr
   const Eigen::Vector3d a = cloud.sensor_origins[oi].cast<double>();
   const Eigen::Vector3d d = cloud.points[i].cast<double>() - a;
   const double len = d.norm();
+  // CellOf without std::floor (emulated in several instructions without
+  // SSE4.1, on every step): truncation, one less below zero off the integers;
+  // the same cells.
+  auto cell = [v](double x) {
+    const double r = x / v;
+    const int f = static_cast<int>(r);
+    return f - (r < f);
+  };
   int last[3] = {0, 0, 0};
   bool any = false;
   for (double t = 0; t < len - 0.5 * v; t += 0.5 * v) {
     Eigen::Vector3d q = a + (t / len) * d;
-    const int c[3] = {CellOf(q.x(), v), CellOf(q.y(), v), CellOf(q.z(), v)};
+    const int c[3] = {cell(q.x()), cell(q.y()), cell(q.z())};
     // Steps are half a voxel: most repeat the last voxel.
     if (any && c[0] == last[0] && c[1] == last[1] && c[2] == last[2]) continue;
     std::copy(c, c + 3, last);
