@@ -55,7 +55,7 @@ struct L2Double {
 using PositionTree = nanoflann::KDTreeSingleIndexAdaptor<L2Double, PositionCloud, 3, uint32_t>;
 
 // Leaf size of the tree: larger leaves mean fewer 40-byte nodes per point.
-constexpr size_t kLeafSize = 10;
+constexpr size_t kLeafSize = 16;
 
 // A nanoflann result set: the k nearest positions by (squared distance,
 // index), nearest first, skipping positions with ok[index] == 0 (removed
