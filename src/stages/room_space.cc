@@ -67,17 +67,23 @@ std::vector<Cell2> StoreyCells(const WorkingCloud& cloud, const std::vector<Plan
   // A partial scan's rooms open onto unscanned space through their doors,
   // so the contour leaks: cells under a ceiling and over a floor of this
   // storey are inside whatever the contour says.
-  const std::vector<Cell2> covered = SlabCoveredCells(cloud, planes, st, v);
-  cells.insert(cells.end(), covered.begin(), covered.end());
-  std::sort(cells.begin(), cells.end());
-  cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
-  if (!o.room_bound_by_slabs) return cells;
   SlabZoneParams zone;
   zone.floor_z = st.floor_z;
   zone.ceiling_z = st.ceiling_z;
   zone.cell_m = v;
   zone.close_m = o.room_slab_close_m;
   zone.margin_m = o.room_slab_margin_m;
+  const std::vector<Cell2> covered = SlabCoveredCells(cloud, planes, st, v);
+  cells.insert(cells.end(), covered.begin(), covered.end());
+  // Where the contour leaks through glazing, open sides or wide gaps
+  // between sparse far wall samples, the slab planes' cover ends short of
+  // the far slab samples: what lies under the storey's top and over its
+  // floor level is inside too.
+  const std::vector<Cell2> under = UnderTopOverFloor(cloud, planes, zone);
+  cells.insert(cells.end(), under.begin(), under.end());
+  std::sort(cells.begin(), cells.end());
+  cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+  if (!o.room_bound_by_slabs) return cells;
   return KeepInSlabZone(cloud, planes, zone, std::move(cells));
 }
 
@@ -238,6 +244,57 @@ std::vector<Key> SplitUnseen(const WorkingCloud& cloud, double v, VoxelGrid* g,
   }
   inside->resize(kept);
   return unseen;
+}
+
+// A part of unseen space touching observed space is the shadowed or
+// out-of-range rest of that room (it joins it later); one touching none is
+// bounded by scanned surfaces all round, so someone scanned it from inside.
+size_t RestoreEnclosedUnseen(VoxelGrid* g, int connectivity, std::vector<Key>* inside,
+                             std::vector<Key>* unseen) {
+  const auto nb = Neighbourhood(connectivity);
+  std::vector<Key> part, stack, kept_unseen;
+  size_t moved = 0;
+  for (Key seed : *unseen) {
+    int i, j, k;
+    Unpack(seed, &i, &j, &k);
+    Voxel* s = g->Find(i, j, k);
+    if (s->mask & kTemp1) continue;  // in a part already visited
+    s->mask |= kTemp1;
+    part.assign(1, seed);
+    stack.assign(1, seed);
+    bool touches_seen = false;
+    while (!stack.empty()) {
+      Unpack(stack.back(), &i, &j, &k);
+      stack.pop_back();
+      for (const auto& d : nb) {
+        Voxel* w = g->Find(i + d[0], j + d[1], k + d[2]);
+        if (!w || w->state != kEmpty) continue;
+        if (w->mask & kInside) touches_seen = true;
+        if (!(w->mask & kUnseen) || (w->mask & kTemp1)) continue;
+        w->mask |= kTemp1;
+        part.push_back(Pack(i + d[0], j + d[1], k + d[2]));
+        stack.push_back(part.back());
+      }
+    }
+    for (Key key : part) {
+      Unpack(key, &i, &j, &k);
+      Voxel* w = g->Find(i, j, k);
+      if (touches_seen) {
+        kept_unseen.push_back(key);
+        continue;
+      }
+      w->mask = kInside | kTemp1;  // kTemp1: visited, cleared below
+      inside->push_back(key);
+      ++moved;
+    }
+  }
+  for (Key key : *unseen) {
+    int i, j, k;
+    Unpack(key, &i, &j, &k);
+    g->Find(i, j, k)->mask &= uint8_t(~kTemp1);
+  }
+  unseen->swap(kept_unseen);
+  return moved;
 }
 
 }  // namespace scan2bim::rooms

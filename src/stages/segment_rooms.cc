@@ -34,11 +34,37 @@ using rooms::Storey;
 using rooms::Unpack;
 using rooms::VoxelGrid;
 
+// Columns either side of a plan cell searched for a storey's top: a far
+// ceiling is sampled at decimetres.
+constexpr int kCoverSearchCells = 1;
+
+// Whether something lies above q up to a voxel over its storey's band (a
+// ceiling, lights, ducts): outside an exterior door there is sky.
+bool UnderCover(const VoxelGrid& g, const std::vector<Storey>& storeys, const Eigen::Vector3d& q,
+                double v) {
+  const int i = CellOf(q.x(), v), j = CellOf(q.y(), v), k = CellOf(q.z(), v);
+  for (const Storey& st : storeys) {
+    if (k < st.band_lo || k > st.band_hi) continue;
+    for (int di = -kCoverSearchCells; di <= kCoverSearchCells; ++di)
+      for (int dj = -kCoverSearchCells; dj <= kCoverSearchCells; ++dj)
+        for (int kk = k; kk <= st.band_hi + 1; ++kk) {
+          const rooms::Voxel* w = g.Find(i + di, j + dj, kk);
+          if (w && w->state == rooms::kOccupied) return true;
+        }
+  }
+  return false;
+}
+
 // Structuring element: as wide as the widest interior door (both sides
-// inside the building), else the widest door, else the default door width.
-double StructuringElementM(const VoxelGrid& g, const std::vector<Plane>& planes,
-                           const std::vector<Opening>& doors, const RoomOptions& o) {
-  double se = o.room_se_m, widest_any = 0;
+// inside the building and under its top), else the widest door with both
+// sides inside, else the widest door, else the default door width. An
+// exterior double door opening onto ground at the floor's level has free
+// space inside the contour on both sides; a cube that wide erodes away
+// the cores of the small rooms.
+double StructuringElementM(const VoxelGrid& g, const std::vector<Storey>& storeys,
+                           const std::vector<Plane>& planes, const std::vector<Opening>& doors,
+                           const RoomOptions& o) {
+  double se = o.room_se_m, covered = 0, widest_any = 0;
   if (se > 0) return se;
   const double v = o.room_voxel_m;
   auto inside_at = [&](const Eigen::Vector3d& q) {
@@ -54,10 +80,14 @@ double StructuringElementM(const VoxelGrid& g, const std::vector<Plane>& planes,
     Eigen::Vector3d n(it->second->normal.x(), it->second->normal.y(), 0);
     if (n.norm() == 0) continue;
     n.normalize();
-    const bool in_a = inside_at(d.center + o.room_door_probe_m * n);
-    const bool in_b = inside_at(d.center - o.room_door_probe_m * n);
-    if (in_a && in_b) se = std::max(se, d.width_m);
+    const Eigen::Vector3d a = d.center + o.room_door_probe_m * n;
+    const Eigen::Vector3d b = d.center - o.room_door_probe_m * n;
+    if (!inside_at(a) || !inside_at(b)) continue;
+    se = std::max(se, d.width_m);
+    if (UnderCover(g, storeys, a, v) && UnderCover(g, storeys, b, v))
+      covered = std::max(covered, d.width_m);
   }
+  if (covered > 0) return covered;
   if (se <= 0) se = widest_any > 0 ? widest_any : o.room_default_door_width_m;
   return se;
 }
@@ -379,9 +409,14 @@ RoomResult SegmentRooms(const WorkingCloud& cloud, const std::vector<Plane>& pla
   const std::vector<Key> occupied = rooms::MarkOccupied(cloud, v, &g);
   std::vector<Key> inside = rooms::MarkInside(cloud, planes, storeys, occupied, o, &g);
   std::vector<Key> unseen;
-  if (rooms::HasOrigins(cloud)) unseen = rooms::SplitUnseen(cloud, v, &g, &inside);
+  if (rooms::HasOrigins(cloud)) {
+    unseen = rooms::SplitUnseen(cloud, v, &g, &inside);
+    const size_t restored = rooms::RestoreEnclosedUnseen(&g, o.room_connectivity, &inside, &unseen);
+    LogVerbose("rooms: " + std::to_string(unseen.size() + restored) + " unseen voxels, " +
+               std::to_string(restored) + " of them in parts touching no observed space");
+  }
 
-  const double se = StructuringElementM(g, planes, doors, o);
+  const double se = StructuringElementM(g, storeys, planes, doors, o);
   result.se_m = se;
   const int r = ErosionHalfSide(se, v);
   const int r2 = std::max(1, int(std::floor(r * o.room_small_se_ratio)));
@@ -391,10 +426,13 @@ RoomResult SegmentRooms(const WorkingCloud& cloud, const std::vector<Plane>& pla
   const int groups = MergeTouching(walls, inside, labels, o, &g);
 
   // Unseen space joins the room next to it only now, so that it neither
-  // erodes nor links rooms through unobserved wall segments.
+  // erodes nor links rooms through unobserved wall segments. It joins all
+  // the way: a sweep that looked into a room through its door saw a cone of
+  // it, and the points beyond the cone face the unseen rest (footprints
+  // keep to the observed cells).
   if (!unseen.empty()) {
     inside.insert(inside.end(), unseen.begin(), unseen.end());
-    rooms::Grow(&g, inside, rooms::kUnseen, o.room_connectivity, r);
+    rooms::Grow(&g, inside, rooms::kUnseen, o.room_connectivity, -1);
   }
 
   Groups kept = KeepRooms(cloud, inside, storeys, groups, o, &g);

@@ -348,6 +348,148 @@ TEST(RoomsTest, GlazedRoomDoesNotTakeTheCourtyard) {
   EXPECT_GT(area, 1.5 * 24.0);
 }
 
+// A 5 x 4 m office and a 3.5 x 3 m room behind a closed door, one station
+// in each.
+sim::Scene TwoRoomsClosedDoor() {
+  sim::Scene s;
+  s.name = "two_rooms_closed_door";
+  sim::SceneRoom office, back;
+  office.name = "office";
+  office.polygon = {{0, 0}, {5, 0}, {5, 4}, {0, 4}};
+  back.name = "back";
+  back.polygon = {{5.15, 0}, {8.65, 0}, {8.65, 3}, {5.15, 3}};
+  s.rooms = {office, back};
+  sim::SceneDoor door;
+  door.at = {5.0, 1.5};
+  door.state = sim::DoorState::kClosed;
+  s.doors = {door};
+  s.boxes = {Box({1, 1, 0}, {2.2, 1.8, 0.75}), Box({7.8, 0.2, 0}, {8.5, 1.2, 1.8})};
+  sim::SceneStation a, b;
+  a.position = {2.5, 2.0, 1.5};
+  b.position = {6.9, 1.8, 1.4};
+  s.stations = {a, b};
+  s.simulate = {{"tls_step_deg", 0.5}};
+  return s;
+}
+
+// The back room's points carry no sensor origin (a merged cloud whose
+// second scan lost its pose, or virtual viewpoints that all fell in the
+// office): no line of sight crosses it and its space touches no observed
+// space. It is still a room, since its points face it.
+TEST(RoomsTest, RoomNoSightLineCrossesIsKept) {
+  Prepared p = Simulated(TwoRoomsClosedDoor());
+  const auto& station = p.input.int_fields.at("station");
+  size_t dropped = 0;
+  for (size_t i = 0; i < p.input.size(); ++i) {
+    const int32_t w = p.cloud.of_input[i];
+    if (w >= 0 && station[i] == 1 && p.cloud.origin_index[w] >= 0)
+      p.cloud.origin_index[w] = -1, ++dropped;
+  }
+  ASSERT_GT(dropped, 1000u);
+  RoomResult r = SegmentRooms(p.cloud, p.planes, {}, RoomOptions());
+  Score s = ScoreRooms(p, r);
+  Print("two rooms, back room without origins", p, r, s);
+  EXPECT_EQ(r.rooms.size(), 2u);
+  ExpectRoomsFound(p, r, s);
+}
+
+// A 16 x 7 m open office glazed floor to ceiling along one long side, rows
+// of desks, one station near an end; a closed 3 x 3 m store beside it.
+sim::Scene GlazedOpenOffice() {
+  sim::Scene s;
+  s.name = "glazed_open_office";
+  sim::SceneRoom office, store;
+  office.name = "office";
+  office.polygon = {{0, 0}, {16, 0}, {16, 7}, {0, 7}};
+  store.name = "store";
+  store.polygon = {{-3.15, 0}, {-0.15, 0}, {-0.15, 3}, {-3.15, 3}};
+  s.rooms = {office, store};
+  sim::SceneWindow glazing;
+  glazing.at = {8.0, 7.0};
+  glazing.width_m = 15.6;
+  glazing.sill_m = 0.0;
+  glazing.height_m = 2.6;
+  glazing.frame_m = 0.0;
+  s.windows = {glazing};
+  sim::SceneDoor door;
+  door.at = {0.0, 1.5};
+  door.state = sim::DoorState::kClosed;
+  s.doors = {door};
+  for (double x = 3; x < 15.5; x += 2.5)
+    for (double y : {1.5, 4.5}) s.boxes.push_back(Box({x, y, 0}, {x + 1.6, y + 0.8, 0.75}));
+  sim::SceneStation a, b;
+  a.position = {1.5, 3.5, 1.5};
+  b.position = {-1.6, 1.6, 1.4};
+  s.stations = {a, b};
+  s.simulate = {{"tls_step_deg", 0.5}};
+  return s;
+}
+
+// The rays through the glazing open the building contour, and the floor
+// and ceiling planes end short of the far, sparse samples; what is over the
+// floor level and under the ceiling is inside all the same. (Measured: the
+// office's footprint 46.1 m2 without that rule, 49.9 m2 with it, of 112 m2:
+// the desks hide the far floor, whose coverage gaps exceed the closing. On
+// Office_A level 2 the rule took room 203 from 71 to 162 m2.) Asserted: both
+// rooms found, their points right, the footprint not past the glazing.
+TEST(RoomsTest, GlazedOpenOfficeKeepsItsRooms) {
+  const Prepared& p = Simulated(GlazedOpenOffice());
+  RoomResult r = SegmentRooms(p.cloud, p.planes, {}, RoomOptions());
+  Score s = ScoreRooms(p, r);
+  Print("glazed open office", p, r, s);
+  EXPECT_EQ(r.rooms.size(), 2u);
+  EXPECT_GE(s.share, 0.95);
+  const int office = 0, store = 1;  // truth rooms in scene order
+  ASSERT_GE(s.found[office], 0);
+  ASSERT_GE(s.found[store], 0);
+  EXPECT_NEAR(r.rooms[s.found[store]].area_m2, 9.0, 0.9);
+  EXPECT_GT(r.rooms[s.found[office]].area_m2, 0.4 * 112.0);
+  for (const auto& q : r.rooms[s.found[office]].footprint) EXPECT_LT(q.y(), 7.0 + 0.5);
+}
+
+// A 5 x 4 m room with a 1.8 m double door onto a walled courtyard paved at
+// the floor's level, and a 3 x 4 m room behind a 0.9 m interior door.
+sim::Scene DoubleDoorOntoACourtyard() {
+  sim::Scene s;
+  s.name = "double_door_courtyard";
+  sim::SceneRoom hall, side;
+  hall.name = "hall";
+  hall.polygon = {{0, 0}, {5, 0}, {5, 4}, {0, 4}};
+  side.name = "side";
+  side.polygon = {{5.15, 0}, {8.15, 0}, {8.15, 4}, {5.15, 4}};
+  s.rooms = {hall, side};
+  sim::SceneDoor exterior, interior;
+  exterior.at = {2.5, 4.0};
+  exterior.width_m = 1.8;
+  interior.at = {5.0, 2.0};
+  s.doors = {exterior, interior};
+  s.boxes = {Box({-0.15, 4.15, 0}, {0.15, 9, 2.6}), Box({4.85, 4.15, 0}, {5.15, 9, 2.6}),
+             Box({-0.15, 8.7, 0}, {5.15, 9, 2.6}), Box({0.15, 4.15, -0.1}, {4.85, 8.7, 0})};
+  sim::SceneStation a, b;
+  a.position = {2.5, 1.5, 1.5};
+  b.position = {6.6, 2.0, 1.4};
+  s.stations = {a, b};
+  s.simulate = {{"tls_step_deg", 0.5}};
+  return s;
+}
+
+// Both sides of the double door are free space inside the contour (the
+// courtyard's walls close it, its paving is at the floor's level), but
+// outside there is sky: the cube is the interior door's width. (The
+// courtyard itself is inside the slab zone, over a floor-level surface;
+// the hall's area is not checked.)
+TEST(RoomsTest, ExteriorDoubleDoorDoesNotSetTheCube) {
+  const Prepared& p = Simulated(DoubleDoorOntoACourtyard());
+  RoomResult r = SegmentRooms(p.cloud, p.planes, TruthDoors(p), RoomOptions());
+  Score s = ScoreRooms(p, r);
+  Print("double door onto a courtyard", p, r, s);
+  EXPECT_NEAR(r.se_m, 0.9, 1e-9);
+  EXPECT_GE(s.share, 0.97);
+  const int side = 1;  // truth rooms in scene order
+  ASSERT_GE(s.found[side], 0);
+  EXPECT_NEAR(r.rooms[s.found[side]].area_m2, 12.0, 1.2);
+}
+
 // Real single-room scans: exactly one room each.
 void RealRoom(const std::string& relative) {
   std::string path = testing::RealData(relative);

@@ -30,4 +30,13 @@ bool SlabOfStorey(const Plane& plane, double floor_z, double ceiling_z, double t
 std::vector<Cell2> KeepInSlabZone(const WorkingCloud& cloud, const std::vector<Plane>& planes,
                                   const SlabZoneParams& p, std::vector<Cell2> cells);
 
+// The cells over the storey's floor level and under its top (ceiling
+// planes, anything high that is not a wall), each coverage closed over gaps
+// up to 2x close_m: the inside of the storey where the building contour leaks
+// (glazing seen through, a partial scan's open sides) and the slab planes end
+// short of the sparse far samples. Outside there is no floor at the storey's
+// level under something high.
+std::vector<Cell2> UnderTopOverFloor(const WorkingCloud& cloud, const std::vector<Plane>& planes,
+                                     const SlabZoneParams& p);
+
 }  // namespace scan2bim::rooms

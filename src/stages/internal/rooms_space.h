@@ -44,4 +44,12 @@ bool HasOrigins(const WorkingCloud& cloud);
 std::vector<Key> SplitUnseen(const WorkingCloud& cloud, double v, VoxelGrid* g,
                              std::vector<Key>* inside);
 
+// Moves back to *inside, as observed, the connected parts of *unseen that
+// touch no observed inside voxel: a room no viewpoint saw into (virtual
+// viewpoints placed in its neighbours, a sweep behind a closed door). The
+// rooms' support and area tests keep such a part only when scanned points
+// face it. Returns the voxels moved.
+size_t RestoreEnclosedUnseen(VoxelGrid* g, int connectivity, std::vector<Key>* inside,
+                             std::vector<Key>* unseen);
+
 }  // namespace scan2bim::rooms
