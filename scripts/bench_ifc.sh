@@ -147,7 +147,7 @@ def get(d, *path):
     return d
 cols = ["points", "IoU floor", "IoU ceiling", "IoU wall", "doors P", "doors R", "doors R obs",
         "windows P", "windows R", "windows R obs",
-        "room pts right", "rooms found", "room area err", "wall compl.", "wall compl. obs", "wall corr.",
+        "room pts right", "rooms found", "room area err", "room area err obs", "wall compl.", "wall compl. obs", "wall corr.",
         "convert s", "peak RSS MB"]
 rows, values = [], []
 for line in open(raw):
@@ -166,6 +166,7 @@ for line in open(raw):
          "windows R obs": get(e, "openings", "window", "recall_observed"),
          "room pts right": get(e, "rooms", "correct_share"),
          "room area err": get(e, "rooms", "median_abs_area_rel_error"),
+         "room area err obs": get(e, "rooms", "median_abs_area_rel_error_observed"),
          "wall compl.": get(e, "walls", "completeness"), "wall corr.": get(e, "walls", "correctness"),
          "wall compl. obs": get(e, "walls", "completeness_observed"),
          "convert s": t, "peak RSS MB": rss}
@@ -201,5 +202,6 @@ EOF
 echo "(doors / windows P: precision, with matched / truth count; R obs: recall over the openings the scan"
 echo " observed (>= 100 truth points per m2 on their surround, see evaluate), with matched / observed count; rooms found: truth rooms with >= 50% of their"
 echo " points in one predicted room / truth rooms seen; mean rooms found = mean share; room area err: median"
-echo " |area - truth| / truth over the rooms found; wall compl. obs: completeness over the truth wall pieces"
+echo " |area - truth| / truth over the rooms found, obs: against the observed part (truth floor/ceiling"
+echo " points' cells, closed over 0.8 m gaps); wall compl. obs: completeness over the truth wall pieces"
 echo " with >= 25 truth points per m2; table in $DIR/bench_ifc.md)"

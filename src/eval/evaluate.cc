@@ -267,8 +267,11 @@ std::optional<double> RoomArea(const ModelElements* m, int32_t label) {
   return m->rooms[label].area;
 }
 
+// observed_area: per truth label, the plan area the scan observed (empty
+// when the truth cloud has no coordinates).
 json RoomsJson(const RoomScores& s, const std::vector<int32_t>& pred_room,
-               const ModelElements* truth_model, const ModelElements* result_model) {
+               const ModelElements* truth_model, const ModelElements* result_model,
+               const std::map<int32_t, double>& observed_area) {
   const size_t nt = s.truth_ids.size(), np = s.pred_ids.size();
   auto name_of = [&](size_t t) {
     int32_t label = s.truth_ids[t];
@@ -285,14 +288,21 @@ json RoomsJson(const RoomScores& s, const std::vector<int32_t>& pred_room,
     if (p >= 0) ++pred_points[p];
   json truth_rooms = json::array(), pred_rooms = json::array(), columns = json::array(),
        matrix = json::array(), counts = json::array(), found = json::array();
-  std::vector<double> area_err;  // found rooms: |predicted - truth| / truth area
+  std::vector<double> area_err;      // found rooms: |predicted - truth| / truth area
+  std::vector<double> area_err_obs;  // the same against the observed area
   for (size_t t = 0; t < nt; ++t) {
     const std::optional<double> ta = RoomArea(truth_model, s.truth_ids[t]);
     const std::optional<double> pa =
         s.primary[t] >= 0 ? RoomArea(result_model, s.pred_ids[s.primary[t]]) : std::nullopt;
-    std::optional<double> rel;
+    std::optional<double> rel, rel_obs, obs;
     if (ta && pa && *ta > 0) rel = (*pa - *ta) / *ta;
     if (rel && s.found[t]) area_err.push_back(std::abs(*rel));
+    // The observed part of the room, at most its truth area (the closing
+    // rounds a cell or two over the wall line).
+    auto it = observed_area.find(s.truth_ids[t]);
+    if (it != observed_area.end()) obs = ta ? std::min(*ta, it->second) : it->second;
+    if (obs && pa && *obs > 0) rel_obs = (*pa - *obs) / *obs;
+    if (rel_obs && s.found[t]) area_err_obs.push_back(std::abs(*rel_obs));
     truth_rooms.push_back(
         {{"label", s.truth_ids[t]},
          {"name", name_of(t)},
@@ -301,7 +311,9 @@ json RoomsJson(const RoomScores& s, const std::vector<int32_t>& pred_room,
          {"found", bool(s.found[t])},
          {"area_m2", Opt(ta)},
          {"primary_area_m2", Opt(pa)},
-         {"area_rel_error", Opt(rel)}});
+         {"area_rel_error", Opt(rel)},
+         {"observed_area_m2", Opt(obs)},
+         {"area_rel_error_observed", Opt(rel_obs)}});
     columns.push_back(name_of(t));
     matrix.push_back(s.matrix[t]);
     counts.push_back(s.counts[t]);
@@ -324,6 +336,7 @@ json RoomsJson(const RoomScores& s, const std::vector<int32_t>& pred_room,
       {"found", found},
       {"correct_share", Opt(s.correct_share)},
       {"median_abs_area_rel_error", Opt(Median(area_err))},
+      {"median_abs_area_rel_error_observed", Opt(Median(area_err_obs))},
       {"majority_share", Opt(s.majority_share)},
       {"over_segmentation_share", Opt(s.over_segmentation_share)},
       {"unlabelled_share", Opt(s.unlabelled_share)},
@@ -373,8 +386,11 @@ void EvaluatePoints(const EvalInput& in, const EvaluateOptions& options, json* o
   }
   if (!rp->room.empty() && !tp->room.empty()) {
     RoomScores rs = ScoreRooms(tp->room, rp->room, options.room_found_min_share);
+    std::map<int32_t, double> observed;
+    if (tp->xyz.size() == tp->count && tp->cls.size() == tp->count)
+      observed = ObservedRoomArea(tp->xyz, tp->cls, tp->room);
     (*out)["rooms"] = RoomsJson(rs, rp->room, in.truth_model ? &*in.truth_model : nullptr,
-                                in.result_model ? &*in.result_model : nullptr);
+                                in.result_model ? &*in.result_model : nullptr, observed);
     if (rs.truth_ids.empty())
       notes->warnings.push_back("rooms: the truth cloud labels no point with a room");
   } else {

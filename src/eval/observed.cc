@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
+#include <utility>
 
 #include "internal/plan_buckets.h"
 #include "scan2bim/core/point_cloud.h"
@@ -30,6 +32,58 @@ PlanBuckets BucketPoints(const std::vector<Eigen::Vector3d>& points,
 }
 
 bool WallClass(int32_t c) { return c == static_cast<int32_t>(PointClass::kWall); }
+
+bool SlabClass(int32_t c) {
+  return c == static_cast<int32_t>(PointClass::kFloor) ||
+         c == static_cast<int32_t>(PointClass::kCeiling);
+}
+
+using Cell = std::pair<int, int>;
+
+// Square dilation by r cells of a w x h mask (cells beyond it count as empty).
+std::vector<char> DilateMask(const std::vector<char>& m, int w, int h, int r) {
+  std::vector<char> rows(m.size(), 0), out(m.size(), 0);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i)
+      for (int d = std::max(0, i - r); d <= std::min(w - 1, i + r) && !rows[j * w + i]; ++d)
+        rows[j * w + i] = m[j * w + d];
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i)
+      for (int d = std::max(0, j - r); d <= std::min(h - 1, j + r) && !out[j * w + i]; ++d)
+        out[j * w + i] = rows[d * w + i];
+  return out;
+}
+
+// Cells of the morphological closing of `cells` by r cells, holes filled
+// (a desk's or a cupboard's shadow on both slabs, enclosed by seen slab).
+size_t ClosedCount(const std::set<Cell>& cells, int r) {
+  int i0 = cells.begin()->first, i1 = i0, j0 = cells.begin()->second, j1 = j0;
+  for (const Cell& c : cells) {
+    i0 = std::min(i0, c.first), i1 = std::max(i1, c.first);
+    j0 = std::min(j0, c.second), j1 = std::max(j1, c.second);
+  }
+  const int pad = r + 1, w = i1 - i0 + 1 + 2 * pad, h = j1 - j0 + 1 + 2 * pad;
+  std::vector<char> m(size_t(w) * h, 0);
+  for (const Cell& c : cells) m[size_t(c.second - j0 + pad) * w + (c.first - i0 + pad)] = 1;
+  std::vector<char> grown = DilateMask(m, w, h, r);
+  for (char& x : grown) x = !x;
+  const std::vector<char> open = DilateMask(grown, w, h, r);  // not in the closing
+  // Flood the open cells from the border (it is open: padded); the rest is observed.
+  std::vector<char> reached(open.size(), 0);
+  std::vector<int> stack = {0};
+  reached[0] = 1;
+  while (!stack.empty()) {
+    const int k = stack.back(), i = k % w, j = k / w;
+    stack.pop_back();
+    const int next[4][2] = {{i - 1, j}, {i + 1, j}, {i, j - 1}, {i, j + 1}};
+    for (const auto& q : next) {
+      if (q[0] < 0 || q[1] < 0 || q[0] >= w || q[1] >= h) continue;
+      const int n = q[1] * w + q[0];
+      if (open[n] && !reached[n]) reached[n] = 1, stack.push_back(n);
+    }
+  }
+  return size_t(std::count(reached.begin(), reached.end(), 0));
+}
 
 }  // namespace
 
@@ -115,6 +169,22 @@ std::vector<std::vector<char>> ObservedWallBins(const std::vector<Wall>& walls,
     }
   }
   return out;
+}
+
+std::map<int32_t, double> ObservedRoomArea(const std::vector<Eigen::Vector3d>& points,
+                                           const std::vector<int32_t>& truth_class,
+                                           const std::vector<int32_t>& truth_room, double cell_m,
+                                           double close_m) {
+  std::map<int32_t, std::set<Cell>> cells;
+  const size_t n = std::min({points.size(), truth_class.size(), truth_room.size()});
+  for (size_t i = 0; i < n; ++i)
+    if (truth_room[i] >= 0 && SlabClass(truth_class[i]))
+      cells[truth_room[i]].emplace(int(std::floor(points[i].x() / cell_m)),
+                                   int(std::floor(points[i].y() / cell_m)));
+  std::map<int32_t, double> area;
+  const int r = std::max(0, int(std::lround(close_m / cell_m)));
+  for (const auto& [room, set] : cells) area[room] = ClosedCount(set, r) * cell_m * cell_m;
+  return area;
 }
 
 }  // namespace scan2bim::eval

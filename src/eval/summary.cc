@@ -100,6 +100,8 @@ std::string FormatSummary(const json& ev) {
     os << buf << "; points in the right room " << Pct(r["correct_share"]) << ", over-segmentation "
        << Pct(r["over_segmentation_share"]) << ", unlabelled " << Pct(r["unlabelled_share"])
        << ", area error (median over found rooms) " << Pct(r["median_abs_area_rel_error"])
+       << ", against the observed area "
+       << Pct(r.value("median_abs_area_rel_error_observed", json()))
        << "\n  row-normalised (rows truth):\n  " << std::string(14, ' ');
     for (const auto& c : r["columns"]) {
       std::string s = c.get<std::string>();

@@ -104,5 +104,32 @@ TEST(ObservedWalls, CompletenessOverTheObservedPieces) {
   EXPECT_FALSE(ScoreWalls({face}, {model}, {}).completeness_observed.has_value());
 }
 
+// A 6 x 4 m room whose floor is seen every 0.3 m on its west half only and
+// whose ceiling every 0.5 m on a 1 m strip further east: the observed area
+// is the 3 x 4 m half and the strip, the gaps closed, wall points ignored.
+TEST(ObservedRooms, AreaOfTheSlabPartsSeen) {
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<int32_t> cls, room;
+  for (double x = 0.05; x < 3.0; x += 0.3)
+    for (double y = 0.05; y < 4.0; y += 0.3) pts.emplace_back(x, y, 0.0), cls.push_back(1);
+  for (double x = 4.05; x < 5.0; x += 0.5)
+    for (double y = 0.05; y < 4.0; y += 0.5) pts.emplace_back(x, y, 2.6), cls.push_back(2);
+  for (double x = 0.05; x < 6.0; x += 0.1) pts.emplace_back(x, 0.0, 1.0), cls.push_back(3);
+  room.assign(pts.size(), 0);
+  pts.emplace_back(20, 20, 0), cls.push_back(1), room.push_back(-1);  // in no room
+  // Room 1: a 3 x 3 m floor seen every 0.1 m but for a 1 x 1 m desk's
+  // shadow in its middle, which counts as observed.
+  for (double x = 10.05; x < 13.0; x += 0.1)
+    for (double y = 0.05; y < 3.0; y += 0.1)
+      if (std::abs(x - 11.5) > 0.5 || std::abs(y - 1.5) > 0.5)
+        pts.emplace_back(x, y, 0.0), cls.push_back(1), room.push_back(1);
+  const std::map<int32_t, double> area = ObservedRoomArea(pts, cls, room);
+  ASSERT_EQ(area.size(), 2u);
+  EXPECT_NEAR(area.at(1), 9.0, 0.05);
+  // Each part ends at its last sample's 10 cm cell: 2.8 x 4.0 m and 0.6 x
+  // 3.6 m; the 1.2 m between them is no sampling gap.
+  EXPECT_NEAR(area.at(0), 2.8 * 4.0 + 0.6 * 3.6, 0.05);
+}
+
 }  // namespace
 }  // namespace scan2bim::eval

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <map>
 #include <vector>
 
 #include "scan2bim/eval/measures.h"
@@ -36,5 +37,15 @@ std::vector<std::vector<char>> ObservedWallBins(const std::vector<Wall>& walls,
                                                 const std::vector<int32_t>& truth_class,
                                                 double min_density_per_m2, double bin_m = 0.25,
                                                 double depth_m = 0.1);
+
+// Per truth room label: the plan area (m2) of the part the scan observed,
+// the cell_m cells holding its truth floor or ceiling points, closed over
+// gaps up to 2 x close_m (a far slab sampled at decimetres), holes enclosed
+// by them filled. A depth-camera
+// sweep sees a few metres of a large room: its model can only be that part.
+std::map<int32_t, double> ObservedRoomArea(const std::vector<Eigen::Vector3d>& points,
+                                           const std::vector<int32_t>& truth_class,
+                                           const std::vector<int32_t>& truth_room,
+                                           double cell_m = 0.1, double close_m = 0.4);
 
 }  // namespace scan2bim::eval
