@@ -20,8 +20,8 @@ void ModelOptions::Check() const {
 
 namespace {
 
-internal::WallFrame FrameOf(const Wall& w) {
-  internal::WallFrame f;
+stages::internal::WallFrame FrameOf(const Wall& w) {
+  stages::internal::WallFrame f;
   f.origin = Eigen::Vector3d(w.start.x(), w.start.y(), 0.0);
   Eigen::Vector2d u = (w.end - w.start).normalized();
   f.u = Eigen::Vector3d(u.x(), u.y(), 0.0);
@@ -35,7 +35,7 @@ internal::WallFrame FrameOf(const Wall& w) {
 
 // Door leaf or frame, window frame and glass, in the wall's frame.
 TriMesh OpeningMesh(const Opening& op, const Wall& w, const ModelOptions& o) {
-  const internal::WallFrame f = FrameOf(w);
+  const stages::internal::WallFrame f = FrameOf(w);
   const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
   const double uc = (op.center.head<2>() - w.start).dot(f.u.head<2>());
   const double u0 = uc - 0.5 * op.width_m, z0 = w.bottom_z + op.bottom_m;
@@ -137,7 +137,7 @@ std::vector<Slab> BuildSlabs(const WorkingCloud& cloud, const BuildingModel& m,
       if (std::abs(p.z() - room.floor_z) < kLevelBand ||
           std::abs(p.z() - room.ceiling_z) < kLevelBand)
         xy.push_back(p.head<2>().cast<double>());
-    auto outlines = internal::SlabOutlines(xy, walls, room.footprint, o);
+    auto outlines = stages::internal::SlabOutlines(xy, walls, room.footprint, o);
     if (outlines.empty()) outlines.push_back(room.footprint);
     for (PointClass cls : {PointClass::kFloor, PointClass::kCeiling})
       for (const auto& outline : outlines) {
@@ -160,8 +160,8 @@ std::vector<Slab> BuildSlabs(const WorkingCloud& cloud, const BuildingModel& m,
     s.plane = p.id;
     s.z = p.centroid.z();
     const auto walls = WallsBetween(m.walls, s.z - kSlabLevelTolerance, s.z + kSlabLevelTolerance);
-    auto outlines = internal::SlabOutlines(xy, walls, {}, o);
-    if (outlines.empty()) outlines.push_back(internal::ConvexHull2(xy));
+    auto outlines = stages::internal::SlabOutlines(xy, walls, {}, o);
+    if (outlines.empty()) outlines.push_back(stages::internal::ConvexHull2(xy));
     for (auto& outline : outlines) {
       if (outline.size() < 3) continue;
       s.polygon = std::move(outline);
@@ -175,7 +175,7 @@ std::vector<Slab> BuildSlabs(const WorkingCloud& cloud, const BuildingModel& m,
 
 void BuildModel(const WorkingCloud& cloud, const ModelOptions& options, BuildingModel* model) {
   options.Check();
-  model->walls = internal::BuildWalls(cloud, model->planes, options);
+  model->walls = stages::internal::BuildWalls(cloud, model->planes, options);
   model->slabs = BuildSlabs(cloud, *model, options);
   AssignWallRooms(model);
   BuildMeshes(options, model);
@@ -212,14 +212,14 @@ void BuildMeshes(const ModelOptions& options, BuildingModel* model) {
   }
   for (size_t w = 0; w < model->walls.size(); ++w) {
     Wall& wall = model->walls[w];
-    std::vector<internal::Cut> cuts;
+    std::vector<stages::internal::Cut> cuts;
     for (const Opening& op : model->openings) {
       if (op.host_wall != static_cast<int>(w)) continue;
       double uc = (op.center.head<2>() - wall.start).dot((wall.end - wall.start).normalized());
       double z0 = wall.bottom_z + op.bottom_m;
       cuts.push_back({uc - 0.5 * op.width_m, z0, uc + 0.5 * op.width_m, z0 + op.height_m});
     }
-    wall.mesh = internal::WallSolidMesh(FrameOf(wall), cuts, &wall.opening_area_m2);
+    wall.mesh = stages::internal::WallSolidMesh(FrameOf(wall), cuts, &wall.opening_area_m2);
   }
   const double st = options.slab_thickness_m;
   // Rooms: the space volume.

@@ -5,7 +5,7 @@
 #include "internal/wall_side.h"
 #include "scan2bim/core/math.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 namespace {
 
 // A wall face as a segment of its plane's trace on the floor plan.
@@ -256,9 +256,9 @@ std::vector<Wall> BuildWalls(const WorkingCloud& cloud, const std::vector<Plane>
     walls.push_back(w);
   }
   JoinWalls(ctx, o, &walls);
-  walls.erase(std::remove_if(walls.begin(), walls.end(),
-                             [](const Wall& w) { return w.length() < 1e-3; }),
-              walls.end());
+  walls.erase(
+      std::remove_if(walls.begin(), walls.end(), [](const Wall& w) { return w.length() < 1e-3; }),
+      walls.end());
   walls = SplitAtJunctions(walls, o);
   // Face length: the axis less half of each wall it meets at its ends.
   for (Wall& w : walls) {
@@ -277,4 +277,4 @@ std::vector<Wall> BuildWalls(const WorkingCloud& cloud, const std::vector<Plane>
   return walls;
 }
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

@@ -16,7 +16,7 @@
 
 namespace scan2bim {
 
-using internal::Levels;
+using stages::internal::Levels;
 
 void ClassifyOptions::Check() const {
   CheckOptionRanges("classify", *this);
@@ -166,7 +166,7 @@ void DemoteUnenclosedSlabs(const WorkingCloud& cloud, const std::vector<int>& wa
     Eigen::Vector2d n(w.normal.x(), w.normal.y());
     n.normalize();
     Eigen::Vector2d t(-n.y(), n.x());
-    const auto [lo, hi] = internal::Span(cloud, w, t);
+    const auto [lo, hi] = stages::internal::Span(cloud, w, t);
     Eigen::Vector2d c = n * (n.dot(Eigen::Vector2d(w.centroid.x(), w.centroid.y())));
     segs.push_back({c + t * lo, c + t * hi});
   }
@@ -402,9 +402,9 @@ void ClassifyPlanes(const WorkingCloud& cloud, const ClassifyOptions& o,
   ClassifyFloors(columns, facing, o, &planes);
   ClassifyCeilings(cloud, columns, facing, o, &planes);
   const Levels global = GlobalLevels(cloud, planes);
-  std::vector<int> wall_ids = internal::ClassifyWalls(o, global, &planes);
-  internal::ExtendWallLines(cloud, o, &planes, &wall_ids);
-  internal::PromoteMissingWalls(cloud, o, global.floor, global.ceiling, &planes, &wall_ids);
+  std::vector<int> wall_ids = stages::internal::ClassifyWalls(o, global, &planes);
+  stages::internal::ExtendWallLines(cloud, o, &planes, &wall_ids);
+  stages::internal::PromoteMissingWalls(cloud, o, global.floor, global.ceiling, &planes, &wall_ids);
   DemoteUnenclosedSlabs(cloud, wall_ids, &planes);
   LogVerbose("classify: " + std::to_string(wall_ids.size()) + " wall planes");
 }

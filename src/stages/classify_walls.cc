@@ -11,7 +11,7 @@
 
 #include "scan2bim/core/math.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 namespace {
 
 // A wall's floor and ceiling: slabs within this xy margin of its extent ...
@@ -210,4 +210,4 @@ std::pair<double, double> Span(const WorkingCloud& cloud, const Plane& p,
   return {lo, hi};
 }
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

@@ -21,9 +21,9 @@ void FrameOptions::Check() const { CheckOptionRanges("frame", *this); }
 
 namespace {
 
-using internal::Direction;
-using internal::Directions;
-using internal::NearestDominant;
+using stages::internal::Direction;
+using stages::internal::Directions;
+using stages::internal::NearestDominant;
 
 // The up axis among the dominant directions: those whose horizontal surfaces
 // stand a storey apart in at least this share of the best one's cells ...
@@ -174,16 +174,16 @@ bool ScanPatternUp(const PointCloud& cloud, size_t stride, double scale,
 
 // Furniture tops and doorways stand on floors: the evidence along `up`,
 // with the wall directions taken from every near-vertical normal.
-internal::UpEvidence Evidence(const std::vector<Eigen::Vector3f>& sample,
-                              const std::vector<Eigen::Vector3f>& normals,
-                              const Eigen::Vector3d& up) {
+stages::internal::UpEvidence Evidence(const std::vector<Eigen::Vector3f>& sample,
+                                      const std::vector<Eigen::Vector3f>& normals,
+                                      const Eigen::Vector3d& up) {
   const Eigen::Matrix3d rot =
       Eigen::Quaterniond::FromTwoVectors(up, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const double m = Radians(internal::RefineManhattanDeg(normals, rot, 0.0));
+  const double m = Radians(stages::internal::RefineManhattanDeg(normals, rot, 0.0));
   const std::vector<Eigen::Vector3d> walls = {
       rot.transpose() * Eigen::Vector3d(std::cos(m), std::sin(m), 0),
       rot.transpose() * Eigen::Vector3d(-std::sin(m), std::cos(m), 0)};
-  return internal::UpSignEvidence(sample, normals, up, walls);
+  return stages::internal::UpSignEvidence(sample, normals, up, walls);
 }
 
 // Positive along its file axis.
@@ -206,7 +206,7 @@ Eigen::Vector3d AutoUpAxis(const std::vector<Eigen::Vector3f>& sample,
   double share[3] = {0, 0, 0}, best_share = 0;
   for (int k = 0; k < 3; ++k) {
     if (dirs[k].support == 0) continue;
-    share[k] = internal::StoreyShare(sample, normals, dirs[k].d);
+    share[k] = stages::internal::StoreyShare(sample, normals, dirs[k].d);
     best_share = std::max(best_share, share[k]);
   }
   LogVerbose("frame: storey-height share " + std::to_string(share[0]) + " " +
@@ -248,7 +248,7 @@ Eigen::Vector3d AutoUpAxis(const std::vector<Eigen::Vector3f>& sample,
 Eigen::Vector3d UpSign(const std::vector<Eigen::Vector3f>& sample,
                        const std::vector<Eigen::Vector3f>& normals, const Eigen::Vector3d& up,
                        std::string* why) {
-  const internal::UpEvidence ev = Evidence(sample, normals, up);
+  const stages::internal::UpEvidence ev = Evidence(sample, normals, up);
   LogVerbose("frame: up evidence: " + ev.Describe());
   const double score = ev.Score();
   if (score < -kMinSignScore) {
@@ -376,7 +376,7 @@ void SetManhattan(const Directions& dirs, const std::vector<Eigen::Vector3f>& no
     h = f->rotation * d.d;
   }
   double deg = Degrees(std::atan2(h.y(), h.x()));
-  deg = internal::RefineManhattanDeg(normals, f->rotation, deg);
+  deg = stages::internal::RefineManhattanDeg(normals, f->rotation, deg);
   f->manhattan_deg = std::fmod(std::fmod(deg, 90.0) + 90.0, 90.0);
   if (best == 0) f->manhattan_found = false;
 }
@@ -394,14 +394,14 @@ FrameResult DetectFrame(const PointCloud& cloud, const FrameOptions& options, si
   CheckSpread(sample, cloud.source_path, cloud.size());
   // Spacing of a thinned surface sample grows with the square root of the thinning.
   r.median_spacing =
-      internal::MedianSpacing(sample, 20000) / std::sqrt(double(stride) * double(thinning));
+      stages::internal::MedianSpacing(sample, 20000) / std::sqrt(double(stride) * double(thinning));
   SetUnits(sample, options, &r);
 
   std::vector<Eigen::Vector3f> normals;
   std::vector<float> curvature;
-  internal::PcaNormals(sample, options.normal_k, &normals, &curvature);
+  stages::internal::PcaNormals(sample, options.normal_k, &normals, &curvature);
   const Directions dirs =
-      internal::DominantDirections(internal::DirectionVotes(normals, curvature));
+      stages::internal::DominantDirections(stages::internal::DirectionVotes(normals, curvature));
   // A centimetre file measured in file units would see storeys and
   // furniture tops 100 times too small (scaling by 1 changes nothing).
   Frame& f = r.frame;

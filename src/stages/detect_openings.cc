@@ -30,9 +30,9 @@ void OpeningOptions::Check() const {
 
 namespace {
 
-using internal::BandPoint;
-using internal::CellRect;
-using internal::WallRaster;
+using stages::internal::BandPoint;
+using stages::internal::CellRect;
+using stages::internal::WallRaster;
 
 constexpr double kDeg = M_PI / 180.0;
 // Rows of the pier test between two windows (a few raster cells).
@@ -259,11 +259,12 @@ std::vector<Opening> DetectOpenings(const WorkingCloud& cloud, const std::vector
   // Walls are independent: one worker per core takes every n-th wall; the
   // results keep the wall order, so they do not depend on the thread count.
   std::vector<std::vector<Found>> per_wall(walls.size());
-  const internal::RasterPointIndex index(cloud);
+  const stages::internal::RasterPointIndex index(cloud);
   auto one_wall = [&](size_t k) {
     const Plane& w = *walls[k];
     std::vector<BandPoint> band;
-    const WallRaster r = internal::BuildRaster(cloud, index, w, planes, plane_of, options, &band);
+    const WallRaster r =
+        stages::internal::BuildRaster(cloud, index, w, planes, plane_of, options, &band);
     auto add = [&](Opening op, int64_t support, const std::array<double, 4>& sigma) {
       const double u = r.t.dot(op.center.head<2>());
       const double h0 = op.center.z() - 0.5 * op.height_m;
@@ -272,24 +273,26 @@ std::vector<Opening> DetectOpenings(const WorkingCloud& cloud, const std::vector
           op.inliers.push_back(b.index);
       per_wall[k].push_back({std::move(op), support, u, r.t, sigma});
     };
-    for (const CellRect& c : internal::Candidates(r, options)) {
+    for (const CellRect& c : stages::internal::Candidates(r, options)) {
       Opening op;
       std::array<double, 4> sigma;
-      if (internal::FitOpening(r, w, c, options, &op, &sigma)) add(std::move(op), c.support, sigma);
+      if (stages::internal::FitOpening(r, w, c, options, &op, &sigma))
+        add(std::move(op), c.support, sigma);
     }
-    for (const CellRect& c : internal::BlindDoorways(r, options)) {
+    for (const CellRect& c : stages::internal::BlindDoorways(r, options)) {
       Opening op;
       std::array<double, 4> sigma;
-      if (internal::FitOpening(r, w, c, options, &op, &sigma) && op.cls == PointClass::kDoor)
+      if (stages::internal::FitOpening(r, w, c, options, &op, &sigma) &&
+          op.cls == PointClass::kDoor)
         add(std::move(op), 0, sigma);
     }
     // Trim edges are sharp: a cell's half as their uncertainty.
     const double half = 0.5 * r.cell;
-    for (internal::TrimDoor& d : internal::TrimDoors(
+    for (stages::internal::TrimDoor& d : stages::internal::TrimDoors(
              cloud, w, r, TrimCandidates(w, planes, plane_of, band, options), options))
       add(std::move(d.opening), d.support, {half, half, half, half});
   };
-  const size_t n_threads = std::min<size_t>(walls.size(), internal::WorkerThreads());
+  const size_t n_threads = std::min<size_t>(walls.size(), stages::internal::WorkerThreads());
   std::vector<std::thread> pool;
   std::vector<std::exception_ptr> failed(n_threads);
   for (size_t t = 0; t < n_threads; ++t)

@@ -21,7 +21,7 @@ void PlaneOptions::Check() const {
     throw Error("planes", "", "noise_max_sigma_m must be >= noise_min_sigma_m");
 }
 
-namespace internal {
+namespace stages::internal {
 
 constexpr double kAreaCellM = 0.1;  // cell of Plane::area_m2
 
@@ -80,7 +80,7 @@ void FitPlane(const std::vector<Eigen::Vector3f>& points,
   plane->area_m2 = static_cast<double>(occupied) * cell * cell;
 }
 
-}  // namespace internal
+}  // namespace stages::internal
 
 namespace {
 
@@ -98,7 +98,7 @@ struct UnionFind {
 // Gap between the in-plane bounding rectangles of two (nearly coplanar) planes.
 double InPlaneGap(const Plane& a, const Plane& b, const std::vector<Eigen::Vector3f>& points) {
   Eigen::Vector3d u, v;
-  internal::PlaneAxes(a.normal, &u, &v);
+  stages::internal::PlaneAxes(a.normal, &u, &v);
   auto range = [&](const Plane& p, Eigen::Vector4d* r) {
     *r << kInf, -kInf, kInf, -kInf;
     for (int32_t i : p.inliers) {
@@ -133,7 +133,7 @@ double RangeSq(const WorkingCloud& cloud, const Eigen::Vector3d& p) {
 }
 
 std::vector<Plane> GrowPlanes(const WorkingCloud& cloud, const PlaneOptions& options) {
-  internal::RegionGrowingParams rg;
+  stages::internal::RegionGrowingParams rg;
   rg.max_distance = options.max_distance_m;
   rg.max_angle_deg = options.max_angle_deg;
   rg.min_points = options.min_points;
@@ -144,13 +144,14 @@ std::vector<Plane> GrowPlanes(const WorkingCloud& cloud, const PlaneOptions& opt
     for (size_t i = 0; i < cloud.size(); ++i)
       tolerance[i] = static_cast<float>(noise * RangeSq(cloud, cloud.points[i].cast<double>()));
   }
-  auto regions = internal::GrowPlaneRegions(cloud.points, cloud.normals, cloud.curvature,
-                                            cloud.neighbor_offsets, cloud.neighbors, tolerance, rg);
+  auto regions =
+      stages::internal::GrowPlaneRegions(cloud.points, cloud.normals, cloud.curvature,
+                                         cloud.neighbor_offsets, cloud.neighbors, tolerance, rg);
   LogVerbose("planes: region growing found " + std::to_string(regions.size()) + " regions");
   std::vector<Plane> planes(regions.size());
   for (size_t i = 0; i < regions.size(); ++i) {
     planes[i].inliers = std::move(regions[i]);
-    internal::FitPlane(cloud.points, cloud.normals, cloud.voxel_size_m, &planes[i]);
+    stages::internal::FitPlane(cloud.points, cloud.normals, cloud.voxel_size_m, &planes[i]);
   }
   return planes;
 }
@@ -170,8 +171,8 @@ double NormalRadius(const WorkingCloud& cloud) {
   return std::max<double>(r[r.size() / 2], cloud.voxel_size_m);
 }
 
-internal::NoiseParams MakeNoiseParams(const WorkingCloud& cloud, const PlaneOptions& o) {
-  internal::NoiseParams np;
+stages::internal::NoiseParams MakeNoiseParams(const WorkingCloud& cloud, const PlaneOptions& o) {
+  stages::internal::NoiseParams np;
   np.k_sigma = o.label_k_sigma;
   np.tile_m = o.noise_tile_m;
   np.min_sigma_m = o.noise_min_sigma_m;
@@ -189,13 +190,14 @@ internal::NoiseParams MakeNoiseParams(const WorkingCloud& cloud, const PlaneOpti
 // wider than merge_distance_m, the smaller one inside it; in-plane gap up to
 // merge_gap_m.
 std::vector<Plane> MergeCoplanar(const WorkingCloud& cloud, const PlaneOptions& options,
-                                 const std::vector<internal::PlaneScale>& scales,
-                                 const internal::NoiseParams& np, std::vector<Plane> planes) {
+                                 const std::vector<stages::internal::PlaneScale>& scales,
+                                 const stages::internal::NoiseParams& np,
+                                 std::vector<Plane> planes) {
   const double noise = RangeNoise(cloud, options);
   const double cos_merge = std::cos(options.merge_angle_deg * M_PI / 180.0);
   const double cos_band = std::cos(options.merge_band_angle_deg * M_PI / 180.0);
   const bool by_scale = options.merge_k_sigma > 0 && !scales.empty();
-  internal::NoiseParams merge_np = np;
+  stages::internal::NoiseParams merge_np = np;
   merge_np.k_sigma = options.merge_k_sigma;
   UnionFind uf(planes.size());
   // Band rule: each plane joins at most one larger host (the one holding the
@@ -230,7 +232,7 @@ std::vector<Plane> MergeCoplanar(const WorkingCloud& cloud, const PlaneOptions& 
       // Only a host noisier than the fixed merge distance widens the merge.
       if (options.merge_k_sigma * scales[big].plane_sigma() <= options.merge_distance_m) continue;
       const double share =
-          internal::ShareInBand(cloud, planes[big], scales[big], planes[small], merge_np);
+          stages::internal::ShareInBand(cloud, planes[big], scales[big], planes[small], merge_np);
       if (share < options.merge_band_share || share <= host_share[small]) continue;
       if (InPlaneGap(pa, pb, cloud.points) > options.merge_gap_m) continue;
       host[small] = static_cast<int>(big);
@@ -252,7 +254,7 @@ std::vector<Plane> MergeCoplanar(const WorkingCloud& cloud, const PlaneOptions& 
   }
   for (Plane& p : merged) {
     std::sort(p.inliers.begin(), p.inliers.end());
-    internal::FitPlane(cloud.points, cloud.normals, cloud.voxel_size_m, &p);
+    stages::internal::FitPlane(cloud.points, cloud.normals, cloud.voxel_size_m, &p);
   }
   return merged;
 }
@@ -265,13 +267,13 @@ std::vector<Plane> DetectPlanes(const WorkingCloud& cloud, const PlaneOptions& o
     throw Error("planes", "",
                 "too few points for plane detection (" + std::to_string(cloud.size()) + ")");
   std::vector<Plane> planes = GrowPlanes(cloud, options);
-  const internal::NoiseParams np = MakeNoiseParams(cloud, options);
-  std::vector<internal::PlaneScale> scales;
-  if (options.merge_k_sigma > 0) scales = internal::EstimatePlaneScales(cloud, planes, np);
+  const stages::internal::NoiseParams np = MakeNoiseParams(cloud, options);
+  std::vector<stages::internal::PlaneScale> scales;
+  if (options.merge_k_sigma > 0) scales = stages::internal::EstimatePlaneScales(cloud, planes, np);
   std::vector<Plane> merged = MergeCoplanar(cloud, options, scales, np, std::move(planes));
   if (options.label_k_sigma > 0) {
-    scales = internal::EstimatePlaneScales(cloud, merged, np);
-    size_t n = internal::AssignByScale(cloud, scales, np, &merged);
+    scales = stages::internal::EstimatePlaneScales(cloud, merged, np);
+    size_t n = stages::internal::AssignByScale(cloud, scales, np, &merged);
     LogVerbose("planes: " + std::to_string(n) + " points joined a plane within " +
                std::to_string(options.label_k_sigma) + " sigma");
     for (size_t i = 0; i < merged.size(); ++i) merged[i].noise_sigma_m = scales[i].max_sigma();

@@ -6,7 +6,7 @@
 
 #include "scan2bim/core/math.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 namespace {
 
 // Normals within this angle of a direction support it: PCA normals of a
@@ -102,4 +102,4 @@ Eigen::Vector3d NearestDominant(const Direction dirs[3], const Eigen::Vector3d& 
   return best;
 }
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

@@ -4,7 +4,7 @@
 
 #include "internal/openings_point_index.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -222,4 +222,4 @@ void RasterPointIndex::ViewCandidates(const Plane& w, const FaceRect& f, double 
   std::sort(slots->begin(), slots->end());
 }
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

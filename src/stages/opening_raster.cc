@@ -9,7 +9,7 @@
 #include "internal/openings_shapes.h"
 #include "scan2bim/core/math.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -441,4 +441,4 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const RasterPointIndex& index,
   return r;
 }
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

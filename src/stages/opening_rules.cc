@@ -7,7 +7,7 @@
 
 #include "internal/openings_raster.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 namespace {
 
 // The wall around an opening: a strip this wide on each side (a few of the
@@ -526,4 +526,4 @@ bool FitOpening(const WallRaster& r, const Plane& wall, CellRect c, const Openin
   return FitRect(r, wall, g, closed, o, out, sigma_m);
 }
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

@@ -17,7 +17,7 @@
 
 #include "internal/openings_shapes.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 namespace {
 
 using Ik = CGAL::Exact_predicates_inexact_constructions_kernel;
@@ -171,4 +171,4 @@ std::vector<Ring2> WallGapRings(const std::vector<Eigen::Vector2d>& points, doub
   return out;
 }
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

@@ -8,7 +8,7 @@
 #include "internal/openings_trim.h"
 #include "scan2bim/core/math.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 namespace {
 
 // A jamb column is trim in this share of its known cells up to its top ...
@@ -352,4 +352,4 @@ std::vector<TrimDoor> TrimDoors(const WorkingCloud& cloud, const Plane& w, const
   return out;
 }
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

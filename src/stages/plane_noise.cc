@@ -7,7 +7,7 @@
 
 #include "internal/plane_fit.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 namespace {
 
 constexpr double kMadToSigma = 1.482602218505602;  // 1 / Phi^-1(3/4)
@@ -277,4 +277,4 @@ double ShareInBand(const WorkingCloud& cloud, const Plane& a, const PlaneScale& 
   return static_cast<double>(in) / static_cast<double>(tested);
 }
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

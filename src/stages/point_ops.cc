@@ -15,7 +15,7 @@
 
 #include "scan2bim/core/log.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point3 = Kernel::Point_3;
@@ -398,4 +398,4 @@ double MedianSpacing(const std::vector<Eigen::Vector3f>& points, size_t sample) 
   return d[d.size() / 2];
 }
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

@@ -102,7 +102,8 @@ void VoxelGrid(const PointCloud& in, const Frame& frame, double voxel, WorkingCl
 
 // Statistical outlier removal on the voxel centroids (paper 000 §3.1): the
 // points whose mean distance to their k nearest lies above mean + ratio sigma.
-std::vector<uint8_t> Inliers(const internal::NeighbourTable& table, int k, double std_ratio) {
+std::vector<uint8_t> Inliers(const stages::internal::NeighbourTable& table, int k,
+                             double std_ratio) {
   const std::vector<float> mean = table.MeanDistance(k);
   double s = 0, ss = 0;
   for (float m : mean) {
@@ -145,7 +146,7 @@ void OutliersAndNormals(const PreprocessOptions& o, const std::string& path, Wor
   std::vector<uint32_t> offsets;
   std::vector<int32_t> neighbors;
   {
-    internal::NeighbourTable table(out->points, std::max(remove ? k + 1 : 0, o.normal_k));
+    stages::internal::NeighbourTable table(out->points, std::max(remove ? k + 1 : 0, o.normal_k));
     if (remove) keep = Inliers(table, k, o.outlier_std_ratio);
     const size_t kept = remove ? size_t(std::count(keep.begin(), keep.end(), 1)) : out->size();
     if (kept < 3)
@@ -201,7 +202,7 @@ void RefitTwoFacedNormals(const PreprocessOptions& o, WorkingCloud* cloud) {
       cloud->neighbor_offsets.size() != n + 1)
     return;
   std::vector<uint8_t> refit(n, 0);
-  internal::ParallelFor(n, [&](size_t b, size_t e) {
+  stages::internal::ParallelFor(n, [&](size_t b, size_t e) {
     std::vector<std::size_t> own, others;
     for (size_t i = b; i < e; ++i) {
       if (cloud->curvature[i] < o.refit_min_curvature || cloud->origin_index[i] < 0) continue;
@@ -219,7 +220,7 @@ void RefitTwoFacedNormals(const PreprocessOptions& o, WorkingCloud* cloud) {
       Eigen::Vector3f normal;
       float curvature;
       double middle;
-      internal::Pca(cloud->points, own, &normal, &curvature, &middle);
+      stages::internal::Pca(cloud->points, own, &normal, &curvature, &middle);
       if (middle < kMinPlaneMiddleShare || curvature > o.refit_max_ratio * cloud->curvature[i])
         continue;
       // The others must form a second sheet off this face (a depth camera's
@@ -290,7 +291,7 @@ WorkingCloud Preprocess(const PointCloud& cloud, const Frame& frame,
   if (any_origin || out.virtual_origins) {
     RefitTwoFacedNormals(options, &out);
     OrientTowardsOrigins(&out);
-  } else if (!internal::OrientNormalsMst(out.points, options.normal_k, &out.normals)) {
+  } else if (!stages::internal::OrientNormalsMst(out.points, options.normal_k, &out.normals)) {
     LogVerbose("preprocess: some normals could not be oriented consistently");
   }
   return out;

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <numeric>
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 namespace {
 
 // A RegionType for CGAL::Shape_detection::Region_growing that keeps running
@@ -29,7 +29,8 @@ class IncrementalPlaneRegion {
 
   bool is_part_of_region(std::size_t, std::size_t query, const std::vector<std::size_t>&) const {
     Eigen::Vector3d p = points_[query].cast<double>();
-    double tol = tolerance_.empty() ? max_distance_ : std::max<double>(max_distance_, tolerance_[query]);
+    double tol =
+        tolerance_.empty() ? max_distance_ : std::max<double>(max_distance_, tolerance_[query]);
     if (std::abs(normal_.dot(p) - offset_) > tol) return false;
     return std::abs(normal_.dot(normals_[query].cast<double>())) >= min_cos_;
   }
@@ -128,4 +129,4 @@ std::vector<std::vector<int32_t>> GrowPlaneRegions(const std::vector<Eigen::Vect
   return out;
 }
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

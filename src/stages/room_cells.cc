@@ -6,7 +6,7 @@
 
 #include "internal/rooms_cells.h"
 
-namespace scan2bim::rooms {
+namespace scan2bim::stages::internal::rooms {
 namespace {
 
 // Owners of a plan raster cell besides a room index.
@@ -225,4 +225,4 @@ size_t DropWallCells(const std::vector<WallLine>& walls, const std::vector<doubl
   return dropped;
 }
 
-}  // namespace scan2bim::rooms
+}  // namespace scan2bim::stages::internal::rooms

@@ -13,7 +13,7 @@
 
 #include "internal/rooms_footprint.h"
 
-namespace scan2bim::rooms {
+namespace scan2bim::stages::internal::rooms {
 namespace {
 
 using RoomKernel = CGAL::Exact_predicates_inexact_constructions_kernel;
@@ -312,4 +312,4 @@ std::vector<Eigen::Vector2d> CleanPolygon(const std::vector<Eigen::Vector2d>& po
   return out;
 }
 
-}  // namespace scan2bim::rooms
+}  // namespace scan2bim::stages::internal::rooms

@@ -8,7 +8,7 @@
 
 #include "internal/rooms_graph.h"
 
-namespace scan2bim::rooms {
+namespace scan2bim::stages::internal::rooms {
 namespace {
 
 bool InWall(const WallTest& t, const Eigen::Vector2d& mid, const Eigen::Vector2d& axis) {
@@ -137,4 +137,4 @@ std::vector<RoomAdjacency> DoorAdjacency(const VoxelGrid& g, double voxel_m,
   return edges;
 }
 
-}  // namespace scan2bim::rooms
+}  // namespace scan2bim::stages::internal::rooms

@@ -4,7 +4,7 @@
 
 #include "internal/rooms_grid.h"
 
-namespace scan2bim::rooms {
+namespace scan2bim::stages::internal::rooms {
 
 Voxel* VoxelGrid::Find(int i, int j, int k) {
   Key bk = Pack(i >> 3, j >> 3, k >> 3);
@@ -196,4 +196,4 @@ std::vector<int32_t> LabelPoints(const WorkingCloud& cloud, const VoxelGrid& g, 
   return out;
 }
 
-}  // namespace scan2bim::rooms
+}  // namespace scan2bim::stages::internal::rooms

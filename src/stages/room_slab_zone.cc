@@ -6,7 +6,7 @@
 #include "internal/rooms_slab_zone.h"
 #include "internal/slab_raster.h"
 
-namespace scan2bim::rooms {
+namespace scan2bim::stages::internal::rooms {
 
 namespace {
 
@@ -133,4 +133,4 @@ std::vector<Cell2> UnderTopOverFloor(const WorkingCloud& cloud, const std::vecto
   return out;
 }
 
-}  // namespace scan2bim::rooms
+}  // namespace scan2bim::stages::internal::rooms

@@ -11,7 +11,7 @@
 #include "internal/rooms_slab_zone.h"
 #include "internal/rooms_space.h"
 
-namespace scan2bim::rooms {
+namespace scan2bim::stages::internal::rooms {
 namespace {
 
 // A floor plane belongs to a storey whose floor level is this close (metres).
@@ -305,4 +305,4 @@ size_t RestoreEnclosedUnseen(VoxelGrid* g, int connectivity, std::vector<Key>* i
   return moved;
 }
 
-}  // namespace scan2bim::rooms
+}  // namespace scan2bim::stages::internal::rooms

@@ -26,13 +26,13 @@ void RoomOptions::Check() const { CheckOptionRanges("rooms", *this); }
 
 namespace {
 
-using rooms::Cell2;
-using rooms::CellOf;
-using rooms::Key;
-using rooms::Pack;
-using rooms::Storey;
-using rooms::Unpack;
-using rooms::VoxelGrid;
+using stages::internal::rooms::Cell2;
+using stages::internal::rooms::CellOf;
+using stages::internal::rooms::Key;
+using stages::internal::rooms::Pack;
+using stages::internal::rooms::Storey;
+using stages::internal::rooms::Unpack;
+using stages::internal::rooms::VoxelGrid;
 
 // Columns either side of a plan cell searched for a storey's top: a far
 // ceiling is sampled at decimetres.
@@ -48,8 +48,8 @@ bool UnderCover(const VoxelGrid& g, const std::vector<Storey>& storeys, const Ei
     for (int di = -kCoverSearchCells; di <= kCoverSearchCells; ++di)
       for (int dj = -kCoverSearchCells; dj <= kCoverSearchCells; ++dj)
         for (int kk = k; kk <= st.band_hi + 1; ++kk) {
-          const rooms::Voxel* w = g.Find(i + di, j + dj, kk);
-          if (w && w->state == rooms::kOccupied) return true;
+          const stages::internal::rooms::Voxel* w = g.Find(i + di, j + dj, kk);
+          if (w && w->state == stages::internal::rooms::kOccupied) return true;
         }
   }
   return false;
@@ -68,8 +68,9 @@ double StructuringElementM(const VoxelGrid& g, const std::vector<Storey>& storey
   if (se > 0) return se;
   const double v = o.room_voxel_m;
   auto inside_at = [&](const Eigen::Vector3d& q) {
-    const rooms::Voxel* w = g.Find(CellOf(q.x(), v), CellOf(q.y(), v), CellOf(q.z(), v));
-    return w && w->state != rooms::kOutside;
+    const stages::internal::rooms::Voxel* w =
+        g.Find(CellOf(q.x(), v), CellOf(q.y(), v), CellOf(q.z(), v));
+    return w && w->state != stages::internal::rooms::kOutside;
   };
   std::map<int, const Plane*> plane_by_id;
   for (const Plane& p : planes) plane_by_id[p.id] = &p;
@@ -128,7 +129,7 @@ void DropLowCores(const std::vector<Key>& inside, const std::vector<Storey>& sto
   for (Key key : inside) {
     int i, j, k;
     Unpack(key, &i, &j, &k);
-    rooms::Voxel* w = g->Find(i, j, k);
+    stages::internal::rooms::Voxel* w = g->Find(i, j, k);
     if (w->label >= first_pass && low[w->label]) w->label = -1;
   }
 }
@@ -140,25 +141,30 @@ CoreLabels LabelCores(const std::vector<Key>& inside, const std::vector<Storey>&
                       int r2, const RoomOptions& o, VoxelGrid* g) {
   const int conn = o.room_connectivity;
   CoreLabels labels;
-  rooms::Erode(g, inside, rooms::kInside, rooms::kCore, r);
-  labels.first_pass = rooms::LabelComponents(g, inside, rooms::kCore, conn, 0);
-  rooms::Grow(g, inside, rooms::kInside, conn, r);
+  stages::internal::rooms::Erode(g, inside, stages::internal::rooms::kInside,
+                                 stages::internal::rooms::kCore, r);
+  labels.first_pass =
+      stages::internal::rooms::LabelComponents(g, inside, stages::internal::rooms::kCore, conn, 0);
+  stages::internal::rooms::Grow(g, inside, stages::internal::rooms::kInside, conn, r);
   for (Key key : inside) {
     int i, j, k;
     Unpack(key, &i, &j, &k);
-    rooms::Voxel* w = g->Find(i, j, k);
-    if (w->label < 0) w->mask |= rooms::kLeft;
+    stages::internal::rooms::Voxel* w = g->Find(i, j, k);
+    if (w->label < 0) w->mask |= stages::internal::rooms::kLeft;
   }
-  rooms::Erode(g, inside, rooms::kLeft, rooms::kCore2, r2);
-  labels.count = rooms::LabelComponents(g, inside, rooms::kCore2, conn, labels.first_pass);
+  stages::internal::rooms::Erode(g, inside, stages::internal::rooms::kLeft,
+                                 stages::internal::rooms::kCore2, r2);
+  labels.count = stages::internal::rooms::LabelComponents(
+      g, inside, stages::internal::rooms::kCore2, conn, labels.first_pass);
   DropLowCores(inside, storeys, labels, r2, o, g);
-  rooms::Grow(g, inside, rooms::kLeft, conn, r2);
+  stages::internal::rooms::Grow(g, inside, stages::internal::rooms::kLeft, conn, r2);
   return labels;
 }
 
 // The wall planes as plan lines, with the tolerances of the rooms options.
-rooms::WallTest WallLines(const std::vector<Plane>& planes, const RoomOptions& o) {
-  rooms::WallTest walls;
+stages::internal::rooms::WallTest WallLines(const std::vector<Plane>& planes,
+                                            const RoomOptions& o) {
+  stages::internal::rooms::WallTest walls;
   walls.gap_m = o.room_wall_gap_m;
   walls.margin_m = o.room_wall_margin_m;
   walls.cos_angle = std::cos(o.room_wall_angle_deg * kDeg);
@@ -166,7 +172,7 @@ rooms::WallTest WallLines(const std::vector<Plane>& planes, const RoomOptions& o
     if (p.cls != PointClass::kWall) continue;
     Eigen::Vector2d n(p.normal.x(), p.normal.y());
     if (n.norm() < 1e-6) continue;
-    rooms::WallLine w;
+    stages::internal::rooms::WallLine w;
     w.n = n / n.norm();
     w.d = (p.offset - p.normal.z() * p.centroid.z()) / n.norm();
     w.lo = p.min.head<2>();
@@ -181,37 +187,39 @@ rooms::WallTest WallLines(const std::vector<Plane>& planes, const RoomOptions& o
 // What is left fills from the nearest label, first without crossing a
 // wall's thickness, so that a room does not flood its neighbour's corners
 // through a doorway; the doorways last.
-void FillFromNearest(const rooms::WallTest& walls, const std::vector<Key>& inside,
+void FillFromNearest(const stages::internal::rooms::WallTest& walls, const std::vector<Key>& inside,
                      const RoomOptions& o, VoxelGrid* g) {
   const double v = o.room_voxel_m;
   for (Key key : inside) {
     int i, j, k;
     Unpack(key, &i, &j, &k);
     const Eigen::Vector2d c((i + 0.5) * v, (j + 0.5) * v);
-    rooms::Voxel* w = g->Find(i, j, k);
-    for (const rooms::WallLine& wall : walls.walls) {
+    stages::internal::rooms::Voxel* w = g->Find(i, j, k);
+    for (const stages::internal::rooms::WallLine& wall : walls.walls) {
       const double ahead = wall.n.dot(c) - wall.d;  // > 0 on the room side of the face
       if (ahead > 0.5 * v || ahead < -o.room_wall_gap_m) continue;
       Eigen::Vector2d lo = wall.lo.array() - o.room_wall_margin_m;
       Eigen::Vector2d hi = wall.hi.array() + o.room_wall_margin_m;
       if ((c.array() < lo.array()).any() || (c.array() > hi.array()).any()) continue;
-      w->mask |= rooms::kTemp1;
+      w->mask |= stages::internal::rooms::kTemp1;
       break;
     }
   }
-  rooms::Grow(g, inside, rooms::kInside, o.room_connectivity, -1, rooms::kTemp1);
-  rooms::Grow(g, inside, rooms::kInside, o.room_connectivity, -1);
+  stages::internal::rooms::Grow(g, inside, stages::internal::rooms::kInside, o.room_connectivity,
+                                -1, stages::internal::rooms::kTemp1);
+  stages::internal::rooms::Grow(g, inside, stages::internal::rooms::kInside, o.room_connectivity,
+                                -1);
 }
 
 // Merges the fragments touching over a wide interface that is not a
 // doorway, relabelling the voxels by group; returns the number of groups.
-int MergeTouching(const rooms::WallTest& walls, const std::vector<Key>& inside,
+int MergeTouching(const stages::internal::rooms::WallTest& walls, const std::vector<Key>& inside,
                   const CoreLabels& labels, const RoomOptions& o, VoxelGrid* g) {
   const double v = o.room_voxel_m;
-  auto interfaces = rooms::FindInterfaces(*g, inside, v, walls);
-  std::vector<int> merged =
-      rooms::MergeFragments(labels.count, interfaces, v, o.room_merge_min_interface_m2,
-                            o.room_merge_max_wall_ratio, o.room_merge_free_area_m2);
+  auto interfaces = stages::internal::rooms::FindInterfaces(*g, inside, v, walls);
+  std::vector<int> merged = stages::internal::rooms::MergeFragments(
+      labels.count, interfaces, v, o.room_merge_min_interface_m2, o.room_merge_max_wall_ratio,
+      o.room_merge_free_area_m2);
   for (const auto& f : interfaces)
     LogVerbose("rooms: labels " + std::to_string(f.a) + "-" + std::to_string(f.b) + ": " +
                std::to_string(f.faces) + " faces, " + std::to_string(f.wall_faces) +
@@ -225,7 +233,7 @@ int MergeTouching(const rooms::WallTest& walls, const std::vector<Key>& inside,
   for (Key key : inside) {
     int i, j, k;
     Unpack(key, &i, &j, &k);
-    rooms::Voxel* w = g->Find(i, j, k);
+    stages::internal::rooms::Voxel* w = g->Find(i, j, k);
     if (w->label >= 0) w->label = merged[w->label];
   }
   return groups;
@@ -233,9 +241,9 @@ int MergeTouching(const rooms::WallTest& walls, const std::vector<Key>& inside,
 
 // The voxel groups that become rooms.
 struct Groups {
-  std::vector<std::set<rooms::Cell2>> cells;  // observed plan cells per group
-  std::vector<int> storey_of;                 // storey per group
-  std::vector<int> room_of;                   // room index per group, -1: dropped
+  std::vector<std::set<stages::internal::rooms::Cell2>> cells;  // observed plan cells per group
+  std::vector<int> storey_of;                                   // storey per group
+  std::vector<int> room_of;                                     // room index per group, -1: dropped
   int rooms = 0;
 };
 
@@ -246,7 +254,8 @@ Groups KeepRooms(const WorkingCloud& cloud, const std::vector<Key>& inside,
                  VoxelGrid* g) {
   const double v = o.room_voxel_m;
   std::vector<char> by_probe;
-  std::vector<int32_t> point_label = rooms::LabelPoints(cloud, *g, v, o.room_probe_m, &by_probe);
+  std::vector<int32_t> point_label =
+      stages::internal::rooms::LabelPoints(cloud, *g, v, o.room_probe_m, &by_probe);
   std::vector<int> support(groups, 0);
   for (size_t i = 0; i < cloud.size(); ++i)
     if (by_probe[i] && point_label[i] >= 0) ++support[point_label[i]];
@@ -256,10 +265,11 @@ Groups KeepRooms(const WorkingCloud& cloud, const std::vector<Key>& inside,
   for (Key key : inside) {
     int i, j, k;
     Unpack(key, &i, &j, &k);
-    const rooms::Voxel* w = g->Find(i, j, k);
+    const stages::internal::rooms::Voxel* w = g->Find(i, j, k);
     const int l = w->label;
     if (l < 0) continue;
-    if (!(w->mask & rooms::kUnseen)) out.cells[l].insert({i, j});  // footprints: observed space
+    if (!(w->mask & stages::internal::rooms::kUnseen))
+      out.cells[l].insert({i, j});  // footprints: observed space
     for (size_t s = 0; s < storeys.size(); ++s)
       if (k >= storeys[s].band_lo && k <= storeys[s].band_hi) out.storey_of[l] = int(s);
   }
@@ -270,7 +280,7 @@ Groups KeepRooms(const WorkingCloud& cloud, const std::vector<Key>& inside,
   for (Key key : inside) {
     int i, j, k;
     Unpack(key, &i, &j, &k);
-    rooms::Voxel* w = g->Find(i, j, k);
+    stages::internal::rooms::Voxel* w = g->Find(i, j, k);
     if (w->label >= 0) w->label = out.room_of[w->label];
   }
   return out;
@@ -281,20 +291,21 @@ Groups KeepRooms(const WorkingCloud& cloud, const std::vector<Key>& inside,
 // (faces spanning the storey's mid-height) removed.
 void CompleteFootprintCells(const std::vector<Key>& inside, const std::vector<Key>& occupied,
                             const std::vector<Storey>& storeys, const std::vector<Plane>& planes,
-                            const std::vector<Opening>& doors, const rooms::WallTest& walls,
-                            const RoomOptions& o, Groups* groups) {
+                            const std::vector<Opening>& doors,
+                            const stages::internal::rooms::WallTest& walls, const RoomOptions& o,
+                            Groups* groups) {
   const double v = o.room_voxel_m;
   const double cos_parallel = std::cos(o.room_snap_angle_deg * kDeg);
   const std::vector<Cell2> doorways =
-      rooms::DoorwayCells(planes, doors, 0.5 * (o.room_wall_gap_m + v), v);
+      stages::internal::rooms::DoorwayCells(planes, doors, 0.5 * (o.room_wall_gap_m + v), v);
   size_t filled = 0, dropped = 0;
   for (size_t s = 0; s < storeys.size(); ++s) {
     const double mid = 0.5 * (storeys[s].floor_z + storeys[s].ceiling_z);
-    std::vector<rooms::WallLine> faces;
-    for (const rooms::WallLine& w : walls.walls)
+    std::vector<stages::internal::rooms::WallLine> faces;
+    for (const stages::internal::rooms::WallLine& w : walls.walls)
       if (w.z_lo <= mid && w.z_hi >= mid) faces.push_back(w);
     const std::vector<double> thickness =
-        rooms::FaceThickness(faces, o.room_wall_gap_m, cos_parallel);
+        stages::internal::rooms::FaceThickness(faces, o.room_wall_gap_m, cos_parallel);
     std::vector<std::set<Cell2>*> cells;
     std::vector<char> kept;
     for (size_t l = 0; l < groups->cells.size(); ++l)
@@ -302,14 +313,17 @@ void CompleteFootprintCells(const std::vector<Key>& inside, const std::vector<Ke
         cells.push_back(&groups->cells[l]);
         kept.push_back(groups->room_of[l] >= 0);
       }
-    std::vector<Cell2> barrier = rooms::StoreyPlanCells(occupied, storeys[s], true, v);
-    const std::vector<Cell2> face_cells = rooms::FaceCells(faces, v);
+    std::vector<Cell2> barrier =
+        stages::internal::rooms::StoreyPlanCells(occupied, storeys[s], true, v);
+    const std::vector<Cell2> face_cells = stages::internal::rooms::FaceCells(faces, v);
     barrier.insert(barrier.end(), face_cells.begin(), face_cells.end());
     barrier.insert(barrier.end(), doorways.begin(), doorways.end());
-    filled += rooms::FillShadows(rooms::StoreyPlanCells(inside, storeys[s], false, v), barrier,
-                                 faces, thickness, walls.cos_angle, v, kept, cells);
+    filled += stages::internal::rooms::FillShadows(
+        stages::internal::rooms::StoreyPlanCells(inside, storeys[s], false, v), barrier, faces,
+        thickness, walls.cos_angle, v, kept, cells);
     for (size_t l = 0; l < cells.size(); ++l)
-      if (kept[l]) dropped += rooms::DropWallCells(faces, thickness, v, v, cells[l]);
+      if (kept[l])
+        dropped += stages::internal::rooms::DropWallCells(faces, thickness, v, v, cells[l]);
   }
   LogVerbose("rooms: footprints: " + std::to_string(filled) + " unobserved cells enclosed, " +
              std::to_string(dropped) + " cells inside walls removed");
@@ -343,7 +357,8 @@ SlabHeights RoomSlabHeights(const WorkingCloud& cloud, const std::vector<Plane>&
 std::vector<Room> DescribeRooms(const WorkingCloud& cloud, const std::vector<Plane>& planes,
                                 const std::vector<int32_t>& point_room,
                                 const std::vector<Storey>& storeys, const Groups& groups,
-                                const rooms::WallTest& walls, const RoomOptions& o) {
+                                const stages::internal::rooms::WallTest& walls,
+                                const RoomOptions& o) {
   const double v = o.room_voxel_m;
   const SlabHeights heights = RoomSlabHeights(cloud, planes, point_room, groups.rooms);
   const double cos_snap = std::cos(o.room_snap_angle_deg * kDeg);
@@ -355,14 +370,17 @@ std::vector<Room> DescribeRooms(const WorkingCloud& cloud, const std::vector<Pla
     char name[32];
     std::snprintf(name, sizeof(name), "room_%02d", rm);
     room.name = name;
-    auto outline = rooms::OutlineOfCells({groups.cells[l].begin(), groups.cells[l].end()}, v);
-    outline = rooms::SimplifyClosed(outline, o.room_simplify_m);
-    auto snapped = rooms::SnapEdges(outline, walls.walls, o.room_snap_m, cos_snap,
-                                    o.room_wall_margin_m, 0.5 * v);
+    auto outline = stages::internal::rooms::OutlineOfCells(
+        {groups.cells[l].begin(), groups.cells[l].end()}, v);
+    outline = stages::internal::rooms::SimplifyClosed(outline, o.room_simplify_m);
+    auto snapped = stages::internal::rooms::SnapEdges(outline, walls.walls, o.room_snap_m, cos_snap,
+                                                      o.room_wall_margin_m, 0.5 * v);
     // Snapping may fold a polygon with short edges: keep the cell outline then.
-    if (rooms::SignedArea(snapped) > 0.5 * rooms::SignedArea(outline)) outline = snapped;
-    room.footprint = rooms::CleanPolygon(outline);
-    room.area_m2 = rooms::SignedArea(outline);
+    if (stages::internal::rooms::SignedArea(snapped) >
+        0.5 * stages::internal::rooms::SignedArea(outline))
+      outline = snapped;
+    room.footprint = stages::internal::rooms::CleanPolygon(outline);
+    room.area_m2 = stages::internal::rooms::SignedArea(outline);
     const Storey& st = storeys[groups.storey_of[l]];
     room.floor_z = Median(heights.floor_z[rm]).value_or(st.floor_z);
     room.ceiling_z = Median(heights.ceiling_z[rm]).value_or(st.ceiling_z);
@@ -373,17 +391,19 @@ std::vector<Room> DescribeRooms(const WorkingCloud& cloud, const std::vector<Pla
 
 // Adjacency: through the doors when known, else through open passages.
 std::vector<RoomAdjacency> Adjacency(const VoxelGrid& g, const std::vector<Key>& inside,
-                                     const rooms::WallTest& walls, const std::vector<Plane>& planes,
+                                     const stages::internal::rooms::WallTest& walls,
+                                     const std::vector<Plane>& planes,
                                      const std::vector<Opening>& doors, const RoomOptions& o,
                                      std::vector<Room>* rooms_out) {
   const double v = o.room_voxel_m;
   if (!doors.empty()) {
     std::vector<int> identity(rooms_out->size());
     for (size_t i = 0; i < identity.size(); ++i) identity[i] = int(i);
-    return rooms::DoorAdjacency(g, v, identity, doors, planes, o.room_door_probe_m, rooms_out);
+    return stages::internal::rooms::DoorAdjacency(g, v, identity, doors, planes,
+                                                  o.room_door_probe_m, rooms_out);
   }
   std::vector<RoomAdjacency> out;
-  for (const auto& f : rooms::FindInterfaces(g, inside, v, walls)) {
+  for (const auto& f : stages::internal::rooms::FindInterfaces(g, inside, v, walls)) {
     if (f.faces * v * v < o.room_merge_min_interface_m2) continue;
     RoomAdjacency e;
     e.a = f.a;
@@ -402,16 +422,18 @@ RoomResult SegmentRooms(const WorkingCloud& cloud, const std::vector<Plane>& pla
   result.point_room.assign(cloud.size(), -1);
   if (cloud.size() == 0) return result;
   const double v = o.room_voxel_m;
-  const std::vector<Storey> storeys = rooms::FindStoreys(cloud, planes, o);
+  const std::vector<Storey> storeys = stages::internal::rooms::FindStoreys(cloud, planes, o);
   result.storeys = int(storeys.size());
 
   VoxelGrid g;
-  const std::vector<Key> occupied = rooms::MarkOccupied(cloud, v, &g);
-  std::vector<Key> inside = rooms::MarkInside(cloud, planes, storeys, occupied, o, &g);
+  const std::vector<Key> occupied = stages::internal::rooms::MarkOccupied(cloud, v, &g);
+  std::vector<Key> inside =
+      stages::internal::rooms::MarkInside(cloud, planes, storeys, occupied, o, &g);
   std::vector<Key> unseen;
-  if (rooms::HasOrigins(cloud)) {
-    unseen = rooms::SplitUnseen(cloud, v, &g, &inside);
-    const size_t restored = rooms::RestoreEnclosedUnseen(&g, o.room_connectivity, &inside, &unseen);
+  if (stages::internal::rooms::HasOrigins(cloud)) {
+    unseen = stages::internal::rooms::SplitUnseen(cloud, v, &g, &inside);
+    const size_t restored =
+        stages::internal::rooms::RestoreEnclosedUnseen(&g, o.room_connectivity, &inside, &unseen);
     LogVerbose("rooms: " + std::to_string(unseen.size() + restored) + " unseen voxels, " +
                std::to_string(restored) + " of them in parts touching no observed space");
   }
@@ -421,7 +443,7 @@ RoomResult SegmentRooms(const WorkingCloud& cloud, const std::vector<Plane>& pla
   const int r = ErosionHalfSide(se, v);
   const int r2 = std::max(1, int(std::floor(r * o.room_small_se_ratio)));
   const CoreLabels labels = LabelCores(inside, storeys, r, r2, o, &g);
-  const rooms::WallTest walls = WallLines(planes, o);
+  const stages::internal::rooms::WallTest walls = WallLines(planes, o);
   FillFromNearest(walls, inside, o, &g);
   const int groups = MergeTouching(walls, inside, labels, o, &g);
 
@@ -432,13 +454,14 @@ RoomResult SegmentRooms(const WorkingCloud& cloud, const std::vector<Plane>& pla
   // keep to the observed cells).
   if (!unseen.empty()) {
     inside.insert(inside.end(), unseen.begin(), unseen.end());
-    rooms::Grow(&g, inside, rooms::kUnseen, o.room_connectivity, -1);
+    stages::internal::rooms::Grow(&g, inside, stages::internal::rooms::kUnseen, o.room_connectivity,
+                                  -1);
   }
 
   Groups kept = KeepRooms(cloud, inside, storeys, groups, o, &g);
   CompleteFootprintCells(inside, occupied, storeys, planes, doors, walls, o, &kept);
   std::vector<char> by_probe;
-  result.point_room = rooms::LabelPoints(cloud, g, v, o.room_probe_m, &by_probe);
+  result.point_room = stages::internal::rooms::LabelPoints(cloud, g, v, o.room_probe_m, &by_probe);
   result.rooms = DescribeRooms(cloud, planes, result.point_room, storeys, kept, walls, o);
   result.adjacency = Adjacency(g, inside, walls, planes, doors, o, &result.rooms);
   LogVerbose("rooms: " + std::to_string(kept.rooms) + " rooms in " +

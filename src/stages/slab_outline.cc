@@ -7,7 +7,7 @@
 #include "internal/rooms_footprint.h"
 #include "internal/slab_raster.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 namespace {
 
 // Own points covering less than this share of the room's footprint are a
@@ -292,4 +292,4 @@ std::vector<std::vector<Eigen::Vector2d>> SlabOutlines(const std::vector<Eigen::
   return out;
 }
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 namespace {
 
 // The 4-neighbours of cell k inside the raster; returns how many.
@@ -108,4 +108,4 @@ Mask PolygonCells(const Grid& g, const std::vector<Eigen::Vector2d>& poly) {
   return m;
 }
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

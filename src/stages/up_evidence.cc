@@ -8,7 +8,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 namespace {
 
 constexpr double kHorizontalCos = 0.985;  // normals within 10 deg of the axis
@@ -299,4 +299,4 @@ UpEvidence UpSignEvidence(const std::vector<Eigen::Vector3f>& points,
   return e;
 }
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

@@ -27,7 +27,7 @@ void ViewpointOptions::Check() const { CheckOptionRanges("preprocess", *this); }
 
 namespace {
 
-using internal::VoxelOccupancy;
+using stages::internal::VoxelOccupancy;
 
 // Nearest viewpoints tried per point before it counts as unseen: the nearest
 // few are in its room or the next; farther ones see it only by chance.
@@ -101,7 +101,7 @@ std::vector<Candidate> FindCandidates(const VoxelOccupancy& g, const std::vector
                              [&](const Candidate& c) { return c.cell[2] <= lowest_floor; }),
               out.end());
   const int r = std::max(1, int(std::lround(kOpennessRadiusM / g.voxel)));
-  internal::ParallelFor(out.size(), [&](size_t b, size_t e) {
+  stages::internal::ParallelFor(out.size(), [&](size_t b, size_t e) {
     for (size_t c = b; c < e; ++c) {
       const auto& x = out[c].cell;
       int free = 0;
@@ -144,7 +144,7 @@ std::vector<Eigen::Vector3f> ChooseViewpoints(const VoxelOccupancy& g,
   for (size_t c = 0; c < cands.size() && int(chosen.size()) < o.viewpoint_max_count; ++c) {
     if (covered[c]) continue;
     const Eigen::Vector3f v = g.Center(cands[c].cell);
-    internal::ParallelFor(sample.size(), [&](size_t b, size_t e) {
+    stages::internal::ParallelFor(sample.size(), [&](size_t b, size_t e) {
       for (size_t s = b; s < e; ++s) {
         const Eigen::Vector3f& p = points[sample[s]];
         const Eigen::Vector3f d = p - v;
@@ -161,7 +161,7 @@ std::vector<Eigen::Vector3f> ChooseViewpoints(const VoxelOccupancy& g,
     for (size_t s = 0; s < sample.size(); ++s) seen[s] |= sees[s];
     chosen.push_back(v);
     // Candidates this viewpoint sees nearby are in its open space: not tried again.
-    internal::ParallelFor(cands.size(), [&](size_t b, size_t e) {
+    stages::internal::ParallelFor(cands.size(), [&](size_t b, size_t e) {
       for (size_t k = b; k < e; ++k)
         if (!covered[k] && (g.Center(cands[k].cell) - v).squaredNorm() < cover2 &&
             g.LineOfSight(v, g.Center(cands[k].cell), 0.f))
@@ -193,7 +193,7 @@ void AssignPoints(const VoxelOccupancy& g, const std::vector<Eigen::Vector3f>& p
   std::vector<std::array<int16_t, kTriedPerPoint>> nearest(runs);
   const float range2 = float(o.viewpoint_max_range_m * o.viewpoint_max_range_m);
   const int m = int(vp->positions.size());
-  internal::ParallelFor(runs, [&](size_t b, size_t e) {
+  stages::internal::ParallelFor(runs, [&](size_t b, size_t e) {
     std::vector<std::pair<float, int>> by_dist(m);
     for (size_t r = b; r < e; ++r) {
       const uint32_t i = order[first[r]];

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 namespace {
 
 // Share of points trimmed at each end of every axis: stray far returns.
@@ -123,4 +123,4 @@ bool VoxelOccupancy::LineOfSight(const Eigen::Vector3f& a, const Eigen::Vector3f
   return true;
 }
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

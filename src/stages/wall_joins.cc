@@ -7,7 +7,7 @@
 #include "internal/model_walls.h"
 #include "scan2bim/core/math.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 namespace {
 
 // Walls closer than this to parallel meet in no corner.
@@ -149,4 +149,4 @@ void JoinWalls(const WallContext& ctx, const ModelOptions& o, std::vector<Wall>*
   }
 }
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

@@ -15,7 +15,7 @@
 #include <list>
 #include <map>
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 namespace {
 
 using Exact = CGAL::Exact_predicates_exact_constructions_kernel;
@@ -173,4 +173,4 @@ std::vector<Eigen::Vector2d> ConvexHull2(const std::vector<Eigen::Vector2d>& poi
   return hull;
 }
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

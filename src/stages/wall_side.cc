@@ -2,7 +2,7 @@
 
 #include "internal/model_walls.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 namespace {
 
 // Origin votes: a face whose points were seen from both sides this evenly
@@ -98,4 +98,4 @@ SeenSide DecideSeenSide(const WorkingCloud& cloud, const PointGrid2& grid,
   return {};
 }
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

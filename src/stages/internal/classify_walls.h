@@ -9,7 +9,7 @@
 #include "scan2bim/stages/classify.h"
 #include "scan2bim/stages/working_cloud.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 
 // The lowest floor and highest ceiling of the scan (else height quantiles).
 struct Levels {
@@ -34,4 +34,4 @@ void PromoteMissingWalls(const WorkingCloud& cloud, const ClassifyOptions& o, do
 // The extent of a plane's inliers along the horizontal direction t.
 std::pair<double, double> Span(const WorkingCloud& cloud, const Plane& p, const Eigen::Vector2d& t);
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 
 // A dominant normal direction and how many votes lie within 10 degrees of it.
 struct Direction {
@@ -31,4 +31,4 @@ Directions DominantDirections(const std::vector<Eigen::Vector3f>& votes);
 Eigen::Vector3d NearestDominant(const Direction dirs[3], const Eigen::Vector3d& ref,
                                 double min_cos);
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

@@ -8,7 +8,7 @@
 #include "scan2bim/stages/working_cloud.h"
 #include "wall_side.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 
 // What the wall steps look up in the cloud: points by position, which are
 // wall points, and the building's centre.
@@ -29,4 +29,4 @@ std::vector<Wall> BuildWalls(const WorkingCloud& cloud, const std::vector<Plane>
 // no point is seen through (clutter hid the corner).
 void JoinWalls(const WallContext& ctx, const ModelOptions& options, std::vector<Wall>* walls);
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

@@ -10,7 +10,7 @@
 #include "scan2bim/core/building_model.h"
 #include "scan2bim/stages/working_cloud.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 
 // The face area of a wall's raster: u = t . xy in [u0, u1], z in [v0, v1],
 // on the plane (t: the horizontal tangent, n the horizontal normal).
@@ -59,4 +59,4 @@ class RasterPointIndex {
   double max_range2_ = 0;
 };
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

@@ -12,7 +12,7 @@
 #include "scan2bim/core/building_model.h"
 #include "scan2bim/stages/detect_openings.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 
 struct WallRaster {
   // Frame: u = t . xy, the face at n . xy = offset_h (horizontal unit normal).
@@ -99,4 +99,4 @@ std::vector<CellRect> BlindDoorways(const WallRaster& r, const OpeningOptions& o
 bool FitOpening(const WallRaster& r, const Plane& wall, CellRect rect, const OpeningOptions& o,
                 Opening* out, std::array<double, 4>* sigma_m = nullptr);
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 
 using Ring2 = std::vector<Eigen::Vector2d>;
 
@@ -18,4 +18,4 @@ std::vector<Ring2> WallGapRings(const std::vector<Eigen::Vector2d>& points, doub
                                 double min_ring_area_m2, const Eigen::Vector2d& lo,
                                 const Eigen::Vector2d& hi);
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

@@ -10,7 +10,7 @@
 #include "openings_raster.h"
 #include "scan2bim/stages/working_cloud.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 
 struct TrimDoor {
   Opening opening;      // class door, state closed, on the host face
@@ -25,4 +25,4 @@ struct TrimDoor {
 std::vector<TrimDoor> TrimDoors(const WorkingCloud& cloud, const Plane& w, const WallRaster& r,
                                 const std::vector<int32_t>& near_face, const OpeningOptions& o);
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

@@ -6,7 +6,7 @@
 #include <thread>
 #include <vector>
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 
 // Worker threads of the stages: the cores, or $SCAN2BIM_THREADS when set (the
 // determinism test compares 1, 2 and 3; results must not depend on it).
@@ -37,4 +37,4 @@ void ParallelFor(size_t n, F&& f) {
   for (auto& th : pool) th.join();
 }
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

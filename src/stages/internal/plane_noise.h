@@ -11,7 +11,7 @@
 #include "scan2bim/core/building_model.h"
 #include "scan2bim/stages/working_cloud.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 
 struct NoiseParams {
   double k_sigma = 3.0;           // a point within k sigma of its plane belongs to it
@@ -91,4 +91,4 @@ size_t AssignByScale(const WorkingCloud& cloud, const std::vector<PlaneScale>& s
 double ShareInBand(const WorkingCloud& cloud, const Plane& a, const PlaneScale& sa, const Plane& b,
                    const NoiseParams& np);
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

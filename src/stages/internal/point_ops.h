@@ -8,7 +8,7 @@
 
 #include "parallel_for.h"  // ParallelFor, used with these helpers
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 
 // PCA of the neighbourhood `nb`: unit normal (unoriented), surface variation
 // lambda_min / sum and the middle eigenvalue's share (near 0 for a line).
@@ -70,4 +70,4 @@ bool OrientNormalsMst(const std::vector<Eigen::Vector3f>& points, int k,
 // Median nearest-neighbour distance over (at most) `sample` evenly spaced points.
 double MedianSpacing(const std::vector<Eigen::Vector3f>& points, size_t sample);
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

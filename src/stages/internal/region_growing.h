@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 
 struct RegionGrowingParams {
   double max_distance = 0.03;
@@ -24,4 +24,4 @@ std::vector<std::vector<int32_t>> GrowPlaneRegions(const std::vector<Eigen::Vect
                                                    const std::vector<float>& tolerance,
                                                    const RegionGrowingParams& params);
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

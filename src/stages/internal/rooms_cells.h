@@ -8,7 +8,7 @@
 #include "internal/rooms_footprint.h"
 #include "internal/rooms_space.h"
 
-namespace scan2bim::rooms {
+namespace scan2bim::stages::internal::rooms {
 
 // The plan cells of storey st among the voxel keys (occupied false: any voxel
 // in its band; true: between its floor and ceiling layers, as the contour's).
@@ -52,4 +52,4 @@ std::vector<double> FaceThickness(const std::vector<WallLine>& walls, double max
 size_t DropWallCells(const std::vector<WallLine>& walls, const std::vector<double>& thickness,
                      double cell_m, double margin_m, std::set<Cell2>* cells);
 
-}  // namespace scan2bim::rooms
+}  // namespace scan2bim::stages::internal::rooms

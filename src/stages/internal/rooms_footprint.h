@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-namespace scan2bim::rooms {
+namespace scan2bim::stages::internal::rooms {
 
 using Cell2 = std::pair<int, int>;  // (i, j) of a cell of side cell_m at the origin
 
@@ -48,4 +48,4 @@ std::vector<Eigen::Vector2d> CleanPolygon(const std::vector<Eigen::Vector2d>& po
 
 double SignedArea(const std::vector<Eigen::Vector2d>& poly);
 
-}  // namespace scan2bim::rooms
+}  // namespace scan2bim::stages::internal::rooms

@@ -10,7 +10,7 @@
 #include "scan2bim/core/building_model.h"
 #include "scan2bim/stages/segment_rooms.h"
 
-namespace scan2bim::rooms {
+namespace scan2bim::stages::internal::rooms {
 
 struct Interface {
   int a = -1, b = -1;  // labels, a < b
@@ -44,4 +44,4 @@ std::vector<RoomAdjacency> DoorAdjacency(const VoxelGrid& g, double voxel_m,
                                          const std::vector<Plane>& planes, double probe_m,
                                          std::vector<Room>* rooms);
 
-}  // namespace scan2bim::rooms
+}  // namespace scan2bim::stages::internal::rooms

@@ -10,7 +10,7 @@
 
 #include "scan2bim/stages/working_cloud.h"
 
-namespace scan2bim::rooms {
+namespace scan2bim::stages::internal::rooms {
 
 using Key = int64_t;
 constexpr int kKeyBits = 21;
@@ -104,4 +104,4 @@ int VoteLabel(const VoxelGrid& g, int i, int j, int k);
 std::vector<int32_t> LabelPoints(const WorkingCloud& cloud, const VoxelGrid& g, double voxel_m,
                                  double probe_m, std::vector<char>* by_probe);
 
-}  // namespace scan2bim::rooms
+}  // namespace scan2bim::stages::internal::rooms

@@ -10,7 +10,7 @@
 #include "scan2bim/core/building_model.h"
 #include "scan2bim/stages/working_cloud.h"
 
-namespace scan2bim::rooms {
+namespace scan2bim::stages::internal::rooms {
 
 struct SlabZoneParams {
   double floor_z = 0, ceiling_z = 0;  // the storey's levels
@@ -39,4 +39,4 @@ std::vector<Cell2> KeepInSlabZone(const WorkingCloud& cloud, const std::vector<P
 std::vector<Cell2> UnderTopOverFloor(const WorkingCloud& cloud, const std::vector<Plane>& planes,
                                      const SlabZoneParams& p);
 
-}  // namespace scan2bim::rooms
+}  // namespace scan2bim::stages::internal::rooms

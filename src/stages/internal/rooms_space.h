@@ -11,7 +11,7 @@
 #include "scan2bim/stages/segment_rooms.h"
 #include "scan2bim/stages/working_cloud.h"
 
-namespace scan2bim::rooms {
+namespace scan2bim::stages::internal::rooms {
 
 struct Storey {
   double floor_z = 0, ceiling_z = 0;
@@ -52,4 +52,4 @@ std::vector<Key> SplitUnseen(const WorkingCloud& cloud, double v, VoxelGrid* g,
 size_t RestoreEnclosedUnseen(VoxelGrid* g, int connectivity, std::vector<Key>* inside,
                              std::vector<Key>* unseen);
 
-}  // namespace scan2bim::rooms
+}  // namespace scan2bim::stages::internal::rooms

@@ -9,7 +9,7 @@
 #include "scan2bim/core/building_model.h"
 #include "scan2bim/stages/build_model.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 
 // Counter-clockwise outlines of the slab through the points `xy` (its own
 // floor or ceiling points), cut by `walls` (and the lines of their free
@@ -23,4 +23,4 @@ std::vector<std::vector<Eigen::Vector2d>> SlabOutlines(const std::vector<Eigen::
                                                        const std::vector<Eigen::Vector2d>& limit,
                                                        const ModelOptions& options);
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 
 using Mask = std::vector<char>;
 
@@ -42,4 +42,4 @@ int Components(const Grid& g, const Mask& m, std::vector<int>* label);
 // Cells whose centre lies inside the polygon.
 Mask PolygonCells(const Grid& g, const std::vector<Eigen::Vector2d>& poly);
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 
 struct UpEvidence {
   std::vector<double> levels;  // heights of the large horizontal slabs, ascending
@@ -42,4 +42,4 @@ double StoreyShare(const std::vector<Eigen::Vector3f>& points,
 double RefineManhattanDeg(const std::vector<Eigen::Vector3f>& normals,
                           const Eigen::Matrix3d& rotation, double fallback_deg);
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

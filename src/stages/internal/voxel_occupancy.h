@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 
 class VoxelOccupancy {
  public:
@@ -45,4 +45,4 @@ class VoxelOccupancy {
   const Eigen::Vector3f* MeanOf(size_t cell) const;
 };
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

@@ -7,7 +7,7 @@
 
 #include "scan2bim/core/mesh.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 
 struct WallFrame {
   Eigen::Vector3d origin;  // axis start at z = 0
@@ -25,11 +25,11 @@ struct Cut {
 // the face removed by the cuts (for checks against the openings).
 TriMesh WallSolidMesh(const WallFrame& frame, const std::vector<Cut>& cuts, double* cut_area);
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 
 // Convex hull (counter-clockwise) of 2D points, by CGAL.
 std::vector<Eigen::Vector2d> ConvexHull2(const std::vector<Eigen::Vector2d>& points);
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal

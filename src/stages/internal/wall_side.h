@@ -14,7 +14,7 @@
 #include "scan2bim/stages/build_model.h"
 #include "scan2bim/stages/working_cloud.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::stages::internal {
 
 // Points of the working cloud bucketed on a horizontal grid, for strip queries.
 class PointGrid2 {
@@ -68,4 +68,4 @@ void PointGrid2::ForEachIn(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi,
     }
 }
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::stages::internal
