@@ -7,6 +7,10 @@
 # clear width, height, jamb depth) are within TOL_MM of the truth.
 # Prints per-window success counts and error statistics (mm), writes
 # OUT/bench.json. Usage: scripts/bench_frames.sh [RUNS=100] [OUT=/tmp/bench_frames] [TOL_MM=5]
+# Environment: POSE_ERROR_M / POSE_ERROR_DEG (default 0) write each capture
+# off its pose by a seeded motion of that size (simulate --pose-error-*),
+# ALIGN (default auto) is --refine-align; the pose methods and the residual of
+# the final pose at each opening (mm, degrees) are reported too.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 RUNS=${1:-100}
@@ -22,11 +26,14 @@ mkdir -p "$OUT"
 for ((i = 1; i <= RUNS; i++)); do
   [ -f "$OUT/run$i/refine.json" ] && continue
   for st in 1 2 3; do
-    "$BIN" simulate -q "$SCENE" -o "$OUT/k2_${st}_$i.ply" --sensor kinect2 --stations $st --seed $i
+    "$BIN" simulate -q "$SCENE" -o "$OUT/k2_${st}_$i.ply" --sensor kinect2 --stations $st --seed $i \
+      --pose-error-m ${POSE_ERROR_M:-0} --pose-error-deg ${POSE_ERROR_DEG:-0}
   done
+  mkdir -p "$OUT/run$i"
+  for st in 1 2 3; do cp "$OUT/k2_${st}_$i.truth.json" "$OUT/run$i/k2_$st.truth.json"; done
   "$BIN" refine-openings -q "$OUT/model" "$OUT/k2_1_$i.ply" "$OUT/k2_2_$i.ply" "$OUT/k2_3_$i.ply" \
-    -o "$OUT/run$i" \
-    2>/dev/null || true
+    -o "$OUT/run$i" --refine-align ${ALIGN:-auto} \
+    2>"$OUT/run$i/stderr.txt" || true
   rm -f "$OUT"/k2_*_"$i".ply "$OUT"/k2_*_"$i".truth.json
 done
 python3 - "$OUT" "$RUNS" "$TOL" <<'PY'
@@ -46,17 +53,40 @@ for e in truth["elements"]:
         wins.append(dict(id=e["id"], c=(e["center"][0], e["center"][1]), width=d["clear_width_m"],
                          height=d["clear_height_m"], reveal_depth=d["jamb_depth_m"],
                          keys=["width", "height", "reveal_depth"]))
-stats = {w["id"]: dict(ok=0, refined=0, err={k: [] for k in w["keys"]}, mean=[], rms=[]) for w in wins}
+stats = {w["id"]: dict(ok=0, refined=0, err={k: [] for k in w["keys"]}, mean=[], rms=[],
+                       pose_mm=[], pose_deg=[]) for w in wins}
+def mat(v): return [[float(v[4 * r + c]) for c in range(4)] for r in range(4)]
+def mul(a, b): return [[sum(a[r][k] * b[k][c] for k in range(4)) for c in range(4)] for r in range(4)]
+methods, failed = {}, []
 for i in range(1, runs + 1):
     try: doc = json.load(open(f"{out}/run{i}/refine.json"))
-    except OSError: continue
+    except OSError:
+        try: failed.append((i, open(f"{out}/run{i}/stderr.txt").read().strip().splitlines()[-1]))
+        except (OSError, IndexError): failed.append((i, "?"))
+        continue
+    errs_T = []
+    for st in (1, 2, 3):
+        t = json.load(open(f"{out}/run{i}/k2_{st}.truth.json")).get("pose_error")
+        errs_T.append([list(map(float, r)) for r in t["transform"]] if t else
+                      [[float(r == c) for c in range(4)] for r in range(4)])
+    for p in doc["poses"]: methods[p["method"]] = methods.get(p["method"], 0) + 1
     for o in doc["openings"]:
         if not o["ok"]: continue
+        for k, p in enumerate(doc["poses"]):
+            if p.get("opening", o["opening"]) != o["opening"]: continue
+            T = mul(mul(mat(o["registration"]["transform"]), mat(p["transform"])), errs_T[k])
+            at = o["local_frame"]["origin"]
+            mv = [sum(T[r][c] * at[c] for c in range(3)) + T[r][3] - at[r] for r in range(3)]
+            tr = max(-1.0, min(1.0, (T[0][0] + T[1][1] + T[2][2] - 1) / 2))
+            pose = (math.sqrt(sum(x * x for x in mv)), math.degrees(math.acos(tr)))
+            break
+        else: pose = None
         W, H = o["width_m"], o["height_m"]
         org, u = o["local_frame"]["origin"], o["local_frame"]["u"]
         c = (org[0] + 0.5 * W * u[0], org[1] + 0.5 * W * u[1])
         w = min(wins, key=lambda w: math.hypot(w["c"][0] - c[0], w["c"][1] - c[1]))
         s = stats[w["id"]]; s["refined"] += 1
+        if pose: s["pose_mm"].append(pose[0]); s["pose_deg"].append(pose[1] / 1000)
         errs = {k: o[k + "_m"] - w[k] for k in w["keys"]}
         for k in w["keys"]: s["err"][k].append(errs[k])
         s["mean"].append(o["cloud_to_mesh_mean_mm"]); s["rms"].append(o["cloud_to_mesh_rms_mm"])
@@ -66,11 +96,15 @@ def ms(v):
     m = sum(v) / len(v); r = math.sqrt(sum(x * x for x in v) / len(v))
     return f"{1000*m:+.1f}/{1000*r:.1f}/{1000*max(abs(x) for x in v):.1f}"
 print(f"runs {runs}, tolerance {tol*1000:.0f} mm; errors mm as mean/RMS/max over refined runs")
+print("pose methods:", methods, f"; runs failed: {len(failed)}")
+for i, why in failed[:5]: print(f"  run {i}: {why}")
 for wid, s in stats.items():
     print(f"{wid}: refined {s['refined']}/{runs}, all within tolerance {s['ok']}/{runs}")
     for k in s["err"]: print(f"  {k:13s} {ms(s['err'][k])}")
+    if s["pose_mm"]: print(f"  pose residual at the opening mm {ms(s['pose_mm'])}, deg {ms(s['pose_deg'])}")
     if s["mean"]:
         print(f"  cloud-to-mesh mean {sum(s['mean'])/len(s['mean']):+.2f} mm, RMS {sum(s['rms'])/len(s['rms']):.2f} mm (averaged over runs)")
 json.dump({k: dict(ok=v["ok"], refined=v["refined"], errors_m=v["err"], c2m_mean_mm=v["mean"],
-                   c2m_rms_mm=v["rms"]) for k, v in stats.items()}, open(f"{out}/bench.json", "w"), indent=1)
+                   c2m_rms_mm=v["rms"], pose_residual_m=v["pose_mm"],
+                   pose_residual_kdeg=v["pose_deg"]) for k, v in stats.items()}, open(f"{out}/bench.json", "w"), indent=1)
 PY

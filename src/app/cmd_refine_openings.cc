@@ -9,29 +9,45 @@
 #include "scan2bim/pipeline/refine_openings.h"
 
 namespace scan2bim::app {
+namespace {
+
+const char* kUsage =
+    "MODEL_DIR CLOSE_RANGE.ply... -o OUT [--correspondences FILE] [options]\n\n"
+    "Each dense cloud is posed, then refined by ICP onto the TLS points of the openings it\n"
+    "covers. Its pose: --correspondences FILE, lines 'FROM TO xs ys zs xd yd zd' ('#'\n"
+    "comments, as scan2bim register --pairs): point (xs,ys,zs) of dense cloud FROM (1 = the\n"
+    "first dense cloud, in its file's coordinates) is (xd,yd,zd) of input TO = 0, the TLS\n"
+    "scan of MODEL_DIR; >= 4 non-collinear pairs per cloud, rigid fit (Umeyama), RMS at\n"
+    "most --refine-pairs-max-rms-m. A cloud without pairs: --refine-align auto searches\n"
+    "its pose (wall plane + in-plane depth image against the TLS around each opening;\n"
+    "its up axis within --refine-align-max-tilt-deg of the true up) and keeps the given\n"
+    "pose when it scores as well; a cloud matching no opening is an error naming it.\n"
+    "OUT/refine.json: poses (method, score, transform) and the refined openings.";
+
+}  // namespace
 
 int RunRefineOpenings(const Args& args) {
   std::vector<std::string> inputs;
-  std::string out_dir;
+  std::string out_dir, pairs;
   RefineOptions options;
   po::options_description desc("refine-openings options");
   AddCommonFlags(&desc);
   desc.add_options()("inputs", po::value<std::vector<std::string>>(&inputs),
                      "MODEL_DIR (a convert output) then the dense close-range clouds")(
-      "output,o", po::value<std::string>(&out_dir), "output directory");
+      "output,o", po::value<std::string>(&out_dir), "output directory")(
+      "correspondences", po::value<std::string>(&pairs),
+      "point pairs dense -> TLS giving the coarse poses (format above)");
   RegisterOptions("refine", &options, &desc);
   po::positional_options_description pos;
   pos.add("inputs", -1);
   po::variables_map vm;
-  if (!ParseCommandLine("refine-openings", "MODEL_DIR CLOSE_RANGE.ply... -o OUT [options]", args,
-                        desc, pos, &vm))
-    return 0;
+  if (!ParseCommandLine("refine-openings", kUsage, args, desc, pos, &vm)) return 0;
   if (inputs.size() < 2)
     throw Error("refine-openings", "", "give MODEL_DIR and at least one dense cloud");
   if (out_dir.empty())
     throw Error("refine-openings", inputs[0], "no output directory given (-o OUT)");
   const std::vector<std::string> dense(inputs.begin() + 1, inputs.end());
-  const nlohmann::json doc = RefineModelDir(inputs[0], dense, out_dir, options);
+  const nlohmann::json doc = RefineModelDir(inputs[0], dense, out_dir, options, pairs);
   if (GetLogLevel() != LogLevel::kQuiet)
     for (const auto& o : doc["openings"]) {
       char buf[256];

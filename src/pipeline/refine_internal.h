@@ -18,6 +18,11 @@ inline double Quantile(std::vector<double> v, double q) {
   return v[k];
 }
 
+// The local frame of opening k (origin on its host wall's face at the
+// bottom-left corner, n into the room), its rectangle and the host wall's
+// thickness; false when the opening has no host plane.
+bool OpeningFrame(const BuildingModel& model, size_t k, LocalFrame* f, Rect* r, double* wall_t);
+
 // The largest unassigned plane on (axis, sign) passing `pred`, given a role.
 template <class Pred>
 FramePlane* Take(std::vector<FramePlane>* planes, int axis, int sign, const char* role, Pred pred) {

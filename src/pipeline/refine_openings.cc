@@ -154,20 +154,12 @@ std::vector<OpeningRefinement> RefineOpenings(BuildingModel* model,
   for (size_t k = 0; k < model->openings.size(); ++k) {
     Opening& op = model->openings[k];
     const bool door = op.cls == PointClass::kDoor;
-    const Plane* host = nullptr;
-    for (const Plane& p : model->planes)
-      if (p.id == op.host_plane) host = &p;
-    if (!host) continue;
-    const double wall_t = op.host_wall >= 0 ? model->walls[op.host_wall].thickness_m : 0.15;
+    LocalFrame f;
+    Rect rect;
+    double wall_t = 0;
+    if (!internal::OpeningFrame(*model, k, &f, &rect, &wall_t)) continue;
     OpeningRefinement res;
     res.opening = static_cast<int>(k);
-    LocalFrame f;
-    f.n = Vector3d(host->normal.x(), host->normal.y(), 0).normalized();
-    f.u = Vector3d(-f.n.y(), f.n.x(), 0);
-    const Vector3d on_face =
-        op.center + (host->offset - host->normal.dot(op.center)) * host->normal;
-    f.origin = on_face - 0.5 * op.width_m * f.u - Vector3d(0, 0, 0.5 * op.height_m);
-    const Rect rect{0, op.width_m, 0, op.height_m};
     Crop crop = CropDense(dense, f, rect, wall_t, o, Matrix4d::Identity());
     res.dense_points = crop.local.size();
     if (crop.local.size() < 1000) continue;  // not covered by a dense cloud
@@ -230,6 +222,23 @@ std::vector<OpeningRefinement> RefineOpenings(BuildingModel* model,
 }
 
 namespace internal {
+
+bool OpeningFrame(const BuildingModel& model, size_t k, LocalFrame* f, Rect* r, double* wall_t) {
+  const Opening& op = model.openings[k];
+  const Plane* host = nullptr;
+  for (const Plane& p : model.planes)
+    if (p.id == op.host_plane) host = &p;
+  if (!host) return false;
+  // A wall of unknown thickness (one face seen): a typical interior wall.
+  constexpr double kDefaultWallM = 0.15;
+  *wall_t = op.host_wall >= 0 ? model.walls[op.host_wall].thickness_m : kDefaultWallM;
+  f->n = Vector3d(host->normal.x(), host->normal.y(), 0).normalized();
+  f->u = Vector3d(-f->n.y(), f->n.x(), 0);
+  const Vector3d on_face = op.center + (host->offset - host->normal.dot(op.center)) * host->normal;
+  f->origin = on_face - 0.5 * op.width_m * f->u - Vector3d(0, 0, 0.5 * op.height_m);
+  *r = Rect{0, op.width_m, 0, op.height_m};
+  return true;
+}
 
 // Roles (paper 001 5.3: reveal, sill, lintel, frame faces) and the frame's dimensions.
 bool MeasureFrame(std::vector<FramePlane>* planes, const Rect& r, const RefineOptions& o,

@@ -10,11 +10,34 @@
 #include "scan2bim/pipeline/convert.h"
 #include "scan2bim/pipeline/elements.h"
 #include "scan2bim/pipeline/refine_openings.h"
+#include "scan2bim/registration/register.h"
 
 namespace scan2bim {
 
+namespace {
+
+// The pairs of dense cloud k (1-based) onto input 0 from the correspondence
+// file, in the working frame.
+void PairsOf(const std::vector<PointPair>& pairs, int k, const PointCloud& cloud,
+             const PointCloud& input, const Frame& frame, std::vector<Eigen::Vector3d>* src,
+             std::vector<Eigen::Vector3d>* dst) {
+  for (const PointPair& p : pairs) {
+    if (p.from != k) continue;
+    src->push_back(frame.ToWorking(p.src - cloud.offset));
+    dst->push_back(frame.ToWorking(p.dst - input.offset));
+  }
+}
+
+void Transform(const Eigen::Matrix4d& T, std::vector<Eigen::Vector3f>* pts) {
+  for (auto& p : *pts)
+    p = (T.topLeftCorner<3, 3>() * p.cast<double>() + T.topRightCorner<3, 1>()).cast<float>();
+}
+
+}  // namespace
+
 nlohmann::json RefineModelDir(const std::string& model_dir, const std::vector<std::string>& dense,
-                              const std::string& out_dir, const RefineOptions& options) {
+                              const std::string& out_dir, const RefineOptions& options,
+                              const std::string& correspondences) {
   options.Check();
   const std::string report_path = (std::filesystem::path(model_dir) / "report.json").string();
   std::ifstream in(report_path);
@@ -40,12 +63,35 @@ nlohmann::json RefineModelDir(const std::string& model_dir, const std::vector<st
   tls.reserve(input.points.size());
   for (const auto& p : input.points)
     tls.push_back(result.frame.frame.ToWorking(p.cast<double>()).cast<float>());
+  std::vector<PointPair> pairs;
+  if (!correspondences.empty()) {
+    try {
+      pairs = ReadPointPairs(correspondences);
+    } catch (const Error& e) {
+      throw Error("refine-openings", correspondences, e.cause());
+    }
+    for (const PointPair& p : pairs)
+      if (p.to != 0 || p.from < 1 || p.from > static_cast<int>(dense.size()))
+        throw Error("refine-openings", correspondences,
+                    "pairs go FROM a dense cloud (1.." + std::to_string(dense.size()) +
+                        ") TO 0 (the TLS input); found " + std::to_string(p.from) + " " +
+                        std::to_string(p.to));
+  }
   std::vector<PointCloud> clouds;
-  for (const std::string& path : dense) {
+  nlohmann::json poses = nlohmann::json::array();
+  for (size_t k = 0; k < dense.size(); ++k) {
+    const std::string& path = dense[k];
     PointCloud c = ReadPointCloud(path, co.read);
     for (auto& p : c.points) p = result.frame.frame.ToWorking(p.cast<double>()).cast<float>();
     for (auto& p : c.sensor_origins)
       p = result.frame.frame.ToWorking(p.cast<double>()).cast<float>();
+    std::vector<Eigen::Vector3d> src, dst;
+    PairsOf(pairs, static_cast<int>(k) + 1, c, input, result.frame.frame, &src, &dst);
+    const DensePose pose = src.empty() ? AlignDense(c, path, result.model, tls, options)
+                                       : PoseFromPairs(src, dst, path, options);
+    Transform(pose.T, &c.points);
+    Transform(pose.T, &c.sensor_origins);
+    poses.push_back(pose.ToJson());
     clouds.push_back(std::move(c));
   }
   const std::vector<OpeningRefinement> refined =
@@ -61,10 +107,13 @@ nlohmann::json RefineModelDir(const std::string& model_dir, const std::vector<st
       if (e < elements.size()) ids[k] = elements[e++].id;
     }
   }
+  for (auto& pj : poses)
+    if (pj.contains("opening")) pj["opening_id"] = ids[pj["opening"].get<int>()];
   WriteOutputs(out_dir, input, result, co);
   nlohmann::json doc = {{"model_dir", model_dir},
                         {"input", input_path},
                         {"dense", dense},
+                        {"poses", poses},
                         {"openings", nlohmann::json::array()}};
   size_t ok = 0;
   for (const OpeningRefinement& r : refined) {

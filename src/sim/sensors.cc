@@ -1,6 +1,7 @@
 // The virtual scanners: TLS spherical patterns and the Kinect v1 tilt / pan
 // sweep of paper 000 (section 2), cast in parallel blocks with per-block
 // random streams so that the output does not depend on the thread count.
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -181,6 +182,35 @@ class Scanner {
 
 }  // namespace
 
+namespace {
+
+// The cloud (points, sensor origins) moved by a seeded rigid motion: a random
+// axis and direction, the given angle about the first station and shift.
+void ApplyPoseError(const SimulateOptions& o, SimulateResult* r) {
+  std::mt19937_64 rng(o.seed ^ 0x5eed9e55ULL);
+  std::normal_distribution<double> g(0.0, 1.0);
+  auto unit = [&]() {
+    Vector3d v(g(rng), g(rng), g(rng));
+    return Vector3d(v.normalized());
+  };
+  const Vector3d axis = unit(), dir = unit();
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(o.pose_error_deg * 3.14159265358979323846 / 180, axis).toRotationMatrix();
+  Vector3d c = Vector3d::Zero();
+  if (!r->cloud.sensor_origins.empty()) c = r->cloud.sensor_origins[0].cast<double>();
+  const Vector3d t = c - R * c + o.pose_error_m * dir;
+  auto move = [&](Eigen::Vector3f& p) { p = (R * p.cast<double>() + t).cast<float>(); };
+  for (auto& p : r->cloud.points) move(p);
+  for (auto& p : r->cloud.sensor_origins) move(p);
+  nlohmann::json T = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) T.push_back({R(i, 0), R(i, 1), R(i, 2), t[i]});
+  T.push_back({0, 0, 0, 1});
+  r->truth["pose_error"] = {{"transform", T}, {"shift_m", o.pose_error_m},
+                            {"angle_deg", o.pose_error_deg}};
+}
+
+}  // namespace
+
 SimulateResult Simulate(const Scene& full_scene, const SimulateOptions& options) {
   options.Check();
   const Scene scene = internal::SelectScene(full_scene, options);
@@ -249,6 +279,7 @@ SimulateResult Simulate(const Scene& full_scene, const SimulateOptions& options)
              " rays/s on " + std::to_string(nthreads) + " threads), " + std::to_string(total) +
              " points");
   result.truth = internal::MakeTruth(scene, model);
+  if (options.pose_error_m > 0 || options.pose_error_deg > 0) ApplyPoseError(options, &result);
   return result;
 }
 

@@ -32,3 +32,5 @@ scan2bim_add_test(pipeline_split_test split_test.cc
 scan2bim_add_test(pipeline_merge_test merge_test.cc LIBS scan2bim_pipeline)
 scan2bim_add_test(pipeline_interrupt_split_merge_test interrupt_split_merge_test.cc
   LIBS scan2bim_pipeline scan2bim_sim scan2bim_formats)
+scan2bim_add_test(pipeline_refine_align_test refine_align_test.cc
+  LIBS scan2bim_pipeline scan2bim_sim scan2bim_formats)

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "refine_test_util.h"
 #include "scan2bim/formats/write_ply.h"
 #include "scan2bim/pipeline/convert.h"
 #include "scan2bim/sim/scene.h"
@@ -20,31 +21,6 @@ namespace scan2bim {
 namespace {
 
 using nlohmann::json;
-
-struct Truth {
-  Eigen::Vector3d center;
-  double width, height, bar, depth, offset;
-};
-
-std::vector<Truth> WindowTruth(const json& truth) {
-  std::vector<Truth> out;
-  for (const json& e : truth["elements"]) {
-    if (e["class"] != "window") continue;
-    const json& d = e["detail"];
-    Truth t;
-    t.center = Eigen::Vector3d(e["center"][0].get<double>(), e["center"][1].get<double>(),
-                               e["center"][2].get<double>());
-    t.width = e["width"].get<double>();
-    t.height = e["height"].get<double>() - d["sill_thickness_m"].get<double>();
-    t.bar = d["frame_bar_m"].get<double>();
-    t.depth = d["frame_depth_m"].get<double>();
-    t.offset = d["frame_offset_m"].get<double>();
-    if (d["sill_thickness_m"].get<double>() > 0)
-      t.center.z() += 0.5 * d["sill_thickness_m"].get<double>();
-    out.push_back(t);
-  }
-  return out;
-}
 
 TEST(pipeline_refine_openings, WindowFramesAndDoorJambsWithinMillimetres) {
   const std::string dir = testing::TempDir("refine_openings");
@@ -76,40 +52,10 @@ TEST(pipeline_refine_openings, WindowFramesAndDoorJambsWithinMillimetres) {
   RefineOptions ro;
   const json doc = RefineModelDir(dir + "/model", dense, dir + "/out", ro);
   ASSERT_TRUE(std::filesystem::exists(dir + "/out/refine.json"));
-  const std::vector<Truth> truth = WindowTruth(scan.truth);
+  const std::vector<testing::FrameTruth> truth = testing::WindowTruth(scan.truth);
   ASSERT_EQ(truth.size(), 2u);
-  int refined = 0;
-  for (const json& o : doc["openings"]) {
-    ASSERT_TRUE(o["ok"].get<bool>()) << o.dump(1);
-    if (o["id"] == "door_000") {  // 25 mm linings in a 0.9 x 2.05 m doorway of a 30 cm wall
-      ++refined;
-      EXPECT_NEAR(o["width_m"].get<double>(), 0.85, 0.004);
-      EXPECT_NEAR(o["height_m"].get<double>(), 2.025, 0.004);
-      EXPECT_NEAR(o["reveal_depth_m"].get<double>(), 0.30, 0.006);
-      EXPECT_LT(o["cloud_to_mesh_rms_mm"].get<double>(), 3.0);
-      continue;
-    }
-    Eigen::Vector3d origin, u;
-    for (int k = 0; k < 3; ++k) {
-      origin[k] = o["local_frame"]["origin"][k].get<double>();
-      u[k] = o["local_frame"]["u"][k].get<double>();
-    }
-    const double w = o["width_m"].get<double>(), h = o["height_m"].get<double>();
-    const Eigen::Vector3d c = origin + 0.5 * w * u + Eigen::Vector3d(0, 0, 0.5 * h);
-    const Truth* t = nullptr;
-    for (const Truth& x : truth)
-      if ((x.center.head<2>() - c.head<2>()).norm() < 0.4) t = &x;
-    ASSERT_NE(t, nullptr) << o.dump(1);
-    ++refined;
-    EXPECT_LT(o["registration"]["shift_m"].get<double>(), 0.05);
-    EXPECT_NEAR(w, t->width, 0.004) << o["id"];
-    EXPECT_NEAR(h, t->height, 0.004) << o["id"];
-    EXPECT_NEAR(o["frame_bar_m"].get<double>(), t->bar, 0.004) << o["id"];
-    EXPECT_NEAR(o["frame_depth_m"].get<double>(), t->depth, 0.006) << o["id"];
-    EXPECT_NEAR(o["frame_offset_m"].get<double>(), t->offset, 0.004) << o["id"];
-    EXPECT_LT(std::abs(o["cloud_to_mesh_mean_mm"].get<double>()), 1.5) << o["id"];
-    EXPECT_LT(o["cloud_to_mesh_rms_mm"].get<double>(), 3.0) << o["id"];
-  }
+  for (const json& p : doc["poses"]) EXPECT_EQ(p["method"], "given") << p.dump(1);
+  const int refined = testing::CheckRefined(doc, truth);
   EXPECT_EQ(refined, 3);
 
   // A partial view (as paper 001 4.2.1, one corner of the frame): the sides

@@ -33,6 +33,11 @@ struct RefineOptions {
   double face_tol_m = 0.015;
   double min_step_m = 0.008;
   double fit_max_m = 0.02;
+  std::string align = "auto";
+  double align_cell_m = 0.04;
+  double align_min_score = 0.5;
+  double align_max_tilt_deg = 45.0;
+  double pairs_max_rms_m = 0.03;
   template <class V>
   void Visit(V& v) {
     v("refine_margin_m", margin_m, Gt(0), "dense points kept this far around the opening (metres)");
@@ -61,6 +66,17 @@ struct RefineOptions {
       "reveal and frame side faces at least this far apart (metres)");
     v("refine_fit_max_m", fit_max_m, Gt(0),
       "points farther from the mesh are outliers of the accuracy (metres)");
+    v("refine_align", align, OneOf({"auto", "given", "coarse"}),
+      "pose of each dense cloud before ICP: auto (coarse search, the given pose kept when it "
+      "scores as well), given, coarse");
+    v("refine_align_cell_m", align_cell_m, Gt(0),
+      "coarse search: wall-plane depth image cell; refined at half of it (metres)");
+    v("refine_align_min_score", align_min_score, Gt(0).Le(1),
+      "coarse search: smallest depth agreement with the TLS around an opening accepted");
+    v("refine_align_max_tilt_deg", align_max_tilt_deg, Gt(0).Lt(90),
+      "coarse search: the given pose's up axis is within this of the true up (degrees)");
+    v("refine_pairs_max_rms_m", pairs_max_rms_m, Gt(0),
+      "largest RMS residual of the correspondences' rigid fit accepted (metres)");
   }
   void Check() const;
 };
@@ -102,6 +118,36 @@ struct OpeningRefinement {
   nlohmann::json ToJson() const;
 };
 
+// How a dense cloud's pose (cloud as read -> working frame) was found before ICP.
+struct DensePose {
+  std::string file;
+  std::string method = "given";  // given, coarse, correspondences
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  // Coarse search: agreement in [-1, 1] of the cloud's wall-plane depth image
+  // with the TLS one around `opening` (weighted: wall face and relief halves).
+  double score = 0, given_score = 0;
+  int opening = -1;
+  double shift_m = 0, angle_deg = 0;  // of T
+  size_t pairs = 0;
+  double pairs_rms_m = 0, pairs_max_m = 0;
+  nlohmann::json ToJson() const;
+};
+
+// The coarse pose of one dense cloud (working frame, near its given pose's
+// up axis): its wall plane and in-plane axes (from reveal / sill normals)
+// turned onto each opening's wall, the in-plane shift by a depth-image search
+// against the TLS points; throws Error("refine-openings", file, ...) when no
+// opening matches (options.align = "given": the identity, no search).
+DensePose AlignDense(const PointCloud& dense, const std::string& file, const BuildingModel& model,
+                     const std::vector<Eigen::Vector3f>& tls, const RefineOptions& options);
+
+// The pose from >= 4 point pairs dense -> TLS (working frame) by a rigid
+// Umeyama fit; throws Error("refine-openings", file, ...) when they are too
+// few, collinear or fit worse than options.pairs_max_rms_m.
+DensePose PoseFromPairs(const std::vector<Eigen::Vector3d>& src,
+                        const std::vector<Eigen::Vector3d>& dst, const std::string& file,
+                        const RefineOptions& options);
+
 // `dense`: close-range clouds in the working frame (metres, z up); `tls`:
 // the TLS points in the working frame (the ICP target). Refines every window
 // of `model` that the dense points cover; refined openings get the new mesh.
@@ -118,11 +164,15 @@ struct ConvertOptions;
 
 // The command: re-runs the conversion recorded in MODEL_DIR/report.json (its
 // input and resolved options; deterministic, so the same model), reads the
-// dense clouds (in the TLS input's coordinates: the given pose), refines the
-// windows they cover and writes every output of convert into out_dir plus
-// refine.json (per opening: registration, planes with roles, dimensions,
-// cloud-to-mesh accuracy). Returns refine.json's document.
+// dense clouds (in the TLS input's coordinates: the given pose), poses each
+// (`correspondences`: a file of point pairs as scan2bim register's, FROM =
+// dense cloud number from 1, TO = 0 the TLS input; clouds without pairs get
+// AlignDense), refines the openings they cover and writes every output of
+// convert into out_dir plus refine.json (per cloud: pose method and score;
+// per opening: registration, planes with roles, dimensions, cloud-to-mesh
+// accuracy). Returns refine.json's document.
 nlohmann::json RefineModelDir(const std::string& model_dir, const std::vector<std::string>& dense,
-                              const std::string& out_dir, const RefineOptions& options);
+                              const std::string& out_dir, const RefineOptions& options,
+                              const std::string& correspondences = "");
 
 }  // namespace scan2bim

@@ -33,6 +33,11 @@ struct SimulateOptions {
   double kinect2_noise_per_m2 = 0.00015;
   int kinect2_pixel_stride = 1;
   int sim_threads = 2;
+  // A capture whose pose is not known exactly (a handheld close-range
+  // camera): the written cloud is moved by a seeded rigid motion of this
+  // size about its first station, recorded as the truth's "pose_error".
+  double pose_error_m = 0.0;
+  double pose_error_deg = 0.0;
   // Scene selection (applied before scanning; the truth follows it).
   std::string storey;
   std::string stations;
@@ -64,6 +69,10 @@ struct SimulateOptions {
       "Kinect v2 depth sigma growth per squared metre");
     v("kinect2_pixel_stride", kinect2_pixel_stride, Ge(1).Le(64),
       "use every n-th Kinect v2 pixel (1 = 512x424)");
+    v("pose_error_m", pose_error_m, Ge(0),
+      "move the written cloud by a seeded random shift of this length (metres)");
+    v("pose_error_deg", pose_error_deg, Ge(0).Le(180),
+      "... and a seeded random rotation of this angle about its first station (degrees)");
     v("sim_threads", sim_threads, Ge(1).Le(256),
       "ray-casting threads (results do not depend on it)");
     v("storey", storey, "mesh scenes: scan only this storey (name or index; empty = all)");

@@ -1,0 +1,501 @@
+// refine-openings, the pose of a dense cloud before ICP (paper 001 section 4:
+// a coarse registration, there from 4+ picked points, then ICP). Automatic:
+// the cloud's wall plane and in-plane axes are turned onto an opening's wall,
+// the shift in the wall plane is searched on depth images (cells of the wall
+// plane holding the mean depth behind / in front of the face) against the
+// TLS points around each opening; the best agreement picks the opening.
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "refine_internal.h"
+#include "scan2bim/core/error.h"
+#include "scan2bim/core/log.h"
+#include "scan2bim/registration/register.h"
+#include "scan2bim/stages/preprocess.h"
+
+namespace scan2bim {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Matrix4d;
+using Eigen::Vector3d;
+using Eigen::Vector3f;
+using internal::LocalFrame;
+using internal::Rect;
+constexpr double kPi = 3.14159265358979323846;
+// Normals of the dense cloud on this voxel grid: fine enough for 2 cm reveals
+// seen obliquely, coarse enough to be quick on 200k-point captures.
+constexpr double kNormalVoxelM = 0.01;
+// Normals within this angle count as the same direction (PCA normals of
+// Kinect v2 data at 1 cm scatter by a few degrees).
+constexpr double kModeDeg = 10.0;
+// Relief normals (reveals, sill, lintel, frame sides) are within this angle
+// of the wall plane.
+constexpr double kReliefDeg = 20.0;
+// Depth-image cells: |q| below this is the wall face; depths agree within kMatchM.
+constexpr double kFaceTolM = 0.015;
+constexpr double kMatchM = 0.025;
+// The TLS depth image spans the opening and this much wall around it (a
+// close-range capture 1-2 m from the wall sees about 2 m of it).
+constexpr double kSearchMarginM = 1.0;
+// Fewest relief cells (behind or in front of the wall face) that locate an opening.
+constexpr size_t kMinReliefCells = 20;
+// Coarse peaks refined at the fine cell, and how far apart they must be (cells).
+constexpr int kPeaks = 3, kPeakSeparation = 3, kFineRadius = 3;
+// Poses scoring within this of the best are ties: the one that moves the
+// cloud least wins (identical windows along a wall).
+constexpr double kTieScore = 0.03;
+// auto: the given pose is kept when it scores within this of the searched one.
+constexpr double kGivenSlack = 0.05;
+
+double AngleDeg(const Matrix4d& T) {
+  return Eigen::AngleAxisd(Matrix3d(T.topLeftCorner<3, 3>())).angle() * 180 / kPi;
+}
+
+// The direction most of `dirs` agree with (as axes, either sign), refined by
+// the mean of its inliers; *count = its inliers.
+Vector3d AxisMode(const std::vector<Vector3d>& dirs, size_t* count) {
+  const double cos_tol = std::cos(kModeDeg * kPi / 180);
+  const size_t step = std::max<size_t>(1, dirs.size() / 300);
+  Vector3d best = Vector3d::UnitX();
+  *count = 0;
+  for (size_t s = 0; s < dirs.size(); s += step) {
+    size_t c = 0;
+    for (const Vector3d& d : dirs) c += std::abs(d.dot(dirs[s])) > cos_tol;
+    if (c > *count) *count = c, best = dirs[s];
+  }
+  for (int it = 0; it < 2; ++it) {
+    Vector3d sum = Vector3d::Zero();
+    for (const Vector3d& d : dirs)
+      if (std::abs(d.dot(best)) > cos_tol) sum += d.dot(best) > 0 ? d : Vector3d(-d);
+    if (sum.norm() > 0) best = sum.normalized();
+  }
+  return best;
+}
+
+// The dense cloud's own wall frame: w the wall normal (into the room), up
+// in the wall plane, d the face's offset along w.
+struct WallAxes {
+  Vector3d w, up, u;  // u = up x w, so that u x up = w as in LocalFrame
+  double d = 0;
+  Vector3d Local(const Vector3d& p) const { return {u.dot(p), up.dot(p), w.dot(p) - d}; }
+};
+
+struct Oriented {
+  std::vector<Vector3d> p, n;
+};
+
+Oriented Normals(const PointCloud& dense) {
+  PreprocessOptions pre;
+  pre.voxel_size_m = kNormalVoxelM;
+  pre.viewpoints.virtual_viewpoints = false;
+  const WorkingCloud wc = Preprocess(dense, Frame(), pre);
+  Oriented o;
+  for (size_t i = 0; i < wc.points.size(); ++i) {
+    o.p.push_back(wc.points[i].cast<double>());
+    o.n.push_back(wc.normals[i].cast<double>());
+  }
+  return o;
+}
+
+// Wall-plane candidates: the dominant near-horizontal normal direction and
+// the second one across it (a reveal seen more than the wall face).
+std::vector<Vector3d> WallCandidates(const Oriented& c, const RefineOptions& o) {
+  const double max_z = std::sin(o.align_max_tilt_deg * kPi / 180);
+  std::vector<Vector3d> horiz, rest;
+  for (const Vector3d& n : c.n)
+    if (std::abs(n.z()) < max_z) horiz.push_back(n);
+  std::vector<Vector3d> out;
+  if (horiz.size() < 50) return out;
+  size_t n1 = 0, n2 = 0;
+  const Vector3d w1 = AxisMode(horiz, &n1);
+  out.push_back(w1);
+  for (const Vector3d& n : horiz)
+    if (std::abs(n.dot(w1)) < std::cos(45 * kPi / 180)) rest.push_back(n);
+  if (rest.size() >= 50) {
+    const Vector3d w2 = AxisMode(rest, &n2);
+    if (n2 * 5 >= n1) out.push_back(w2);
+  }
+  return out;
+}
+
+// Completes a wall normal into WallAxes: its sign (towards the sensors, else
+// so that the relief lies behind the face, as reveals and frames do), the
+// in-plane rotation from the relief normals (a 4-fold circular mean, the
+// branch nearest the given up) and the face offset (the densest depth).
+bool MakeAxes(const Oriented& c, const PointCloud& dense, Vector3d w, WallAxes* a) {
+  const double cos_mode = std::cos(kModeDeg * kPi / 180);
+  // Face offset: 5 mm histogram of w.p over points facing w (either sign for now).
+  auto face_offset = [&](const Vector3d& dir) {
+    std::vector<double> v;
+    for (size_t i = 0; i < c.p.size(); ++i)
+      if (c.n[i].dot(dir) > cos_mode || c.n[i].dot(dir) < -cos_mode) v.push_back(dir.dot(c.p[i]));
+    if (v.empty()) return 0.0;
+    constexpr double kBin = 0.005;
+    const double lo = *std::min_element(v.begin(), v.end());
+    std::vector<int> h(static_cast<size_t>((*std::max_element(v.begin(), v.end()) - lo) / kBin) +
+                       1);
+    for (double x : v) ++h[static_cast<size_t>((x - lo) / kBin)];
+    const double peak = lo + (std::max_element(h.begin(), h.end()) - h.begin() + 0.5) * kBin;
+    std::vector<double> near;
+    for (double x : v)
+      if (std::abs(x - peak) < 0.01) near.push_back(x);
+    return internal::Quantile(near, 0.5);
+  };
+  double d = face_offset(w);
+  if (!dense.sensor_origins.empty()) {
+    Vector3d mean = Vector3d::Zero();
+    for (const Vector3f& s : dense.sensor_origins) mean += s.cast<double>();
+    mean /= static_cast<double>(dense.sensor_origins.size());
+    if (w.dot(mean) < d) w = -w, d = -d;
+  } else {
+    size_t behind = 0, front = 0;
+    for (const Vector3d& p : c.p) {
+      const double q = w.dot(p) - d;
+      behind += q < -2 * kFaceTolM && q > -0.5;
+      front += q > 2 * kFaceTolM && q < 0.5;
+    }
+    if (front > behind) w = -w, d = -d;
+  }
+  Vector3d e1 = Vector3d::UnitZ() - w.z() * w;
+  if (e1.norm() < 1e-3) return false;
+  e1.normalize();
+  const Vector3d e2 = w.cross(e1);
+  std::vector<double> phi;
+  const double max_dot = std::sin(kReliefDeg * kPi / 180);
+  for (const Vector3d& n : c.n)
+    if (std::abs(n.dot(w)) < max_dot) phi.push_back(std::atan2(n.dot(e2), n.dot(e1)));
+  if (phi.size() < 50) return false;
+  // 4-fold mean (reveals and sills are at right angles), then the mean over
+  // its inliers; the branch in (-45, 45] degrees is the one nearest e1.
+  double C = 0, S = 0;
+  for (double p : phi) C += std::cos(4 * p), S += std::sin(4 * p);
+  double phi0 = std::atan2(S, C) / 4;
+  for (int it = 0; it < 2; ++it) {
+    double sum = 0;
+    size_t n = 0;
+    for (double p : phi) {
+      double r = std::remainder(p - phi0, kPi / 2);
+      if (std::abs(r) < kModeDeg * kPi / 180) sum += r, ++n;
+    }
+    if (n < 20) return false;
+    phi0 += sum / static_cast<double>(n);
+  }
+  a->w = w;
+  a->up = std::cos(phi0) * e1 + std::sin(phi0) * e2;
+  a->u = a->up.cross(w);
+  a->d = d;
+  return true;
+}
+
+// A depth image on the wall plane: cell (i, j) = [s0 + i c, ...) x [z0 + j c, ...).
+struct Grid {
+  double s0 = 0, z0 = 0, cell = 0.04;
+  int ns = 0, nz = 0;
+  std::vector<float> sum;
+  std::vector<int> cnt;
+  Grid(double s0_, double z0_, double s1, double z1, double c)
+      : s0(s0_),
+        z0(z0_),
+        cell(c),
+        ns(static_cast<int>((s1 - s0_) / c) + 1),
+        nz(static_cast<int>((z1 - z0_) / c) + 1),
+        sum(static_cast<size_t>(ns) * nz, 0),
+        cnt(sum.size(), 0) {}
+  void Add(const Vector3d& l) {
+    const int i = static_cast<int>(std::floor((l.x() - s0) / cell));
+    const int j = static_cast<int>(std::floor((l.y() - z0) / cell));
+    if (i < 0 || j < 0 || i >= ns || j >= nz) return;
+    sum[static_cast<size_t>(j) * ns + i] += static_cast<float>(l.z());
+    ++cnt[static_cast<size_t>(j) * ns + i];
+  }
+  bool At(int i, int j, float* q) const {
+    if (i < 0 || j < 0 || i >= ns || j >= nz) return false;
+    const size_t k = static_cast<size_t>(j) * ns + i;
+    if (!cnt[k]) return false;
+    *q = sum[k] / cnt[k];
+    return true;
+  }
+};
+
+// Local depth kept in an image: in front up to front_m, everything deeper
+// than the wall's far face (seen through the opening) at one depth.
+bool ClampDepth(Vector3d* l, double deep, const RefineOptions& o) {
+  if (l->z() > o.front_m) return false;
+  if (l->z() < deep) l->z() = deep;
+  return true;
+}
+
+struct Cell {
+  int i, j;
+  float q, weight;
+};
+
+// The occupied cells of `pts` (local), weighted so that the wall face and the
+// relief count half each (the relief locates the opening).
+std::vector<Cell> Cells(const std::vector<Vector3d>& pts, double s0, double z0, double cell,
+                        size_t* relief) {
+  double smin = 1e9, zmin = 1e9, smax = -1e9, zmax = -1e9;
+  for (const Vector3d& l : pts)
+    smin = std::min(smin, l.x()), smax = std::max(smax, l.x()), zmin = std::min(zmin, l.y()),
+    zmax = std::max(zmax, l.y());
+  std::vector<Cell> out;
+  *relief = 0;
+  if (pts.empty()) return out;
+  // Cells on the same lattice as (s0, z0): index offsets are whole cells.
+  const int i0 = static_cast<int>(std::floor((smin - s0) / cell));
+  const int j0 = static_cast<int>(std::floor((zmin - z0) / cell));
+  Grid g(s0 + i0 * cell, z0 + j0 * cell, smax, zmax, cell);
+  for (const Vector3d& l : pts) g.Add(l);
+  size_t face = 0;
+  for (int j = 0; j < g.nz; ++j)
+    for (int i = 0; i < g.ns; ++i) {
+      float q = 0;
+      if (!g.At(i, j, &q)) continue;
+      out.push_back({i + i0, j + j0, q, 1.0f});
+      (std::abs(q) < kFaceTolM ? face : *relief)++;
+    }
+  if (!face || !*relief) return out;
+  const float wr = static_cast<float>(face) / static_cast<float>(*relief);
+  for (Cell& c : out)
+    if (std::abs(c.q) >= kFaceTolM) c.weight = wr;
+  return out;
+}
+
+// Agreement of `cells` shifted by (di, dj) with `tls`: +weight where the
+// depths agree, -weight where they differ, over the total weight.
+double Score(const Grid& tls, const std::vector<Cell>& cells, int di, int dj) {
+  double num = 0, den = 0;
+  for (const Cell& c : cells) {
+    den += c.weight;
+    float q = 0;
+    if (tls.At(c.i + di, c.j + dj, &q)) num += std::abs(q - c.q) < kMatchM ? c.weight : -c.weight;
+  }
+  return den > 0 ? num / den : 0;
+}
+
+// The TLS points around opening k, in its local frame.
+std::vector<Vector3d> TlsLocal(const std::vector<Vector3f>& tls, const LocalFrame& f, const Rect& r,
+                               double deep, const RefineOptions& o) {
+  std::vector<Vector3d> out;
+  const double M = kSearchMarginM;
+  for (const Vector3f& p : tls) {
+    Vector3d l = f.ToLocal(p.cast<double>());
+    if (l.x() < r.s0 - M || l.x() > r.s1 + M || l.y() < r.z0 - M || l.y() > r.z1 + M) continue;
+    if (ClampDepth(&l, deep, o)) out.push_back(l);
+  }
+  return out;
+}
+
+struct Candidate {
+  Matrix4d T = Matrix4d::Identity();
+  double score = -2;
+  int opening = -1;
+};
+
+// The in-plane search of the cloud (axes `a`) against opening k's TLS image:
+// coarse cells over every shift keeping the cloud's middle on the image, the
+// best few peaks refined at half the cell.
+Candidate SearchOpening(const std::vector<Vector3d>& pts, const WallAxes& a, const LocalFrame& f,
+                        const Rect& r, const std::vector<Vector3d>& tls_local, double deep,
+                        const RefineOptions& o) {
+  Candidate best;
+  std::vector<Vector3d> local;
+  for (const Vector3d& p : pts) {
+    Vector3d l = a.Local(p);
+    if (ClampDepth(&l, deep, o)) local.push_back(l);
+  }
+  const double M = kSearchMarginM, c = o.align_cell_m, cf = 0.5 * c;
+  const double s0 = r.s0 - M, z0 = r.z0 - M;
+  Grid coarse(s0, z0, r.s1 + M, r.z1 + M, c), fine(s0, z0, r.s1 + M, r.z1 + M, cf);
+  for (const Vector3d& l : tls_local) coarse.Add(l), fine.Add(l);
+  size_t relief = 0, relief_fine = 0;
+  const std::vector<Cell> cc = Cells(local, 0, 0, c, &relief);
+  const std::vector<Cell> cfine = Cells(local, 0, 0, cf, &relief_fine);
+  if (relief < kMinReliefCells) return best;
+  double mi = 0, mj = 0;
+  for (const Cell& x : cc) mi += x.i, mj += x.j;
+  mi /= static_cast<double>(cc.size()), mj /= static_cast<double>(cc.size());
+  std::vector<std::pair<double, std::pair<int, int>>> scores;
+  for (int dj = -static_cast<int>(mj); dj < coarse.nz - static_cast<int>(mj); ++dj)
+    for (int di = -static_cast<int>(mi); di < coarse.ns - static_cast<int>(mi); ++di)
+      scores.push_back({Score(coarse, cc, di, dj), {di, dj}});
+  std::sort(scores.begin(), scores.end(), [](const auto& x, const auto& y) {
+    return x.first > y.first || (x.first == y.first && x.second < y.second);
+  });
+  std::vector<std::pair<int, int>> peaks;
+  for (const auto& s : scores) {
+    if (static_cast<int>(peaks.size()) >= kPeaks) break;
+    bool apart = true;
+    for (const auto& p : peaks)
+      apart = apart && std::max(std::abs(p.first - s.second.first),
+                                std::abs(p.second - s.second.second)) >= kPeakSeparation;
+    if (apart) peaks.push_back(s.second);
+  }
+  const Matrix3d Rl = (Matrix3d() << f.u, Vector3d::UnitZ(), f.n).finished();
+  const Matrix3d Rd = (Matrix3d() << a.u, a.up, a.w).finished();
+  for (const auto& p : peaks)
+    for (int dj = 2 * p.second - kFineRadius; dj <= 2 * p.second + kFineRadius; ++dj)
+      for (int di = 2 * p.first - kFineRadius; di <= 2 * p.first + kFineRadius; ++di) {
+        const double s = Score(fine, cfine, di, dj);
+        if (s <= best.score) continue;
+        best.score = s;
+        // p_world = origin + (s_d + ds) u + (z_d + dz) z + q_d n.
+        best.T.setIdentity();
+        best.T.topLeftCorner<3, 3>() = Rl * Rd.transpose();
+        best.T.topRightCorner<3, 1>() =
+            f.origin + (s0 + di * cf) * f.u + Vector3d(0, 0, z0 + dj * cf) - a.d * f.n;
+      }
+  return best;
+}
+
+// The given pose's agreement with opening k (no search).
+double GivenScore(const std::vector<Vector3d>& pts, const LocalFrame& f, const Rect& r,
+                  const std::vector<Vector3d>& tls_local, double deep, const RefineOptions& o) {
+  const double M = kSearchMarginM, cf = 0.5 * o.align_cell_m;
+  Grid fine(r.s0 - M, r.z0 - M, r.s1 + M, r.z1 + M, cf);
+  for (const Vector3d& l : tls_local) fine.Add(l);
+  std::vector<Vector3d> local;
+  for (const Vector3d& p : pts) {
+    Vector3d l = f.ToLocal(p);
+    if (ClampDepth(&l, deep, o)) local.push_back(l);
+  }
+  size_t relief = 0;
+  const std::vector<Cell> cells = Cells(local, fine.s0, fine.z0, cf, &relief);
+  if (relief < kMinReliefCells) return -1;
+  // Cells() indexes from (s0, z0) itself: no shift.
+  return Score(fine, cells, 0, 0);
+}
+
+}  // namespace
+
+DensePose AlignDense(const PointCloud& dense, const std::string& file, const BuildingModel& model,
+                     const std::vector<Vector3f>& tls, const RefineOptions& o) {
+  DensePose out;
+  out.file = file;
+  if (o.align == "given") return out;
+  auto fail = [&](const std::string& why) { throw Error("refine-openings", file, why); };
+  const Oriented c = Normals(dense);
+  std::vector<WallAxes> axes;
+  for (const Vector3d& w : WallCandidates(c, o)) {
+    WallAxes a;
+    if (MakeAxes(c, dense, w, &a)) axes.push_back(a);
+  }
+  if (axes.empty())
+    fail(
+        "no wall plane with reveal or sill faces across it in the dense cloud (coarse alignment "
+        "needs them; give --correspondences or --refine-align given)");
+  Vector3d centroid = Vector3d::Zero();
+  for (const Vector3d& p : c.p) centroid += p;
+  centroid /= static_cast<double>(c.p.size());
+  std::vector<Candidate> cands;
+  for (size_t k = 0; k < model.openings.size(); ++k) {
+    LocalFrame f;
+    Rect r;
+    double wall_t = 0;
+    if (!internal::OpeningFrame(model, k, &f, &r, &wall_t)) continue;
+    const double deep = -wall_t - o.back_m;
+    const std::vector<Vector3d> tl = TlsLocal(tls, f, r, deep, o);
+    if (o.align == "auto")
+      out.given_score = std::max(out.given_score, GivenScore(c.p, f, r, tl, deep, o));
+    for (const WallAxes& a : axes) {
+      Candidate cand = SearchOpening(c.p, a, f, r, tl, deep, o);
+      cand.opening = static_cast<int>(k);
+      if (cand.score > -2) cands.push_back(cand);
+    }
+  }
+  double best = -2;
+  for (const Candidate& x : cands) best = std::max(best, x.score);
+  const Candidate* pick = nullptr;
+  double moved = 0;
+  for (const Candidate& x : cands) {
+    if (x.score < best - kTieScore) continue;
+    const double m =
+        (x.T.topLeftCorner<3, 3>() * centroid + x.T.topRightCorner<3, 1>() - centroid).norm();
+    if (!pick || m < moved) pick = &x, moved = m;
+  }
+  char buf[160];
+  if (!pick || pick->score < o.align_min_score) {
+    std::snprintf(buf, sizeof buf,
+                  "matches no opening of the model: best depth agreement %.2f (needs %.2f); "
+                  "give --correspondences",
+                  pick ? pick->score : 0.0, o.align_min_score);
+    fail(buf);
+  }
+  if (o.align == "auto" && out.given_score >= pick->score - kGivenSlack) {
+    out.method = "given";
+    out.score = out.given_score;
+  } else {
+    out.method = "coarse";
+    out.T = pick->T;
+    out.score = pick->score;
+  }
+  out.opening = pick->opening;
+  out.shift_m = out.T.topRightCorner<3, 1>().norm();
+  out.angle_deg = AngleDeg(out.T);
+  std::snprintf(buf, sizeof buf, "refine-openings: %s: pose %s, agreement %.2f (given %.2f)",
+                file.c_str(), out.method.c_str(), out.score, out.given_score);
+  LogInfo(buf);
+  return out;
+}
+
+DensePose PoseFromPairs(const std::vector<Vector3d>& src, const std::vector<Vector3d>& dst,
+                        const std::string& file, const RefineOptions& o) {
+  DensePose out;
+  out.file = file;
+  out.method = "correspondences";
+  out.pairs = src.size();
+  if (src.size() < 4)
+    throw Error("refine-openings", file,
+                std::to_string(src.size()) + " point pairs; at least 4 are needed");
+  try {
+    out.T = FitRigid(src, dst);
+  } catch (const Error& e) {
+    throw Error("refine-openings", file, e.cause());
+  }
+  double ss = 0;
+  size_t worst = 0;
+  for (size_t i = 0; i < src.size(); ++i) {
+    const double e =
+        (out.T.topLeftCorner<3, 3>() * src[i] + out.T.topRightCorner<3, 1>() - dst[i]).norm();
+    ss += e * e;
+    if (e > out.pairs_max_m) out.pairs_max_m = e, worst = i;
+  }
+  out.pairs_rms_m = std::sqrt(ss / static_cast<double>(src.size()));
+  if (out.pairs_rms_m > o.pairs_max_rms_m) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "the point pairs fit a rigid motion with RMS %.1f mm (at most %.1f mm); "
+                  "pair %zu is off by %.1f mm",
+                  1000 * out.pairs_rms_m, 1000 * o.pairs_max_rms_m, worst + 1,
+                  1000 * out.pairs_max_m);
+    throw Error("refine-openings", file, buf);
+  }
+  out.shift_m = out.T.topRightCorner<3, 1>().norm();
+  out.angle_deg = AngleDeg(out.T);
+  return out;
+}
+
+nlohmann::json DensePose::ToJson() const {
+  nlohmann::json T_j = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) T_j.push_back(T(r, c));
+  nlohmann::json j = {{"file", file},
+                      {"method", method},
+                      {"transform", T_j},
+                      {"shift_m", shift_m},
+                      {"angle_deg", angle_deg}};
+  if (method == "correspondences") {
+    j["pairs"] = pairs;
+    j["pairs_rms_m"] = pairs_rms_m;
+    j["pairs_max_m"] = pairs_max_m;
+  } else if (opening >= 0) {
+    j["score"] = score;
+    j["given_score"] = given_score;
+    j["opening"] = opening;
+  }
+  return j;
+}
+
+}  // namespace scan2bim
