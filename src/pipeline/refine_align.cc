@@ -39,6 +39,9 @@ constexpr double kMatchM = 0.025;
 // The TLS depth image spans the opening and this much wall around it (a
 // close-range capture 1-2 m from the wall sees about 2 m of it).
 constexpr double kSearchMarginM = 1.0;
+// Relief around an opening: reveals, sill boards and casings lie within this
+// of its rectangle.
+constexpr double kBandM = 0.15;
 // Fewest relief cells (behind or in front of the wall face) that locate an opening.
 constexpr size_t kMinReliefCells = 20;
 // Coarse peaks refined at the fine cell, and how far apart they must be (cells).
@@ -263,14 +266,33 @@ std::vector<Cell> Cells(const std::vector<Vector3d>& pts, double s0, double z0, 
   return out;
 }
 
+// The TLS image cells [i0, i1) x [j0, j1) where relief belongs to the
+// opening: its rectangle and kBandM around it.
+struct Band {
+  int i0, i1, j0, j1;
+  Band(const Grid& g, const Rect& r)
+      : i0(static_cast<int>(std::floor((r.s0 - kBandM - g.s0) / g.cell))),
+        i1(static_cast<int>(std::ceil((r.s1 + kBandM - g.s0) / g.cell))),
+        j0(static_cast<int>(std::floor((r.z0 - kBandM - g.z0) / g.cell))),
+        j1(static_cast<int>(std::ceil((r.z1 + kBandM - g.z0) / g.cell))) {}
+  bool In(int i, int j) const { return i >= i0 && i < i1 && j >= j0 && j < j1; }
+};
+
 // Agreement of `cells` shifted by (di, dj) with `tls`: +weight where the
-// depths agree, -weight where they differ, over the total weight.
-double Score(const Grid& tls, const std::vector<Cell>& cells, int di, int dj) {
+// depths agree (relief only within the opening's band: the relief that
+// locates the cloud must be the opening's), -weight where they differ, over
+// the total weight.
+double Score(const Grid& tls, const Band& band, const std::vector<Cell>& cells, int di, int dj) {
   double num = 0, den = 0;
   for (const Cell& c : cells) {
     den += c.weight;
     float q = 0;
-    if (tls.At(c.i + di, c.j + dj, &q)) num += std::abs(q - c.q) < kMatchM ? c.weight : -c.weight;
+    const int i = c.i + di, j = c.j + dj;
+    if (!tls.At(i, j, &q)) continue;
+    if (std::abs(q - c.q) >= kMatchM)
+      num -= c.weight;
+    else if (std::abs(c.q) < kFaceTolM || band.In(i, j))
+      num += c.weight;
   }
   return den > 0 ? num / den : 0;
 }
@@ -310,6 +332,7 @@ Candidate SearchOpening(const std::vector<Vector3d>& pts, const WallAxes& a, con
   const double s0 = r.s0 - M, z0 = r.z0 - M;
   Grid coarse(s0, z0, r.s1 + M, r.z1 + M, c), fine(s0, z0, r.s1 + M, r.z1 + M, cf);
   for (const Vector3d& l : tls_local) coarse.Add(l), fine.Add(l);
+  const Band coarse_band(coarse, r), fine_band(fine, r);
   size_t relief = 0, relief_fine = 0;
   const std::vector<Cell> cc = Cells(local, 0, 0, c, &relief);
   const std::vector<Cell> cfine = Cells(local, 0, 0, cf, &relief_fine);
@@ -320,7 +343,7 @@ Candidate SearchOpening(const std::vector<Vector3d>& pts, const WallAxes& a, con
   std::vector<std::pair<double, std::pair<int, int>>> scores;
   for (int dj = -static_cast<int>(mj); dj < coarse.nz - static_cast<int>(mj); ++dj)
     for (int di = -static_cast<int>(mi); di < coarse.ns - static_cast<int>(mi); ++di)
-      scores.push_back({Score(coarse, cc, di, dj), {di, dj}});
+      scores.push_back({Score(coarse, coarse_band, cc, di, dj), {di, dj}});
   std::sort(scores.begin(), scores.end(), [](const auto& x, const auto& y) {
     return x.first > y.first || (x.first == y.first && x.second < y.second);
   });
@@ -338,7 +361,7 @@ Candidate SearchOpening(const std::vector<Vector3d>& pts, const WallAxes& a, con
   for (const auto& p : peaks)
     for (int dj = 2 * p.second - kFineRadius; dj <= 2 * p.second + kFineRadius; ++dj)
       for (int di = 2 * p.first - kFineRadius; di <= 2 * p.first + kFineRadius; ++di) {
-        const double s = Score(fine, cfine, di, dj);
+        const double s = Score(fine, fine_band, cfine, di, dj);
         if (s <= best.score) continue;
         best.score = s;
         // p_world = origin + (s_d + ds) u + (z_d + dz) z + q_d n.
@@ -365,7 +388,7 @@ double GivenScore(const std::vector<Vector3d>& pts, const LocalFrame& f, const R
   const std::vector<Cell> cells = Cells(local, fine.s0, fine.z0, cf, &relief);
   if (relief < kMinReliefCells) return -1;
   // Cells() indexes from (s0, z0) itself: no shift.
-  return Score(fine, cells, 0, 0);
+  return Score(fine, Band(fine, r), cells, 0, 0);
 }
 
 }  // namespace

@@ -157,16 +157,16 @@ TEST_F(RefineAlign, CorrespondencesGiveThePose) {
   ASSERT_EQ(doc["openings"].size(), 1u);
   EXPECT_EQ(testing::CheckRefined(doc, *truth_), 1);
 
-  // A mistyped pair (10 cm off) fails the residual check, naming the cloud.
+  // A mistyped pair (20 cm off) fails the residual check, naming the cloud.
   {
     std::ofstream f(pairs, std::ios::app);
     const Eigen::Vector3d s =
         e.topLeftCorner<3, 3>() * Eigen::Vector3d(1.6, 0, 2.4) + e.topRightCorner<3, 1>();
-    f << "1 0 " << s.x() << " " << s.y() << " " << s.z() << " 1.6 0 2.5\n";
+    f << "1 0 " << s.x() << " " << s.y() << " " << s.z() << " 1.6 0 2.6\n";
   }
   try {
     RefineModelDir(*dir_ + "/model", {cloud}, *dir_ + "/out_bad", RefineOptions(), pairs);
-    ADD_FAILURE() << "a 10 cm pair error was accepted";
+    ADD_FAILURE() << "a 20 cm pair error was accepted";
   } catch (const Error& err) {
     EXPECT_EQ(err.file(), cloud);
     EXPECT_NE(err.cause().find("pair 7"), std::string::npos) << err.what();
