@@ -39,6 +39,9 @@ constexpr double kMatchM = 0.025;
 // The TLS depth image spans the opening and this much wall around it (a
 // close-range capture 1-2 m from the wall sees about 2 m of it).
 constexpr double kSearchMarginM = 1.0;
+// A cell whose depths spread more than this is not scored (surfaces across
+// the wall plane); the depth standing for "nothing: the opening's hole".
+constexpr float kSteepM = 0.03f, kHoleQ = 10.0f;
 // Relief around an opening: reveals, sill boards and casings lie within this
 // of its rectangle.
 constexpr double kBandM = 0.15;
@@ -196,7 +199,7 @@ bool MakeAxes(const Oriented& c, const PointCloud& dense, Vector3d w, WallAxes* 
 struct Grid {
   double s0 = 0, z0 = 0, cell = 0.04;
   int ns = 0, nz = 0;
-  std::vector<float> sum;
+  std::vector<float> sum, lo, hi;
   std::vector<int> cnt;
   Grid(double s0_, double z0_, double s1, double z1, double c)
       : s0(s0_),
@@ -205,20 +208,48 @@ struct Grid {
         ns(static_cast<int>((s1 - s0_) / c) + 1),
         nz(static_cast<int>((z1 - z0_) / c) + 1),
         sum(static_cast<size_t>(ns) * nz, 0),
+        lo(sum.size(), 1e9f),
+        hi(sum.size(), -1e9f),
         cnt(sum.size(), 0) {}
   void Add(const Vector3d& l) {
     const int i = static_cast<int>(std::floor((l.x() - s0) / cell));
     const int j = static_cast<int>(std::floor((l.y() - z0) / cell));
     if (i < 0 || j < 0 || i >= ns || j >= nz) return;
-    sum[static_cast<size_t>(j) * ns + i] += static_cast<float>(l.z());
-    ++cnt[static_cast<size_t>(j) * ns + i];
+    const size_t k = static_cast<size_t>(j) * ns + i;
+    const float q = static_cast<float>(l.z());
+    sum[k] += q, lo[k] = std::min(lo[k], q), hi[k] = std::max(hi[k], q);
+    ++cnt[k];
   }
+  // The mean depth of a cell facing the wall normal: a cell whose depths
+  // spread (a reveal, jamb or open leaf, seen differently from each
+  // viewpoint) says nothing.
   bool At(int i, int j, float* q) const {
     if (i < 0 || j < 0 || i >= ns || j >= nz) return false;
     const size_t k = static_cast<size_t>(j) * ns + i;
-    if (!cnt[k]) return false;
+    if (!cnt[k] || hi[k] - lo[k] > kSteepM) return false;
     *q = sum[k] / cnt[k];
     return true;
+  }
+  // TLS images: empty cells take the mean of their valid neighbours (the
+  // TLS samples a wall 2 m away every 2 cm), then the empty cells inside the
+  // opening (r shrunk by a cell) are its hole: any dense surface there disagrees.
+  void FillAndMarkHole(const Rect& r) {
+    const Grid g = *this;
+    for (int j = 0; j < nz; ++j)
+      for (int i = 0; i < ns; ++i) {
+        const size_t k = static_cast<size_t>(j) * ns + i;
+        if (cnt[k]) continue;
+        float s = 0, q = 0;
+        int n = 0;
+        for (int dj = -1; dj <= 1; ++dj)
+          for (int di = -1; di <= 1; ++di)
+            if (g.At(i + di, j + dj, &q)) s += q, ++n;
+        const double sc = s0 + (i + 0.5) * cell, zc = z0 + (j + 0.5) * cell;
+        if (n)
+          sum[k] = lo[k] = hi[k] = s / n, cnt[k] = 1;
+        else if (sc > r.s0 + cell && sc < r.s1 - cell && zc > r.z0 + cell && zc < r.z1 - cell)
+          sum[k] = lo[k] = hi[k] = kHoleQ, cnt[k] = 1;
+      }
   }
 };
 
@@ -251,11 +282,25 @@ std::vector<Cell> Cells(const std::vector<Vector3d>& pts, double s0, double z0, 
   const int j0 = static_cast<int>(std::floor((zmin - z0) / cell));
   Grid g(s0 + i0 * cell, z0 + j0 * cell, smax, zmax, cell);
   for (const Vector3d& l : pts) g.Add(l);
+  // Empty cells with data on both sides along their row and their column
+  // are a hole in what the camera saw (an opening, glass), not out of view.
+  std::vector<int> row_lo(g.nz, g.ns), row_hi(g.nz, -1), col_lo(g.ns, g.nz), col_hi(g.ns, -1);
+  for (int j = 0; j < g.nz; ++j)
+    for (int i = 0; i < g.ns; ++i)
+      if (g.cnt[static_cast<size_t>(j) * g.ns + i]) {
+        row_lo[j] = std::min(row_lo[j], i), row_hi[j] = std::max(row_hi[j], i);
+        col_lo[i] = std::min(col_lo[i], j), col_hi[i] = std::max(col_hi[i], j);
+      }
   size_t face = 0;
   for (int j = 0; j < g.nz; ++j)
     for (int i = 0; i < g.ns; ++i) {
       float q = 0;
-      if (!g.At(i, j, &q)) continue;
+      if (!g.cnt[static_cast<size_t>(j) * g.ns + i]) {
+        if (i <= row_lo[j] || i >= row_hi[j] || j <= col_lo[i] || j >= col_hi[i]) continue;
+        q = kHoleQ;
+      } else if (!g.At(i, j, &q)) {
+        continue;
+      }
       out.push_back({i + i0, j + j0, q, 1.0f});
       (std::abs(q) < kFaceTolM ? face : *relief)++;
     }
@@ -298,16 +343,31 @@ double Score(const Grid& tls, const Band& band, const std::vector<Cell>& cells, 
 }
 
 // The TLS points around opening k, in its local frame.
-std::vector<Vector3d> TlsLocal(const std::vector<Vector3f>& tls, const LocalFrame& f, const Rect& r,
+// The TLS points around opening k, in its local frame, the frame's origin
+// first moved onto the TLS wall face (the model's wall plane is a fit over
+// the whole wall, off the face here by up to a centimetre or two).
+std::vector<Vector3d> TlsLocal(const std::vector<Vector3f>& tls, LocalFrame* f, const Rect& r,
                                double deep, const RefineOptions& o) {
+  // The face: points this near the model's plane outside the opening.
+  constexpr double kFaceSearchM = 0.05;
   std::vector<Vector3d> out;
+  std::vector<double> face;
   const double M = kSearchMarginM;
   for (const Vector3f& p : tls) {
-    Vector3d l = f.ToLocal(p.cast<double>());
+    const Vector3d l = f->ToLocal(p.cast<double>());
     if (l.x() < r.s0 - M || l.x() > r.s1 + M || l.y() < r.z0 - M || l.y() > r.z1 + M) continue;
-    if (ClampDepth(&l, deep, o)) out.push_back(l);
+    out.push_back(l);
+    const bool outside = l.x() < r.s0 || l.x() > r.s1 || l.y() < r.z0 || l.y() > r.z1;
+    if (outside && std::abs(l.z()) < kFaceSearchM) face.push_back(l.z());
   }
-  return out;
+  const double qf = internal::Quantile(face, 0.5);
+  f->origin += qf * f->n;
+  std::vector<Vector3d> kept;
+  for (Vector3d l : out) {
+    l.z() -= qf;
+    if (ClampDepth(&l, deep, o)) kept.push_back(l);
+  }
+  return kept;
 }
 
 struct Candidate {
@@ -332,6 +392,7 @@ Candidate SearchOpening(const std::vector<Vector3d>& pts, const WallAxes& a, con
   const double s0 = r.s0 - M, z0 = r.z0 - M;
   Grid coarse(s0, z0, r.s1 + M, r.z1 + M, c), fine(s0, z0, r.s1 + M, r.z1 + M, cf);
   for (const Vector3d& l : tls_local) coarse.Add(l), fine.Add(l);
+  coarse.FillAndMarkHole(r), fine.FillAndMarkHole(r);
   const Band coarse_band(coarse, r), fine_band(fine, r);
   size_t relief = 0, relief_fine = 0;
   const std::vector<Cell> cc = Cells(local, 0, 0, c, &relief);
@@ -379,6 +440,7 @@ double GivenScore(const std::vector<Vector3d>& pts, const LocalFrame& f, const R
   const double M = kSearchMarginM, cf = 0.5 * o.align_cell_m;
   Grid fine(r.s0 - M, r.z0 - M, r.s1 + M, r.z1 + M, cf);
   for (const Vector3d& l : tls_local) fine.Add(l);
+  fine.FillAndMarkHole(r);
   std::vector<Vector3d> local;
   for (const Vector3d& p : pts) {
     Vector3d l = f.ToLocal(p);
@@ -419,12 +481,14 @@ DensePose AlignDense(const PointCloud& dense, const std::string& file, const Bui
     double wall_t = 0;
     if (!internal::OpeningFrame(model, k, &f, &r, &wall_t)) continue;
     const double deep = -wall_t - o.back_m;
-    const std::vector<Vector3d> tl = TlsLocal(tls, f, r, deep, o);
+    const std::vector<Vector3d> tl = TlsLocal(tls, &f, r, deep, o);
     if (o.align == "auto")
       out.given_score = std::max(out.given_score, GivenScore(c.p, f, r, tl, deep, o));
     for (const WallAxes& a : axes) {
       Candidate cand = SearchOpening(c.p, a, f, r, tl, deep, o);
       cand.opening = static_cast<int>(k);
+      LogVerbose("refine-openings: " + file + ": opening " + std::to_string(k) + " agreement " +
+                 std::to_string(cand.score));
       if (cand.score > -2) cands.push_back(cand);
     }
   }
