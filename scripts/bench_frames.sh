@@ -9,7 +9,8 @@
 # OUT/bench.json. Usage: scripts/bench_frames.sh [RUNS=100] [OUT=/tmp/bench_frames] [TOL_MM=5]
 # Environment: POSE_ERROR_M / POSE_ERROR_DEG (default 0) write each capture
 # off its pose by a seeded motion of that size (simulate --pose-error-*),
-# ALIGN (default auto) is --refine-align; the pose methods and the residual of
+# ALIGN (default given) is --refine-align, STATIONS (default "1 2 3") the captures;
+# the pose methods and the residual of
 # the final pose at each opening (mm, degrees) are reported too.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,20 +26,24 @@ mkdir -p "$OUT"
 }
 for ((i = 1; i <= RUNS; i++)); do
   [ -f "$OUT/run$i/refine.json" ] && continue
-  for st in 1 2 3; do
+  for st in ${STATIONS:-1 2 3}; do
     "$BIN" simulate -q "$SCENE" -o "$OUT/k2_${st}_$i.ply" --sensor kinect2 --stations $st --seed $i \
       --pose-error-m ${POSE_ERROR_M:-0} --pose-error-deg ${POSE_ERROR_DEG:-0}
   done
   mkdir -p "$OUT/run$i"
-  for st in 1 2 3; do cp "$OUT/k2_${st}_$i.truth.json" "$OUT/run$i/k2_$st.truth.json"; done
-  "$BIN" refine-openings -q "$OUT/model" "$OUT/k2_1_$i.ply" "$OUT/k2_2_$i.ply" "$OUT/k2_3_$i.ply" \
-    -o "$OUT/run$i" --refine-align ${ALIGN:-auto} \
+  clouds=()
+  for st in ${STATIONS:-1 2 3}; do
+    cp "$OUT/k2_${st}_$i.truth.json" "$OUT/run$i/k2_$st.truth.json"
+    clouds+=("$OUT/k2_${st}_$i.ply")
+  done
+  "$BIN" refine-openings -q "$OUT/model" "${clouds[@]}" -o "$OUT/run$i" --refine-align ${ALIGN:-given} \
     2>"$OUT/run$i/stderr.txt" || true
   rm -f "$OUT"/k2_*_"$i".ply "$OUT"/k2_*_"$i".truth.json
 done
-python3 - "$OUT" "$RUNS" "$TOL" <<'PY'
+python3 - "$OUT" "$RUNS" "$TOL" "${STATIONS:-1 2 3}" <<'PY'
 import json, math, sys
 out, runs, tol = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]) / 1000
+stations = [int(x) for x in sys.argv[4].split()]
 truth = json.load(open(f"{out}/tls.truth.json"))
 wins = []
 for e in truth["elements"]:
@@ -65,7 +70,7 @@ for i in range(1, runs + 1):
         except (OSError, IndexError): failed.append((i, "?"))
         continue
     errs_T = []
-    for st in (1, 2, 3):
+    for st in stations:
         t = json.load(open(f"{out}/run{i}/k2_{st}.truth.json")).get("pose_error")
         errs_T.append([list(map(float, r)) for r in t["transform"]] if t else
                       [[float(r == c) for c in range(4)] for r in range(4)])
