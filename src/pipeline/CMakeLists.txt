@@ -7,6 +7,7 @@ add_library(scan2bim_pipeline STATIC
   merge_parts.cc
   merge_read.cc
   refine_align.cc
+  refine_axes.cc
   refine_jambs.cc
   refine_openings.cc
   refine_run.cc

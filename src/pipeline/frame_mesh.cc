@@ -1,9 +1,9 @@
-#include "frame_mesh.h"
+#include "internal/frame_mesh.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace scan2bim::internal {
+namespace scan2bim::pipeline::internal {
 namespace {
 
 using Eigen::Vector3d;
@@ -110,4 +110,4 @@ MeshDistance CloudToMesh(const std::vector<Vector3d>& points, const TriMesh& mes
   return r;
 }
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::pipeline::internal

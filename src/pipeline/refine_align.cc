@@ -8,9 +8,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "refine_internal.h"
+#include "internal/refine.h"
+#include "internal/refine_axes.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
+#include "scan2bim/core/math.h"
 #include "scan2bim/registration/register.h"
 #include "scan2bim/stages/preprocess.h"
 
@@ -21,20 +23,15 @@ using Eigen::Matrix3d;
 using Eigen::Matrix4d;
 using Eigen::Vector3d;
 using Eigen::Vector3f;
-using internal::LocalFrame;
-using internal::Rect;
-constexpr double kPi = 3.14159265358979323846;
-// Normals of the dense cloud on this voxel grid: fine enough for 2 cm reveals
-// seen obliquely, coarse enough to be quick on 200k-point captures.
-constexpr double kNormalVoxelM = 0.01;
-// Normals within this angle count as the same direction (PCA normals of
-// Kinect v2 data at 1 cm scatter by a few degrees).
-constexpr double kModeDeg = 10.0;
-// Relief normals (reveals, sill, lintel, frame sides) are within this angle
-// of the wall plane.
-constexpr double kReliefDeg = 20.0;
-// Depth-image cells: |q| below this is the wall face; depths agree within kMatchM.
-constexpr double kFaceTolM = 0.015;
+using pipeline::internal::kFaceTolM;
+using pipeline::internal::LocalFrame;
+using pipeline::internal::MakeAxes;
+using pipeline::internal::Normals;
+using pipeline::internal::Oriented;
+using pipeline::internal::Rect;
+using pipeline::internal::WallAxes;
+using pipeline::internal::WallCandidates;
+// Depth-image cells: depths agree within kMatchM (kFaceTolM: internal/refine_axes.h).
 constexpr double kMatchM = 0.025;
 // The TLS depth image spans the opening and this much wall around it (a
 // close-range capture 1-2 m from the wall sees about 2 m of it).
@@ -56,143 +53,7 @@ constexpr double kTieScore = 0.03;
 constexpr double kGivenSlack = 0.05;
 
 double AngleDeg(const Matrix4d& T) {
-  return Eigen::AngleAxisd(Matrix3d(T.topLeftCorner<3, 3>())).angle() * 180 / kPi;
-}
-
-// The direction most of `dirs` agree with (as axes, either sign), refined by
-// the mean of its inliers; *count = its inliers.
-Vector3d AxisMode(const std::vector<Vector3d>& dirs, size_t* count) {
-  const double cos_tol = std::cos(kModeDeg * kPi / 180);
-  const size_t step = std::max<size_t>(1, dirs.size() / 300);
-  Vector3d best = Vector3d::UnitX();
-  *count = 0;
-  for (size_t s = 0; s < dirs.size(); s += step) {
-    size_t c = 0;
-    for (const Vector3d& d : dirs) c += std::abs(d.dot(dirs[s])) > cos_tol;
-    if (c > *count) *count = c, best = dirs[s];
-  }
-  for (int it = 0; it < 2; ++it) {
-    Vector3d sum = Vector3d::Zero();
-    for (const Vector3d& d : dirs)
-      if (std::abs(d.dot(best)) > cos_tol) sum += d.dot(best) > 0 ? d : Vector3d(-d);
-    if (sum.norm() > 0) best = sum.normalized();
-  }
-  return best;
-}
-
-// The dense cloud's own wall frame: w the wall normal (into the room), up
-// in the wall plane, d the face's offset along w.
-struct WallAxes {
-  Vector3d w, up, u;  // u = up x w, so that u x up = w as in LocalFrame
-  double d = 0;
-  Vector3d Local(const Vector3d& p) const { return {u.dot(p), up.dot(p), w.dot(p) - d}; }
-};
-
-struct Oriented {
-  std::vector<Vector3d> p, n;
-};
-
-Oriented Normals(const PointCloud& dense) {
-  PreprocessOptions pre;
-  pre.voxel_size_m = kNormalVoxelM;
-  pre.viewpoints.virtual_viewpoints = false;
-  const WorkingCloud wc = Preprocess(dense, Frame(), pre);
-  Oriented o;
-  for (size_t i = 0; i < wc.points.size(); ++i) {
-    o.p.push_back(wc.points[i].cast<double>());
-    o.n.push_back(wc.normals[i].cast<double>());
-  }
-  return o;
-}
-
-// Wall-plane candidates: the dominant near-horizontal normal direction and
-// the second one across it (a reveal seen more than the wall face).
-std::vector<Vector3d> WallCandidates(const Oriented& c, const RefineOptions& o) {
-  const double max_z = std::sin(o.align_max_tilt_deg * kPi / 180);
-  std::vector<Vector3d> horiz, rest;
-  for (const Vector3d& n : c.n)
-    if (std::abs(n.z()) < max_z) horiz.push_back(n);
-  std::vector<Vector3d> out;
-  if (horiz.size() < 50) return out;
-  size_t n1 = 0, n2 = 0;
-  const Vector3d w1 = AxisMode(horiz, &n1);
-  out.push_back(w1);
-  for (const Vector3d& n : horiz)
-    if (std::abs(n.dot(w1)) < std::cos(45 * kPi / 180)) rest.push_back(n);
-  if (rest.size() >= 50) {
-    const Vector3d w2 = AxisMode(rest, &n2);
-    if (n2 * 5 >= n1) out.push_back(w2);
-  }
-  return out;
-}
-
-// Completes a wall normal into WallAxes: its sign (towards the sensors, else
-// so that the relief lies behind the face, as reveals and frames do), the
-// in-plane rotation from the relief normals (a 4-fold circular mean, the
-// branch nearest the given up) and the face offset (the densest depth).
-bool MakeAxes(const Oriented& c, const PointCloud& dense, Vector3d w, WallAxes* a) {
-  const double cos_mode = std::cos(kModeDeg * kPi / 180);
-  // Face offset: 5 mm histogram of w.p over points facing w (either sign for now).
-  auto face_offset = [&](const Vector3d& dir) {
-    std::vector<double> v;
-    for (size_t i = 0; i < c.p.size(); ++i)
-      if (c.n[i].dot(dir) > cos_mode || c.n[i].dot(dir) < -cos_mode) v.push_back(dir.dot(c.p[i]));
-    if (v.empty()) return 0.0;
-    constexpr double kBin = 0.005;
-    const double lo = *std::min_element(v.begin(), v.end());
-    std::vector<int> h(static_cast<size_t>((*std::max_element(v.begin(), v.end()) - lo) / kBin) +
-                       1);
-    for (double x : v) ++h[static_cast<size_t>((x - lo) / kBin)];
-    const double peak = lo + (std::max_element(h.begin(), h.end()) - h.begin() + 0.5) * kBin;
-    std::vector<double> near;
-    for (double x : v)
-      if (std::abs(x - peak) < 0.01) near.push_back(x);
-    return internal::Quantile(near, 0.5);
-  };
-  double d = face_offset(w);
-  if (!dense.sensor_origins.empty()) {
-    Vector3d mean = Vector3d::Zero();
-    for (const Vector3f& s : dense.sensor_origins) mean += s.cast<double>();
-    mean /= static_cast<double>(dense.sensor_origins.size());
-    if (w.dot(mean) < d) w = -w, d = -d;
-  } else {
-    size_t behind = 0, front = 0;
-    for (const Vector3d& p : c.p) {
-      const double q = w.dot(p) - d;
-      behind += q < -2 * kFaceTolM && q > -0.5;
-      front += q > 2 * kFaceTolM && q < 0.5;
-    }
-    if (front > behind) w = -w, d = -d;
-  }
-  Vector3d e1 = Vector3d::UnitZ() - w.z() * w;
-  if (e1.norm() < 1e-3) return false;
-  e1.normalize();
-  const Vector3d e2 = w.cross(e1);
-  std::vector<double> phi;
-  const double max_dot = std::sin(kReliefDeg * kPi / 180);
-  for (const Vector3d& n : c.n)
-    if (std::abs(n.dot(w)) < max_dot) phi.push_back(std::atan2(n.dot(e2), n.dot(e1)));
-  if (phi.size() < 50) return false;
-  // 4-fold mean (reveals and sills are at right angles), then the mean over
-  // its inliers; the branch in (-45, 45] degrees is the one nearest e1.
-  double C = 0, S = 0;
-  for (double p : phi) C += std::cos(4 * p), S += std::sin(4 * p);
-  double phi0 = std::atan2(S, C) / 4;
-  for (int it = 0; it < 2; ++it) {
-    double sum = 0;
-    size_t n = 0;
-    for (double p : phi) {
-      double r = std::remainder(p - phi0, kPi / 2);
-      if (std::abs(r) < kModeDeg * kPi / 180) sum += r, ++n;
-    }
-    if (n < 20) return false;
-    phi0 += sum / static_cast<double>(n);
-  }
-  a->w = w;
-  a->up = std::cos(phi0) * e1 + std::sin(phi0) * e2;
-  a->u = a->up.cross(w);
-  a->d = d;
-  return true;
+  return Degrees(Eigen::AngleAxisd(Matrix3d(T.topLeftCorner<3, 3>())).angle());
 }
 
 // A depth image on the wall plane: cell (i, j) = [s0 + i c, ...) x [z0 + j c, ...).
@@ -360,7 +221,7 @@ std::vector<Vector3d> TlsLocal(const std::vector<Vector3f>& tls, LocalFrame* f, 
     const bool outside = l.x() < r.s0 || l.x() > r.s1 || l.y() < r.z0 || l.y() > r.z1;
     if (outside && std::abs(l.z()) < kFaceSearchM) face.push_back(l.z());
   }
-  const double qf = internal::Quantile(face, 0.5);
+  const double qf = pipeline::internal::Quantile(face, 0.5);
   f->origin += qf * f->n;
   std::vector<Vector3d> kept;
   for (Vector3d l : out) {
@@ -479,7 +340,7 @@ DensePose AlignDense(const PointCloud& dense, const std::string& file, const Bui
     LocalFrame f;
     Rect r;
     double wall_t = 0;
-    if (!internal::OpeningFrame(model, k, &f, &r, &wall_t)) continue;
+    if (!pipeline::internal::OpeningFrame(model, k, &f, &r, &wall_t)) continue;
     const double deep = -wall_t - o.back_m;
     const std::vector<Vector3d> tl = TlsLocal(tls, &f, r, deep, o);
     if (o.align == "auto")

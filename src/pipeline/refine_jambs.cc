@@ -5,9 +5,9 @@
 #include <cmath>
 #include <string>
 
-#include "refine_internal.h"
+#include "internal/refine.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::pipeline::internal {
 namespace {
 
 // Thickness of the rebuilt lining boards behind the jamb faces: not observed
@@ -88,4 +88,4 @@ void BuildJambMesh(const LocalFrame& f, const std::vector<Eigen::Vector3d>& loca
   out->outliers = d.outliers;
 }
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::pipeline::internal

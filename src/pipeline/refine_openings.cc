@@ -8,10 +8,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "frame_mesh.h"
-#include "refine_internal.h"
+#include "internal/frame_mesh.h"
+#include "internal/refine.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
+#include "scan2bim/core/math.h"
 #include "scan2bim/core/options.h"
 #include "scan2bim/registration/register.h"
 #include "scan2bim/stages/detect_planes.h"
@@ -23,11 +24,10 @@ namespace {
 using Eigen::Matrix4d;
 using Eigen::Vector3d;
 using Eigen::Vector3f;
-using internal::LocalFrame;
-using internal::Quantile;
-using internal::Rect;
-using internal::Take;
-constexpr double kPi = 3.14159265358979323846;
+using pipeline::internal::LocalFrame;
+using pipeline::internal::Quantile;
+using pipeline::internal::Rect;
+using pipeline::internal::Take;
 // Robust extents of a plane's inliers: this share is trimmed at either end
 // (noise and stray points at a face's edges).
 constexpr double kExtentTrim = 0.02;
@@ -108,7 +108,7 @@ std::vector<FramePlane> SnappedPlanes(const Crop& c, const LocalFrame& f, const 
   po.merge_k_sigma = 0;
   po.noise_min_sigma_m = 0.0005;
   const std::vector<Plane> planes = DetectPlanes(wc, po);
-  const double cos_snap = std::cos(o.snap_deg * kPi / 180.0);
+  const double cos_snap = std::cos(Radians(o.snap_deg));
   std::vector<FramePlane> out;
   for (const Plane& p : planes) {
     const Vector3d nl(p.normal.dot(f.u), p.normal.z(), p.normal.dot(f.n));
@@ -157,7 +157,7 @@ std::vector<OpeningRefinement> RefineOpenings(BuildingModel* model,
     LocalFrame f;
     Rect rect;
     double wall_t = 0;
-    if (!internal::OpeningFrame(*model, k, &f, &rect, &wall_t)) continue;
+    if (!pipeline::internal::OpeningFrame(*model, k, &f, &rect, &wall_t)) continue;
     OpeningRefinement res;
     res.opening = static_cast<int>(k);
     Crop crop = CropDense(dense, f, rect, wall_t, o, Matrix4d::Identity());
@@ -185,7 +185,7 @@ std::vector<OpeningRefinement> RefineOpenings(BuildingModel* model,
         res.reg_iterations = a.iterations;
         res.reg_shift_m = a.T.topRightCorner<3, 1>().norm();
         res.reg_angle_deg =
-            Eigen::AngleAxisd(Eigen::Matrix3d(a.T.topLeftCorner<3, 3>())).angle() * 180 / kPi;
+            Degrees(Eigen::AngleAxisd(Eigen::Matrix3d(a.T.topLeftCorner<3, 3>())).angle());
         crop = CropDense(dense, f, rect, wall_t, o, a.T);
       }
     }
@@ -197,14 +197,15 @@ std::vector<OpeningRefinement> RefineOpenings(BuildingModel* model,
     res.n = f.n;
     res.reveal_depth_m = wall_t;
     res.planes = SnappedPlanes(crop, f, o);
-    const bool measured = door ? internal::MeasureJamb(&res.planes, crop.local, rect, o, &res)
-                               : internal::MeasureFrame(&res.planes, rect, o, &res);
+    const bool measured =
+        door ? pipeline::internal::MeasureJamb(&res.planes, crop.local, rect, o, &res)
+             : pipeline::internal::MeasureFrame(&res.planes, rect, o, &res);
     if (measured && !door) {  // the frame's back edge from every point on its side faces
       std::vector<const FramePlane*> sides;
       for (const FramePlane& p : res.planes)
         if (p.role.rfind("frame_", 0) == 0 && p.role != "frame_face") sides.push_back(&p);
-      res.frame_depth_m =
-          -res.frame_offset_m - internal::DeepestBack(crop.local, sides, -res.frame_offset_m, o);
+      res.frame_depth_m = -res.frame_offset_m - pipeline::internal::DeepestBack(
+                                                    crop.local, sides, -res.frame_offset_m, o);
     }
     if (!measured) {
       LogInfo("refine-openings: opening " + std::to_string(k) + " not refined: " + res.reason);
@@ -212,16 +213,16 @@ std::vector<OpeningRefinement> RefineOpenings(BuildingModel* model,
       continue;
     }
     if (door)
-      internal::BuildJambMesh(f, crop.local, o, &res);
+      pipeline::internal::BuildJambMesh(f, crop.local, o, &res);
     else
-      internal::BuildFrameMesh(f, crop.local, o, &res);
+      pipeline::internal::BuildFrameMesh(f, crop.local, o, &res);
     op.mesh = res.mesh;
     results.push_back(res);
   }
   return results;
 }
 
-namespace internal {
+namespace pipeline::internal {
 
 bool OpeningFrame(const BuildingModel& model, size_t k, LocalFrame* f, Rect* r, double* wall_t) {
   const Opening& op = model.openings[k];
@@ -428,7 +429,7 @@ void BuildFrameMesh(const LocalFrame& f, const std::vector<Vector3d>& local, con
   out->outliers = d.outliers;
 }
 
-}  // namespace internal
+}  // namespace pipeline::internal
 
 nlohmann::json OpeningRefinement::ToJson() const {
   nlohmann::json planes_j = nlohmann::json::array();

@@ -7,7 +7,7 @@
 
 #include "scan2bim/core/mesh.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::pipeline::internal {
 
 struct LocalFrame {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
@@ -47,4 +47,4 @@ struct MeshDistance {
 MeshDistance CloudToMesh(const std::vector<Eigen::Vector3d>& points, const TriMesh& mesh,
                          double max_m);
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::pipeline::internal

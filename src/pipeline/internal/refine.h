@@ -9,7 +9,7 @@
 #include "frame_mesh.h"
 #include "scan2bim/pipeline/refine_openings.h"
 
-namespace scan2bim::internal {
+namespace scan2bim::pipeline::internal {
 
 inline double Quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
@@ -55,4 +55,4 @@ bool MeasureJamb(std::vector<FramePlane>* planes, const std::vector<Eigen::Vecto
 void BuildJambMesh(const LocalFrame& f, const std::vector<Eigen::Vector3d>& local,
                    const RefineOptions& o, OpeningRefinement* out);
 
-}  // namespace scan2bim::internal
+}  // namespace scan2bim::pipeline::internal
