@@ -244,61 +244,66 @@ void AttachDoorLeaves(const std::vector<Plane>& planes, const OpeningOptions& o,
   openings->resize(kept);
 }
 
-}  // namespace
-
-std::vector<Opening> DetectOpenings(const WorkingCloud& cloud, const std::vector<Plane>& planes,
-                                    const OpeningOptions& options) {
-  options.Check();
+// The openings of one wall: rectangles of the raster's candidates, blind
+// doorways and closed doors found by their trim, each with the band points
+// inside it.
+std::vector<Found> OpeningsOfWall(const WorkingCloud& cloud,
+                                  const stages::internal::RasterPointIndex& index, const Plane& w,
+                                  const std::vector<Plane>& planes,
+                                  const std::vector<int>& plane_of, const OpeningOptions& options) {
   std::vector<Found> found;
+  std::vector<BandPoint> band;
+  const WallRaster r =
+      stages::internal::BuildRaster(cloud, index, w, planes, plane_of, options, &band);
+  auto add = [&](Opening op, int64_t support, const std::array<double, 4>& sigma) {
+    const double u = r.t.dot(op.center.head<2>());
+    const double h0 = op.center.z() - 0.5 * op.height_m;
+    for (const BandPoint& b : band)
+      if (std::abs(b.u - u) <= 0.5 * op.width_m && b.v >= h0 && b.v <= h0 + op.height_m)
+        op.inliers.push_back(b.index);
+    found.push_back({std::move(op), support, u, r.t, sigma});
+  };
+  for (const CellRect& c : stages::internal::Candidates(r, options)) {
+    Opening op;
+    std::array<double, 4> sigma;
+    if (stages::internal::FitOpening(r, w, c, options, &op, &sigma))
+      add(std::move(op), c.support, sigma);
+  }
+  for (const CellRect& c : stages::internal::BlindDoorways(r, options)) {
+    Opening op;
+    std::array<double, 4> sigma;
+    if (stages::internal::FitOpening(r, w, c, options, &op, &sigma) && op.cls == PointClass::kDoor)
+      add(std::move(op), 0, sigma);
+  }
+  // Trim edges are sharp: a cell's half as their uncertainty.
+  const double half = 0.5 * r.cell;
+  for (stages::internal::TrimDoor& d : stages::internal::TrimDoors(
+           cloud, w, r, TrimCandidates(w, planes, plane_of, band, options), options))
+    add(std::move(d.opening), d.support, {half, half, half, half});
+  return found;
+}
+
+// Every wall's openings, in wall order. Walls are independent: one worker per
+// core takes every n-th wall; the results keep the wall order, so they do
+// not depend on the thread count.
+std::vector<Found> OpeningsOfWalls(const WorkingCloud& cloud, const std::vector<Plane>& planes,
+                                   const OpeningOptions& options) {
   std::vector<int> plane_of(cloud.size(), -1);  // index into planes
   for (size_t k = 0; k < planes.size(); ++k)
     for (int32_t i : planes[k].inliers) plane_of[i] = static_cast<int>(k);
   std::vector<const Plane*> walls;
   for (const Plane& w : planes)
     if (w.cls == PointClass::kWall && w.inliers.size() >= 3) walls.push_back(&w);
-  // Walls are independent: one worker per core takes every n-th wall; the
-  // results keep the wall order, so they do not depend on the thread count.
   std::vector<std::vector<Found>> per_wall(walls.size());
   const stages::internal::RasterPointIndex index(cloud);
-  auto one_wall = [&](size_t k) {
-    const Plane& w = *walls[k];
-    std::vector<BandPoint> band;
-    const WallRaster r =
-        stages::internal::BuildRaster(cloud, index, w, planes, plane_of, options, &band);
-    auto add = [&](Opening op, int64_t support, const std::array<double, 4>& sigma) {
-      const double u = r.t.dot(op.center.head<2>());
-      const double h0 = op.center.z() - 0.5 * op.height_m;
-      for (const BandPoint& b : band)
-        if (std::abs(b.u - u) <= 0.5 * op.width_m && b.v >= h0 && b.v <= h0 + op.height_m)
-          op.inliers.push_back(b.index);
-      per_wall[k].push_back({std::move(op), support, u, r.t, sigma});
-    };
-    for (const CellRect& c : stages::internal::Candidates(r, options)) {
-      Opening op;
-      std::array<double, 4> sigma;
-      if (stages::internal::FitOpening(r, w, c, options, &op, &sigma))
-        add(std::move(op), c.support, sigma);
-    }
-    for (const CellRect& c : stages::internal::BlindDoorways(r, options)) {
-      Opening op;
-      std::array<double, 4> sigma;
-      if (stages::internal::FitOpening(r, w, c, options, &op, &sigma) &&
-          op.cls == PointClass::kDoor)
-        add(std::move(op), 0, sigma);
-    }
-    // Trim edges are sharp: a cell's half as their uncertainty.
-    const double half = 0.5 * r.cell;
-    for (stages::internal::TrimDoor& d : stages::internal::TrimDoors(
-             cloud, w, r, TrimCandidates(w, planes, plane_of, band, options), options))
-      add(std::move(d.opening), d.support, {half, half, half, half});
-  };
   const size_t n_threads = std::min<size_t>(walls.size(), stages::internal::WorkerThreads());
   std::vector<std::thread> pool;
   std::vector<std::exception_ptr> failed(n_threads);
   for (size_t t = 0; t < n_threads; ++t)
     pool.emplace_back([&, t] {
       try {
-        for (size_t k = t; k < walls.size(); k += n_threads) one_wall(k);
+        for (size_t k = t; k < walls.size(); k += n_threads)
+          per_wall[k] = OpeningsOfWall(cloud, index, *walls[k], planes, plane_of, options);
       } catch (...) {
         failed[t] = std::current_exception();
       }
@@ -306,18 +311,24 @@ std::vector<Opening> DetectOpenings(const WorkingCloud& cloud, const std::vector
   for (auto& th : pool) th.join();
   for (const auto& e : failed)
     if (e) std::rethrow_exception(e);
+  std::vector<Found> found;
   for (auto& v : per_wall)
     for (Found& f : v) found.push_back(std::move(f));
-  // Duplicates (both faces of a wall, pieces of one opening): the best
-  // supported one stays.
-  std::vector<size_t> order(found.size());
+  return found;
+}
+
+// Duplicates (both faces of a wall, pieces of one opening): the best
+// supported one stays, merged with its twin on the other face; the rest by
+// host plane, then along it.
+std::vector<Found*> KeepBest(std::vector<Found>* found, const OpeningOptions& options) {
+  std::vector<size_t> order(found->size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
-                   [&](size_t a, size_t b) { return found[a].support > found[b].support; });
+                   [&](size_t a, size_t b) { return (*found)[a].support > (*found)[b].support; });
   std::vector<Found*> kept;
   const double cos_parallel = std::cos(options.opening_parallel_tol_deg * kDeg);
   for (size_t k : order) {
-    Found& f = found[k];
+    Found& f = (*found)[k];
     Found* dup = nullptr;
     for (Found* g : kept)
       if (!dup && g->opening.cls == f.opening.cls &&
@@ -335,32 +346,45 @@ std::vector<Opening> DetectOpenings(const WorkingCloud& cloud, const std::vector
       return a->opening.host_plane < b->opening.host_plane;
     return a->u < b->u;
   });
+  return kept;
+}
+
+// A window divided by a mullion wider than the joining rule allows comes as
+// two panes side by side: same sill and height, a bar-wide gap. Joins b into
+// a when so.
+bool JoinPane(const WorkingCloud& cloud, const std::vector<Plane>& planes, const Opening& b,
+              const OpeningOptions& options, Opening* a) {
+  if (b.cls != PointClass::kWindow || a->cls != PointClass::kWindow ||
+      a->host_plane != b.host_plane)
+    return false;
+  Eigen::Vector2d dir = (b.center - a->center).head<2>();
+  const double dist = dir.norm();
+  const double gap = dist - 0.5 * (a->width_m + b.width_m);
+  if (!(dist > 0 && gap <= options.window_mullion_max_m &&
+        std::abs((a->center.z() - 0.5 * a->height_m) - (b.center.z() - 0.5 * b.height_m)) <=
+            options.window_pane_tol_m &&
+        std::abs(a->height_m - b.height_m) <= options.window_pane_tol_m &&
+        !PierBetween(cloud, planes, *a, b, options)))
+    return false;
+  dir /= dist;
+  const double lo = -0.5 * a->width_m, hi = dist + 0.5 * b.width_m;
+  a->center.head<2>() += dir * (0.5 * (lo + hi));
+  a->width_m = hi - lo;
+  a->parts += b.parts;
+  AddInliers(b.inliers, a);
+  return true;
+}
+
+}  // namespace
+
+std::vector<Opening> DetectOpenings(const WorkingCloud& cloud, const std::vector<Plane>& planes,
+                                    const OpeningOptions& options) {
+  options.Check();
+  std::vector<Found> found = OpeningsOfWalls(cloud, planes, options);
   std::vector<Opening> out;
   std::vector<std::array<double, 4>> out_sigma;
-  for (const Found* f : kept) {
-    // A window divided by a mullion wider than the joining rule allows comes
-    // as two panes side by side: same sill and height, a bar-wide gap.
-    if (!out.empty() && f->opening.cls == PointClass::kWindow &&
-        out.back().cls == PointClass::kWindow && out.back().host_plane == f->opening.host_plane) {
-      Opening& a = out.back();
-      const Opening& b = f->opening;
-      Eigen::Vector2d dir = (b.center - a.center).head<2>();
-      const double dist = dir.norm();
-      const double gap = dist - 0.5 * (a.width_m + b.width_m);
-      if (dist > 0 && gap <= options.window_mullion_max_m &&
-          std::abs((a.center.z() - 0.5 * a.height_m) - (b.center.z() - 0.5 * b.height_m)) <=
-              options.window_pane_tol_m &&
-          std::abs(a.height_m - b.height_m) <= options.window_pane_tol_m &&
-          !PierBetween(cloud, planes, a, b, options)) {
-        dir /= dist;
-        const double lo = -0.5 * a.width_m, hi = dist + 0.5 * b.width_m;
-        a.center.head<2>() += dir * (0.5 * (lo + hi));
-        a.width_m = hi - lo;
-        a.parts += b.parts;
-        AddInliers(b.inliers, &a);
-        continue;
-      }
-    }
+  for (const Found* f : KeepBest(&found, options)) {
+    if (!out.empty() && JoinPane(cloud, planes, f->opening, options, &out.back())) continue;
     out.push_back(f->opening);
     out_sigma.push_back(f->sigma);
     std::sort(out.back().inliers.begin(), out.back().inliers.end());
