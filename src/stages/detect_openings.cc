@@ -11,6 +11,7 @@
 #include "internal/openings_trim.h"
 #include "internal/parallel_for.h"
 #include "scan2bim/core/error.h"
+#include "scan2bim/core/math.h"
 #include "scan2bim/core/options.h"
 
 namespace scan2bim {
@@ -135,6 +136,70 @@ bool PierBetween(const WorkingCloud& cloud, const std::vector<Plane>& planes, co
   return std::count(hit.begin(), hit.end(), 1) >= o.opening_enclosed_ratio * rows;
 }
 
+// A doorway in its host wall's plan axes: n the wall normal, t along it, the
+// jambs at u = jamb[0], jamb[1] (uc between them).
+struct Doorway {
+  Eigen::Vector2d n, t;
+  double uc = 0, jamb[2] = {0, 0};
+};
+
+// The leaf plane whose hinge end lies nearest a jamb: which plane and jamb,
+// the hinge's u, and the leaf's length when it was seen whole (else 0).
+struct LeafMatch {
+  int plane = -1, side = 0;
+  double du = kInf, u = 0, length = 0;
+};
+
+// The leaf candidates of a door (or of a window hiding a doorway's lower
+// part, `hidden_door`): vertical planes of class other not yet taken, a
+// door's height (hidden: their top at the opening's top), a leaf's length,
+// with an end near a jamb (further for a poorly seen jamb).
+LeafMatch FindLeaf(const std::vector<Plane>& planes, const std::vector<char>& taken,
+                   const Plane& host, const Doorway& w, const std::array<double, 4>& sigma,
+                   bool hidden_door, double floor_z, double top, const OpeningOptions& o) {
+  const double poor = 0.5 * o.opening_cell_m;
+  const double sin_tilt = std::sin(o.opening_parallel_tol_deg * kDeg);  // leaves are vertical
+  LeafMatch m;
+  for (size_t k = 0; k < planes.size(); ++k) {
+    const Plane& p = planes[k];
+    if (taken[k] || p.cls != PointClass::kOther || std::abs(p.normal.z()) > sin_tilt) continue;
+    const double h = p.max.z() - p.min.z();
+    if (h > o.door_max_height_m + o.door_leaf_slack_m) continue;
+    if (hidden_door) {
+      // Seen above what hid the doorway: its top at the opening's top.
+      if (h < o.door_leaf_min_seen_ratio * o.door_min_height_m ||
+          std::abs(p.max.z() - top) > o.door_floor_contact_m + o.door_leaf_slack_m)
+        continue;
+    } else if (h < o.door_min_height_m - o.door_leaf_height_slack_m ||
+               p.min.z() > floor_z + o.door_floor_contact_m + o.door_leaf_slack_m) {
+      continue;
+    }
+    // The hinge: one end of the leaf's trace near a jamb of the doorway.
+    const Eigen::Vector2d a(p.min.x(), p.min.y()), b(p.max.x(), p.max.y());
+    const double length = (b - a).norm();
+    if (length > o.door_leaf_max_length_m + o.door_leaf_slack_m ||
+        length < o.door_leaf_min_length_m)
+      continue;
+    for (const Eigen::Vector2d& end :
+         {a, b, Eigen::Vector2d(a.x(), b.y()), Eigen::Vector2d(b.x(), a.y())}) {
+      const double dn = std::abs(w.n.dot(end) - w.n.dot(host.centroid.head<2>()));
+      if (dn >= o.door_leaf_hinge_m + o.opening_depth_max_m) continue;
+      const double u = w.t.dot(end);
+      for (int side = 0; side < 2; ++side) {
+        // A poorly seen jamb may be off by more than the hinge tolerance.
+        const double reach = o.door_leaf_hinge_m + (sigma[side] >= poor ? sigma[side] : 0);
+        const double du = std::abs(u - w.jamb[side]);
+        if (du < reach && du < m.du) {
+          m.plane = static_cast<int>(k), m.side = side, m.du = du, m.u = u;
+          // A leaf seen whole (floor to its top) gives the doorway's width.
+          m.length = p.min.z() <= floor_z + o.door_floor_contact_m + 0.1 ? length : 0;
+        }
+      }
+    }
+  }
+  return m;
+}
+
 // An open or ajar door's leaf stands in the room as its own small vertical
 // plane, hinged at a jamb: give its points to the door (class door in the
 // labels). Only planes of class other qualify, so no wall or door is created.
@@ -146,7 +211,6 @@ void AttachDoorLeaves(const std::vector<Plane>& planes, const OpeningOptions& o,
                       std::vector<Opening>* openings) {
   std::vector<char> taken(planes.size(), 0), glimpse(openings->size(), 0);
   const double poor = 0.5 * o.opening_cell_m;
-  const double sin_tilt = std::sin(o.opening_parallel_tol_deg * kDeg);  // leaves are vertical
   for (size_t d = 0; d < openings->size(); ++d) {
     Opening& door = (*openings)[d];
     const double floor_z = door.center.z() - 0.5 * door.height_m - door.bottom_m;
@@ -166,62 +230,26 @@ void AttachDoorLeaves(const std::vector<Plane>& planes, const OpeningOptions& o,
     if (door.host_plane < 0) continue;
     const Plane* host = PlaneWithId(planes, door.host_plane);
     if (!host) continue;
-    const Eigen::Vector2d n = host->normal.head<2>().normalized();
-    const Eigen::Vector2d t(-n.y(), n.x());
-    const double uc = t.dot(door.center.head<2>());
-    const double jamb[2] = {uc - 0.5 * door.width_m, uc + 0.5 * door.width_m};
-    int best = -1, best_side = 0;
-    double best_du = 1e300, best_u = 0, best_length = 0;
-    for (size_t k = 0; k < planes.size(); ++k) {
-      const Plane& p = planes[k];
-      if (taken[k] || p.cls != PointClass::kOther || std::abs(p.normal.z()) > sin_tilt) continue;
-      const double h = p.max.z() - p.min.z();
-      if (h > o.door_max_height_m + o.door_leaf_slack_m) continue;
-      if (hidden_door) {
-        // Seen above what hid the doorway: its top at the opening's top.
-        if (h < o.door_leaf_min_seen_ratio * o.door_min_height_m ||
-            std::abs(p.max.z() - top) > o.door_floor_contact_m + o.door_leaf_slack_m)
-          continue;
-      } else if (h < o.door_min_height_m - o.door_leaf_height_slack_m ||
-                 p.min.z() > floor_z + o.door_floor_contact_m + o.door_leaf_slack_m) {
-        continue;
-      }
-      // The hinge: one end of the leaf's trace near a jamb of the doorway.
-      const Eigen::Vector2d a(p.min.x(), p.min.y()), b(p.max.x(), p.max.y());
-      const double length = (b - a).norm();
-      if (length > o.door_leaf_max_length_m + o.door_leaf_slack_m ||
-          length < o.door_leaf_min_length_m)
-        continue;
-      for (const Eigen::Vector2d& end :
-           {a, b, Eigen::Vector2d(a.x(), b.y()), Eigen::Vector2d(b.x(), a.y())}) {
-        const double dn = std::abs(n.dot(end) - n.dot(host->centroid.head<2>()));
-        if (dn >= o.door_leaf_hinge_m + o.opening_depth_max_m) continue;
-        const double u = t.dot(end);
-        for (int side = 0; side < 2; ++side) {
-          // A poorly seen jamb may be off by more than the hinge tolerance.
-          const double reach = o.door_leaf_hinge_m + (sigma[d][side] >= poor ? sigma[d][side] : 0);
-          const double du = std::abs(u - jamb[side]);
-          if (du < reach && du < best_du)
-            best = static_cast<int>(k), best_side = side, best_du = du, best_u = u,
-            // A leaf seen whole (floor to its top) gives the doorway's width.
-                best_length = p.min.z() <= floor_z + o.door_floor_contact_m + 0.1 ? length : 0;
-        }
-      }
-    }
-    if (best < 0) continue;
+    Doorway w;
+    w.n = host->normal.head<2>().normalized();
+    w.t = Eigen::Vector2d(-w.n.y(), w.n.x());
+    w.uc = w.t.dot(door.center.head<2>());
+    w.jamb[0] = w.uc - 0.5 * door.width_m;
+    w.jamb[1] = w.uc + 0.5 * door.width_m;
+    const LeafMatch m = FindLeaf(planes, taken, *host, w, sigma[d], hidden_door, floor_z, top, o);
+    if (m.plane < 0) continue;
     // The doorway's extent: a poorly seen jamb at the hinge, the other one a
     // whole leaf's length away when it was poorly seen too.
-    double lo = jamb[0], hi = jamb[1];
-    if (sigma[d][best_side] >= poor) {
-      (best_side == 0 ? lo : hi) = best_u;
-      if (sigma[d][1 - best_side] >= poor && best_length > 0)
-        (best_side == 0 ? hi : lo) = best_u + (best_side == 0 ? best_length : -best_length);
+    double lo = w.jamb[0], hi = w.jamb[1];
+    if (sigma[d][m.side] >= poor) {
+      (m.side == 0 ? lo : hi) = m.u;
+      if (sigma[d][1 - m.side] >= poor && m.length > 0)
+        (m.side == 0 ? hi : lo) = m.u + (m.side == 0 ? m.length : -m.length);
     }
     const bool valid = hi - lo >= o.door_min_width_m && hi - lo <= o.door_max_width_m;
     if (hidden_door && !valid) continue;  // too narrow a glimpse for a doorway
-    taken[best] = 1;
-    const Plane& p = planes[best];
-    AddInliers(p.inliers, &door);
+    taken[m.plane] = 1;
+    AddInliers(planes[m.plane].inliers, &door);
     if (hidden_door) {
       glimpse[d] = 0;
       door.cls = PointClass::kDoor;
@@ -232,7 +260,7 @@ void AttachDoorLeaves(const std::vector<Plane>& planes, const OpeningOptions& o,
       door.center.z() = floor_z + 0.5 * door.height_m;
     }
     if (!valid) continue;
-    door.center.head<2>() += t * (0.5 * (lo + hi) - uc);
+    door.center.head<2>() += w.t * (0.5 * (lo + hi) - w.uc);
     door.width_m = hi - lo;
   }
   size_t kept = 0;
