@@ -37,4 +37,4 @@ add_library(scan2bim_stages STATIC
   voxel_occupancy.cc
 )
 target_include_directories(scan2bim_stages PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(scan2bim_stages PUBLIC scan2bim_core PRIVATE CGAL::CGAL nanoflann::nanoflann Threads::Threads)
+target_link_libraries(scan2bim_stages PUBLIC scan2bim_core PRIVATE CGAL::CGAL $<BUILD_INTERFACE:nanoflann::nanoflann> Threads::Threads)
