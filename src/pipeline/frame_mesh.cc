@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "scan2bim/core/math.h"
+
 namespace scan2bim::pipeline::internal {
 namespace {
 
@@ -84,7 +86,7 @@ MeshDistance CloudToMesh(const std::vector<Vector3d>& points, const TriMesh& mes
   MeshDistance r;
   double sum = 0, sum2 = 0;
   for (const Vector3d& p : points) {
-    double best = 1e300, sign = 1;
+    double best = kInf, sign = 1;
     for (const auto& t : mesh.triangles) {
       const Vector3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
       const Vector3d q = ClosestOnTriangle(p, a, b, c);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "internal/openings_raster.h"
+#include "scan2bim/core/math.h"
 
 namespace scan2bim::stages::internal {
 namespace {
@@ -194,7 +195,7 @@ SideFit FitSide(const WallRaster& r, const double grid[4], int side) {
   const double lo_across = horizontal ? grid[2] : grid[0];
   const int lines =
       static_cast<int>(std::lround(((horizontal ? grid[3] - grid[2] : grid[1] - grid[0])) / cell));
-  constexpr double kInf = 1e300, kSameColumn = 0.005;
+  constexpr double kSameColumn = 0.005;
   std::vector<double> last(lines, -kInf), next(lines, -kInf), seen(lines, kInf);
   auto line_of = [&](const Eigen::Vector2d& p) {
     const int k = static_cast<int>(std::floor(((horizontal ? p.y() : p.x()) - lo_across) / cell));
