@@ -25,6 +25,7 @@ add_library(scan2bim_stages STATIC
   opening_rules.cc
   opening_trim.cc
   opening_shapes.cc
+  opening_windows.cc
   segment_rooms.cc
   sensor_origins.cc
   room_grid.cc

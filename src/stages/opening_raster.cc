@@ -196,7 +196,8 @@ WallRaster EmptyRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
   r.nu = std::max(1, static_cast<int>(std::ceil((u1 - r.u0) / r.cell)));
   r.nv = std::max(1, static_cast<int>(std::ceil((r.ceiling_z - r.floor_z) / r.cell)));
   const size_t cells = static_cast<size_t>(r.nu) * r.nv;
-  for (auto* v : {&r.wall, &r.edge, &r.face, &r.through, &r.shadow, &r.leaf, &r.frame, &r.near})
+  for (auto* v :
+       {&r.wall, &r.edge, &r.face, &r.through, &r.shadow, &r.leaf, &r.frame, &r.near, &r.cover})
     v->assign(cells, 0);
   r.through_by.assign(cells, 0);
   r.shadow_by.assign(cells, 0);
@@ -360,6 +361,10 @@ void ScanPoints(const WorkingCloud& cloud, const Plane& w, const std::vector<Pla
       ++r->face[r->Index(iu, iv)];
       if (plane_of[i] < 0 && dp <= 0.25 * face_band) r->edge_uv.push_back(uv);
     }
+    // Something mounted on the face (a panel, a dispenser, a blind) hides it.
+    if (dp >= face_band && dp <= o.opening_depth_max_m && !slab(i) && plane_of[i] != own &&
+        r->Cell(uv.x(), uv.y(), &iu, &iv))
+      ++r->cover[r->Index(iu, iv)];
     if (oi >= 0) vote(i, p, oi, dp, d_o, range2);
   }
 }

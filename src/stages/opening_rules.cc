@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "internal/openings_raster.h"
+#include "internal/openings_windows.h"
 #include "scan2bim/core/math.h"
 
 namespace scan2bim::stages::internal {
@@ -472,6 +473,8 @@ bool FitRect(const WallRaster& r, const Plane& wall, const CellRect& c,
                          w <= o.door_max_width_m;
   const bool few_closed = std::count(closed.begin(), closed.end(), true) < kWindowMinClosedSides;
   if (window && few_closed && !door_like) return false;
+  const WindowCells win{iu0, iu1, iv0, iv1, ul, ur, vt, ceiling_z};
+  if (window && NoWindow(r, win, closed, o)) return false;
   if (window && few_closed && sigma_m) (*sigma_m)[2] = std::max((*sigma_m)[2], b);
   // A sill neither wall closes nor a shadow explains (furniture below a
   // window) is unknown: the opening may be a doorway whose foot nobody saw
@@ -491,23 +494,7 @@ bool FitRect(const WallRaster& r, const Plane& wall, const CellRect& c,
   op.height_m = h;
   op.bottom_m = b;
   op.state = door && leafed >= o.door_closed_min_ratio * cells ? "closed" : "open";
-  if (window) {
-    // Panes: vertical frame bars between the outer frames.
-    const int win_rows = iv1 - iv0 + 1, win_cols = iu1 - iu0 + 1;
-    // A pane is at least a window's minimum width: bars closer to the edge are
-    // the outer frame, bar columns closer together are one bar.
-    const int min_pane = static_cast<int>(std::ceil(o.window_min_width_m / cell));
-    int bars = 0, last_bar = -min_pane - 1;
-    for (int k = min_pane; k < win_cols - min_pane; ++k) {
-      int hit = 0;
-      for (int iv = iv0; iv <= iv1; ++iv) hit += r.frame[r.Index(iu0 + k, iv)] > 0;
-      const bool bar = hit >= o.window_bar_min_ratio * win_rows;
-      if (!bar) continue;
-      if (k - last_bar > min_pane) ++bars;
-      last_bar = k;
-    }
-    op.parts = bars + 1;
-  }
+  if (window) op.parts = WindowPanes(r, win, o);
   *out = op;
   return true;
 }

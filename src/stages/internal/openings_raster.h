@@ -42,8 +42,9 @@ struct WallRaster {
   std::vector<int32_t> leaf;                    // points a leaf offset from the face (closed door)
   std::vector<int32_t> frame;                   // points behind the face within the wall depth
   std::vector<int32_t>
-      near;               // points off any slab or this wall 5 cm-1 m from the face (either side)
-  std::vector<char> gap;  // outside the wall's alpha shape
+      near;  // points off any slab or this wall 5 cm-1 m from the face (either side)
+  std::vector<int32_t> cover;  // points standing just in front of the face, within the wall depth
+  std::vector<char> gap;       // outside the wall's alpha shape
   std::vector<Eigen::Vector2d> wall_uv;     // kept wall inliers in (u, v)
   std::vector<Eigen::Vector2d> edge_uv;     // unassigned points on the face (edges of openings)
   std::vector<Eigen::Vector2d> through_uv;  // where rays seen through crossed the face

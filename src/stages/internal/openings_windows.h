@@ -1,0 +1,32 @@
+// Window rules of the openings stage beyond the hole and size tests of
+// FitRect (opening_rules.cc): panes, and what looks like a window but is
+// none (an object mounted on the wall, the free top edge of a low wall).
+#pragma once
+
+#include <array>
+
+#include "openings_raster.h"
+
+namespace scan2bim::stages::internal {
+
+// A window's fitted rectangle: cells [iu0, iu1] x [iv0, iv1], edges ul, ur
+// (along the face) and vt (top, z), and its storey's ceiling.
+struct WindowCells {
+  int iu0, iu1, iv0, iv1;
+  double ul, ur, vt, ceiling_z;
+};
+
+// Panes: vertical frame bars (frame points in window_bar_min_ratio of the
+// rows) between the outer frames, one more than the bars.
+int WindowPanes(const WallRaster& r, const WindowCells& w, const OpeningOptions& o);
+
+// Whether a window is none: its cells covered by something standing on the
+// face within the wall's depth (a dispenser, a panel: a slot or recess in it
+// lets a few rays through), or no wall above it up to the ceiling while a
+// jamb is open too (the free top of a wall piece lower than the storey, e.g.
+// a toilet partition: the wall below and one jamb close it). `closed`: the
+// sides (left, right, bottom, top) the wall closed when growing.
+bool NoWindow(const WallRaster& r, const WindowCells& w, const std::array<bool, 4>& closed,
+              const OpeningOptions& o);
+
+}  // namespace scan2bim::stages::internal
