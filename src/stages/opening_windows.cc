@@ -8,14 +8,17 @@
 namespace scan2bim::stages::internal {
 namespace {
 
-// Share of [w.ul, w.ur] under wall points above the window's top (up to its
+// Share of [w.ul, w.ur] under face points above the window's top (up to its
 // storey's ceiling), each covering the alpha radius around it as the wall's
-// alpha shape does: a lintel, however sparsely sampled.
+// alpha shape does: a lintel, however sparsely sampled. The unassigned points
+// on the face count: a narrow lintel at the ceiling is mostly such (its
+// normals tilt towards the reveal and the ceiling).
 double WallAboveShare(const WallRaster& r, const WindowCells& w, double radius) {
   std::vector<double> us;
-  for (const Eigen::Vector2d& p : r.wall_uv)
-    if (p.y() > w.vt && p.y() <= w.ceiling_z && p.x() >= w.ul - radius && p.x() <= w.ur + radius)
-      us.push_back(p.x());
+  for (const auto* samples : {&r.wall_uv, &r.edge_uv})
+    for (const Eigen::Vector2d& p : *samples)
+      if (p.y() > w.vt && p.y() <= w.ceiling_z && p.x() >= w.ul - radius && p.x() <= w.ur + radius)
+        us.push_back(p.x());
   std::sort(us.begin(), us.end());
   double covered = 0, reach = w.ul;  // covered up to reach
   for (double u : us) {
