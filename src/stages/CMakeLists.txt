@@ -21,6 +21,7 @@ add_library(scan2bim_stages STATIC
   slab_raster.cc
   detect_openings.cc
   opening_raster.cc
+  opening_corners.cc
   opening_point_index.cc
   opening_rules.cc
   opening_trim.cc

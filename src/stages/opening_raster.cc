@@ -5,6 +5,7 @@
 #include <limits>
 #include <optional>
 
+#include "internal/openings_corners.h"
 #include "internal/openings_raster.h"
 #include "internal/openings_shapes.h"
 #include "scan2bim/core/math.h"
@@ -60,29 +61,6 @@ void StoreyOf(const Plane& w, const std::vector<Plane>& planes, double margin, d
   const Levels any = NearestLevels(planes, mid, [](const Plane&) { return true; });
   *floor_z = over.floor_z ? *over.floor_z : any.floor_z.value_or(w.min.z());
   *ceiling_z = over.ceiling_z ? *over.ceiling_z : any.ceiling_z.value_or(w.max.z());
-}
-
-// Extends [u0, u1] to the corners with the walls that reach this wall's line
-// (paper 000 §4.1: doors on the border of a wall segment).
-void ExtendToCorners(const WorkingCloud& cloud, const Plane& w, const std::vector<Plane>& planes,
-                     const OpeningOptions& o, WallRaster* r, double* u1) {
-  for (const Plane& q : planes) {
-    if (q.cls != PointClass::kWall || q.id == w.id) continue;
-    Eigen::Vector2d nq(q.normal.x(), q.normal.y());
-    nq.normalize();
-    if (std::abs(nq.dot(r->n)) > std::cos(o.opening_parallel_tol_deg * kDeg)) continue;
-    // q must end at this wall's line from the room side (a corner), not cross it.
-    double lo = kInf;
-    for (int32_t i : q.inliers) {
-      Eigen::Vector2d xy(cloud.points[i].x(), cloud.points[i].y());
-      lo = std::min(lo, r->n.dot(xy) - r->offset_h);
-    }
-    if (std::abs(lo) > o.opening_corner_contact_m) continue;
-    const double oq = nq.dot(Eigen::Vector2d(q.centroid.x(), q.centroid.y()));
-    const double uc = (oq - r->offset_h * nq.dot(r->n)) / nq.dot(r->t);
-    if (uc < r->u0 && r->u0 - uc <= o.opening_corner_reach_m) r->u0 = uc;
-    if (uc > *u1 && uc - *u1 <= o.opening_corner_reach_m) *u1 = uc;
-  }
 }
 
 // Leaves merged into the wall plane (a closed door recessed by a few cm is
@@ -192,7 +170,8 @@ WallRaster EmptyRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
     r.u0 = std::min(r.u0, u);
     u1 = std::max(u1, u);
   }
-  ExtendToCorners(cloud, w, planes, o, &r, &u1);
+  r.meeting = MeetingWalls(cloud, w, planes, o, r);
+  ExtendToCorners(r.meeting, o, &r, &u1);
   r.nu = std::max(1, static_cast<int>(std::ceil((u1 - r.u0) / r.cell)));
   r.nv = std::max(1, static_cast<int>(std::ceil((r.ceiling_z - r.floor_z) / r.cell)));
   const size_t cells = static_cast<size_t>(r.nu) * r.nv;
@@ -443,6 +422,7 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const RasterPointIndex& index,
                                   o.opening_alpha_radius_m * o.opening_alpha_radius_m,
                                   Eigen::Vector2d(r.u0, v_lo), Eigen::Vector2d(r.U(r.nu), v_hi));
   RasterizeGaps(rings, v_lo, v_hi, &r);
+  CloseJunctions(&r);
   return r;
 }
 

@@ -14,6 +14,12 @@
 
 namespace scan2bim::stages::internal {
 
+// A wall meeting another's face line (corner or T junction): where along
+// it (u) and over which heights.
+struct MeetingWall {
+  double u, z0, z1;
+};
+
 struct WallRaster {
   // Frame: u = t . xy, the face at n . xy = offset_h (horizontal unit normal).
   Eigen::Vector2d n = Eigen::Vector2d::UnitX(), t = Eigen::Vector2d::UnitY();
@@ -30,6 +36,7 @@ struct WallRaster {
     for (double z : ceilings)
       if (z >= vt - contact_m && z > *floor) *ceiling = std::min(*ceiling, z);
   }
+  std::vector<MeetingWall> meeting;  // walls ending at the face line
   double u0 = 0, cell = 0.05;
   int nu = 0, nv = 0;
   // Per cell (index iv * nu + iu):
