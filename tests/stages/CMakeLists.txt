@@ -1,5 +1,5 @@
 # Tests of the stages module.
-foreach(t classify frame openings planes preprocess rooms sensor_origins viewpoints)
+foreach(t classify frame openings openings_walls planes preprocess rooms sensor_origins viewpoints)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}_test.cc)
     scan2bim_add_test(stages_${t}_test ${t}_test.cc LIBS scan2bim_stages scan2bim_sim scan2bim_formats)
   endif()

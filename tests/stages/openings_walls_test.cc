@@ -1,0 +1,97 @@
+// Openings where walls meet or stop short, against the simulator's truth (the
+// cases of Office_A Level 2 at full density): a partition lower than the
+// storey in line with a full-height wall's end has no window above it, and
+// two doors beside a T junction stay two doors of their own width.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "pipeline/pipeline_test_util.h"
+#include "scan2bim/stages/classify.h"
+#include "scan2bim/stages/detect_openings.h"
+#include "scan2bim/stages/detect_planes.h"
+#include "scan2bim/stages/preprocess.h"
+
+namespace scan2bim {
+namespace {
+
+std::vector<Opening> Openings(const sim::Scene& scene) {
+  const sim::SimulateResult sr = sim::Simulate(scene, sim::SimulateOptions());
+  WorkingCloud cloud = Preprocess(sr.cloud, Frame(), PreprocessOptions());
+  std::vector<Plane> planes = DetectPlanes(cloud, PlaneOptions());
+  ClassifyPlanes(cloud, ClassifyOptions(), &planes);
+  std::vector<Opening> found = DetectOpenings(cloud, planes, OpeningOptions());
+  for (const Opening& o : found)
+    std::printf("  %s c=(%.2f %.2f %.2f) w=%.3f h=%.3f b=%.2f\n",
+                o.cls == PointClass::kDoor ? "door  " : "window", o.center.x(), o.center.y(),
+                o.center.z(), o.width_m, o.height_m, o.bottom_m);
+  return found;
+}
+
+sim::SceneRoom Room(const std::vector<Eigen::Vector2d>& polygon) {
+  sim::SceneRoom r;
+  r.polygon = polygon;
+  r.ceiling_z = 2.6;
+  return r;
+}
+
+sim::SceneDoor Door(double x, double y) {
+  sim::SceneDoor d;
+  d.at = {x, y};
+  d.width_m = 0.9;
+  d.height_m = 2.1;
+  return d;
+}
+
+// A 5 x 4 room with a 15 cm wall stub from its back wall down to y = 2.5 and
+// a 25 mm toilet partition (0.5-1.8 m above the floor) from the stub's end to
+// the side wall, its face in the plane of the stub's end: that face is one
+// wall plane reaching floor and ceiling. The band above the partition is
+// closed by the partition below, the stub's end on one side and the ceiling
+// strip above, but it is the partition's free top, no window.
+TEST(OpeningsWalls, NoWindowAboveALowPartition) {
+  sim::Scene s;
+  s.rooms = {Room({{0, 0}, {5, 0}, {5, 4}, {2.5, 4}, {2.5, 2.5}, {2.35, 2.5}, {2.35, 4}, {0, 4}})};
+  sim::SceneBox partition;
+  partition.min = {2.5, 2.5, 0.5};
+  partition.max = {5.0, 2.525, 1.8};
+  s.boxes = {partition};
+  s.doors = {Door(1.0, 0.0)};
+  sim::SceneStation st;
+  st.position = {1.5, 1.0, 1.5};
+  s.stations = {st};
+  const std::vector<Opening> found = Openings(s);
+  ASSERT_EQ(found.size(), 1u);  // the door only
+  EXPECT_EQ(found[0].cls, PointClass::kDoor);
+  EXPECT_NEAR(found[0].center.x(), 1.0, 0.05);
+  EXPECT_NEAR(found[0].width_m, 0.9, 0.05);
+}
+
+// Two 3.4 x 4 rooms side by side (the wall between them 15 cm) off a
+// corridor, each with a door 10 cm from that wall: the piers beside the
+// junction are 10 cm, seen from each room only, and the gaps of the two
+// doors touch the junction. Each door keeps its own jambs.
+TEST(OpeningsWalls, DoorsBesideATJunction) {
+  sim::Scene s;
+  s.rooms = {Room({{0, 0}, {3.4, 0}, {3.4, 4}, {0, 4}}),
+             Room({{3.55, 0}, {6.95, 0}, {6.95, 4}, {3.55, 4}}),
+             Room({{0, 4.15}, {6.95, 4.15}, {6.95, 6}, {0, 6}})};
+  s.doors = {Door(2.85, 4.0), Door(4.1, 4.0)};
+  sim::SceneStation a, b;
+  a.position = {1.7, 2.0, 1.5};
+  b.position = {5.25, 2.0, 1.5};
+  s.stations = {a, b};
+  const std::vector<Opening> found = Openings(s);
+  ASSERT_EQ(found.size(), 2u);
+  for (const double x : {2.85, 4.1}) {
+    const Opening* door = nullptr;
+    for (const Opening& o : found)
+      if (o.cls == PointClass::kDoor && std::abs(o.center.x() - x) < 0.1) door = &o;
+    ASSERT_NE(door, nullptr) << "door at x = " << x;
+    EXPECT_NEAR(door->width_m, 0.9, 0.06);
+    EXPECT_NEAR(door->height_m, 2.1, 0.05);
+  }
+}
+
+}  // namespace
+}  // namespace scan2bim
