@@ -18,6 +18,12 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Furniture that could hide a wall stands within this of it (its depth).
 constexpr double kNearM = 1.0;
 
+// The body of a wall reaching the ceiling begins this close behind its face
+// (the thinnest, a stud partition, is 7-10 cm thick): ceiling points this
+// close to the face on both sides pass over the wall, so it stops short of
+// the ceiling (both: the side of virtual viewpoints may be wrong).
+constexpr double kWallBodyM = 0.05;
+
 // Auto range noise of depth cameras, the planes stage's value (Kinect v1 disparity steps).
 constexpr double kDepthCameraNoisePerM2 = 0.003;
 
@@ -340,6 +346,10 @@ void ScanPoints(const WorkingCloud& cloud, const Plane& w, const std::vector<Pla
       ++r->face[r->Index(iu, iv)];
       if (plane_of[i] < 0 && dp <= 0.25 * face_band) r->edge_uv.push_back(uv);
     }
+    const int k = plane_of[i];
+    if (k >= 0 && planes[k].cls == PointClass::kCeiling && std::abs(dp) >= face_band &&
+        std::abs(dp) <= kWallBodyM && uv.x() >= r->u0 && uv.x() <= r->U(r->nu))
+      (dp > 0 ? r->ceiling_front_uv : r->ceiling_behind_uv).push_back(uv);
     // Something mounted on the face (a panel, a dispenser, a blind) hides it.
     if (dp >= face_band && dp <= o.opening_depth_max_m && !slab(i) && plane_of[i] != own &&
         r->Cell(uv.x(), uv.y(), &iu, &iv))

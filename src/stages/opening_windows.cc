@@ -8,16 +8,16 @@
 namespace scan2bim::stages::internal {
 namespace {
 
-// Share of [w.ul, w.ur] under face points above the window's top (up to its
+// Share of [w.ul, w.ur] under the samples above the window's top (up to its
 // storey's ceiling), each covering the alpha radius around it as the wall's
-// alpha shape does: a lintel, however sparsely sampled. The unassigned points
-// on the face count: a narrow lintel at the ceiling is mostly such (its
-// normals tilt towards the reveal and the ceiling).
-double WallAboveShare(const WallRaster& r, const WindowCells& w, double radius) {
+// alpha shape does.
+double ShareAbove(const std::vector<const std::vector<Eigen::Vector2d>*>& sets,
+                  const WindowCells& w, double radius) {
   std::vector<double> us;
-  for (const auto* samples : {&r.wall_uv, &r.edge_uv})
+  for (const auto* samples : sets)
     for (const Eigen::Vector2d& p : *samples)
-      if (p.y() > w.vt && p.y() <= w.ceiling_z && p.x() >= w.ul - radius && p.x() <= w.ur + radius)
+      if (p.y() > w.vt && p.y() <= w.ceiling_z + radius && p.x() >= w.ul - radius &&
+          p.x() <= w.ur + radius)
         us.push_back(p.x());
   std::sort(us.begin(), us.end());
   double covered = 0, reach = w.ul;  // covered up to reach
@@ -59,10 +59,17 @@ bool NoWindow(const WallRaster& r, const WindowCells& w, const std::array<bool, 
               const OpeningOptions& o) {
   const int cells = (w.iu1 - w.iu0 + 1) * (w.iv1 - w.iv0 + 1);
   if (CoveredCells(r, w) >= o.opening_enclosed_ratio * cells) return true;
+  const double radius = o.opening_alpha_radius_m;
   // The ceiling band above an opening is no gap by construction, so growing
-  // counts it as closed: only wall points there make a lintel.
-  const bool lintel = WallAboveShare(r, w, o.opening_alpha_radius_m) >= o.opening_enclosed_ratio;
-  return !lintel && !(closed[0] && closed[1]);
+  // counts it as closed: only points on the face there make a lintel (a
+  // narrow one at the ceiling is mostly unassigned points: their normals tilt
+  // towards the reveal and the ceiling).
+  if (ShareAbove({&r.wall_uv, &r.edge_uv}, w, radius) >= o.opening_enclosed_ratio) return false;
+  // Without a lintel: the ceiling seen passing over the wall's line above it
+  // (the wall stops short of the ceiling there), or an open jamb.
+  const double over = std::min(ShareAbove({&r.ceiling_front_uv}, w, radius),
+                               ShareAbove({&r.ceiling_behind_uv}, w, radius));
+  return over >= o.opening_enclosed_ratio || !(closed[0] && closed[1]);
 }
 
 }  // namespace scan2bim::stages::internal

@@ -55,6 +55,9 @@ struct WallRaster {
   std::vector<Eigen::Vector2d> wall_uv;     // kept wall inliers in (u, v)
   std::vector<Eigen::Vector2d> edge_uv;     // unassigned points on the face (edges of openings)
   std::vector<Eigen::Vector2d> through_uv;  // where rays seen through crossed the face
+  // Ceiling points within kWallBodyM of the face (opening_raster.cc), in front
+  // of it and behind it: both where the ceiling passes over the wall's line.
+  std::vector<Eigen::Vector2d> ceiling_front_uv, ceiling_behind_uv;
 
   int Index(int iu, int iv) const { return iv * nu + iu; }
   bool Cell(double u, double v, int* iu, int* iv) const {
