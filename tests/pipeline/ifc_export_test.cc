@@ -328,11 +328,11 @@ TEST(pipeline_ifc_export, ApartmentIfcRoundTripsThroughTheIfcSceneImport) {
       EXPECT_LT((At(b, m) - At(a, o)).norm(), kCm2) << o["id"];
       double dev = 0;
       for (const char* f : {"width", "height"}) {
-        // Known defect (session 9): the closed, 5 cm recessed front door's
-        // height comes back 2.0-2.1 cm lower in the re-scan (2.095 for 2.116:
-        // its lintel reads as seen-through there although the imported wall
-        // has it), on the 2 cm edge since before; door heights get 2.5 cm
-        // until that is explained. Everything else keeps 2 cm.
+        // Door heights get 2.5 cm: the re-scan's stations are the IfcSpaces'
+        // centres, and the closed front door is seen only from the hall's,
+        // 7.1 m away, where one 0.4 deg row is 5.0 cm; its leaf's last row
+        // is at 2.077 m, the wall's first above it at 2.121 m, so the head
+        // (2.116 m) can only be placed within half a row (measured 2.095).
         const double tol = std::string(cls) == "door" && std::string(f) == "height" ? 0.025 : kCm2;
         EXPECT_NEAR(m[f].get<double>(), o[f].get<double>(), tol) << o["id"] << " " << f;
         dev = std::max(dev, std::abs(m[f].get<double>() - o[f].get<double>()));
