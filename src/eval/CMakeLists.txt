@@ -1,11 +1,13 @@
-# Evaluation against ground truth: pure measures (measures.cc), Evaluate() on
-# plain data (evaluate.cc), its text summary (summary.cc), observed openings (observed.cc) and the file
-# loader of `scan2bim evaluate` (load.cc).
+# Evaluation against ground truth: pure measures (measures.cc; walls in
+# measure_walls.cc), Evaluate() on plain data (evaluate.cc), its text summary
+# (summary.cc), observed openings (observed.cc) and the file loader of
+# `scan2bim evaluate` (load.cc).
 add_library(scan2bim_eval STATIC
   evaluate.cc
   summary.cc
   load.cc
   measures.cc
+  measure_walls.cc
   observed.cc
 )
 target_link_libraries(scan2bim_eval PUBLIC scan2bim_core PRIVATE scan2bim_formats)
