@@ -1,9 +1,11 @@
 # Evaluation against ground truth: pure measures (measures.cc; walls in
-# measure_walls.cc), Evaluate() on plain data (evaluate.cc), its text summary
+# measure_walls.cc), Evaluate() on plain data (evaluate.cc; the report's
+# elements read by model_elements.cc), its text summary
 # (summary.cc), observed openings (observed.cc) and the file loader of
 # `scan2bim evaluate` (load.cc).
 add_library(scan2bim_eval STATIC
   evaluate.cc
+  model_elements.cc
   summary.cc
   load.cc
   measures.cc
