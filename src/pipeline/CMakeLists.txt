@@ -9,6 +9,7 @@ add_library(scan2bim_pipeline STATIC
   refine_align.cc
   refine_axes.cc
   refine_jambs.cc
+  refine_frame.cc
   refine_openings.cc
   refine_run.cc
   report.cc

@@ -33,80 +33,102 @@ void Transform(const Eigen::Matrix4d& T, std::vector<Eigen::Vector3f>* pts) {
     p = (T.topLeftCorner<3, 3>() * p.cast<double>() + T.topRightCorner<3, 1>()).cast<float>();
 }
 
+// The conversion recorded in MODEL_DIR/report.json: its input's path and options.
+void ReadModelReport(const std::string& model_dir, std::string* report_path,
+                     std::string* input_path, ConvertOptions* co) {
+  *report_path = (std::filesystem::path(model_dir) / "report.json").string();
+  std::ifstream in(*report_path);
+  if (!in) throw Error("refine-openings", *report_path, "cannot open (not a convert output?)");
+  nlohmann::json report;
+  try {
+    in >> report;
+  } catch (const nlohmann::json::exception& e) {
+    throw Error("refine-openings", *report_path, std::string("invalid JSON: ") + e.what());
+  }
+  if (report.contains("input") && report["input"].is_object() && report["input"].contains("path") &&
+      report["input"]["path"].is_string())
+    *input_path = report["input"]["path"].get<std::string>();
+  if (input_path->empty()) throw Error("refine-openings", *report_path, "no input path recorded");
+  if (!report.contains("options"))
+    throw Error("refine-openings", *report_path, "no options recorded");
+  co->FromJson(report["options"], *report_path);
+}
+
+// The correspondence file's pairs, each FROM a dense cloud (1-based) TO the TLS input (0).
+std::vector<PointPair> ReadPairs(const std::string& correspondences, size_t dense_count) {
+  if (correspondences.empty()) return {};
+  std::vector<PointPair> pairs;
+  try {
+    pairs = ReadPointPairs(correspondences);
+  } catch (const Error& e) {
+    throw Error("refine-openings", correspondences, e.cause());
+  }
+  for (const PointPair& p : pairs)
+    if (p.to != 0 || p.from < 1 || p.from > static_cast<int>(dense_count))
+      throw Error("refine-openings", correspondences,
+                  "pairs go FROM a dense cloud (1.." + std::to_string(dense_count) +
+                      ") TO 0 (the TLS input); found " + std::to_string(p.from) + " " +
+                      std::to_string(p.to));
+  return pairs;
+}
+
+// Dense cloud k read, in the working frame, and moved onto the TLS by its
+// pairs when it has some, else by the automatic alignment; its pose in *poses.
+PointCloud PlaceDense(const std::string& path, int k, const std::vector<PointPair>& pairs,
+                      const PointCloud& input, const ConvertOptions& co,
+                      const ConvertResult& result, const std::vector<Eigen::Vector3f>& tls,
+                      const RefineOptions& options, nlohmann::json* poses) {
+  const Frame& frame = result.frame.frame;
+  PointCloud c = ReadPointCloud(path, co.read);
+  for (auto& p : c.points) p = frame.ToWorking(p.cast<double>()).cast<float>();
+  for (auto& p : c.sensor_origins) p = frame.ToWorking(p.cast<double>()).cast<float>();
+  std::vector<Eigen::Vector3d> src, dst;
+  PairsOf(pairs, k, c, input, frame, &src, &dst);
+  const DensePose pose = src.empty() ? AlignDense(c, path, result.model, tls, options)
+                                     : PoseFromPairs(src, dst, path, options);
+  Transform(pose.T, &c.points);
+  Transform(pose.T, &c.sensor_origins);
+  poses->push_back(pose.ToJson());
+  return c;
+}
+
+// Opening index -> element id (ListElements lists the hosted openings in order).
+std::vector<std::string> OpeningElementIds(const BuildingModel& model) {
+  std::vector<std::string> ids(model.openings.size());
+  const std::vector<Element> elements = ListElements(model);
+  size_t e = 0;
+  for (size_t k = 0; k < model.openings.size(); ++k) {
+    if (model.openings[k].host_wall < 0) continue;
+    while (e < elements.size() && elements[e].cls != "door" && elements[e].cls != "window") ++e;
+    if (e < elements.size()) ids[k] = elements[e++].id;
+  }
+  return ids;
+}
+
 }  // namespace
 
 nlohmann::json RefineModelDir(const std::string& model_dir, const std::vector<std::string>& dense,
                               const std::string& out_dir, const RefineOptions& options,
                               const std::string& correspondences) {
   options.Check();
-  const std::string report_path = (std::filesystem::path(model_dir) / "report.json").string();
-  std::ifstream in(report_path);
-  if (!in) throw Error("refine-openings", report_path, "cannot open (not a convert output?)");
-  nlohmann::json report;
-  try {
-    in >> report;
-  } catch (const nlohmann::json::exception& e) {
-    throw Error("refine-openings", report_path, std::string("invalid JSON: ") + e.what());
-  }
-  std::string input_path;
-  if (report.contains("input") && report["input"].is_object() && report["input"].contains("path") &&
-      report["input"]["path"].is_string())
-    input_path = report["input"]["path"].get<std::string>();
-  if (input_path.empty()) throw Error("refine-openings", report_path, "no input path recorded");
+  std::string report_path, input_path;
   ConvertOptions co;
-  if (!report.contains("options"))
-    throw Error("refine-openings", report_path, "no options recorded");
-  co.FromJson(report["options"], report_path);
+  ReadModelReport(model_dir, &report_path, &input_path, &co);
   const PointCloud input = ReadPointCloud(input_path, co.read);
   ConvertResult result = Convert(input, co);
   std::vector<Eigen::Vector3f> tls;
   tls.reserve(input.points.size());
   for (const auto& p : input.points)
     tls.push_back(result.frame.frame.ToWorking(p.cast<double>()).cast<float>());
-  std::vector<PointPair> pairs;
-  if (!correspondences.empty()) {
-    try {
-      pairs = ReadPointPairs(correspondences);
-    } catch (const Error& e) {
-      throw Error("refine-openings", correspondences, e.cause());
-    }
-    for (const PointPair& p : pairs)
-      if (p.to != 0 || p.from < 1 || p.from > static_cast<int>(dense.size()))
-        throw Error("refine-openings", correspondences,
-                    "pairs go FROM a dense cloud (1.." + std::to_string(dense.size()) +
-                        ") TO 0 (the TLS input); found " + std::to_string(p.from) + " " +
-                        std::to_string(p.to));
-  }
+  const std::vector<PointPair> pairs = ReadPairs(correspondences, dense.size());
   std::vector<PointCloud> clouds;
   nlohmann::json poses = nlohmann::json::array();
-  for (size_t k = 0; k < dense.size(); ++k) {
-    const std::string& path = dense[k];
-    PointCloud c = ReadPointCloud(path, co.read);
-    for (auto& p : c.points) p = result.frame.frame.ToWorking(p.cast<double>()).cast<float>();
-    for (auto& p : c.sensor_origins)
-      p = result.frame.frame.ToWorking(p.cast<double>()).cast<float>();
-    std::vector<Eigen::Vector3d> src, dst;
-    PairsOf(pairs, static_cast<int>(k) + 1, c, input, result.frame.frame, &src, &dst);
-    const DensePose pose = src.empty() ? AlignDense(c, path, result.model, tls, options)
-                                       : PoseFromPairs(src, dst, path, options);
-    Transform(pose.T, &c.points);
-    Transform(pose.T, &c.sensor_origins);
-    poses.push_back(pose.ToJson());
-    clouds.push_back(std::move(c));
-  }
+  for (size_t k = 0; k < dense.size(); ++k)
+    clouds.push_back(PlaceDense(dense[k], static_cast<int>(k) + 1, pairs, input, co, result, tls,
+                                options, &poses));
   const std::vector<OpeningRefinement> refined =
       RefineOpenings(&result.model, tls, clouds, options);
-  // Opening index -> element id (ListElements lists the hosted openings in order).
-  std::vector<std::string> ids(result.model.openings.size());
-  {
-    const std::vector<Element> elements = ListElements(result.model);
-    size_t e = 0;
-    for (size_t k = 0; k < result.model.openings.size(); ++k) {
-      if (result.model.openings[k].host_wall < 0) continue;
-      while (e < elements.size() && elements[e].cls != "door" && elements[e].cls != "window") ++e;
-      if (e < elements.size()) ids[k] = elements[e++].id;
-    }
-  }
+  const std::vector<std::string> ids = OpeningElementIds(result.model);
   for (auto& pj : poses)
     if (pj.contains("opening")) pj["opening_id"] = ids[pj["opening"].get<int>()];
   WriteOutputs(out_dir, input, result, co);
