@@ -37,8 +37,11 @@ constexpr double kMatchM = 0.025;
 // close-range capture 1-2 m from the wall sees about 2 m of it).
 constexpr double kSearchMarginM = 1.0;
 // A cell whose depths spread more than this is not scored (surfaces across
-// the wall plane); the depth standing for "nothing: the opening's hole".
-constexpr float kSteepM = 0.03f, kHoleQ = 10.0f;
+// the wall plane). A cell with nothing in it inside the opening (the hole:
+// glass, or out of range) takes the depth `deep` that everything seen
+// through the opening is clamped to: through an open door one sensor sees
+// the next room where the other saw nothing, and both say "opening".
+constexpr float kSteepM = 0.03f;
 // Relief around an opening: reveals, sill boards and casings lie within this
 // of its rectangle.
 constexpr double kBandM = 0.15;
@@ -46,6 +49,13 @@ constexpr double kBandM = 0.15;
 constexpr size_t kMinReliefCells = 20;
 // Coarse peaks refined at the fine cell, and how far apart they must be (cells).
 constexpr int kPeaks = 3, kPeakSeparation = 3, kFineRadius = 3;
+// The capture's wall face where the TLS sees the opening's inside (its hole or
+// frame) contradicts the pose: a smaller window's capture otherwise scores
+// well inside a bigger one's hole, whose reveals (steep cells) score nothing
+// either way. Inside the opening's rectangle shrunk by kHoleMarginM (TLS
+// opening edges are off by up to ~3 cm), a shift with more than
+// kMaxIntrusionM2 of such face is not a candidate.
+constexpr double kHoleMarginM = 0.03, kMaxIntrusionM2 = 0.03;
 // Poses scoring within this of the best are ties: the one that moves the
 // cloud least wins (identical windows along a wall).
 constexpr double kTieScore = 0.03;
@@ -94,7 +104,7 @@ struct Grid {
   // TLS images: empty cells take the mean of their valid neighbours (the
   // TLS samples a wall 2 m away every 2 cm), then the empty cells inside the
   // opening (r shrunk by a cell) are its hole: any dense surface there disagrees.
-  void FillAndMarkHole(const Rect& r) {
+  void FillAndMarkHole(const Rect& r, double deep) {
     const Grid g = *this;
     for (int j = 0; j < nz; ++j)
       for (int i = 0; i < ns; ++i) {
@@ -109,7 +119,7 @@ struct Grid {
         if (n)
           sum[k] = lo[k] = hi[k] = s / n, cnt[k] = 1;
         else if (sc > r.s0 + cell && sc < r.s1 - cell && zc > r.z0 + cell && zc < r.z1 - cell)
-          sum[k] = lo[k] = hi[k] = kHoleQ, cnt[k] = 1;
+          sum[k] = lo[k] = hi[k] = static_cast<float>(deep), cnt[k] = 1;
       }
   }
 };
@@ -130,7 +140,7 @@ struct Cell {
 // The occupied cells of `pts` (local), weighted so that the wall face and the
 // relief count half each (the relief locates the opening).
 std::vector<Cell> Cells(const std::vector<Vector3d>& pts, double s0, double z0, double cell,
-                        size_t* relief) {
+                        double deep, size_t* relief) {
   double smin = 1e9, zmin = 1e9, smax = -1e9, zmax = -1e9;
   for (const Vector3d& l : pts)
     smin = std::min(smin, l.x()), smax = std::max(smax, l.x()), zmin = std::min(zmin, l.y()),
@@ -158,7 +168,7 @@ std::vector<Cell> Cells(const std::vector<Vector3d>& pts, double s0, double z0, 
       float q = 0;
       if (!g.cnt[static_cast<size_t>(j) * g.ns + i]) {
         if (i <= row_lo[j] || i >= row_hi[j] || j <= col_lo[i] || j >= col_hi[i]) continue;
-        q = kHoleQ;
+        q = static_cast<float>(deep);
       } else if (!g.At(i, j, &q)) {
         continue;
       }
@@ -184,22 +194,40 @@ struct Band {
   bool In(int i, int j) const { return i >= i0 && i < i1 && j >= j0 && j < j1; }
 };
 
+// The TLS image cells whose centres lie inside the opening's rectangle
+// shrunk by kHoleMarginM.
+struct Inside {
+  int i0, i1, j0, j1;
+  Inside(const Grid& g, const Rect& r)
+      : i0(static_cast<int>(std::ceil((r.s0 + kHoleMarginM - g.s0) / g.cell - 0.5))),
+        i1(static_cast<int>(std::floor((r.s1 - kHoleMarginM - g.s0) / g.cell - 0.5)) + 1),
+        j0(static_cast<int>(std::ceil((r.z0 + kHoleMarginM - g.z0) / g.cell - 0.5))),
+        j1(static_cast<int>(std::floor((r.z1 - kHoleMarginM - g.z0) / g.cell - 0.5)) + 1) {}
+  bool In(int i, int j) const { return i >= i0 && i < i1 && j >= j0 && j < j1; }
+};
+
 // Agreement of `cells` shifted by (di, dj) with `tls`: +weight where the
 // depths agree (relief only within the opening's band: the relief that
 // locates the cloud must be the opening's), -weight where they differ, over
-// the total weight.
-double Score(const Grid& tls, const Band& band, const std::vector<Cell>& cells, int di, int dj) {
+// the total weight; -1 when the cloud's face intrudes into the opening (Inside).
+double Score(const Grid& tls, const Band& band, const Inside& inside,
+             const std::vector<Cell>& cells, int di, int dj) {
   double num = 0, den = 0;
+  size_t intruding = 0;
   for (const Cell& c : cells) {
     den += c.weight;
     float q = 0;
     const int i = c.i + di, j = c.j + dj;
     if (!tls.At(i, j, &q)) continue;
-    if (std::abs(q - c.q) >= kMatchM)
+    const bool face = std::abs(c.q) < kFaceTolM;
+    if (std::abs(q - c.q) >= kMatchM) {
       num -= c.weight;
-    else if (std::abs(c.q) < kFaceTolM || band.In(i, j))
+      intruding += face && std::abs(q) >= kFaceTolM && inside.In(i, j);
+    } else if (face || band.In(i, j)) {
       num += c.weight;
+    }
   }
+  if (static_cast<double>(intruding) * tls.cell * tls.cell > kMaxIntrusionM2) return -1;
   return den > 0 ? num / den : 0;
 }
 
@@ -253,11 +281,12 @@ Candidate SearchOpening(const std::vector<Vector3d>& pts, const WallAxes& a, con
   const double s0 = r.s0 - M, z0 = r.z0 - M;
   Grid coarse(s0, z0, r.s1 + M, r.z1 + M, c), fine(s0, z0, r.s1 + M, r.z1 + M, cf);
   for (const Vector3d& l : tls_local) coarse.Add(l), fine.Add(l);
-  coarse.FillAndMarkHole(r), fine.FillAndMarkHole(r);
+  coarse.FillAndMarkHole(r, deep), fine.FillAndMarkHole(r, deep);
   const Band coarse_band(coarse, r), fine_band(fine, r);
+  const Inside coarse_inside(coarse, r), fine_inside(fine, r);
   size_t relief = 0, relief_fine = 0;
-  const std::vector<Cell> cc = Cells(local, 0, 0, c, &relief);
-  const std::vector<Cell> cfine = Cells(local, 0, 0, cf, &relief_fine);
+  const std::vector<Cell> cc = Cells(local, 0, 0, c, deep, &relief);
+  const std::vector<Cell> cfine = Cells(local, 0, 0, cf, deep, &relief_fine);
   if (relief < kMinReliefCells) return best;
   double mi = 0, mj = 0;
   for (const Cell& x : cc) mi += x.i, mj += x.j;
@@ -265,7 +294,7 @@ Candidate SearchOpening(const std::vector<Vector3d>& pts, const WallAxes& a, con
   std::vector<std::pair<double, std::pair<int, int>>> scores;
   for (int dj = -static_cast<int>(mj); dj < coarse.nz - static_cast<int>(mj); ++dj)
     for (int di = -static_cast<int>(mi); di < coarse.ns - static_cast<int>(mi); ++di)
-      scores.push_back({Score(coarse, coarse_band, cc, di, dj), {di, dj}});
+      scores.push_back({Score(coarse, coarse_band, coarse_inside, cc, di, dj), {di, dj}});
   std::sort(scores.begin(), scores.end(), [](const auto& x, const auto& y) {
     return x.first > y.first || (x.first == y.first && x.second < y.second);
   });
@@ -283,7 +312,7 @@ Candidate SearchOpening(const std::vector<Vector3d>& pts, const WallAxes& a, con
   for (const auto& p : peaks)
     for (int dj = 2 * p.second - kFineRadius; dj <= 2 * p.second + kFineRadius; ++dj)
       for (int di = 2 * p.first - kFineRadius; di <= 2 * p.first + kFineRadius; ++di) {
-        const double s = Score(fine, fine_band, cfine, di, dj);
+        const double s = Score(fine, fine_band, fine_inside, cfine, di, dj);
         if (s <= best.score) continue;
         best.score = s;
         // p_world = origin + (s_d + ds) u + (z_d + dz) z + q_d n.
@@ -301,17 +330,17 @@ double GivenScore(const std::vector<Vector3d>& pts, const LocalFrame& f, const R
   const double M = kSearchMarginM, cf = 0.5 * o.align_cell_m;
   Grid fine(r.s0 - M, r.z0 - M, r.s1 + M, r.z1 + M, cf);
   for (const Vector3d& l : tls_local) fine.Add(l);
-  fine.FillAndMarkHole(r);
+  fine.FillAndMarkHole(r, deep);
   std::vector<Vector3d> local;
   for (const Vector3d& p : pts) {
     Vector3d l = f.ToLocal(p);
     if (ClampDepth(&l, deep, o)) local.push_back(l);
   }
   size_t relief = 0;
-  const std::vector<Cell> cells = Cells(local, fine.s0, fine.z0, cf, &relief);
+  const std::vector<Cell> cells = Cells(local, fine.s0, fine.z0, cf, deep, &relief);
   if (relief < kMinReliefCells) return -1;
   // Cells() indexes from (s0, z0) itself: no shift.
-  return Score(fine, Band(fine, r), cells, 0, 0);
+  return Score(fine, Band(fine, r), Inside(fine, r), cells, 0, 0);
 }
 
 }  // namespace

@@ -113,9 +113,10 @@ void ExpectPoseRecovered(const json& doc, const std::vector<Matrix4d>& errors) {
 TEST_F(RefineAlign, CloudsFarOffTheirPoseAlignedAutomatically) {
   std::vector<std::string> dense;
   std::vector<Matrix4d> errors;
-  // Window_000 only: the search still takes window_001's capture for
-  // window_000 (0.77 vs 0.72 agreement) and finds no match for the door.
-  for (int st : {1}) {
+  // Each capture sees one opening: window_000 (1.2 x 1.3 m), window_001
+  // (1.0 x 1.2 m, its capture fitted inside window_000's hole before the
+  // intrusion test) and the open door (the next room seen through it).
+  for (int st : {1, 2, 3}) {
     Matrix4d e;
     dense.push_back(Capture(*scene_, st, 0.2, 10, 10 + st, &e));
     errors.push_back(e);
@@ -127,7 +128,11 @@ TEST_F(RefineAlign, CloudsFarOffTheirPoseAlignedAutomatically) {
     EXPECT_EQ(p["method"], "coarse") << p.dump(1);
     EXPECT_GT(p["score"].get<double>(), p["given_score"].get<double>()) << p.dump(1);
   }
-  EXPECT_EQ(testing::CheckRefined(doc, *truth_), 1);
+  ASSERT_EQ(doc["poses"].size(), 3u);
+  EXPECT_EQ(doc["poses"][0]["opening_id"], "window_000");
+  EXPECT_EQ(doc["poses"][1]["opening_id"], "window_001");
+  EXPECT_EQ(doc["poses"][2]["opening_id"], "door_000");
+  EXPECT_EQ(testing::CheckRefined(doc, *truth_), 3);
   ExpectPoseRecovered(doc, errors);
 }
 
