@@ -134,7 +134,15 @@ class LasChunks : public ChunkReader {
   int shift_bits_ = 0;  // 8 for 16-bit colours (first chunk)
 };
 
-LasChunks::LasChunks(const MappedFile& f) : f_(f) {
+// The public header block's fields the reader needs (LAS 1.0-1.4), checked.
+struct LasHeader {
+  size_t header_size = 0, record_len = 0;
+  uint64_t point_offset = 0, count = 0;
+  uint32_t num_vlrs = 0;
+  uint8_t format = 0;
+};
+
+LasHeader ReadLasHeader(const MappedFile& f) {
   const std::string& path = f.path();
   const uint8_t* d = f.data();
   const size_t size = f.size();
@@ -143,65 +151,91 @@ LasChunks::LasChunks(const MappedFile& f) : f_(f) {
                 "not a LAS file (no LASF signature or header shorter than 227 bytes)");
   }
   const int major = d[24], minor = d[25];
-  const size_t header_size = LoadLE<uint16_t>(d + 94);
-  const uint64_t point_offset = LoadLE<uint32_t>(d + 96);
-  const uint32_t num_vlrs = LoadLE<uint32_t>(d + 100);
-  const uint8_t format_byte = d[104];
-  const size_t record_len = LoadLE<uint16_t>(d + 105);
-  uint64_t count = LoadLE<uint32_t>(d + 107);
+  LasHeader h;
+  h.header_size = LoadLE<uint16_t>(d + 94);
+  h.point_offset = LoadLE<uint32_t>(d + 96);
+  h.num_vlrs = LoadLE<uint32_t>(d + 100);
+  h.format = d[104];
+  h.record_len = LoadLE<uint16_t>(d + 105);
+  h.count = LoadLE<uint32_t>(d + 107);
   if (major != 1 || minor > 4) {
     throw Error("read", path,
                 "unsupported LAS version " + std::to_string(major) + "." + std::to_string(minor));
   }
-  if (header_size < 227 || header_size > size) {
-    throw Error("read", path, "invalid LAS header size " + std::to_string(header_size));
+  if (h.header_size < 227 || h.header_size > size) {
+    throw Error("read", path, "invalid LAS header size " + std::to_string(h.header_size));
   }
-  if (minor >= 4 && header_size >= 375) {
+  if (minor >= 4 && h.header_size >= 375) {
     uint64_t count64 = LoadLE<uint64_t>(d + 247);
-    if (count64 != 0 || count == 0) count = count64;
+    if (count64 != 0 || h.count == 0) h.count = count64;
   }
   // LASzip marks compressed files with the top bits of the format and a VLR.
-  if (format_byte & 0xC0) throw Error("read", path, kLazCause);
-  RecordLayout layout;
-  if (!LayoutOf(format_byte, &layout)) {
-    throw Error("read", path, "unsupported LAS point data format " + std::to_string(format_byte));
-  }
+  if (h.format & 0xC0) throw Error("read", path, kLazCause);
+  return h;
+}
+
+// The Extra Bytes description among the VLRs (LASzip's VLR: an error).
+std::vector<ExtraField> ReadExtraBytesVlr(const MappedFile& f, const LasHeader& h,
+                                          size_t min_bytes) {
+  const uint8_t* d = f.data();
+  const size_t size = f.size();
   std::vector<ExtraField> extra;
-  size_t vlr = header_size;
-  for (uint32_t i = 0; i < num_vlrs && vlr + 54 <= size && vlr + 54 <= point_offset; ++i) {
-    if (std::memcmp(d + vlr + 2, "laszip encoded", 14) == 0) throw Error("read", path, kLazCause);
+  size_t vlr = h.header_size;
+  for (uint32_t i = 0; i < h.num_vlrs && vlr + 54 <= size && vlr + 54 <= h.point_offset; ++i) {
+    if (std::memcmp(d + vlr + 2, "laszip encoded", 14) == 0)
+      throw Error("read", f.path(), kLazCause);
     const size_t len = LoadLE<uint16_t>(d + vlr + 20);  // record length after the header
     if (std::memcmp(d + vlr + 2, "LASF_Spec\0", 10) == 0 && LoadLE<uint16_t>(d + vlr + 18) == 4 &&
-        vlr + 54 + len <= point_offset)
-      extra = ParseExtraBytes(d + vlr + 54, len, layout.min_bytes);
+        vlr + 54 + len <= h.point_offset)
+      extra = ParseExtraBytes(d + vlr + 54, len, min_bytes);
     vlr += 54 + len;
   }
-  if (record_len < layout.min_bytes) {
+  return extra;
+}
+
+// The point records: long enough for their format, inside the file, all there.
+void CheckRecords(const MappedFile& f, const LasHeader& h, const RecordLayout& layout) {
+  const std::string& path = f.path();
+  if (h.record_len < layout.min_bytes) {
     throw Error("read", path,
-                "LAS point record length " + std::to_string(record_len) +
-                    " is shorter than format " + std::to_string(format_byte) + " needs (" +
+                "LAS point record length " + std::to_string(h.record_len) +
+                    " is shorter than format " + std::to_string(h.format) + " needs (" +
                     std::to_string(layout.min_bytes) + ")");
   }
-  if (point_offset < header_size || point_offset > size) {
-    throw Error("read", path, "invalid LAS offset to point data " + std::to_string(point_offset));
+  if (h.point_offset < h.header_size || h.point_offset > f.size()) {
+    throw Error("read", path, "invalid LAS offset to point data " + std::to_string(h.point_offset));
   }
-  const uint64_t fits = (size - point_offset) / record_len;
-  if (count > fits) {
+  const uint64_t fits = (f.size() - h.point_offset) / h.record_len;
+  if (h.count > fits) {
     throw Error("read", path,
-                "truncated LAS data: header says " + std::to_string(count) +
+                "truncated LAS data: header says " + std::to_string(h.count) +
                     " points, the file holds " + std::to_string(fits));
   }
-  double scale[3], off[3], bmin[3], bmax[3];
+}
+
+// Scale, offset and bounds per axis; scale and offset must be usable.
+void ReadScales(const MappedFile& f, LasLayout* l) {
+  const uint8_t* d = f.data();
   for (int a = 0; a < 3; ++a) {
-    scale[a] = LoadLE<double>(d + 131 + 8 * a);
-    off[a] = LoadLE<double>(d + 155 + 8 * a);
-    bmax[a] = LoadLE<double>(d + 179 + 16 * a);
-    bmin[a] = LoadLE<double>(d + 187 + 16 * a);
-    if (!std::isfinite(scale[a]) || scale[a] == 0 || !std::isfinite(off[a])) {
-      throw Error("read", path, "invalid LAS scale or offset");
+    l->scale[a] = LoadLE<double>(d + 131 + 8 * a);
+    l->off[a] = LoadLE<double>(d + 155 + 8 * a);
+    l->bmax[a] = LoadLE<double>(d + 179 + 16 * a);
+    l->bmin[a] = LoadLE<double>(d + 187 + 16 * a);
+    if (!std::isfinite(l->scale[a]) || l->scale[a] == 0 || !std::isfinite(l->off[a])) {
+      throw Error("read", f.path(), "invalid LAS scale or offset");
     }
   }
+}
 
+LasChunks::LasChunks(const MappedFile& f) : f_(f) {
+  const LasHeader h = ReadLasHeader(f);
+  if (!LayoutOf(h.format, &l_.layout)) {
+    throw Error("read", f.path(), "unsupported LAS point data format " + std::to_string(h.format));
+  }
+  std::vector<ExtraField> extra = ReadExtraBytesVlr(f, h, l_.layout.min_bytes);
+  CheckRecords(f, h, l_.layout);
+  ReadScales(f, &l_);
+  const RecordLayout& layout = l_.layout;
   meta_.format = "las";
   meta_.fields = {"x",          "y",           "z",
                   "intensity",  "return_byte", "classification",
@@ -210,18 +244,14 @@ LasChunks::LasChunks(const MappedFile& f) : f_(f) {
   if (layout.rgb >= 0) meta_.fields.insert(meta_.fields.end(), {"red", "green", "blue"});
   if (layout.nir >= 0) meta_.fields.push_back("nir");
   // Extra Bytes that do not fit in the record are ignored.
-  while (!extra.empty() && extra.back().offset + extra.back().bytes > record_len) extra.pop_back();
+  while (!extra.empty() && extra.back().offset + extra.back().bytes > h.record_len)
+    extra.pop_back();
   for (const ExtraField& e : extra) meta_.fields.push_back(e.name);
-
-  l_.layout = layout;
   l_.extra = std::move(extra);
-  l_.record_len = record_len;
-  l_.count = count;
-  l_.point_offset = point_offset;
-  for (int a = 0; a < 3; ++a) {
-    l_.scale[a] = scale[a], l_.off[a] = off[a], l_.bmin[a] = bmin[a], l_.bmax[a] = bmax[a];
-  }
-  declared_ = count;
+  l_.record_len = h.record_len;
+  l_.count = h.count;
+  l_.point_offset = h.point_offset;
+  declared_ = h.count;
 }
 
 // The offset (header bounds if sane, else the data's) and the colour depth.
