@@ -73,11 +73,92 @@ bool ScalarOf(char type, size_t size, ScalarType* out) {
   return false;
 }
 
+// The header's SIZE, TYPE and COUNT lines, held until FIELDS is known.
+struct FieldLines {
+  std::vector<std::string_view> sizes, types, counts;
+};
+
+// One header line's keyword and arguments into *h; `bad` makes the error
+// naming the line.
+template <class Bad>
+void HeaderLine(std::string_view key, const std::vector<std::string_view>& args, Bad bad,
+                PcdHeader* h, FieldLines* fl) {
+  if (key == "VERSION") {
+  } else if (key == "FIELDS" || key == "COLUMNS") {
+    for (auto a : args) h->fields.push_back({std::string(a)});
+  } else if (key == "SIZE") {
+    fl->sizes = args;
+  } else if (key == "TYPE") {
+    fl->types = args;
+  } else if (key == "COUNT") {
+    fl->counts = args;
+  } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
+    uint64_t v;
+    if (args.size() != 1 || !ParseU64(args[0], &v)) throw bad("invalid " + std::string(key));
+    (key == "WIDTH" ? h->width : key == "HEIGHT" ? h->height : h->points) = v;
+    if (key == "POINTS") h->have_points = true;
+  } else if (key == "VIEWPOINT") {
+    if (args.size() != 7) throw bad("VIEWPOINT needs 7 numbers");
+    for (int i = 0; i < 7; ++i) {
+      const char* e = args[i].data() + args[i].size();
+      if (ParseNumber(args[i].data(), e, &h->viewpoint[i]) != e) throw bad("invalid VIEWPOINT");
+    }
+  } else if (key == "DATA") {
+    if (args.size() != 1) throw bad("DATA needs one encoding");
+    h->data = std::string(args[0]);
+    if (h->data != "ascii" && h->data != "binary" && h->data != "binary_compressed") {
+      throw bad("unknown DATA encoding '" + h->data + "'");
+    }
+  } else {
+    throw bad("unknown keyword '" + std::string(key) + "' (not a PCD file?)");
+  }
+}
+
+// Each field's scalar type, size, count and offset in the record.
+void LayOutFields(const std::string& path, const FieldLines& fl, PcdHeader* h) {
+  if (h->fields.empty()) throw Error("read", path, "PCD header has no FIELDS");
+  const size_t nf = h->fields.size();
+  if (fl.sizes.size() != nf || fl.types.size() != nf ||
+      (!fl.counts.empty() && fl.counts.size() != nf)) {
+    throw Error("read", path, "PCD header: FIELDS, SIZE, TYPE and COUNT lengths differ");
+  }
+  for (size_t i = 0; i < nf; ++i) {
+    PcdField& fd = h->fields[i];
+    uint64_t size = 0, count = 1;
+    if (!ParseU64(fl.sizes[i], &size) || (!fl.counts.empty() && !ParseU64(fl.counts[i], &count)) ||
+        count == 0 || count > (1u << 20) || fl.types[i].size() != 1 ||
+        !ScalarOf(fl.types[i][0], size, &fd.scalar)) {
+      throw Error("read", path,
+                  "PCD field '" + fd.name + "' has an unsupported SIZE/TYPE/COUNT (" +
+                      std::string(fl.sizes[i]) + " " + std::string(fl.types[i]) + ")");
+    }
+    fd.size = size;
+    fd.type = fl.types[i][0];
+    fd.count = count;
+    fd.offset = h->record_bytes;
+    h->record_bytes += size * count;
+  }
+}
+
+// POINTS from WIDTH x HEIGHT when absent, and the three consistent.
+void CheckDimensions(const std::string& path, PcdHeader* h) {
+  if (!h->have_points && h->width > 0 && h->height <= UINT64_MAX / h->width) {
+    h->points = h->width * h->height;
+  }
+  const bool empty = h->points == 0 && (h->width == 0 || h->height == 0);
+  if (!empty && (h->width == 0 || h->points % h->width != 0 || h->points / h->width != h->height)) {
+    throw Error("read", path,
+                "PCD header: WIDTH " + std::to_string(h->width) + " x HEIGHT " +
+                    std::to_string(h->height) + " does not match POINTS " +
+                    std::to_string(h->points));
+  }
+}
+
 PcdHeader ParseHeader(const MappedFile& f) {
   const std::string& path = f.path();
   std::string_view text = f.view();
   PcdHeader h;
-  std::vector<std::string_view> sizes, types, counts;
+  FieldLines fl;
   size_t pos = 0, line_no = 0;
   while (h.data.empty()) {
     if (pos >= text.size()) throw Error("read", path, "PCD header has no DATA line");
@@ -91,70 +172,11 @@ PcdHeader ParseHeader(const MappedFile& f) {
     auto bad = [&](const std::string& why) {
       return Error("read", path, "PCD header line " + std::to_string(line_no) + ": " + why);
     };
-    std::string_view key = w[0];
-    std::vector<std::string_view> args(w.begin() + 1, w.end());
-    if (key == "VERSION") {
-    } else if (key == "FIELDS" || key == "COLUMNS") {
-      for (auto a : args) h.fields.push_back({std::string(a)});
-    } else if (key == "SIZE") {
-      sizes = args;
-    } else if (key == "TYPE") {
-      types = args;
-    } else if (key == "COUNT") {
-      counts = args;
-    } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
-      uint64_t v;
-      if (args.size() != 1 || !ParseU64(args[0], &v)) throw bad("invalid " + std::string(key));
-      (key == "WIDTH" ? h.width : key == "HEIGHT" ? h.height : h.points) = v;
-      if (key == "POINTS") h.have_points = true;
-    } else if (key == "VIEWPOINT") {
-      if (args.size() != 7) throw bad("VIEWPOINT needs 7 numbers");
-      for (int i = 0; i < 7; ++i) {
-        const char* e = args[i].data() + args[i].size();
-        if (ParseNumber(args[i].data(), e, &h.viewpoint[i]) != e) throw bad("invalid VIEWPOINT");
-      }
-    } else if (key == "DATA") {
-      if (args.size() != 1) throw bad("DATA needs one encoding");
-      h.data = std::string(args[0]);
-      if (h.data != "ascii" && h.data != "binary" && h.data != "binary_compressed") {
-        throw bad("unknown DATA encoding '" + h.data + "'");
-      }
-    } else {
-      throw bad("unknown keyword '" + std::string(key) + "' (not a PCD file?)");
-    }
+    HeaderLine(w[0], std::vector<std::string_view>(w.begin() + 1, w.end()), bad, &h, &fl);
   }
   h.data_offset = pos;
-  if (h.fields.empty()) throw Error("read", path, "PCD header has no FIELDS");
-  const size_t nf = h.fields.size();
-  if (sizes.size() != nf || types.size() != nf || (!counts.empty() && counts.size() != nf)) {
-    throw Error("read", path, "PCD header: FIELDS, SIZE, TYPE and COUNT lengths differ");
-  }
-  for (size_t i = 0; i < nf; ++i) {
-    PcdField& fd = h.fields[i];
-    uint64_t size = 0, count = 1;
-    if (!ParseU64(sizes[i], &size) || (!counts.empty() && !ParseU64(counts[i], &count)) ||
-        count == 0 || count > (1u << 20) || types[i].size() != 1 ||
-        !ScalarOf(types[i][0], size, &fd.scalar)) {
-      throw Error("read", path,
-                  "PCD field '" + fd.name + "' has an unsupported SIZE/TYPE/COUNT (" +
-                      std::string(sizes[i]) + " " + std::string(types[i]) + ")");
-    }
-    fd.size = size;
-    fd.type = types[i][0];
-    fd.count = count;
-    fd.offset = h.record_bytes;
-    h.record_bytes += size * count;
-  }
-  if (!h.have_points && h.width > 0 && h.height <= UINT64_MAX / h.width) {
-    h.points = h.width * h.height;
-  }
-  const bool empty = h.points == 0 && (h.width == 0 || h.height == 0);
-  if (!empty && (h.width == 0 || h.points % h.width != 0 || h.points / h.width != h.height)) {
-    throw Error("read", path,
-                "PCD header: WIDTH " + std::to_string(h.width) + " x HEIGHT " +
-                    std::to_string(h.height) + " does not match POINTS " +
-                    std::to_string(h.points));
-  }
+  LayOutFields(path, fl, &h);
+  CheckDimensions(path, &h);
   return h;
 }
 
