@@ -61,6 +61,56 @@ bool ParsePlyType(std::string_view name, ScalarType* out) {
   return false;
 }
 
+namespace {
+
+// A header line's parts; `bad` makes the error naming the line.
+using Words = std::vector<std::string_view>;
+
+template <class Bad>
+PlyEncoding EncodingOf(std::string_view name, const Bad& bad) {
+  if (name == "ascii") return PlyEncoding::kAscii;
+  if (name == "binary_little_endian") return PlyEncoding::kBinaryLittleEndian;
+  if (name == "binary_big_endian") return PlyEncoding::kBinaryBigEndian;
+  throw bad("unknown encoding '" + std::string(name) + "'");
+}
+
+template <class Bad>
+PlyElement ElementOf(const Words& w, const Bad& bad) {
+  if (w.size() != 3) throw bad("expected 'element <name> <count>'");
+  PlyElement e;
+  e.name = std::string(w[1]);
+  auto r = std::from_chars(w[2].data(), w[2].data() + w[2].size(), e.count);
+  if (r.ec != std::errc() || r.ptr != w[2].data() + w[2].size()) {
+    throw bad("invalid element count '" + std::string(w[2]) + "'");
+  }
+  return e;
+}
+
+template <class Bad>
+PlyProperty PropertyOf(const Words& w, const Bad& bad) {
+  PlyProperty p;
+  if (w.size() == 5 && w[1] == "list") {
+    p.is_list = true;
+    if (!ParsePlyType(w[2], &p.count_type) || !IsIntegerType(p.count_type)) {
+      throw bad("invalid list count type '" + std::string(w[2]) + "'");
+    }
+    if (!ParsePlyType(w[3], &p.type)) {
+      throw bad("unknown property type '" + std::string(w[3]) + "'");
+    }
+    p.name = std::string(w[4]);
+  } else if (w.size() == 3) {
+    if (!ParsePlyType(w[1], &p.type)) {
+      throw bad("unknown property type '" + std::string(w[1]) + "'");
+    }
+    p.name = std::string(w[2]);
+  } else {
+    throw bad("expected 'property <type> <name>' or 'property list <type> <type> <name>'");
+  }
+  return p;
+}
+
+}  // namespace
+
 PlyHeader ParsePlyHeader(const MappedFile& file) {
   const std::string& path = file.path();
   std::string_view text = file.view();
@@ -91,46 +141,13 @@ PlyHeader ParsePlyHeader(const MappedFile& file) {
       h.comments.emplace_back(line.substr(start));
     } else if (w[0] == "format") {
       if (w.size() < 2) throw bad("format line without an encoding");
-      if (w[1] == "ascii") {
-        h.encoding = PlyEncoding::kAscii;
-      } else if (w[1] == "binary_little_endian") {
-        h.encoding = PlyEncoding::kBinaryLittleEndian;
-      } else if (w[1] == "binary_big_endian") {
-        h.encoding = PlyEncoding::kBinaryBigEndian;
-      } else {
-        throw bad("unknown encoding '" + std::string(w[1]) + "'");
-      }
+      h.encoding = EncodingOf(w[1], bad);
       have_format = true;
     } else if (w[0] == "element") {
-      if (w.size() != 3) throw bad("expected 'element <name> <count>'");
-      PlyElement e;
-      e.name = std::string(w[1]);
-      auto r = std::from_chars(w[2].data(), w[2].data() + w[2].size(), e.count);
-      if (r.ec != std::errc() || r.ptr != w[2].data() + w[2].size()) {
-        throw bad("invalid element count '" + std::string(w[2]) + "'");
-      }
-      h.elements.push_back(std::move(e));
+      h.elements.push_back(ElementOf(w, bad));
     } else if (w[0] == "property") {
       if (h.elements.empty()) throw bad("property before any element");
-      PlyProperty p;
-      if (w.size() == 5 && w[1] == "list") {
-        p.is_list = true;
-        if (!ParsePlyType(w[2], &p.count_type) || !IsIntegerType(p.count_type)) {
-          throw bad("invalid list count type '" + std::string(w[2]) + "'");
-        }
-        if (!ParsePlyType(w[3], &p.type)) {
-          throw bad("unknown property type '" + std::string(w[3]) + "'");
-        }
-        p.name = std::string(w[4]);
-      } else if (w.size() == 3) {
-        if (!ParsePlyType(w[1], &p.type)) {
-          throw bad("unknown property type '" + std::string(w[1]) + "'");
-        }
-        p.name = std::string(w[2]);
-      } else {
-        throw bad("expected 'property <type> <name>' or 'property list <type> <type> <name>'");
-      }
-      h.elements.back().props.push_back(std::move(p));
+      h.elements.back().props.push_back(PropertyOf(w, bad));
     } else if (w[0] == "end_header") {
       ended = true;
       break;
