@@ -189,6 +189,94 @@ OpeningScores MatchOpenings(const std::vector<Opening>& truth, const std::vector
 
 // ---------------------------------------------------------------- rooms
 
+namespace {
+
+// The distinct labels of both sides and counts[t][p] (last column: predicted -1).
+void CountRooms(const std::vector<int32_t>& truth_room, const std::vector<int32_t>& pred_room,
+                RoomScores* s) {
+  for (int32_t t : truth_room)
+    if (t >= 0) s->truth_ids.push_back(t);
+  for (int32_t p : pred_room)
+    if (p >= 0) s->pred_ids.push_back(p);
+  for (auto* v : {&s->truth_ids, &s->pred_ids}) {
+    std::sort(v->begin(), v->end());
+    v->erase(std::unique(v->begin(), v->end()), v->end());
+  }
+  const size_t nt = s->truth_ids.size(), np = s->pred_ids.size();
+  auto index_of = [](const std::vector<int32_t>& ids, int32_t v) {
+    return static_cast<size_t>(std::lower_bound(ids.begin(), ids.end(), v) - ids.begin());
+  };
+  s->counts.assign(nt, std::vector<int64_t>(np + 1, 0));
+  for (size_t i = 0; i < truth_room.size(); ++i) {
+    if (truth_room[i] < 0) continue;
+    size_t t = index_of(s->truth_ids, truth_room[i]);
+    size_t p = pred_room[i] >= 0 ? index_of(s->pred_ids, pred_room[i]) : np;
+    ++s->counts[t][p];
+  }
+  s->row_totals.assign(nt, 0);
+  for (size_t t = 0; t < nt; ++t)
+    s->row_totals[t] = std::accumulate(s->counts[t].begin(), s->counts[t].end(), int64_t{0});
+}
+
+// Each segment's majority truth room, and each truth room's primary segment
+// (the largest whose majority it is).
+void AssignSegments(RoomScores* s) {
+  const size_t nt = s->truth_ids.size(), np = s->pred_ids.size();
+  s->pred_majority.assign(np, -1);
+  for (size_t p = 0; p < np; ++p) {
+    int64_t best = 0;
+    for (size_t t = 0; t < nt; ++t)
+      if (s->counts[t][p] > best) {
+        best = s->counts[t][p];
+        s->pred_majority[p] = static_cast<int>(t);
+      }
+  }
+  s->primary.assign(nt, -1);
+  for (size_t p = 0; p < np; ++p) {
+    int t = s->pred_majority[p];
+    if (t < 0) continue;
+    int& cur = s->primary[t];
+    if (cur < 0 || s->counts[t][p] > s->counts[t][cur]) cur = static_cast<int>(p);
+  }
+}
+
+// The row-normalised matrix, found rooms and the shares of points.
+void RoomShares(double found_min_share, RoomScores* s) {
+  const size_t nt = s->truth_ids.size(), np = s->pred_ids.size();
+  std::vector<int> column_of(np, -1);  // room column, or -1 for over-segmentation
+  for (size_t t = 0; t < nt; ++t)
+    if (s->primary[t] >= 0) column_of[s->primary[t]] = static_cast<int>(t);
+  int64_t total = 0, correct = 0, majority = 0, over = 0, unlabelled = 0;
+  s->matrix.assign(nt, std::vector<double>(nt + 2, 0.0));
+  s->found.assign(nt, false);
+  for (size_t t = 0; t < nt; ++t) {
+    std::vector<int64_t> row(nt + 2, 0);
+    for (size_t p = 0; p < np; ++p) {
+      int64_t c = s->counts[t][p];
+      row[column_of[p] >= 0 ? column_of[p] : nt] += c;
+      if (s->pred_majority[p] == static_cast<int>(t)) majority += c;
+    }
+    row[nt + 1] = s->counts[t][np];
+    const int64_t n = s->row_totals[t];
+    for (size_t j = 0; j < nt + 2; ++j) s->matrix[t][j] = n > 0 ? double(row[j]) / n : 0.0;
+    total += n;
+    correct += row[t];
+    over += row[nt];
+    unlabelled += row[nt + 1];
+    if (s->primary[t] >= 0 && n > 0 &&
+        double(s->counts[t][s->primary[t]]) >= found_min_share * double(n) - 1e-9) {
+      s->found[t] = true;
+      ++s->found_count;
+    }
+  }
+  s->correct_share = Ratio(correct, total);
+  s->majority_share = Ratio(majority, total);
+  s->over_segmentation_share = Ratio(over, total);
+  s->unlabelled_share = Ratio(unlabelled, total);
+}
+
+}  // namespace
+
 RoomScores ScoreRooms(const std::vector<int32_t>& truth_room, const std::vector<int32_t>& pred_room,
                       double found_min_share) {
   if (truth_room.size() != pred_room.size())
@@ -196,76 +284,9 @@ RoomScores ScoreRooms(const std::vector<int32_t>& truth_room, const std::vector<
                 "room labels differ in length: " + std::to_string(truth_room.size()) +
                     " truth vs " + std::to_string(pred_room.size()) + " predicted");
   RoomScores s;
-  for (int32_t t : truth_room)
-    if (t >= 0) s.truth_ids.push_back(t);
-  for (int32_t p : pred_room)
-    if (p >= 0) s.pred_ids.push_back(p);
-  for (auto* v : {&s.truth_ids, &s.pred_ids}) {
-    std::sort(v->begin(), v->end());
-    v->erase(std::unique(v->begin(), v->end()), v->end());
-  }
-  const size_t nt = s.truth_ids.size(), np = s.pred_ids.size();
-  auto index_of = [](const std::vector<int32_t>& ids, int32_t v) {
-    return static_cast<size_t>(std::lower_bound(ids.begin(), ids.end(), v) - ids.begin());
-  };
-  s.counts.assign(nt, std::vector<int64_t>(np + 1, 0));
-  for (size_t i = 0; i < truth_room.size(); ++i) {
-    if (truth_room[i] < 0) continue;
-    size_t t = index_of(s.truth_ids, truth_room[i]);
-    size_t p = pred_room[i] >= 0 ? index_of(s.pred_ids, pred_room[i]) : np;
-    ++s.counts[t][p];
-  }
-  s.row_totals.assign(nt, 0);
-  for (size_t t = 0; t < nt; ++t)
-    s.row_totals[t] = std::accumulate(s.counts[t].begin(), s.counts[t].end(), int64_t{0});
-
-  s.pred_majority.assign(np, -1);
-  for (size_t p = 0; p < np; ++p) {
-    int64_t best = 0;
-    for (size_t t = 0; t < nt; ++t)
-      if (s.counts[t][p] > best) {
-        best = s.counts[t][p];
-        s.pred_majority[p] = static_cast<int>(t);
-      }
-  }
-  s.primary.assign(nt, -1);
-  for (size_t p = 0; p < np; ++p) {
-    int t = s.pred_majority[p];
-    if (t < 0) continue;
-    int& cur = s.primary[t];
-    if (cur < 0 || s.counts[t][p] > s.counts[t][cur]) cur = static_cast<int>(p);
-  }
-  std::vector<int> column_of(np, -1);  // room column, or -1 for over-segmentation
-  for (size_t t = 0; t < nt; ++t)
-    if (s.primary[t] >= 0) column_of[s.primary[t]] = static_cast<int>(t);
-
-  int64_t total = 0, correct = 0, majority = 0, over = 0, unlabelled = 0;
-  s.matrix.assign(nt, std::vector<double>(nt + 2, 0.0));
-  s.found.assign(nt, false);
-  for (size_t t = 0; t < nt; ++t) {
-    std::vector<int64_t> row(nt + 2, 0);
-    for (size_t p = 0; p < np; ++p) {
-      int64_t c = s.counts[t][p];
-      row[column_of[p] >= 0 ? column_of[p] : nt] += c;
-      if (s.pred_majority[p] == static_cast<int>(t)) majority += c;
-    }
-    row[nt + 1] = s.counts[t][np];
-    const int64_t n = s.row_totals[t];
-    for (size_t j = 0; j < nt + 2; ++j) s.matrix[t][j] = n > 0 ? double(row[j]) / n : 0.0;
-    total += n;
-    correct += row[t];
-    over += row[nt];
-    unlabelled += row[nt + 1];
-    if (s.primary[t] >= 0 && n > 0 &&
-        double(s.counts[t][s.primary[t]]) >= found_min_share * double(n) - 1e-9) {
-      s.found[t] = true;
-      ++s.found_count;
-    }
-  }
-  s.correct_share = Ratio(correct, total);
-  s.majority_share = Ratio(majority, total);
-  s.over_segmentation_share = Ratio(over, total);
-  s.unlabelled_share = Ratio(unlabelled, total);
+  CountRooms(truth_room, pred_room, &s);
+  AssignSegments(&s);
+  RoomShares(found_min_share, &s);
   return s;
 }
 
