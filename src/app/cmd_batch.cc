@@ -80,6 +80,57 @@ std::vector<BatchInput> CollectInputs(const std::vector<std::string>& args,
   return unique;
 }
 
+// One job per input: its options (base plus the manifest's per-input flags),
+// its result directory under the output root, or the error that skips it.
+std::vector<BatchJob> MakeJobs(const std::vector<BatchInput>& found, const ConvertOptions& base,
+                               const std::string& root, const std::string& output) {
+  std::vector<BatchJob> jobs;
+  for (const BatchInput& in : found) {
+    BatchJob job;
+    job.input = in.path;
+    job.options = base;
+    job.error = in.error;
+    if (job.error.empty()) job.error = ApplyInputFlags(in.args, &job.options);
+    try {
+      job.result_dir = batch::ResultDirFor(in.path, root, output);
+    } catch (const Error& e) {
+      if (job.error.empty()) job.error = e.cause();
+    }
+    if (!job.error.empty() && in.origin != "argument") job.error = in.origin + ": " + job.error;
+    jobs.push_back(std::move(job));
+  }
+  batch::MarkCollisions(&jobs);
+  return jobs;
+}
+
+// The output and summary directories made, temporaries of interrupted runs
+// removed; returns the summary file's path.
+std::string PrepareOutput(const batch::BatchOptions& options) {
+  MakeDirectories(options.output, "batch");
+  const std::string summary_file =
+      options.summary.empty() ? options.output + "/batch-summary.json" : options.summary;
+  const std::string summary_dir = std::filesystem::path(summary_file).parent_path().string();
+  if (!summary_dir.empty()) MakeDirectories(summary_dir, "batch");
+  size_t removed = batch::RemoveStaleTemporaries(options.output);
+  if (removed) LogInfo("removed " + std::to_string(removed) + " temporaries of interrupted runs");
+  return summary_file;
+}
+
+// batch-summary.json, index.html beside the results (status, counts and plan
+// thumbnails per input) and the printed summary.
+void WriteSummary(const std::vector<BatchJob>& jobs, const batch::BatchRun& run,
+                  const batch::BatchOptions& options, const std::string& root,
+                  const std::string& summary_file, batch::Reporter* reporter) {
+  nlohmann::json summary = batch::MakeSummary(jobs, run, options.output, root);
+  summary["summary_file"] = summary_file;
+  WriteFileAtomically(summary_file, "batch",
+                      [&](std::ostream& out) { out << summary.dump(2) << "\n"; });
+  batch::WriteBatchIndex(summary, options.output + "/index.html");
+  reporter->Summary(summary);
+  LogInfo(batch::FormatSummary(summary));
+  LogInfo("summary in " + summary_file);
+}
+
 }  // namespace
 
 int RunBatch(const Args& args) {
@@ -122,31 +173,8 @@ int RunBatch(const Args& args) {
   for (const auto& in : found)  // a pattern matching nothing must not move the root
     if (in.error.empty()) paths.push_back(in.path);
   const std::string root = options.root.empty() ? batch::CommonParent(paths) : options.root;
-
-  std::vector<BatchJob> jobs;
-  for (const BatchInput& in : found) {
-    BatchJob job;
-    job.input = in.path;
-    job.options = base;
-    job.error = in.error;
-    if (job.error.empty()) job.error = ApplyInputFlags(in.args, &job.options);
-    try {
-      job.result_dir = batch::ResultDirFor(in.path, root, options.output);
-    } catch (const Error& e) {
-      if (job.error.empty()) job.error = e.cause();
-    }
-    if (!job.error.empty() && in.origin != "argument") job.error = in.origin + ": " + job.error;
-    jobs.push_back(std::move(job));
-  }
-  batch::MarkCollisions(&jobs);
-
-  MakeDirectories(options.output, "batch");
-  const std::string summary_file =
-      options.summary.empty() ? options.output + "/batch-summary.json" : options.summary;
-  const std::string summary_dir = std::filesystem::path(summary_file).parent_path().string();
-  if (!summary_dir.empty()) MakeDirectories(summary_dir, "batch");
-  size_t removed = batch::RemoveStaleTemporaries(options.output);
-  if (removed) LogInfo("removed " + std::to_string(removed) + " temporaries of interrupted runs");
+  std::vector<BatchJob> jobs = MakeJobs(found, base, root, options.output);
+  const std::string summary_file = PrepareOutput(options);
   const int workers = options.jobs > 0 ? options.jobs : batch::AvailableCores();
   LogInfo("batch: " + std::to_string(jobs.size()) + " inputs, " + std::to_string(workers) +
           " jobs, results in " + options.output);
@@ -158,16 +186,7 @@ int RunBatch(const Args& args) {
   const char* worker = std::getenv("SCAN2BIM_BATCH_WORKER");
   batch::BatchRun run =
       batch::RunJobs(jobs, options, worker && *worker ? worker : "/proc/self/exe", &reporter);
-
-  nlohmann::json summary = batch::MakeSummary(jobs, run, options.output, root);
-  summary["summary_file"] = summary_file;
-  WriteFileAtomically(summary_file, "batch",
-                      [&](std::ostream& out) { out << summary.dump(2) << "\n"; });
-  // index.html beside the results: status, counts and plan thumbnails per input.
-  batch::WriteBatchIndex(summary, options.output + "/index.html");
-  reporter.Summary(summary);
-  LogInfo(batch::FormatSummary(summary));
-  LogInfo("summary in " + summary_file);
+  WriteSummary(jobs, run, options, root, summary_file, &reporter);
   return batch::ExitStatus(run);
 }
 
