@@ -233,6 +233,110 @@ void MarkCollisions(std::vector<BatchJob>* jobs) {
   }
 }
 
+namespace {
+
+// The workers of one RunJobs call: started up to the job limit, reaped as
+// they exit, killed on a timeout or a stop signal.
+class Scheduler {
+ public:
+  Scheduler(const std::vector<BatchJob>& jobs, const BatchOptions& options, const std::string& exe,
+            Reporter* reporter, BatchRun* run)
+      : jobs_(jobs), options_(options), exe_(exe), reporter_(reporter), run_(run) {}
+
+  int Running() const { return static_cast<int>(workers_.size()); }
+  bool Done() const { return workers_.empty() && next_ >= jobs_.size(); }
+
+  // Collects the workers that have exited.
+  void Reap() {
+    for (size_t k = 0; k < workers_.size();) {
+      int status = 0;
+      if (waitpid(workers_[k].pid, &status, WNOHANG) == workers_[k].pid) {
+        Worker w = workers_[k];
+        workers_.erase(workers_.begin() + static_cast<long>(k));
+        Finished(w.job, Finish(jobs_[w.job], w, status, options_));
+      } else {
+        ++k;
+      }
+    }
+  }
+
+  // Starts jobs until the limit runs; jobs whose results are current are
+  // reported without a worker.
+  void StartJobs() {
+    while (!g_stop_signal && Running() < run_->jobs && next_ < jobs_.size()) StartJob(next_++);
+  }
+
+  void KillTimedOut() {
+    for (Worker& w : workers_) {
+      if (options_.timeout_s > 0 && !w.timed_out && SecondsSince(w.start) > options_.timeout_s) {
+        kill(w.pid, SIGKILL);
+        w.timed_out = true;
+      }
+    }
+  }
+
+  // SIGTERM to every worker, SIGKILL to those still there after the grace
+  // period, and every one reaped.
+  void StopAll() {
+    for (const Worker& w : workers_) kill(w.pid, SIGTERM);
+    const Clock::time_point deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                           std::chrono::duration<double>(options_.kill_grace_s));
+    while (!workers_.empty() && Clock::now() < deadline) {
+      Reap();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    for (const Worker& w : workers_) kill(w.pid, SIGKILL);
+    while (!workers_.empty()) {
+      Reap();
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
+
+ private:
+  void Finished(size_t i, JobOutcome outcome) {
+    run_->outcomes[i] = std::move(outcome);
+    reporter_->Finished(jobs_[i], run_->outcomes[i], Running());
+  }
+
+  void StartJob(size_t i) {
+    JobOutcome outcome;
+    if (!NeedsRun(jobs_[i], options_.force, &outcome)) {
+      Finished(i, outcome);
+      return;
+    }
+    Worker w;
+    w.job = i;
+    w.tmp = TempDirFor(jobs_[i].result_dir);
+    w.start = Clock::now();
+    try {
+      MakeDirectories(w.tmp, "batch");
+    } catch (const Error& e) {
+      Finished(i, {JobStatus::kFailed, e.what(), outcome.checksum, 0.0});
+      return;
+    }
+    w.pid = Spawn(exe_, jobs_[i], w.tmp);
+    if (w.pid < 0) {
+      RemoveTree(w.tmp);
+      Finished(i, {JobStatus::kFailed,
+                   std::string("cannot start a worker: ") + std::strerror(errno), "", 0.0});
+      return;
+    }
+    workers_.push_back(w);
+    reporter_->Started(jobs_[i], Running());
+  }
+
+  const std::vector<BatchJob>& jobs_;
+  const BatchOptions& options_;
+  const std::string& exe_;
+  Reporter* reporter_;
+  BatchRun* run_;
+  std::vector<Worker> workers_;
+  size_t next_ = 0;
+};
+
+}  // namespace
+
 BatchRun RunJobs(const std::vector<BatchJob>& jobs, const BatchOptions& options,
                  const std::string& exe, Reporter* reporter) {
   BatchRun run;
@@ -240,82 +344,18 @@ BatchRun RunJobs(const std::vector<BatchJob>& jobs, const BatchOptions& options,
   run.jobs = options.jobs > 0 ? options.jobs : AvailableCores();
   const Clock::time_point start = Clock::now();
   StopSignals signals;
-  std::vector<Worker> workers;
-  auto running = [&] { return static_cast<int>(workers.size()); };
-  auto finished = [&](size_t i, JobOutcome outcome) {
-    run.outcomes[i] = std::move(outcome);
-    reporter->Finished(jobs[i], run.outcomes[i], running());
-  };
-  // Collects the workers that have exited.
-  auto reap = [&] {
-    for (size_t k = 0; k < workers.size();) {
-      int status = 0;
-      if (waitpid(workers[k].pid, &status, WNOHANG) == workers[k].pid) {
-        Worker w = workers[k];
-        workers.erase(workers.begin() + static_cast<long>(k));
-        finished(w.job, Finish(jobs[w.job], w, status, options));
-      } else {
-        ++k;
-      }
-    }
-  };
-
-  size_t next = 0;
+  Scheduler scheduler(jobs, options, exe, reporter, &run);
   while (true) {
-    reap();
-    while (!g_stop_signal && running() < run.jobs && next < jobs.size()) {
-      const size_t i = next++;
-      JobOutcome outcome;
-      if (!NeedsRun(jobs[i], options.force, &outcome)) {
-        finished(i, outcome);
-        continue;
-      }
-      Worker w;
-      w.job = i;
-      w.tmp = TempDirFor(jobs[i].result_dir);
-      w.start = Clock::now();
-      try {
-        MakeDirectories(w.tmp, "batch");
-      } catch (const Error& e) {
-        finished(i, {JobStatus::kFailed, e.what(), outcome.checksum, 0.0});
-        continue;
-      }
-      w.pid = Spawn(exe, jobs[i], w.tmp);
-      if (w.pid < 0) {
-        RemoveTree(w.tmp);
-        finished(i, {JobStatus::kFailed,
-                     std::string("cannot start a worker: ") + std::strerror(errno), "", 0.0});
-        continue;
-      }
-      workers.push_back(w);
-      reporter->Started(jobs[i], running());
-    }
-    if (g_stop_signal || (workers.empty() && next >= jobs.size())) break;
-    for (Worker& w : workers) {
-      if (options.timeout_s > 0 && !w.timed_out && SecondsSince(w.start) > options.timeout_s) {
-        kill(w.pid, SIGKILL);
-        w.timed_out = true;
-      }
-    }
-    reporter->Tick(running());
+    scheduler.Reap();
+    scheduler.StartJobs();
+    if (g_stop_signal || scheduler.Done()) break;
+    scheduler.KillTimedOut();
+    reporter->Tick(scheduler.Running());
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-
   if (g_stop_signal) {
     run.stop_signal = g_stop_signal;
-    for (const Worker& w : workers) kill(w.pid, SIGTERM);
-    const Clock::time_point deadline =
-        Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                           std::chrono::duration<double>(options.kill_grace_s));
-    while (!workers.empty() && Clock::now() < deadline) {
-      reap();
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    for (const Worker& w : workers) kill(w.pid, SIGKILL);
-    while (!workers.empty()) {
-      reap();
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
+    scheduler.StopAll();
   }
   run.seconds = SecondsSince(start);
   return run;
