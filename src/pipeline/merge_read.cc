@@ -68,6 +68,88 @@ void ReadCore(const json& report, const Frame& common, PartModel* part) {
   }
 }
 
+// A part report's elements into the common frame, with the ids resolved to
+// indices as they are read (walls before openings before rooms, as listed).
+struct PartReader {
+  const Frame& own;
+  const Frame& common;
+  std::map<std::string, int> wall_of, room_of, opening_of;
+  Eigen::Vector3d ToCommon(const Eigen::Vector3d& q) const {
+    return common.ToWorking(own.FromWorking(q));
+  }
+
+  Wall WallOf(const json& e) const {
+    Wall w;
+    const std::vector<Eigen::Vector2d> axis = Poly(e["axis_xy"]);
+    const double b = e["bottom_z"], t = e["top_z"];
+    const Eigen::Vector3d s = ToCommon({axis[0].x(), axis[0].y(), b});
+    const Eigen::Vector3d en = ToCommon({axis[1].x(), axis[1].y(), b});
+    w.start = s.head<2>();
+    w.end = en.head<2>();
+    w.bottom_z = s.z();
+    w.top_z = s.z() + (t - b);
+    w.normal = (common.rotation * V3(e["normal"])).head<2>().normalized();
+    w.thickness_m = e["thickness"];
+    w.thickness_measured = e.value("thickness_measured", false);
+    w.face_length_m = e.value("face_length", w.length());
+    for (const json& rid : e["rooms"]) w.rooms.push_back(room_of.at(rid.get<std::string>()));
+    return w;
+  }
+
+  Opening OpeningOf(const json& e, const std::string& cls) const {
+    Opening o;
+    o.cls = cls == "door" ? PointClass::kDoor : PointClass::kWindow;
+    o.center = ToCommon(V3(e["center_working"]));
+    o.width_m = e["width"];
+    o.height_m = e["height"];
+    o.bottom_m = e["bottom"];
+    o.state = e.value("state", std::string("open"));
+    o.parts = e.value("parts", 1);
+    o.host_wall = wall_of.at(e["host"].get<std::string>());
+    return o;
+  }
+
+  Slab SlabOf(const json& e, const std::string& cls) const {
+    Slab s;
+    s.cls = cls == "floor" ? PointClass::kFloor : PointClass::kCeiling;
+    const double z = e["z"];
+    for (const Eigen::Vector2d& p : Poly(e["polygon"])) {
+      const Eigen::Vector3d q = ToCommon({p.x(), p.y(), z});
+      s.polygon.push_back(q.head<2>());
+      s.z = q.z();
+    }
+    if (!e["rooms"].empty()) s.room = room_of.at(e["rooms"][0].get<std::string>());
+    return s;
+  }
+
+  Room RoomOf(const json& e, const std::string& id) const {
+    Room room;
+    room.name = e.value("name", id);
+    const double f = e["floor_z"], ce = e["ceiling_z"];
+    for (const Eigen::Vector2d& p : Poly(e["polygon"])) {
+      const Eigen::Vector3d q = ToCommon({p.x(), p.y(), f});
+      room.footprint.push_back(q.head<2>());
+      room.floor_z = q.z();
+    }
+    room.ceiling_z = room.floor_z + (ce - f);
+    room.area_m2 = e["area"];
+    room.volume_m3 = e["volume"];
+    for (const json& d : e.value("doors", json::array())) {  // openings come before rooms
+      auto it = opening_of.find(d.get<std::string>());
+      if (it != opening_of.end()) room.doors.push_back(it->second);
+    }
+    return room;
+  }
+
+  RoomLink LinkOf(const json& l) const {
+    RoomLink link;
+    link.a = room_of.at(l["a"].get<std::string>());
+    link.b = room_of.at(l["b"].get<std::string>());
+    if (!l["door"].is_null()) link.opening = opening_of.at(l["door"].get<std::string>());
+    return link;
+  }
+};
+
 }  // namespace
 
 bool PartModel::InCore(const Eigen::Vector3d& q) const {
@@ -88,79 +170,28 @@ PartModel ReadPartModel(const std::string& dir, const Frame* common) {
   const Frame& c = common ? *common : own;
   BuildingModel& m = part.model;
   m.frame = c;
-  auto to_c = [&](const Eigen::Vector3d& q) { return c.ToWorking(own.FromWorking(q)); };
-  std::map<std::string, int> wall_of, room_of, opening_of;
+  PartReader reader{own, c, {}, {}, {}};
   for (const json& e : r["elements"]) {
     const std::string cls = e["class"], id = e["id"];
-    if (cls == "room") room_of[id] = static_cast<int>(room_of.size());
+    if (cls == "room") reader.room_of[id] = static_cast<int>(reader.room_of.size());
   }
   for (const json& e : r["elements"]) {
     const std::string cls = e["class"], id = e["id"];
     if (cls == "wall") {
-      Wall w;
-      const std::vector<Eigen::Vector2d> axis = Poly(e["axis_xy"]);
-      const double b = e["bottom_z"], t = e["top_z"];
-      const Eigen::Vector3d s = to_c({axis[0].x(), axis[0].y(), b});
-      const Eigen::Vector3d en = to_c({axis[1].x(), axis[1].y(), b});
-      w.start = s.head<2>();
-      w.end = en.head<2>();
-      w.bottom_z = s.z();
-      w.top_z = s.z() + (t - b) * 1.0;
-      w.normal = (c.rotation * V3(e["normal"])).head<2>().normalized();
-      w.thickness_m = e["thickness"];
-      w.thickness_measured = e.value("thickness_measured", false);
-      w.face_length_m = e.value("face_length", w.length());
-      for (const json& rid : e["rooms"]) w.rooms.push_back(room_of.at(rid.get<std::string>()));
-      wall_of[id] = static_cast<int>(m.walls.size());
-      m.walls.push_back(std::move(w));
+      reader.wall_of[id] = static_cast<int>(m.walls.size());
+      m.walls.push_back(reader.WallOf(e));
     } else if (cls == "door" || cls == "window") {
-      Opening o;
-      o.cls = cls == "door" ? PointClass::kDoor : PointClass::kWindow;
-      o.center = to_c(V3(e["center_working"]));
-      o.width_m = e["width"];
-      o.height_m = e["height"];
-      o.bottom_m = e["bottom"];
-      o.state = e.value("state", std::string("open"));
-      o.parts = e.value("parts", 1);
-      o.host_wall = wall_of.at(e["host"].get<std::string>());
-      opening_of[id] = static_cast<int>(m.openings.size());
+      Opening o = reader.OpeningOf(e, cls);
+      reader.opening_of[id] = static_cast<int>(m.openings.size());
       m.openings.push_back(std::move(o));
     } else if (cls == "floor" || cls == "ceiling") {
-      Slab s;
-      s.cls = cls == "floor" ? PointClass::kFloor : PointClass::kCeiling;
-      const double z = e["z"];
-      for (const Eigen::Vector2d& p : Poly(e["polygon"])) {
-        const Eigen::Vector3d q = to_c({p.x(), p.y(), z});
-        s.polygon.push_back(q.head<2>());
-        s.z = q.z();
-      }
-      if (!e["rooms"].empty()) s.room = room_of.at(e["rooms"][0].get<std::string>());
-      m.slabs.push_back(std::move(s));
+      m.slabs.push_back(reader.SlabOf(e, cls));
     } else if (cls == "room") {
-      Room room;
-      room.name = e.value("name", id);
-      const double f = e["floor_z"], ce = e["ceiling_z"];
-      for (const Eigen::Vector2d& p : Poly(e["polygon"])) {
-        const Eigen::Vector3d q = to_c({p.x(), p.y(), f});
-        room.footprint.push_back(q.head<2>());
-        room.floor_z = q.z();
-      }
-      room.ceiling_z = room.floor_z + (ce - f);
-      room.area_m2 = e["area"];
-      room.volume_m3 = e["volume"];
-      for (const json& d : e.value("doors", json::array()))  // openings come before rooms
-        if (opening_of.count(d.get<std::string>()))
-          room.doors.push_back(opening_of[d.get<std::string>()]);
-      m.rooms.push_back(std::move(room));
+      m.rooms.push_back(reader.RoomOf(e, id));
     }
   }
-  for (const json& l : r.value("room_graph", json::array())) {
-    RoomLink link;
-    link.a = room_of.at(l["a"].get<std::string>());
-    link.b = room_of.at(l["b"].get<std::string>());
-    if (!l["door"].is_null()) link.opening = opening_of.at(l["door"].get<std::string>());
-    m.room_links.push_back(link);
-  }
+  for (const json& l : r.value("room_graph", json::array()))
+    m.room_links.push_back(reader.LinkOf(l));
   ReadCore(r, c, &part);
   return part;
 }
