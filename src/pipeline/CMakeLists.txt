@@ -10,6 +10,7 @@ add_library(scan2bim_pipeline STATIC
   refine_axes.cc
   refine_jambs.cc
   refine_frame.cc
+  refine_depth.cc
   refine_openings.cc
   refine_run.cc
   report.cc

@@ -10,6 +10,7 @@
 
 #include "internal/refine.h"
 #include "internal/refine_axes.h"
+#include "internal/refine_depth.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
 #include "scan2bim/core/math.h"
@@ -23,39 +24,27 @@ using Eigen::Matrix3d;
 using Eigen::Matrix4d;
 using Eigen::Vector3d;
 using Eigen::Vector3f;
-using pipeline::internal::kFaceTolM;
+using pipeline::internal::Band;
+using pipeline::internal::Cell;
+using pipeline::internal::Cells;
+using pipeline::internal::ClampDepth;
+using pipeline::internal::Grid;
+using pipeline::internal::Inside;
 using pipeline::internal::LocalFrame;
 using pipeline::internal::MakeAxes;
 using pipeline::internal::Normals;
 using pipeline::internal::Oriented;
 using pipeline::internal::Rect;
+using pipeline::internal::Score;
 using pipeline::internal::WallAxes;
 using pipeline::internal::WallCandidates;
-// Depth-image cells: depths agree within kMatchM (kFaceTolM: internal/refine_axes.h).
-constexpr double kMatchM = 0.025;
 // The TLS depth image spans the opening and this much wall around it (a
 // close-range capture 1-2 m from the wall sees about 2 m of it).
 constexpr double kSearchMarginM = 1.0;
-// A cell whose depths spread more than this is not scored (surfaces across
-// the wall plane). A cell with nothing in it inside the opening (the hole:
-// glass, or out of range) takes the depth `deep` that everything seen
-// through the opening is clamped to: through an open door one sensor sees
-// the next room where the other saw nothing, and both say "opening".
-constexpr float kSteepM = 0.03f;
-// Relief around an opening: reveals, sill boards and casings lie within this
-// of its rectangle.
-constexpr double kBandM = 0.15;
 // Fewest relief cells (behind or in front of the wall face) that locate an opening.
 constexpr size_t kMinReliefCells = 20;
 // Coarse peaks refined at the fine cell, and how far apart they must be (cells).
 constexpr int kPeaks = 3, kPeakSeparation = 3, kFineRadius = 3;
-// The capture's wall face where the TLS sees the opening's inside (its hole or
-// frame) contradicts the pose: a smaller window's capture otherwise scores
-// well inside a bigger one's hole, whose reveals (steep cells) score nothing
-// either way. Inside the opening's rectangle shrunk by kHoleMarginM (TLS
-// opening edges are off by up to ~3 cm), a shift with more than
-// kMaxIntrusionM2 of such face is not a candidate.
-constexpr double kHoleMarginM = 0.03, kMaxIntrusionM2 = 0.03;
 // Poses scoring within this of the best are ties: the one that moves the
 // cloud least wins (identical windows along a wall).
 constexpr double kTieScore = 0.03;
@@ -64,171 +53,6 @@ constexpr double kGivenSlack = 0.05;
 
 double AngleDeg(const Matrix4d& T) {
   return Degrees(Eigen::AngleAxisd(Matrix3d(T.topLeftCorner<3, 3>())).angle());
-}
-
-// A depth image on the wall plane: cell (i, j) = [s0 + i c, ...) x [z0 + j c, ...).
-struct Grid {
-  double s0 = 0, z0 = 0, cell = 0.04;
-  int ns = 0, nz = 0;
-  std::vector<float> sum, lo, hi;
-  std::vector<int> cnt;
-  Grid(double s0_, double z0_, double s1, double z1, double c)
-      : s0(s0_),
-        z0(z0_),
-        cell(c),
-        ns(static_cast<int>((s1 - s0_) / c) + 1),
-        nz(static_cast<int>((z1 - z0_) / c) + 1),
-        sum(static_cast<size_t>(ns) * nz, 0),
-        lo(sum.size(), 1e9f),
-        hi(sum.size(), -1e9f),
-        cnt(sum.size(), 0) {}
-  void Add(const Vector3d& l) {
-    const int i = static_cast<int>(std::floor((l.x() - s0) / cell));
-    const int j = static_cast<int>(std::floor((l.y() - z0) / cell));
-    if (i < 0 || j < 0 || i >= ns || j >= nz) return;
-    const size_t k = static_cast<size_t>(j) * ns + i;
-    const float q = static_cast<float>(l.z());
-    sum[k] += q, lo[k] = std::min(lo[k], q), hi[k] = std::max(hi[k], q);
-    ++cnt[k];
-  }
-  // The mean depth of a cell facing the wall normal: a cell whose depths
-  // spread (a reveal, jamb or open leaf, seen differently from each
-  // viewpoint) says nothing.
-  bool At(int i, int j, float* q) const {
-    if (i < 0 || j < 0 || i >= ns || j >= nz) return false;
-    const size_t k = static_cast<size_t>(j) * ns + i;
-    if (!cnt[k] || hi[k] - lo[k] > kSteepM) return false;
-    *q = sum[k] / cnt[k];
-    return true;
-  }
-  // TLS images: empty cells take the mean of their valid neighbours (the
-  // TLS samples a wall 2 m away every 2 cm), then the empty cells inside the
-  // opening (r shrunk by a cell) are its hole: any dense surface there disagrees.
-  void FillAndMarkHole(const Rect& r, double deep) {
-    const Grid g = *this;
-    for (int j = 0; j < nz; ++j)
-      for (int i = 0; i < ns; ++i) {
-        const size_t k = static_cast<size_t>(j) * ns + i;
-        if (cnt[k]) continue;
-        float s = 0, q = 0;
-        int n = 0;
-        for (int dj = -1; dj <= 1; ++dj)
-          for (int di = -1; di <= 1; ++di)
-            if (g.At(i + di, j + dj, &q)) s += q, ++n;
-        const double sc = s0 + (i + 0.5) * cell, zc = z0 + (j + 0.5) * cell;
-        if (n)
-          sum[k] = lo[k] = hi[k] = s / n, cnt[k] = 1;
-        else if (sc > r.s0 + cell && sc < r.s1 - cell && zc > r.z0 + cell && zc < r.z1 - cell)
-          sum[k] = lo[k] = hi[k] = static_cast<float>(deep), cnt[k] = 1;
-      }
-  }
-};
-
-// Local depth kept in an image: in front up to front_m, everything deeper
-// than the wall's far face (seen through the opening) at one depth.
-bool ClampDepth(Vector3d* l, double deep, const RefineOptions& o) {
-  if (l->z() > o.front_m) return false;
-  if (l->z() < deep) l->z() = deep;
-  return true;
-}
-
-struct Cell {
-  int i, j;
-  float q, weight;
-};
-
-// The occupied cells of `pts` (local), weighted so that the wall face and the
-// relief count half each (the relief locates the opening).
-std::vector<Cell> Cells(const std::vector<Vector3d>& pts, double s0, double z0, double cell,
-                        double deep, size_t* relief) {
-  double smin = 1e9, zmin = 1e9, smax = -1e9, zmax = -1e9;
-  for (const Vector3d& l : pts)
-    smin = std::min(smin, l.x()), smax = std::max(smax, l.x()), zmin = std::min(zmin, l.y()),
-    zmax = std::max(zmax, l.y());
-  std::vector<Cell> out;
-  *relief = 0;
-  if (pts.empty()) return out;
-  // Cells on the same lattice as (s0, z0): index offsets are whole cells.
-  const int i0 = static_cast<int>(std::floor((smin - s0) / cell));
-  const int j0 = static_cast<int>(std::floor((zmin - z0) / cell));
-  Grid g(s0 + i0 * cell, z0 + j0 * cell, smax, zmax, cell);
-  for (const Vector3d& l : pts) g.Add(l);
-  // Empty cells with data on both sides along their row and their column
-  // are a hole in what the camera saw (an opening, glass), not out of view.
-  std::vector<int> row_lo(g.nz, g.ns), row_hi(g.nz, -1), col_lo(g.ns, g.nz), col_hi(g.ns, -1);
-  for (int j = 0; j < g.nz; ++j)
-    for (int i = 0; i < g.ns; ++i)
-      if (g.cnt[static_cast<size_t>(j) * g.ns + i]) {
-        row_lo[j] = std::min(row_lo[j], i), row_hi[j] = std::max(row_hi[j], i);
-        col_lo[i] = std::min(col_lo[i], j), col_hi[i] = std::max(col_hi[i], j);
-      }
-  size_t face = 0;
-  for (int j = 0; j < g.nz; ++j)
-    for (int i = 0; i < g.ns; ++i) {
-      float q = 0;
-      if (!g.cnt[static_cast<size_t>(j) * g.ns + i]) {
-        if (i <= row_lo[j] || i >= row_hi[j] || j <= col_lo[i] || j >= col_hi[i]) continue;
-        q = static_cast<float>(deep);
-      } else if (!g.At(i, j, &q)) {
-        continue;
-      }
-      out.push_back({i + i0, j + j0, q, 1.0f});
-      (std::abs(q) < kFaceTolM ? face : *relief)++;
-    }
-  if (!face || !*relief) return out;
-  const float wr = static_cast<float>(face) / static_cast<float>(*relief);
-  for (Cell& c : out)
-    if (std::abs(c.q) >= kFaceTolM) c.weight = wr;
-  return out;
-}
-
-// The TLS image cells [i0, i1) x [j0, j1) where relief belongs to the
-// opening: its rectangle and kBandM around it.
-struct Band {
-  int i0, i1, j0, j1;
-  Band(const Grid& g, const Rect& r)
-      : i0(static_cast<int>(std::floor((r.s0 - kBandM - g.s0) / g.cell))),
-        i1(static_cast<int>(std::ceil((r.s1 + kBandM - g.s0) / g.cell))),
-        j0(static_cast<int>(std::floor((r.z0 - kBandM - g.z0) / g.cell))),
-        j1(static_cast<int>(std::ceil((r.z1 + kBandM - g.z0) / g.cell))) {}
-  bool In(int i, int j) const { return i >= i0 && i < i1 && j >= j0 && j < j1; }
-};
-
-// The TLS image cells whose centres lie inside the opening's rectangle
-// shrunk by kHoleMarginM.
-struct Inside {
-  int i0, i1, j0, j1;
-  Inside(const Grid& g, const Rect& r)
-      : i0(static_cast<int>(std::ceil((r.s0 + kHoleMarginM - g.s0) / g.cell - 0.5))),
-        i1(static_cast<int>(std::floor((r.s1 - kHoleMarginM - g.s0) / g.cell - 0.5)) + 1),
-        j0(static_cast<int>(std::ceil((r.z0 + kHoleMarginM - g.z0) / g.cell - 0.5))),
-        j1(static_cast<int>(std::floor((r.z1 - kHoleMarginM - g.z0) / g.cell - 0.5)) + 1) {}
-  bool In(int i, int j) const { return i >= i0 && i < i1 && j >= j0 && j < j1; }
-};
-
-// Agreement of `cells` shifted by (di, dj) with `tls`: +weight where the
-// depths agree (relief only within the opening's band: the relief that
-// locates the cloud must be the opening's), -weight where they differ, over
-// the total weight; -1 when the cloud's face intrudes into the opening (Inside).
-double Score(const Grid& tls, const Band& band, const Inside& inside,
-             const std::vector<Cell>& cells, int di, int dj) {
-  double num = 0, den = 0;
-  size_t intruding = 0;
-  for (const Cell& c : cells) {
-    den += c.weight;
-    float q = 0;
-    const int i = c.i + di, j = c.j + dj;
-    if (!tls.At(i, j, &q)) continue;
-    const bool face = std::abs(c.q) < kFaceTolM;
-    if (std::abs(q - c.q) >= kMatchM) {
-      num -= c.weight;
-      intruding += face && std::abs(q) >= kFaceTolM && inside.In(i, j);
-    } else if (face || band.In(i, j)) {
-      num += c.weight;
-    }
-  }
-  if (static_cast<double>(intruding) * tls.cell * tls.cell > kMaxIntrusionM2) return -1;
-  return den > 0 ? num / den : 0;
 }
 
 // The TLS points around opening k, in its local frame.
@@ -343,27 +167,13 @@ double GivenScore(const std::vector<Vector3d>& pts, const LocalFrame& f, const R
   return Score(fine, Band(fine, r), Inside(fine, r), cells, 0, 0);
 }
 
-}  // namespace
-
-DensePose AlignDense(const PointCloud& dense, const std::string& file, const BuildingModel& model,
-                     const std::vector<Vector3f>& tls, const RefineOptions& o) {
-  DensePose out;
-  out.file = file;
-  if (o.align == "given") return out;
-  auto fail = [&](const std::string& why) { throw Error("refine-openings", file, why); };
-  const Oriented c = Normals(dense);
-  std::vector<WallAxes> axes;
-  for (const Vector3d& w : WallCandidates(c, o)) {
-    WallAxes a;
-    if (MakeAxes(c, dense, w, &a)) axes.push_back(a);
-  }
-  if (axes.empty())
-    fail(
-        "no wall plane with reveal or sill faces across it in the dense cloud (coarse alignment "
-        "needs them; give --correspondences or --refine-align given)");
-  Vector3d centroid = Vector3d::Zero();
-  for (const Vector3d& p : c.p) centroid += p;
-  centroid /= static_cast<double>(c.p.size());
+// Every opening's best searched pose of the cloud (one per wall-axes
+// candidate); in auto mode also the given pose's best agreement (*given,
+// with the opening it has it at).
+std::vector<Candidate> SearchAll(const Oriented& c, const std::vector<WallAxes>& axes,
+                                 const BuildingModel& model, const std::vector<Vector3f>& tls,
+                                 const std::string& file, const RefineOptions& o, double* given,
+                                 int* given_opening) {
   std::vector<Candidate> cands;
   for (size_t k = 0; k < model.openings.size(); ++k) {
     LocalFrame f;
@@ -372,8 +182,10 @@ DensePose AlignDense(const PointCloud& dense, const std::string& file, const Bui
     if (!pipeline::internal::OpeningFrame(model, k, &f, &r, &wall_t)) continue;
     const double deep = -wall_t - o.back_m;
     const std::vector<Vector3d> tl = TlsLocal(tls, &f, r, deep, o);
-    if (o.align == "auto")
-      out.given_score = std::max(out.given_score, GivenScore(c.p, f, r, tl, deep, o));
+    if (o.align == "auto") {
+      const double g = GivenScore(c.p, f, r, tl, deep, o);
+      if (g > *given) *given = g, *given_opening = static_cast<int>(k);
+    }
     for (const WallAxes& a : axes) {
       Candidate cand = SearchOpening(c.p, a, f, r, tl, deep, o);
       cand.opening = static_cast<int>(k);
@@ -382,6 +194,15 @@ DensePose AlignDense(const PointCloud& dense, const std::string& file, const Bui
       if (cand.score > -2) cands.push_back(cand);
     }
   }
+  return cands;
+}
+
+// The best candidate; ties (within kTieScore) go to the one that moves the
+// cloud least. Null when there is none.
+const Candidate* Pick(const std::vector<Candidate>& cands, const Oriented& c) {
+  Vector3d centroid = Vector3d::Zero();
+  for (const Vector3d& p : c.p) centroid += p;
+  centroid /= static_cast<double>(std::max<size_t>(1, c.p.size()));
   double best = -2;
   for (const Candidate& x : cands) best = std::max(best, x.score);
   const Candidate* pick = nullptr;
@@ -392,13 +213,48 @@ DensePose AlignDense(const PointCloud& dense, const std::string& file, const Bui
         (x.T.topLeftCorner<3, 3>() * centroid + x.T.topRightCorner<3, 1>() - centroid).norm();
     if (!pick || m < moved) pick = &x, moved = m;
   }
-  char buf[160];
+  return pick;
+}
+
+}  // namespace
+
+DensePose AlignDense(const PointCloud& dense, const std::string& file, const BuildingModel& model,
+                     const std::vector<Vector3f>& tls, const RefineOptions& o) {
+  DensePose out;
+  out.file = file;
+  if (o.align == "given") return out;
+  const Oriented c = Normals(dense);
+  std::vector<WallAxes> axes;
+  for (const Vector3d& w : WallCandidates(c, o)) {
+    WallAxes a;
+    if (MakeAxes(c, dense, w, &a)) axes.push_back(a);
+  }
+  int given_opening = -1;
+  const std::vector<Candidate> cands =
+      SearchAll(c, axes, model, tls, file, o, &out.given_score, &given_opening);
+  const Candidate* pick = Pick(cands, c);
+  char buf[200];
   if (!pick || pick->score < o.align_min_score) {
+    // auto: a given pose that fits is kept when the search finds nothing.
+    if (o.align == "auto" && out.given_score >= o.align_min_score) {
+      out.score = out.given_score;
+      out.opening = given_opening;
+      std::snprintf(buf, sizeof buf,
+                    "refine-openings: %s: the coarse search matched nothing (best %.2f); the "
+                    "given pose is kept (agreement %.2f)",
+                    file.c_str(), pick ? pick->score : 0.0, out.given_score);
+      LogWarning(buf);
+      return out;
+    }
+    if (axes.empty())
+      throw Error("refine-openings", file,
+                  "no wall plane with reveal or sill faces across it in the dense cloud (coarse "
+                  "alignment needs them; give --correspondences or --refine-align given)");
     std::snprintf(buf, sizeof buf,
                   "matches no opening of the model: best depth agreement %.2f (needs %.2f); "
                   "give --correspondences",
                   pick ? pick->score : 0.0, o.align_min_score);
-    fail(buf);
+    throw Error("refine-openings", file, buf);
   }
   if (o.align == "auto" && out.given_score >= pick->score - kGivenSlack) {
     out.method = "given";
