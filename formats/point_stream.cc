@@ -18,10 +18,13 @@ using formats::internal::MappedFile;
 class ChunkedStream : public PointStream {
  public:
   ChunkedStream(const std::string& path, const std::string& ext, const ReadOptions& o)
-      : file_(path, MappedFile::Access::kStream) {
+      : file_(path, MappedFile::Access::kStream), ext_(ext) {
     path_ = path;
     format_ = formats::internal::MappedFormat(file_, ext, o, &warning_);
-    Rewind();
+    if (!warning_.empty() && format_ == "xyz" && (ext == "ply" || ext == "las"))
+      ProbeText();
+    else
+      Rewind();
   }
   void Rewind() override {
     file_.Restart();
@@ -46,8 +49,30 @@ class ChunkedStream : public PointStream {
   bool streamed() const override { return true; }
 
  private:
+  // As ReadPointCloud: text in a .ply/.las file that fails as text from its
+  // first lines is most likely a broken header; its own reader says why.
+  void ProbeText() {
+    try {
+      Rewind();
+      PointCloud first;
+      reader_->Next(1024, &first);
+    } catch (const Error& as_text) {
+      std::string cause;
+      try {
+        file_.Restart();
+        if (ext_ == "ply") formats::internal::OpenPlyChunks(file_);
+        if (ext_ == "las") formats::internal::OpenLasChunks(file_);
+      } catch (const Error& e) {
+        cause = e.cause();
+      }
+      if (cause.empty()) throw;
+      throw Error("read", path_, cause + " (read as text instead: " + as_text.cause() + ")");
+    }
+    Rewind();
+  }
+
   MappedFile file_;
-  std::string format_;
+  std::string ext_, format_;
   std::unique_ptr<ChunkReader> reader_;
   std::string warning_;  // the extension contradicts the content
   PointCloud header_;

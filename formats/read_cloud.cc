@@ -141,7 +141,23 @@ PointCloud ReadPointCloud(const std::string& path, const ReadOptions& options) {
   if (streamed == "ptx") return formats::internal::ReadPtx(path);
   MappedFile file(path);  // throws for missing files, directories, empty files
   std::string warning;
-  PointCloud cloud = Dispatch(file, formats::internal::MappedFormat(file, ext, options, &warning));
+  const std::string format = formats::internal::MappedFormat(file, ext, options, &warning);
+  PointCloud cloud;
+  try {
+    cloud = Dispatch(file, format);
+  } catch (const Error& as_text) {
+    // Text in a .ply/.pcd/.las file that is no text cloud either: most likely
+    // a broken header, so the extension's reader says what is wrong first.
+    if (warning.empty() || format != "xyz") throw;
+    std::string cause;
+    try {
+      Dispatch(file, ext);
+    } catch (const Error& e) {
+      cause = e.cause();
+    }
+    if (cause.empty()) throw;
+    throw Error("read", path, cause + " (read as text instead: " + as_text.cause() + ")");
+  }
   if (!warning.empty()) cloud.warnings.push_back(warning);
   return cloud;
 }

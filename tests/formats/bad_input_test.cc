@@ -5,6 +5,7 @@
 
 #include "format_test_util.h"
 #include "las_test_util.h"
+#include "scan2bim/formats/point_stream.h"
 #include "scan2bim/formats/read_cloud.h"
 #include "test_util.h"
 
@@ -35,6 +36,33 @@ TEST(formats_bad_input, EmptyFile) { ExpectReadError(File("empty.ply", ""), "fil
 
 TEST(formats_bad_input, UnknownExtensionAndBinaryContent) {
   ExpectReadError(File("blob.bin", std::string("\x01\x02\x00\xff junk", 9)), "unknown format");
+}
+
+// Text in a .ply / .pcd / .las file that is no text cloud either: the
+// extension's reader says what is wrong (a broken header), whole or streamed.
+TEST(formats_bad_input, BrokenHeaderOfTextContentNamesTheFormat) {
+  const std::string dir = TempDir("bad_header");
+  const std::string ply = File(
+      "broken.ply", std::string("plx\nformat ascii 1.0\n") + kPlyXyz + "0 0 0\n1 0 0\n0 1 0\n");
+  ExpectReadError(ply, "not a PLY file (first line is not 'ply') (read as text instead: line 2");
+  ExpectReadError(WriteFile(dir + "/broken.pcd", "# .PCD v0.7\nVERSON 0.7\nFIELDS x y z\n0 0 0\n"),
+                  "PCD header line 2: unknown keyword 'VERSON'");
+  const std::string las = WriteFile(dir + "/broken.las", "garbage header\n1 2 3\n");
+  ExpectReadError(las, "not a LAS file");
+  for (const std::string& path : {ply, las}) {
+    try {
+      PointStream::Open(path);
+      ADD_FAILURE() << "no error streaming " << path;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("(read as text instead: "), std::string::npos)
+          << e.what();
+    }
+  }
+  // A text cloud named .ply is still read, with a warning.
+  const PointCloud c = ReadPointCloud(WriteFile(dir + "/text.ply", "0 0 0\n1 0 0\n0 1 0\n"));
+  EXPECT_EQ(c.size(), 3u);
+  ASSERT_EQ(c.warnings.size(), 1u);
+  EXPECT_NE(c.warnings[0].find("content is xyz"), std::string::npos) << c.warnings[0];
 }
 
 TEST(formats_bad_input, UnknownForcedFormat) {
