@@ -186,6 +186,90 @@ double PairDepth(const Face& A, const Face& B, double cos_pair, const ModelOptio
   return depth;
 }
 
+// B's extent along A's axis (B's t runs the other way).
+std::pair<double, double> ExtentAlong(const Face& A, const Face& B) {
+  double b0 = A.t.dot(B.d * B.n + B.s0 * B.t), b1 = A.t.dot(B.d * B.n + B.s1 * B.t);
+  if (b0 > b1) std::swap(b0, b1);
+  return {b0, b1};
+}
+
+// The unused faces paired with A as its wall's other face (facing away at a
+// plausible depth, overlapping enough), flipped to face out and marked used;
+// *thickness gets each pair's depth.
+std::vector<size_t> PairFaces(size_t a, const ModelOptions& o, std::vector<Face>* faces,
+                              std::vector<bool>* used, std::vector<double>* thickness) {
+  const double cos_pair = std::cos(o.pair_angle_deg * kDeg);
+  Face& A = (*faces)[a];
+  std::vector<size_t> partners;
+  for (size_t b = 0; b < faces->size(); ++b) {
+    if ((*used)[b]) continue;
+    Face& B = (*faces)[b];
+    bool flip_a = false, flip_b = false;
+    const double depth = PairDepth(A, B, cos_pair, o, &flip_a, &flip_b);
+    if (std::isnan(depth)) continue;
+    const auto [b0, b1] = ExtentAlong(A, B);
+    const double overlap = std::min(A.s1, b1) - std::max(A.s0, b0);
+    if (overlap < o.pair_min_overlap_ratio * std::min(A.length(), B.length())) continue;
+    if (flip_a) A.Flip();
+    if (flip_b) B.Flip();
+    A.fixed = B.fixed = true;
+    (*used)[b] = true;
+    partners.push_back(b);
+    thickness->push_back(depth);
+  }
+  return partners;
+}
+
+// The wall of face A and its partners: axis behind A's face at half the
+// (median measured, else default) thickness, spanning every face.
+Wall WallOfFaces(const Face& A, const std::vector<Face>& faces, const std::vector<size_t>& partners,
+                 std::vector<double> thickness, const ModelOptions& o) {
+  Wall w;
+  w.face_plane = A.plane;
+  w.planes.push_back(A.plane);
+  for (size_t b : partners) {
+    if (w.other_plane < 0) w.other_plane = faces[b].plane;
+    w.planes.push_back(faces[b].plane);
+  }
+  double s0 = A.s0, s1 = A.s1;
+  for (size_t b : partners) {
+    const auto [b0, b1] = ExtentAlong(A, faces[b]);
+    s0 = std::min(s0, b0);
+    s1 = std::max(s1, b1);
+  }
+  if (!thickness.empty()) {
+    std::nth_element(thickness.begin(), thickness.begin() + thickness.size() / 2, thickness.end());
+    w.thickness_m = thickness[thickness.size() / 2];
+    w.thickness_measured = true;
+  } else {
+    w.thickness_m = o.default_wall_thickness_m;
+  }
+  const double axis_d = A.d - 0.5 * w.thickness_m;  // mid-thickness, behind the face
+  w.normal = A.n;
+  w.start = axis_d * A.n + s0 * A.t;
+  w.end = axis_d * A.n + s1 * A.t;
+  w.bottom_z = A.bottom;
+  w.top_z = A.top;
+  return w;
+}
+
+// Face length: the axis less half of each wall it meets at its ends.
+void SetFaceLengths(std::vector<Wall>* walls) {
+  for (Wall& w : *walls) {
+    w.face_length_m = w.length();
+    for (const Eigen::Vector2d& e : {w.start, w.end}) {
+      for (const Wall& other : *walls) {
+        if (&other == &w) continue;
+        double dist, s = AlongAxis(other, e, &dist);
+        if (dist < 1e-6 && s > -1e-6 && s < other.length() + 1e-6) {
+          w.face_length_m -= 0.5 * other.thickness_m;
+          break;
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<Wall> BuildWalls(const WorkingCloud& cloud, const std::vector<Plane>& planes,
@@ -200,80 +284,21 @@ std::vector<Wall> BuildWalls(const WorkingCloud& cloud, const std::vector<Plane>
   // Longest faces first: a long corridor face absorbs the room faces behind it.
   std::stable_sort(faces.begin(), faces.end(),
                    [](const Face& a, const Face& b) { return a.length() > b.length(); });
-  const double cos_pair = std::cos(o.pair_angle_deg * kDeg);
   std::vector<bool> used(faces.size(), false);
   std::vector<Wall> walls;
   for (size_t a = 0; a < faces.size(); ++a) {
     if (used[a]) continue;
     used[a] = true;
-    Face& A = faces[a];
-    Wall w;
-    w.face_plane = A.plane;
-    w.planes.push_back(A.plane);
     std::vector<double> thickness;
-    std::vector<size_t> partners;
-    for (size_t b = 0; b < faces.size(); ++b) {
-      if (used[b]) continue;
-      Face& B = faces[b];
-      bool flip_a = false, flip_b = false;
-      const double depth = PairDepth(A, B, cos_pair, o, &flip_a, &flip_b);
-      if (std::isnan(depth)) continue;
-      // Overlap along A (B's t runs the other way).
-      double b0 = A.t.dot(B.d * B.n + B.s0 * B.t), b1 = A.t.dot(B.d * B.n + B.s1 * B.t);
-      if (b0 > b1) std::swap(b0, b1);
-      double overlap = std::min(A.s1, b1) - std::max(A.s0, b0);
-      if (overlap < o.pair_min_overlap_ratio * std::min(A.length(), B.length())) continue;
-      if (flip_a) A.Flip();
-      if (flip_b) B.Flip();
-      A.fixed = B.fixed = true;
-      used[b] = true;
-      partners.push_back(b);
-      if (w.other_plane < 0) w.other_plane = B.plane;
-      w.planes.push_back(B.plane);
-      thickness.push_back(depth);
-    }
-    double s0 = A.s0, s1 = A.s1;
-    for (size_t b : partners) {
-      const Face& B = faces[b];
-      double b0 = A.t.dot(B.d * B.n + B.s0 * B.t), b1 = A.t.dot(B.d * B.n + B.s1 * B.t);
-      s0 = std::min(s0, std::min(b0, b1));
-      s1 = std::max(s1, std::max(b0, b1));
-    }
-    if (!thickness.empty()) {
-      std::nth_element(thickness.begin(), thickness.begin() + thickness.size() / 2,
-                       thickness.end());
-      w.thickness_m = thickness[thickness.size() / 2];
-      w.thickness_measured = true;
-    } else {
-      w.thickness_m = o.default_wall_thickness_m;
-    }
-    const double axis_d = A.d - 0.5 * w.thickness_m;  // mid-thickness, behind the face
-    w.normal = A.n;
-    w.start = axis_d * A.n + s0 * A.t;
-    w.end = axis_d * A.n + s1 * A.t;
-    w.bottom_z = A.bottom;
-    w.top_z = A.top;
-    walls.push_back(w);
+    const std::vector<size_t> partners = PairFaces(a, o, &faces, &used, &thickness);
+    walls.push_back(WallOfFaces(faces[a], faces, partners, thickness, o));
   }
   JoinWalls(ctx, o, &walls);
   walls.erase(
       std::remove_if(walls.begin(), walls.end(), [](const Wall& w) { return w.length() < 1e-3; }),
       walls.end());
   walls = SplitAtJunctions(walls, o);
-  // Face length: the axis less half of each wall it meets at its ends.
-  for (Wall& w : walls) {
-    w.face_length_m = w.length();
-    for (const Eigen::Vector2d& e : {w.start, w.end}) {
-      for (const Wall& other : walls) {
-        if (&other == &w) continue;
-        double dist, s = AlongAxis(other, e, &dist);
-        if (dist < 1e-6 && s > -1e-6 && s < other.length() + 1e-6) {
-          w.face_length_m -= 0.5 * other.thickness_m;
-          break;
-        }
-      }
-    }
-  }
+  SetFaceLengths(&walls);
   return walls;
 }
 
