@@ -236,14 +236,7 @@ void BuildFrameMesh(const LocalFrame& f, const std::vector<Vector3d>& local, con
   s.Append(LocalQuad(f, 2, 1, 0, outer.s1, wall.s1, wall.z0, wall.z1));
   s.Append(LocalQuad(f, 2, 1, 0, outer.s0, outer.s1, wall.z0, sf ? board_bottom : z0));
   s.Append(LocalQuad(f, 2, 1, 0, outer.s0, outer.s1, z1, wall.z1));
-  std::vector<Vector3d> world;
-  world.reserve(local.size());
-  for (const Vector3d& l : local) world.push_back(f.ToWorld(l.x(), l.y(), l.z()));
-  const MeshDistance d = CloudToMesh(world, s, o.fit_max_m);
-  out->mean_m = d.mean_m;
-  out->rms_m = d.rms_m;
-  out->fit_points = d.points;
-  out->outliers = d.outliers;
+  MeasureFit(f, local, s, o.fit_max_m, out);
 }
 
 }  // namespace scan2bim::pipeline::internal

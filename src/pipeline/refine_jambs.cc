@@ -78,14 +78,7 @@ void BuildJambMesh(const LocalFrame& f, const std::vector<Eigen::Vector3d>& loca
   s.Append(LocalQuad(f, 2, 1, 0, jl - L, jr + L, hd + L, hd + L + M));
   if (has_floor) s.Append(LocalQuad(f, 1, 1, floor, q0, o.front_m, jl - L - M, jr + L + M));
   out->surfaces = s;
-  std::vector<Eigen::Vector3d> world;
-  world.reserve(local.size());
-  for (const Eigen::Vector3d& l : local) world.push_back(f.ToWorld(l.x(), l.y(), l.z()));
-  const MeshDistance d = CloudToMesh(world, s, o.fit_max_m);
-  out->mean_m = d.mean_m;
-  out->rms_m = d.rms_m;
-  out->fit_points = d.points;
-  out->outliers = d.outliers;
+  MeasureFit(f, local, s, o.fit_max_m, out);
 }
 
 }  // namespace scan2bim::pipeline::internal

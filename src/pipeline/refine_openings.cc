@@ -221,6 +221,18 @@ std::vector<OpeningRefinement> RefineOpenings(BuildingModel* model,
 
 namespace pipeline::internal {
 
+void MeasureFit(const LocalFrame& f, const std::vector<Vector3d>& local, const TriMesh& s,
+                double fit_max_m, OpeningRefinement* out) {
+  std::vector<Vector3d> world;
+  world.reserve(local.size());
+  for (const Vector3d& l : local) world.push_back(f.ToWorld(l.x(), l.y(), l.z()));
+  const MeshDistance d = CloudToMesh(world, s, fit_max_m);
+  out->mean_m = d.mean_m;
+  out->rms_m = d.rms_m;
+  out->fit_points = d.points;
+  out->outliers = d.outliers;
+}
+
 bool OpeningFrame(const BuildingModel& model, size_t k, LocalFrame* f, Rect* r, double* wall_t) {
   const Opening& op = model.openings[k];
   const Plane* host = nullptr;

@@ -49,6 +49,11 @@ double DeepestBack(const std::vector<Eigen::Vector3d>& local,
 void BuildFrameMesh(const LocalFrame& f, const std::vector<Eigen::Vector3d>& local,
                     const RefineOptions& o, OpeningRefinement* out);
 
+// The rebuilt surfaces' accuracy: cloud-to-mesh distances of the dense
+// points (local) within fit_max_m, into out's mean, RMS and counts.
+void MeasureFit(const LocalFrame& f, const std::vector<Eigen::Vector3d>& local, const TriMesh& s,
+                double fit_max_m, OpeningRefinement* out);
+
 // Door: jambs (lining faces) and head, their depth through the wall.
 bool MeasureJamb(std::vector<FramePlane>* planes, const std::vector<Eigen::Vector3d>& local,
                  const Rect& r, const RefineOptions& o, OpeningRefinement* out);
