@@ -18,11 +18,11 @@ const char* kUsage =
     "comments, as scan2bim register --pairs): point (xs,ys,zs) of dense cloud FROM (1 = the\n"
     "first dense cloud, in its file's coordinates) is (xd,yd,zd) of input TO = 0, the TLS\n"
     "scan of MODEL_DIR; >= 4 non-collinear pairs per cloud, rigid fit (Umeyama), RMS at\n"
-    "most --refine-pairs-max-rms-m. A cloud without pairs keeps its given pose\n"
-    "(--refine-align given), or --refine-align auto searches it (wall plane + in-plane\n"
-    "depth image against the TLS around each opening; its up axis within\n"
-    "--refine-align-max-tilt-deg of the true up), keeping the given pose when it scores\n"
-    "as well; a cloud matching no opening is then an error naming it.\n"
+    "most --refine-pairs-max-rms-m. A cloud without pairs is searched (--refine-align auto,\n"
+    "the default: wall plane + in-plane depth image against the TLS around each opening;\n"
+    "its up axis within --refine-align-max-tilt-deg of the true up), keeping the given\n"
+    "pose when it scores as well or nothing else matches; a cloud matching no opening is\n"
+    "an error naming it. --refine-align given keeps every given pose.\n"
     "OUT/refine.json: poses (method, score, transform) and the refined openings.";
 
 }  // namespace

@@ -33,7 +33,7 @@ struct RefineOptions {
   double face_tol_m = 0.015;
   double min_step_m = 0.008;
   double fit_max_m = 0.02;
-  std::string align = "given";
+  std::string align = "auto";
   double align_cell_m = 0.04;
   double align_min_score = 0.5;
   double align_max_tilt_deg = 45.0;
@@ -67,8 +67,8 @@ struct RefineOptions {
     v("refine_fit_max_m", fit_max_m, Gt(0),
       "points farther from the mesh are outliers of the accuracy (metres)");
     v("refine_align", align, OneOf({"auto", "given", "coarse"}),
-      "pose of each dense cloud before ICP: given, auto (coarse search, the given pose kept "
-      "when it scores as well), coarse (experimental: confuses similar windows)");
+      "pose of each dense cloud before ICP: auto (coarse search, the given pose kept when it "
+      "scores as well or nothing else matches), given, coarse (the searched pose always)");
     v("refine_align_cell_m", align_cell_m, Gt(0),
       "coarse search: wall-plane depth image cell; refined at half of it (metres)");
     v("refine_align_min_score", align_min_score, Gt(0).Le(1),
