@@ -134,6 +134,59 @@ std::vector<FramePlane> SnappedPlanes(const Crop& c, const LocalFrame& f, const 
   return out;
 }
 
+// Fewest dense points around an opening that count as covering it.
+constexpr size_t kMinDensePoints = 1000;
+// Local ICP of a crop onto the TLS around the opening: a robust kernel and
+// overlap distance at Kinect v2 noise (a few mm), iterations enough from 1-2
+// cm off (the coarse search's fine cell), fewest TLS points to align to.
+constexpr double kIcpRobustM = 0.005, kIcpOverlapM = 0.02;
+constexpr int kIcpIterations = 40;
+constexpr size_t kMinTlsPoints = 100;
+
+// ICP of the crop onto the TLS points around the opening (res: the motion and
+// its residual); the crop taken again after it.
+void RegisterCrop(const std::vector<Vector3f>& tls, const std::vector<PointCloud>& dense,
+                  const LocalFrame& f, const Rect& rect, double wall_t, const Opening& op,
+                  const RefineOptions& o, Crop* crop, OpeningRefinement* res) {
+  std::vector<Vector3f> tgt;
+  for (const Vector3f& p : tls) {
+    const Vector3d l = f.ToLocal(p.cast<double>());
+    if (l.x() > -o.margin_m && l.x() < op.width_m + o.margin_m && l.y() > -o.margin_m &&
+        l.y() < op.height_m + o.margin_m && l.z() < o.front_m && l.z() > -wall_t - o.back_m)
+      tgt.push_back(p);
+  }
+  if (tgt.size() < kMinTlsPoints) return;
+  RegistrationOptions ro;
+  ro.icp_start_dist_m = o.icp_start_dist_m;
+  ro.icp_min_dist_m = o.icp_min_dist_m;
+  ro.robust_k_m = kIcpRobustM;
+  ro.overlap_dist_m = kIcpOverlapM;
+  ro.icp_max_iterations = kIcpIterations;
+  const LocalAlignment a = AlignLocal(crop->cloud.points, tgt, Matrix4d::Identity(), ro);
+  res->registration = a.T;
+  res->reg_rms_m = a.rms_m;
+  res->reg_overlap = a.overlap;
+  res->reg_iterations = a.iterations;
+  res->reg_shift_m = a.T.topRightCorner<3, 1>().norm();
+  res->reg_angle_deg =
+      Degrees(Eigen::AngleAxisd(Eigen::Matrix3d(a.T.topLeftCorner<3, 3>())).angle());
+  *crop = CropDense(dense, f, rect, wall_t, o, a.T);
+}
+
+// The roles and dimensions of a door's jambs or a window's frame (for a
+// window also the frame's back edge from every point on its side faces).
+bool MeasureOpening(bool door, const Crop& crop, const Rect& rect, const RefineOptions& o,
+                    OpeningRefinement* res) {
+  if (door) return pipeline::internal::MeasureJamb(&res->planes, crop.local, rect, o, res);
+  if (!pipeline::internal::MeasureFrame(&res->planes, rect, o, res)) return false;
+  std::vector<const FramePlane*> sides;
+  for (const FramePlane& p : res->planes)
+    if (p.role.rfind("frame_", 0) == 0 && p.role != "frame_face") sides.push_back(&p);
+  res->frame_depth_m = -res->frame_offset_m -
+                       pipeline::internal::DeepestBack(crop.local, sides, -res->frame_offset_m, o);
+  return true;
+}
+
 }  // namespace
 
 void RefineOptions::Check() const {
@@ -159,33 +212,8 @@ std::vector<OpeningRefinement> RefineOpenings(BuildingModel* model,
     res.opening = static_cast<int>(k);
     Crop crop = CropDense(dense, f, rect, wall_t, o, Matrix4d::Identity());
     res.dense_points = crop.local.size();
-    if (crop.local.size() < 1000) continue;  // not covered by a dense cloud
-    if (o.icp) {
-      std::vector<Vector3f> tgt;
-      for (const Vector3f& p : tls) {
-        const Vector3d l = f.ToLocal(p.cast<double>());
-        if (l.x() > -o.margin_m && l.x() < op.width_m + o.margin_m && l.y() > -o.margin_m &&
-            l.y() < op.height_m + o.margin_m && l.z() < o.front_m && l.z() > -wall_t - o.back_m)
-          tgt.push_back(p);
-      }
-      RegistrationOptions ro;
-      ro.icp_start_dist_m = o.icp_start_dist_m;
-      ro.icp_min_dist_m = o.icp_min_dist_m;
-      ro.robust_k_m = 0.005;
-      ro.overlap_dist_m = 0.02;
-      ro.icp_max_iterations = 40;
-      if (tgt.size() >= 100) {
-        const LocalAlignment a = AlignLocal(crop.cloud.points, tgt, Matrix4d::Identity(), ro);
-        res.registration = a.T;
-        res.reg_rms_m = a.rms_m;
-        res.reg_overlap = a.overlap;
-        res.reg_iterations = a.iterations;
-        res.reg_shift_m = a.T.topRightCorner<3, 1>().norm();
-        res.reg_angle_deg =
-            Degrees(Eigen::AngleAxisd(Eigen::Matrix3d(a.T.topLeftCorner<3, 3>())).angle());
-        crop = CropDense(dense, f, rect, wall_t, o, a.T);
-      }
-    }
+    if (crop.local.size() < kMinDensePoints) continue;  // not covered by a dense cloud
+    if (o.icp) RegisterCrop(tls, dense, f, rect, wall_t, op, o, &crop, &res);
     FitWallFace(crop, rect, o.face_tol_m, &f);
     for (size_t i = 0; i < crop.local.size(); ++i)
       crop.local[i] = f.ToLocal(crop.cloud.points[i].cast<double>());
@@ -194,17 +222,7 @@ std::vector<OpeningRefinement> RefineOpenings(BuildingModel* model,
     res.n = f.n;
     res.reveal_depth_m = wall_t;
     res.planes = SnappedPlanes(crop, f, o);
-    const bool measured =
-        door ? pipeline::internal::MeasureJamb(&res.planes, crop.local, rect, o, &res)
-             : pipeline::internal::MeasureFrame(&res.planes, rect, o, &res);
-    if (measured && !door) {  // the frame's back edge from every point on its side faces
-      std::vector<const FramePlane*> sides;
-      for (const FramePlane& p : res.planes)
-        if (p.role.rfind("frame_", 0) == 0 && p.role != "frame_face") sides.push_back(&p);
-      res.frame_depth_m = -res.frame_offset_m - pipeline::internal::DeepestBack(
-                                                    crop.local, sides, -res.frame_offset_m, o);
-    }
-    if (!measured) {
+    if (!MeasureOpening(door, crop, rect, o, &res)) {
       LogInfo("refine-openings: opening " + std::to_string(k) + " not refined: " + res.reason);
       results.push_back(res);
       continue;
