@@ -5,7 +5,6 @@
 #include "scan2bim/core/atomic_file.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/eval/evaluate.h"
-
 #include "scan2bim/formats/read_cloud.h"
 
 namespace scan2bim::eval {
@@ -29,9 +28,9 @@ LoadedCloud ReadLabels(const std::string& path) {
     auto it = cloud.int_fields.find(name);
     if (it == cloud.int_fields.end()) return;
     if (it->second.size() != cloud.size())
-      throw Error("evaluate", path, std::string("int field '") + name + "' has " +
-                                        std::to_string(it->second.size()) + " values for " +
-                                        std::to_string(cloud.size()) + " points");
+      throw Error("evaluate", path,
+                  std::string("int field '") + name + "' has " + std::to_string(it->second.size()) +
+                      " values for " + std::to_string(cloud.size()) + " points");
     *v = std::move(it->second);
   };
   take("class", &out.labels.cls);
@@ -58,38 +57,68 @@ bool EndsWithJson(const std::string& p) {
   return ext == ".json";
 }
 
-}  // namespace
+// The truth files by kind: at most one point cloud and one JSON; a cloud's
+// JSON found beside it (NAME.truth.json or NAME.EXT.truth.json) when not given.
+struct TruthFiles {
+  std::string cloud, json_path;
+  bool json_found_beside = false;
+};
 
-EvalInput LoadEvalInput(const std::string& result_dir, const std::vector<std::string>& truth_paths) {
-  EvalInput in;
-  if (!fs::is_directory(result_dir))
-    throw Error("evaluate", result_dir, "not a directory (expected the output of scan2bim convert)");
-  if (truth_paths.empty()) throw Error("evaluate", "", "--truth is required");
-
-  std::string truth_cloud, truth_json;
+TruthFiles SortTruthFiles(const std::vector<std::string>& truth_paths, EvalInput* in) {
+  TruthFiles t;
   for (const std::string& p : truth_paths) {
     if (!fs::is_regular_file(p)) throw Error("evaluate", p, "no such truth file");
-    std::string& slot = EndsWithJson(p) ? truth_json : truth_cloud;
+    std::string& slot = EndsWithJson(p) ? t.json_path : t.cloud;
     if (!slot.empty())
-      throw Error("evaluate", p, "more than one truth " +
-                                     std::string(EndsWithJson(p) ? "JSON" : "point cloud") +
-                                     " given (also " + slot + ")");
+      throw Error("evaluate", p,
+                  "more than one truth " + std::string(EndsWithJson(p) ? "JSON" : "point cloud") +
+                      " given (also " + slot + ")");
     slot = p;
   }
-  bool json_auto = false;
-  if (!truth_cloud.empty() && truth_json.empty()) {
-    fs::path beside = fs::path(truth_cloud).parent_path() /
-                      (fs::path(truth_cloud).stem().string() + ".truth.json");
-    fs::path appended = fs::path(truth_cloud + ".truth.json");
+  if (!t.cloud.empty() && t.json_path.empty()) {
+    fs::path beside =
+        fs::path(t.cloud).parent_path() / (fs::path(t.cloud).stem().string() + ".truth.json");
+    fs::path appended = fs::path(t.cloud + ".truth.json");
     if (fs::is_regular_file(beside) || fs::is_regular_file(appended)) {
-      truth_json = fs::is_regular_file(beside) ? beside.string() : appended.string();
-      json_auto = true;
+      t.json_path = fs::is_regular_file(beside) ? beside.string() : appended.string();
+      t.json_found_beside = true;
     } else {
-      in.warnings.push_back("no truth JSON beside " + truth_cloud + " (looked for " +
-                            beside.string() + ")");
+      in->warnings.push_back("no truth JSON beside " + t.cloud + " (looked for " + beside.string() +
+                             ")");
     }
   }
+  return t;
+}
 
+// The contract is "same points, same order": positions checked when counts agree.
+void CheckSamePoints(const LoadedCloud& result, const LoadedCloud& truth, const std::string& labels,
+                     const std::string& truth_cloud, EvalInput* in) {
+  if (result.xyz.size() != truth.xyz.size()) return;
+  double worst = 0;
+  size_t worst_i = 0;
+  for (size_t i = 0; i < result.xyz.size(); ++i) {
+    double d = (result.xyz[i] - truth.xyz[i]).norm();
+    if (d > worst) {
+      worst = d;
+      worst_i = i;
+    }
+  }
+  if (worst > 0.01)
+    in->warnings.push_back("point " + std::to_string(worst_i) + " of " + labels + " lies " +
+                           std::to_string(worst) + " m from the same point of " + truth_cloud +
+                           ": the clouds may not be in the same order or frame");
+}
+
+}  // namespace
+
+EvalInput LoadEvalInput(const std::string& result_dir,
+                        const std::vector<std::string>& truth_paths) {
+  EvalInput in;
+  if (!fs::is_directory(result_dir))
+    throw Error("evaluate", result_dir,
+                "not a directory (expected the output of scan2bim convert)");
+  if (truth_paths.empty()) throw Error("evaluate", "", "--truth is required");
+  const TruthFiles truth = SortTruthFiles(truth_paths, &in);
   const std::string labels = (fs::path(result_dir) / "labels.ply").string();
   const std::string report = (fs::path(result_dir) / "report.json").string();
   const bool have_labels = fs::is_regular_file(labels);
@@ -100,39 +129,25 @@ EvalInput LoadEvalInput(const std::string& result_dir, const std::vector<std::st
   in.inputs = {{"result_dir", result_dir},
                {"labels", have_labels ? json(labels) : json(nullptr)},
                {"report", have_report ? json(report) : json(nullptr)},
-               {"truth_points", truth_cloud.empty() ? json(nullptr) : json(truth_cloud)},
-               {"truth_model", truth_json.empty() ? json(nullptr) : json(truth_json)},
-               {"truth_model_found_beside_cloud", json_auto}};
+               {"truth_points", truth.cloud.empty() ? json(nullptr) : json(truth.cloud)},
+               {"truth_model", truth.json_path.empty() ? json(nullptr) : json(truth.json_path)},
+               {"truth_model_found_beside_cloud", truth.json_found_beside}};
 
   LoadedCloud result_cloud, truth_pts;
   if (have_labels) {
     result_cloud = ReadLabels(labels);
     in.result_points = result_cloud.labels;
   }
-  if (!truth_cloud.empty()) {
-    truth_pts = ReadLabels(truth_cloud);
+  if (!truth.cloud.empty()) {
+    truth_pts = ReadLabels(truth.cloud);
     in.truth_points = truth_pts.labels;
     in.truth_points->xyz = truth_pts.xyz;
   }
   if (have_report) in.result_model = ElementsFromJson(ReadJsonFile(report), report);
-  if (!truth_json.empty()) in.truth_model = ElementsFromJson(ReadJsonFile(truth_json), truth_json);
-
-  // The contract is "same points, same order": check positions when counts agree.
-  if (have_labels && !truth_cloud.empty() && result_cloud.xyz.size() == truth_pts.xyz.size()) {
-    double worst = 0;
-    size_t worst_i = 0;
-    for (size_t i = 0; i < result_cloud.xyz.size(); ++i) {
-      double d = (result_cloud.xyz[i] - truth_pts.xyz[i]).norm();
-      if (d > worst) {
-        worst = d;
-        worst_i = i;
-      }
-    }
-    if (worst > 0.01)
-      in.warnings.push_back("point " + std::to_string(worst_i) + " of " + labels + " lies " +
-                            std::to_string(worst) + " m from the same point of " + truth_cloud +
-                            ": the clouds may not be in the same order or frame");
-  }
+  if (!truth.json_path.empty())
+    in.truth_model = ElementsFromJson(ReadJsonFile(truth.json_path), truth.json_path);
+  if (have_labels && !truth.cloud.empty())
+    CheckSamePoints(result_cloud, truth_pts, labels, truth.cloud, &in);
   return in;
 }
 
@@ -142,8 +157,7 @@ json EvaluateFiles(const std::string& result_dir, const std::vector<std::string>
   EvalInput in = LoadEvalInput(result_dir, truth_paths);
   json ev = Evaluate(in, options);
   if (output_path.empty()) output_path = (fs::path(result_dir) / "evaluation.json").string();
-  WriteFileAtomically(output_path, "evaluate",
-                      [&](std::ostream& os) { os << ev.dump(2) << "\n"; });
+  WriteFileAtomically(output_path, "evaluate", [&](std::ostream& os) { os << ev.dump(2) << "\n"; });
   return ev;
 }
 
