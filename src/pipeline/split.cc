@@ -213,6 +213,52 @@ nlohmann::json FrameJson(const FrameResult& f) {
           {"manhattan_deg", f.frame.manhattan_deg}};
 }
 
+// One part's line in parts.json: its file, points, bounds and core (the
+// working-frame box it owns), station or storey.
+nlohmann::json PartJson(const SplitPart& p) {
+  nlohmann::json jp = {{"name", p.name},
+                       {"file", p.name + ".ply"},
+                       {"points", p.points},
+                       {"min_working", Bound(p.min)},
+                       {"max_working", Bound(p.max)},
+                       {"core_min_working", Bound(p.core_min)},
+                       {"core_max_working", Bound(p.core_max)}};
+  if (p.station >= 0) jp["station"] = p.station;
+  if (p.storey >= 0) {
+    jp["storey"] = p.storey;
+    jp["floor_z"] = p.floor_z;
+    jp["ceiling_z"] = p.ceiling_z;
+  }
+  return jp;
+}
+
+// parts.json: the input, how it was split, the frame every part converts in
+// and the parts.
+nlohmann::json Manifest(const std::string& input, const pipeline::internal::Survey& survey,
+                        const SplitOptions& o, const FrameResult& frame,
+                        const std::vector<SplitPart>& parts) {
+  nlohmann::json manifest;
+  manifest["input"] = {{"path", input},
+                       {"checksum", FileChecksum(input)},
+                       {"points", survey.points},
+                       {"sensor_origins", survey.header.sensor_origins.size()}};
+  manifest["by"] = o.by;
+  manifest["overlap_m"] = o.overlap_m;
+  if (o.by == "tile") manifest["tile_m"] = o.tile_m;
+  manifest["frame"] = FrameJson(frame);
+  // Every part converts in the frame split found (one frame for merge).
+  manifest["convert_flags"] = "--up " + frame.frame.up_axis + " --units " + frame.frame.units;
+  nlohmann::json jparts = nlohmann::json::array(), levels = nlohmann::json::array();
+  for (const SplitPart& p : parts) {
+    jparts.push_back(PartJson(p));
+    if (p.storey >= 0) levels.push_back(p.floor_z);
+    LogInfo("split: " + p.name + ".ply: " + std::to_string(p.points) + " points");
+  }
+  manifest["parts"] = jparts;
+  if (o.by == "storey") manifest["storey_elevations_working_z"] = levels;
+  return manifest;
+}
+
 }  // namespace
 
 nlohmann::json SplitFile(const std::string& input, const std::string& out_dir,
@@ -255,39 +301,7 @@ nlohmann::json SplitFile(const std::string& input, const std::string& out_dir,
   }
   WritePass(*in, chunk, frame.frame, o.by == "tile" ? &grid : nullptr, o.overlap_m, out_dir,
             &parts);
-  nlohmann::json manifest;
-  manifest["input"] = {{"path", input},
-                       {"checksum", FileChecksum(input)},
-                       {"points", survey.points},
-                       {"sensor_origins", survey.header.sensor_origins.size()}};
-  manifest["by"] = o.by;
-  manifest["overlap_m"] = o.overlap_m;
-  if (o.by == "tile") manifest["tile_m"] = o.tile_m;
-  manifest["frame"] = FrameJson(frame);
-  // Every part converts in the frame split found (one frame for merge).
-  manifest["convert_flags"] = "--up " + frame.frame.up_axis + " --units " + frame.frame.units;
-  nlohmann::json jparts = nlohmann::json::array(), levels = nlohmann::json::array();
-  for (const SplitPart& p : parts) {
-    const std::string file = p.name + ".ply";
-    nlohmann::json jp = {{"name", p.name},
-                         {"file", file},
-                         {"points", p.points},
-                         {"min_working", Bound(p.min)},
-                         {"max_working", Bound(p.max)},
-                         {"core_min_working", Bound(p.core_min)},
-                         {"core_max_working", Bound(p.core_max)}};
-    if (p.station >= 0) jp["station"] = p.station;
-    if (p.storey >= 0) {
-      jp["storey"] = p.storey;
-      jp["floor_z"] = p.floor_z;
-      jp["ceiling_z"] = p.ceiling_z;
-      levels.push_back(p.floor_z);
-    }
-    jparts.push_back(jp);
-    LogInfo("split: " + file + ": " + std::to_string(p.points) + " points");
-  }
-  manifest["parts"] = jparts;
-  if (o.by == "storey") manifest["storey_elevations_working_z"] = levels;
+  const nlohmann::json manifest = Manifest(input, survey, o, frame, parts);
   WriteFileAtomically((fs::path(out_dir) / "parts.json").string(), "split",
                       [&](std::ostream& s) { s << manifest.dump(2) << "\n"; });
   outputs.Commit();
