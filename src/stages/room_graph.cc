@@ -1,7 +1,5 @@
 // Room adjacency: free interfaces between labels and doors between rooms.
 #include <algorithm>
-#include <boost/graph/adjacency_list.hpp>
-#include <boost/graph/connected_components.hpp>
 #include <cmath>
 #include <map>
 #include <tuple>
@@ -25,6 +23,22 @@ int LabelAt(const VoxelGrid& g, const Eigen::Vector3d& p, double voxel_m) {
   const Voxel* v = g.Find(int(std::floor(p.x() / voxel_m)), int(std::floor(p.y() / voxel_m)),
                           int(std::floor(p.z() / voxel_m)));
   return v && v->state == kEmpty ? v->label : -1;
+}
+
+// Whether interface f joins its labels into one room: wide and mostly off
+// walls, or wider off walls than a doorway.
+bool Merges(const Interface& f, double voxel_m, double min_interface_m2, double max_wall_ratio,
+            double free_area_m2) {
+  const double area = f.faces * voxel_m * voxel_m;
+  const double free_area = (f.faces - f.wall_faces) * voxel_m * voxel_m;
+  return (area >= min_interface_m2 && f.wall_faces <= max_wall_ratio * f.faces) ||
+         free_area >= free_area_m2;
+}
+
+// Union-find root with path halving.
+int Root(std::vector<int>* parent, int x) {
+  while ((*parent)[x] != x) x = (*parent)[x] = (*parent)[(*parent)[x]];
+  return x;
 }
 
 }  // namespace
@@ -59,29 +73,38 @@ std::vector<Interface> FindInterfaces(const VoxelGrid& g, const std::vector<Key>
   return out;
 }
 
-std::vector<int> MergeFragments(int labels, const std::vector<Interface>& interfaces,
-                                double voxel_m, double min_interface_m2, double max_wall_ratio,
+std::vector<int> MergeFragments(int first_pass, int labels,
+                                const std::vector<Interface>& interfaces, double voxel_m,
+                                double min_interface_m2, double max_wall_ratio,
                                 double free_area_m2) {
-  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS>;
-  Graph graph(labels);
+  std::vector<int> parent(labels);
+  for (int l = 0; l < labels; ++l) parent[l] = l;
+  std::vector<const Interface*> mixed;  // a first-pass label and a small-room one
   for (const Interface& f : interfaces) {
-    const double area = f.faces * voxel_m * voxel_m;
-    const double free_area = (f.faces - f.wall_faces) * voxel_m * voxel_m;
-    if ((area >= min_interface_m2 && f.wall_faces <= max_wall_ratio * f.faces) ||
-        free_area >= free_area_m2)
-      boost::add_edge(f.a, f.b, graph);
+    if (!Merges(f, voxel_m, min_interface_m2, max_wall_ratio, free_area_m2)) continue;
+    if ((f.a < first_pass) != (f.b < first_pass))
+      mixed.push_back(&f);
+    else
+      parent[Root(&parent, f.a)] = Root(&parent, f.b);
   }
-  std::vector<int> component(labels);
-  if (labels > 0) boost::connected_components(graph, component.data());
+  // Each set of small-room labels joins the first-pass group it shares the
+  // most free faces with.
+  std::map<int, std::map<int, int>> free_faces;  // small set -> first-pass group -> faces
+  for (const Interface* f : mixed)
+    free_faces[Root(&parent, f->b)][Root(&parent, f->a)] += f->faces - f->wall_faces;
+  for (const auto& [set, groups] : free_faces) {
+    auto best = groups.begin();
+    for (auto it = groups.begin(); it != groups.end(); ++it)
+      if (it->second > best->second) best = it;
+    parent[set] = best->first;  // set is a root: the first-pass roots stay roots
+  }
   // Number the groups by their smallest label (deterministic, order preserving).
-  std::map<int, int> first;
-  for (int l = 0; l < labels; ++l) first.emplace(component[l], l);
-  std::map<int, int> renumber;
-  for (const auto& kv : first) renumber[kv.second] = 0;
-  int next = 0;
-  for (auto& kv : renumber) kv.second = next++;
+  std::map<int, int> number_of_root;
   std::vector<int> out(labels);
-  for (int l = 0; l < labels; ++l) out[l] = renumber[first[component[l]]];
+  for (int l = 0; l < labels; ++l) {
+    auto it = number_of_root.emplace(Root(&parent, l), int(number_of_root.size())).first;
+    out[l] = it->second;
+  }
   return out;
 }
 

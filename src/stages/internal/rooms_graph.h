@@ -29,11 +29,18 @@ struct WallTest {
 std::vector<Interface> FindInterfaces(const VoxelGrid& g, const std::vector<Key>& voxels,
                                       double voxel_m, const WallTest& test);
 
-// New label of every label in [0, labels): the connected groups of the
+// New label of every label in [0, labels): the groups connected by the
 // interfaces that are wide and mostly off walls, or whose part off walls is
-// wider than a doorway; numbered by their smallest label.
-std::vector<int> MergeFragments(int labels, const std::vector<Interface>& interfaces,
-                                double voxel_m, double min_interface_m2, double max_wall_ratio,
+// wider than a doorway; numbered by their smallest label. The first-pass
+// labels [0, first_pass) group among themselves; a set of small-room labels
+// (connected among themselves) then joins the one group it shares the most
+// free faces with, never two: a small-room core may fill what the door-wide
+// cube left in a door-sized narrowing (the doorway, the pocket behind a
+// leaf, the space under a soffit by the door) on both sides of it, and would
+// join the rooms there whether the door was detected or not.
+std::vector<int> MergeFragments(int first_pass, int labels,
+                                const std::vector<Interface>& interfaces, double voxel_m,
+                                double min_interface_m2, double max_wall_ratio,
                                 double free_area_m2);
 
 // Rooms on both sides of each door (majority label within [probe/2, 3/2 probe]
