@@ -490,6 +490,48 @@ TEST(RoomsTest, ExteriorDoubleDoorDoesNotSetTheCube) {
   EXPECT_NEAR(r.rooms[s.found[side]].area_m2, 12.0, 1.2);
 }
 
+// Two 5 x 4 m rooms and a 0.9 m doorway between them, tall cabinets either
+// side of it in both rooms: 1.0 m pockets in front of the doorway that the
+// door-wide cube does not enter. No door is given (the openings stage may
+// miss it), so the cube is the default door width.
+sim::Scene DoorwayBetweenPockets() {
+  sim::Scene s;
+  s.name = "doorway_between_pockets";
+  sim::SceneRoom a, b;
+  a.name = "a";
+  a.polygon = {{0, 0}, {5, 0}, {5, 4}, {0, 4}};
+  b.name = "b";
+  b.polygon = {{5.15, 0}, {10.15, 0}, {10.15, 4}, {5.15, 4}};
+  s.rooms = {a, b};
+  sim::SceneDoor door;
+  door.at = {5.0, 2.0};
+  s.doors = {door};
+  s.boxes = {Box({4.4, 1.1, 0}, {4.98, 1.5, 2.2}), Box({4.4, 2.5, 0}, {4.98, 2.9, 2.2}),
+             Box({5.17, 1.1, 0}, {5.75, 1.5, 2.2}), Box({5.17, 2.5, 0}, {5.75, 2.9, 2.2})};
+  sim::SceneStation sa, sb;
+  sa.position = {2.0, 2.0, 1.5};
+  sb.position = {8.0, 2.0, 1.4};
+  s.stations = {sa, sb};
+  s.simulate = {{"tls_step_deg", 0.5}};
+  return s;
+}
+
+// What the first pass leaves there (both pockets and the doorway between)
+// holds one small-room core; it touches both rooms off their walls. It
+// joins one of them, not both: two rooms, their points right but for one
+// pocket's.
+TEST(RoomsTest, SmallRoomCoreInADoorwayDoesNotJoinTwoRooms) {
+  const Prepared& p = Simulated(DoorwayBetweenPockets());
+  RoomResult r = SegmentRooms(p.cloud, p.planes, {}, RoomOptions());
+  Score s = ScoreRooms(p, r);
+  Print("doorway between pockets", p, r, s);
+  EXPECT_EQ(r.rooms.size(), 2u);
+  EXPECT_GE(s.found[0], 0);
+  EXPECT_GE(s.found[1], 0);
+  EXPECT_NE(s.found[0], s.found[1]);
+  EXPECT_GE(s.share, 0.95);
+}
+
 // Real single-room scans: exactly one room each.
 void RealRoom(const std::string& relative) {
   std::string path = testing::RealData(relative);
