@@ -159,22 +159,39 @@ int VoteLabel(const VoxelGrid& g, int i, int j, int k) {
   return best;
 }
 
-// First labelled voxel along the ray p + t dir, t in (0, probe]: its label,
-// -2 when the ray leaves the building first, -1 when it finds nothing.
-static int Probe(const VoxelGrid& g, const Eigen::Vector3d& p, const Eigen::Vector3d& dir, double v,
-                 double probe_m) {
+// What a probe from a point finds along one direction.
+struct ProbeHit {
+  int label = -1;  // first labelled voxel's; -2: left the building first; -1: nothing
+  int steps = 0;   // half-voxel steps within the probe in voxels of that label
+};
+
+// Along the ray p + t dir, t in (0, probe]: the first labelled voxel's label
+// and how much of the probe lies in that label's voxels.
+static ProbeHit Probe(const VoxelGrid& g, const Eigen::Vector3d& p, const Eigen::Vector3d& dir,
+                      double v, double probe_m) {
+  ProbeHit hit;
   for (double t = 0.5 * v; t <= probe_m + 1e-9; t += 0.5 * v) {
     Eigen::Vector3d q = p + t * dir;
     const Voxel* w =
         g.Find(int(std::floor(q.x() / v)), int(std::floor(q.y() / v)), int(std::floor(q.z() / v)));
-    if (!w || w->state == kOutside) return -2;
-    if (w->state == kEmpty && w->label >= 0) return w->label;
+    if (!w || w->state == kOutside) {
+      if (hit.label < 0) hit.label = -2;
+      return hit;
+    }
+    if (w->state != kEmpty || w->label < 0) continue;
+    if (hit.label < 0) hit.label = w->label;
+    hit.steps += w->label == hit.label;
   }
-  return -1;
+  return hit;
 }
 
-// Room label of every working point: along its normal (the side it was seen
-// from), then against it, else the vote of its voxel's neighbours.
+// Room label of every working point: of the room on the side of the surface
+// it lies on, probed along its normal and against it. A normal may point the
+// wrong way (no sensor origin; a virtual viewpoint that saw a wall through
+// its unscanned far face): the side whose room fills more of the probe wins,
+// the normal's on a tie. Behind a wall there is its thickness first, and
+// often only the cells that the slab cover's closing took past its far
+// face. Else the vote of the voxel's neighbours.
 std::vector<int32_t> LabelPoints(const WorkingCloud& cloud, const VoxelGrid& g, double v,
                                  double probe_m, std::vector<char>* by_probe) {
   std::vector<int32_t> out(cloud.size(), -1);
@@ -184,8 +201,9 @@ std::vector<int32_t> LabelPoints(const WorkingCloud& cloud, const VoxelGrid& g, 
     int l = -1;
     if (!cloud.normals.empty()) {
       Eigen::Vector3d n = cloud.normals[i].cast<double>();
-      l = Probe(g, p, n, v, probe_m);
-      if (l < 0) l = Probe(g, p, -n, v, probe_m);
+      const ProbeHit ahead = Probe(g, p, n, v, probe_m), behind = Probe(g, p, -n, v, probe_m);
+      l = ahead.label >= 0 && (behind.label < 0 || ahead.steps >= behind.steps) ? ahead.label
+                                                                                 : behind.label;
     }
     (*by_probe)[i] = l >= 0;
     if (l < 0)
