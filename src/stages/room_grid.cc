@@ -186,24 +186,25 @@ static ProbeHit Probe(const VoxelGrid& g, const Eigen::Vector3d& p, const Eigen:
 }
 
 // Room label of every working point: of the room on the side of the surface
-// it lies on, probed along its normal and against it. A normal may point the
-// wrong way (no sensor origin; a virtual viewpoint that saw a wall through
-// its unscanned far face): the side whose room fills more of the probe wins,
-// the normal's on a tie. Behind a wall there is its thickness first, and
-// often only the cells that the slab cover's closing took past its far
-// face. Else the vote of the voxel's neighbours.
+// it lies on, probed along its normal, then against it. Normals turned to
+// virtual viewpoints may point the wrong way (a viewpoint that saw a wall
+// through its unscanned far face): then the side whose room fills more of
+// the probe wins, the normal's on a tie (behind a wall there is its
+// thickness first). Normals turned to measured origins point to the side
+// seen. Else the vote of the voxel's neighbours.
 std::vector<int32_t> LabelPoints(const WorkingCloud& cloud, const VoxelGrid& g, double v,
                                  double probe_m, std::vector<char>* by_probe) {
   std::vector<int32_t> out(cloud.size(), -1);
   by_probe->assign(cloud.size(), 0);
+  const bool virtual_views = !cloud.view_offsets.empty();
   for (size_t i = 0; i < cloud.size(); ++i) {
     Eigen::Vector3d p = cloud.points[i].cast<double>();
     int l = -1;
     if (!cloud.normals.empty()) {
       Eigen::Vector3d n = cloud.normals[i].cast<double>();
       const ProbeHit ahead = Probe(g, p, n, v, probe_m), behind = Probe(g, p, -n, v, probe_m);
-      l = ahead.label >= 0 && (behind.label < 0 || ahead.steps >= behind.steps) ? ahead.label
-                                                                                 : behind.label;
+      const bool weigh = virtual_views && behind.label >= 0;
+      l = ahead.label >= 0 && (!weigh || ahead.steps >= behind.steps) ? ahead.label : behind.label;
     }
     (*by_probe)[i] = l >= 0;
     if (l < 0)
