@@ -159,6 +159,13 @@ int VoteLabel(const VoxelGrid& g, int i, int j, int k) {
   return best;
 }
 
+// With virtual viewpoints, a normal is overruled only when the room on its
+// other side fills at least this much more of the probe (metres): a wall
+// between two rooms costs the far side its thickness, but the near side may
+// lose the point's own voxel, and the core of a wall whose far face no ray
+// reached reads as the far room's space.
+constexpr double kOverruleNormalM = 0.15;
+
 // What a probe from a point finds along one direction.
 struct ProbeHit {
   int label = -1;  // first labelled voxel's; -2: left the building first; -1: nothing
@@ -188,15 +195,15 @@ static ProbeHit Probe(const VoxelGrid& g, const Eigen::Vector3d& p, const Eigen:
 // Room label of every working point: of the room on the side of the surface
 // it lies on, probed along its normal, then against it. Normals turned to
 // virtual viewpoints may point the wrong way (a viewpoint that saw a wall
-// through its unscanned far face): then the side whose room fills more of
-// the probe wins, the normal's on a tie (behind a wall there is its
-// thickness first). Normals turned to measured origins point to the side
-// seen. Else the vote of the voxel's neighbours.
+// through its unscanned far face): then the other side wins when its room
+// fills kOverruleNormalM more of the probe. Normals turned to measured
+// origins point to the side seen. Else the vote of the voxel's neighbours.
 std::vector<int32_t> LabelPoints(const WorkingCloud& cloud, const VoxelGrid& g, double v,
                                  double probe_m, std::vector<char>* by_probe) {
   std::vector<int32_t> out(cloud.size(), -1);
   by_probe->assign(cloud.size(), 0);
   const bool virtual_views = !cloud.view_offsets.empty();
+  const int overrule_steps = int(std::lround(kOverruleNormalM / (0.5 * v)));
   for (size_t i = 0; i < cloud.size(); ++i) {
     Eigen::Vector3d p = cloud.points[i].cast<double>();
     int l = -1;
@@ -204,7 +211,7 @@ std::vector<int32_t> LabelPoints(const WorkingCloud& cloud, const VoxelGrid& g, 
       Eigen::Vector3d n = cloud.normals[i].cast<double>();
       const ProbeHit ahead = Probe(g, p, n, v, probe_m), behind = Probe(g, p, -n, v, probe_m);
       const bool weigh = virtual_views && behind.label >= 0;
-      l = ahead.label >= 0 && (!weigh || ahead.steps >= behind.steps) ? ahead.label : behind.label;
+      l = ahead.label >= 0 && (!weigh || ahead.steps + overrule_steps > behind.steps) ? ahead.label : behind.label;
     }
     (*by_probe)[i] = l >= 0;
     if (l < 0)

@@ -99,8 +99,8 @@ void Grow(VoxelGrid* g, const std::vector<Key>& voxels, uint8_t allowed, int con
 int VoteLabel(const VoxelGrid& g, int i, int j, int k);
 
 // Room label of every working point: the first labelled voxel within probe_m
-// along its normal, then against it (with virtual viewpoints: the side whose
-// label fills more of the probe, the normal's on a tie), else the vote of its
+// along its normal, then against it (with virtual viewpoints: the other side
+// when its label fills clearly more of the probe), else the vote of its
 // voxel's neighbours; by_probe marks the points labelled by a probe.
 std::vector<int32_t> LabelPoints(const WorkingCloud& cloud, const VoxelGrid& g, double voxel_m,
                                  double probe_m, std::vector<char>* by_probe);
