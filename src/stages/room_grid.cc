@@ -211,7 +211,9 @@ std::vector<int32_t> LabelPoints(const WorkingCloud& cloud, const VoxelGrid& g, 
       Eigen::Vector3d n = cloud.normals[i].cast<double>();
       const ProbeHit ahead = Probe(g, p, n, v, probe_m), behind = Probe(g, p, -n, v, probe_m);
       const bool weigh = virtual_views && behind.label >= 0;
-      l = ahead.label >= 0 && (!weigh || ahead.steps + overrule_steps > behind.steps) ? ahead.label : behind.label;
+      l = ahead.label >= 0 && (!weigh || ahead.steps + overrule_steps > behind.steps)
+              ? ahead.label
+              : behind.label;
     }
     (*by_probe)[i] = l >= 0;
     if (l < 0)

@@ -218,8 +218,8 @@ int MergeTouching(const stages::internal::rooms::WallTest& walls, const std::vec
   const double v = o.room_voxel_m;
   auto interfaces = stages::internal::rooms::FindInterfaces(*g, inside, v, walls);
   std::vector<int> merged = stages::internal::rooms::MergeFragments(
-      labels.first_pass, labels.count, interfaces, v, o.room_merge_min_interface_m2, o.room_merge_max_wall_ratio,
-      o.room_merge_free_area_m2);
+      labels.first_pass, labels.count, interfaces, v, o.room_merge_min_interface_m2,
+      o.room_merge_max_wall_ratio, o.room_merge_free_area_m2);
   for (const auto& f : interfaces)
     LogVerbose("rooms: labels " + std::to_string(f.a) + "-" + std::to_string(f.b) + ": " +
                std::to_string(f.faces) + " faces, " + std::to_string(f.wall_faces) +
