@@ -74,7 +74,8 @@ std::vector<Interface> FindInterfaces(const VoxelGrid& g, const std::vector<Key>
 }
 
 std::vector<int> MergeFragments(int first_pass, int labels,
-                                const std::vector<Interface>& interfaces, double voxel_m,
+                                const std::vector<Interface>& interfaces,
+                                const std::vector<char>& crosses_wall, double voxel_m,
                                 double min_interface_m2, double max_wall_ratio,
                                 double free_area_m2) {
   std::vector<int> parent(labels);
@@ -87,16 +88,23 @@ std::vector<int> MergeFragments(int first_pass, int labels,
     else
       parent[Root(&parent, f.a)] = Root(&parent, f.b);
   }
-  // Each set of small-room labels joins the first-pass group it shares the
-  // most free faces with.
+  // A set of small-room labels through a wall joins the first-pass group it
+  // shares the most free faces with; any other joins all its groups.
   std::map<int, std::map<int, int>> free_faces;  // small set -> first-pass group -> faces
+  std::map<int, bool> through_wall;              // small set -> a label crosses a wall
   for (const Interface* f : mixed)
     free_faces[Root(&parent, f->b)][Root(&parent, f->a)] += f->faces - f->wall_faces;
+  for (int l = first_pass; l < labels; ++l)
+    if (crosses_wall[l]) through_wall[Root(&parent, l)] = true;
   for (const auto& [set, groups] : free_faces) {
     auto best = groups.begin();
     for (auto it = groups.begin(); it != groups.end(); ++it)
       if (it->second > best->second) best = it;
-    parent[set] = best->first;  // set is a root: the first-pass roots stay roots
+    if (through_wall.count(set)) {
+      parent[set] = best->first;  // set is a root: the first-pass roots stay roots
+      continue;
+    }
+    for (const auto& group : groups) parent[Root(&parent, group.first)] = Root(&parent, set);
   }
   // Number the groups by their smallest label (deterministic, order preserving).
   std::map<int, int> number_of_root;

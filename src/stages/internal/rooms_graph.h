@@ -33,13 +33,15 @@ std::vector<Interface> FindInterfaces(const VoxelGrid& g, const std::vector<Key>
 // interfaces that are wide and mostly off walls, or whose part off walls is
 // wider than a doorway; numbered by their smallest label. The first-pass
 // labels [0, first_pass) group among themselves; a set of small-room labels
-// (connected among themselves) then joins the one group it shares the most
-// free faces with, never two: a small-room core may fill what the door-wide
-// cube left in a door-sized narrowing (the doorway, the pocket behind a
-// leaf, the space under a soffit by the door) on both sides of it, and would
-// join the rooms there whether the door was detected or not.
+// (connected among themselves) then joins the groups it touches, but only
+// the one it shares the most free faces with when one of its labels crosses
+// a wall (crosses_wall, per label): such a core fills what the door-wide
+// cube left in a doorway (the pocket behind a leaf, the doorway, the space
+// under a soffit beyond) and would join the rooms on both sides whether
+// the door was detected or not.
 std::vector<int> MergeFragments(int first_pass, int labels,
-                                const std::vector<Interface>& interfaces, double voxel_m,
+                                const std::vector<Interface>& interfaces,
+                                const std::vector<char>& crosses_wall, double voxel_m,
                                 double min_interface_m2, double max_wall_ratio,
                                 double free_area_m2);
 
