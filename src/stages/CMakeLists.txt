@@ -33,6 +33,7 @@ add_library(scan2bim_stages STATIC
   room_slab_zone.cc
   room_space.cc
   room_graph.cc
+  room_doorways.cc
   viewpoints.cc
   voxel_occupancy.cc
 )

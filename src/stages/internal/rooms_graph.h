@@ -7,6 +7,7 @@
 
 #include "internal/rooms_footprint.h"
 #include "internal/rooms_grid.h"
+#include "internal/rooms_space.h"
 #include "scan2bim/core/building_model.h"
 #include "scan2bim/stages/segment_rooms.h"
 
@@ -44,6 +45,15 @@ std::vector<int> MergeFragments(int first_pass, int labels,
                                 const std::vector<char>& crosses_wall, double voxel_m,
                                 double min_interface_m2, double max_wall_ratio,
                                 double free_area_m2);
+
+// Per label, whether a small-room label [first_pass, labels) passes through a
+// wall: voxels near a wall face (its extent grown by the wall margin, within
+// 1 m) in front of it, behind its thickness, and in its thickness between
+// the face's ends under a door head (a doorway, not the way round a wall's
+// end) (room_doorways.cc).
+std::vector<char> LabelsThroughWalls(const VoxelGrid& g, const std::vector<Key>& inside,
+                                     const std::vector<Storey>& storeys, const WallTest& walls,
+                                     int first_pass, int labels, const RoomOptions& o);
 
 // Rooms on both sides of each door (majority label within [probe/2, 3/2 probe]
 // of its centre along the host wall normal); fills Room::doors and returns the door edges, sorted.
