@@ -159,33 +159,61 @@ int VoteLabel(const VoxelGrid& g, int i, int j, int k) {
   return best;
 }
 
-// First labelled voxel along the ray p + t dir, t in (0, probe]: its label,
-// -2 when the ray leaves the building first, -1 when it finds nothing.
-static int Probe(const VoxelGrid& g, const Eigen::Vector3d& p, const Eigen::Vector3d& dir, double v,
-                 double probe_m) {
+// With virtual viewpoints, a normal is overruled only when the room on its
+// other side fills at least this much more of the probe (metres): a wall
+// between two rooms costs the far side its thickness, but the near side may
+// lose the point's own voxel, and the core of a wall whose far face no ray
+// reached reads as the far room's space.
+constexpr double kOverruleNormalM = 0.15;
+
+// What a probe from a point finds along one direction.
+struct ProbeHit {
+  int label = -1;  // first labelled voxel's; -2: left the building first; -1: nothing
+  int steps = 0;   // half-voxel steps within the probe in voxels of that label
+};
+
+// Along the ray p + t dir, t in (0, probe]: the first labelled voxel's label
+// and how much of the probe lies in that label's voxels.
+static ProbeHit Probe(const VoxelGrid& g, const Eigen::Vector3d& p, const Eigen::Vector3d& dir,
+                      double v, double probe_m) {
+  ProbeHit hit;
   for (double t = 0.5 * v; t <= probe_m + 1e-9; t += 0.5 * v) {
     Eigen::Vector3d q = p + t * dir;
     const Voxel* w =
         g.Find(int(std::floor(q.x() / v)), int(std::floor(q.y() / v)), int(std::floor(q.z() / v)));
-    if (!w || w->state == kOutside) return -2;
-    if (w->state == kEmpty && w->label >= 0) return w->label;
+    if (!w || w->state == kOutside) {
+      if (hit.label < 0) hit.label = -2;
+      return hit;
+    }
+    if (w->state != kEmpty || w->label < 0) continue;
+    if (hit.label < 0) hit.label = w->label;
+    hit.steps += w->label == hit.label;
   }
-  return -1;
+  return hit;
 }
 
-// Room label of every working point: along its normal (the side it was seen
-// from), then against it, else the vote of its voxel's neighbours.
+// Room label of every working point: of the room on the side of the surface
+// it lies on, probed along its normal, then against it. Normals turned to
+// virtual viewpoints may point the wrong way (a viewpoint that saw a wall
+// through its unscanned far face): then the other side wins when its room
+// fills kOverruleNormalM more of the probe. Normals turned to measured
+// origins point to the side seen. Else the vote of the voxel's neighbours.
 std::vector<int32_t> LabelPoints(const WorkingCloud& cloud, const VoxelGrid& g, double v,
                                  double probe_m, std::vector<char>* by_probe) {
   std::vector<int32_t> out(cloud.size(), -1);
   by_probe->assign(cloud.size(), 0);
+  const bool virtual_views = !cloud.view_offsets.empty();
+  const int overrule_steps = int(std::lround(kOverruleNormalM / (0.5 * v)));
   for (size_t i = 0; i < cloud.size(); ++i) {
     Eigen::Vector3d p = cloud.points[i].cast<double>();
     int l = -1;
     if (!cloud.normals.empty()) {
       Eigen::Vector3d n = cloud.normals[i].cast<double>();
-      l = Probe(g, p, n, v, probe_m);
-      if (l < 0) l = Probe(g, p, -n, v, probe_m);
+      const ProbeHit ahead = Probe(g, p, n, v, probe_m), behind = Probe(g, p, -n, v, probe_m);
+      const bool weigh = virtual_views && behind.label >= 0;
+      l = ahead.label >= 0 && (!weigh || ahead.steps + overrule_steps > behind.steps)
+              ? ahead.label
+              : behind.label;
     }
     (*by_probe)[i] = l >= 0;
     if (l < 0)
