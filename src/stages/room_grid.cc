@@ -6,38 +6,42 @@
 
 namespace scan2bim::stages::internal::rooms {
 
-Voxel* VoxelGrid::Find(int i, int j, int k) {
-  Key bk = Pack(i >> 3, j >> 3, k >> 3);
-  if (bk != last_key_) {
-    auto it = index_.find(bk);
-    if (it == index_.end()) return nullptr;
-    last_key_ = bk;
-    last_ = blocks_[it->second].get();
+VoxelGrid::Block* VoxelGrid::FindBlock(int bi, int bj, int bk) {
+  const Key bk_key = Pack(bi, bj, bk);
+  CacheSlot& slot = cache_[CacheSlotOf(bi, bj, bk)];
+  if (slot.key != bk_key) {
+    auto it = index_.find(bk_key);
+    slot.key = bk_key;
+    slot.block = it == index_.end() ? nullptr : blocks_[it->second].get();
   }
-  return &(*last_)[Local(i, j, k)];
+  return slot.block;
+}
+
+Voxel* VoxelGrid::Find(int i, int j, int k) {
+  Block* b = FindBlock(i >> 3, j >> 3, k >> 3);
+  return b ? &(*b)[Local(i, j, k)] : nullptr;
 }
 
 Voxel* VoxelGrid::Find(int i, int j, int k, Cursor* c) {
   Key bk = Pack(i >> 3, j >> 3, k >> 3);
-  if (bk != c->key) {
+  if (bk != c->key) {  // an absent block is remembered too
     auto it = index_.find(bk);
-    if (it == index_.end()) return nullptr;
     c->key = bk;
-    c->block = blocks_[it->second].get();
+    c->block = it == index_.end() ? nullptr : blocks_[it->second].get();
   }
-  return &(*static_cast<Block*>(c->block))[Local(i, j, k)];
+  return c->block ? &(*static_cast<Block*>(c->block))[Local(i, j, k)] : nullptr;
 }
 
 Voxel& VoxelGrid::At(int i, int j, int k) {
-  Key bk = Pack(i >> 3, j >> 3, k >> 3);
-  auto it = index_.find(bk);
-  if (it == index_.end()) {
-    it = index_.emplace(bk, int32_t(blocks_.size())).first;
+  Block* b = FindBlock(i >> 3, j >> 3, k >> 3);
+  if (!b) {
+    const Key bk = Pack(i >> 3, j >> 3, k >> 3);
+    index_.emplace(bk, int32_t(blocks_.size()));
     blocks_.push_back(std::make_unique<Block>());
+    b = blocks_.back().get();
+    cache_[CacheSlotOf(i >> 3, j >> 3, k >> 3)].block = b;  // FindBlock left its key there
   }
-  last_key_ = bk;
-  last_ = blocks_[it->second].get();
-  return (*last_)[Local(i, j, k)];
+  return (*b)[Local(i, j, k)];
 }
 
 std::vector<std::array<int, 3>> Neighbourhood(int connectivity) {

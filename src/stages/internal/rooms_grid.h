@@ -71,10 +71,19 @@ class VoxelGrid {
   static int Local(int i, int j, int k) {
     return (i & (kB - 1)) + kB * (j & (kB - 1)) + kB * kB * (k & (kB - 1));
   }
+  // Recently looked-up blocks, absent ones too (nullptr): the morphology's
+  // neighbour lookups alternate between a few adjacent blocks, and the
+  // hash map's lookup was most of their cost. At() keeps it current.
+  struct CacheSlot {
+    Key key = -1;
+    Block* block = nullptr;
+  };
+  static constexpr int kCacheSlots = 64;
+  static int CacheSlotOf(int bi, int bj, int bk) { return (bi & 3) + 4 * (bj & 3) + 16 * (bk & 3); }
+  Block* FindBlock(int bi, int bj, int bk);
   std::unordered_map<Key, int32_t> index_;
   std::vector<std::unique_ptr<Block>> blocks_;
-  Key last_key_ = -1;
-  Block* last_ = nullptr;
+  std::array<CacheSlot, kCacheSlots> cache_;
 };
 
 // Neighbour offsets of a 6, 18 or 26 connectivity.
