@@ -33,6 +33,11 @@ inline uint64_t Mix(uint64_t x) {
   return x ^ (x >> 31);
 }
 
+// Input points per parallel block of the voxel grid (32 bytes of scratch each).
+constexpr size_t kVoxelBlock = size_t(1) << 18;
+// Hash slots are looked up this many points ahead (their cache line fetched).
+constexpr size_t kPrefetchAhead = 16;
+
 // Voxel centroids with the map from every input point to its voxel. CGAL's
 // grid_simplify_point_set keeps one input point per cell but no such map,
 // which the per-point labels of the output need.
@@ -74,26 +79,40 @@ void VoxelGrid(const PointCloud& in, const Frame& frame, double voxel, WorkingCl
   out->of_input.resize(in.size());
   const double inv = 1.0 / voxel;
   Progress progress("preprocess: voxel grid", in.size());
-  for (size_t i = 0; i < in.size(); ++i) {
-    if ((i & 0xFFFFF) == 0) progress.Update(i);
-    Eigen::Vector3d p = frame.ToWorking(in.points[i].cast<double>() + in.offset);
-    // 21 bits per axis: +-20 km at 2 cm, far beyond one building.
-    auto key_of = [&](double x) {
-      return static_cast<uint64_t>(std::floor(x * inv) + (1 << 20)) & 0x1FFFFF;
-    };
-    uint64_t key = key_of(p.x()) | (key_of(p.y()) << 21) | (key_of(p.z()) << 42);
-    if (2 * (cells.size() + 1) > slots) grow();
-    const auto [cell, inserted] = find_or_add(key);
-    if (inserted) {
-      cells.emplace_back();
-      const Eigen::Vector3f* o = in.OriginOf(i);
-      int32_t oi = o ? (in.origin_index.empty() ? 0 : in.origin_index[i]) : -1;
-      out->origin_index.push_back(oi);
+  // Positions and keys on all cores, a block at a time (bounded scratch);
+  // the cells in input order on one, the table slots prefetched ahead.
+  std::vector<Eigen::Vector3d> pos(std::min(in.size(), kVoxelBlock));
+  std::vector<uint64_t> keys(pos.size());
+  for (size_t b0 = 0; b0 < in.size(); b0 += kVoxelBlock) {
+    const size_t nb = std::min(kVoxelBlock, in.size() - b0);
+    stages::internal::ParallelFor(nb, [&](size_t b, size_t e) {
+      for (size_t m = b; m < e; ++m) {
+        pos[m] = frame.ToWorking(in.points[b0 + m].cast<double>() + in.offset);
+        // 21 bits per axis: +-20 km at 2 cm, far beyond one building.
+        auto key_of = [&](double x) {
+          return static_cast<uint64_t>(std::floor(x * inv) + (1 << 20)) & 0x1FFFFF;
+        };
+        keys[m] = key_of(pos[m].x()) | (key_of(pos[m].y()) << 21) | (key_of(pos[m].z()) << 42);
+      }
+    });
+    for (size_t m = 0; m < nb; ++m) {
+      const size_t i = b0 + m;
+      if ((i & 0xFFFFF) == 0) progress.Update(i);
+      if (m + kPrefetchAhead < nb)
+        __builtin_prefetch(&slot_key[Mix(keys[m + kPrefetchAhead]) & (slots - 1)]);
+      if (2 * (cells.size() + 1) > slots) grow();
+      const auto [cell, inserted] = find_or_add(keys[m]);
+      if (inserted) {
+        cells.emplace_back();
+        const Eigen::Vector3f* o = in.OriginOf(i);
+        int32_t oi = o ? (in.origin_index.empty() ? 0 : in.origin_index[i]) : -1;
+        out->origin_index.push_back(oi);
+      }
+      Cell& c = cells[cell];
+      c.sum += pos[m];
+      ++c.count;
+      out->of_input[i] = cell;
     }
-    Cell& c = cells[cell];
-    c.sum += p;
-    ++c.count;
-    out->of_input[i] = cell;
   }
   out->points.resize(cells.size());
   for (size_t k = 0; k < cells.size(); ++k)
