@@ -392,14 +392,15 @@ FrameResult DetectFrame(const PointCloud& cloud, const FrameOptions& options, si
   const size_t stride = std::max<size_t>(1, cloud.size() / options.sample_points);
   const std::vector<Eigen::Vector3f> sample = Sample(cloud, stride);
   CheckSpread(sample, cloud.source_path, cloud.size());
-  // Spacing of a thinned surface sample grows with the square root of the thinning.
-  r.median_spacing =
-      stages::internal::MedianSpacing(sample, 20000) / std::sqrt(double(stride) * double(thinning));
-  SetUnits(sample, options, &r);
-
   std::vector<Eigen::Vector3f> normals;
   std::vector<float> curvature;
-  stages::internal::PcaNormals(sample, options.normal_k, &normals, &curvature);
+  {  // one kd-tree for the spacing and the normals
+    stages::internal::NeighbourTable table(sample, options.normal_k);
+    // Spacing of a thinned surface sample grows with the square root of the thinning.
+    r.median_spacing = table.MedianSpacing(20000) / std::sqrt(double(stride) * double(thinning));
+    SetUnits(sample, options, &r);
+    table.PcaNormals({}, options.normal_k, &normals, &curvature, nullptr, nullptr);
+  }
   const Directions dirs =
       stages::internal::DominantDirections(stages::internal::DirectionVotes(normals, curvature));
   // A centimetre file measured in file units would see storeys and

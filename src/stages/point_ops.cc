@@ -109,7 +109,7 @@ struct IndexedTree {
     auto key = [&](int32_t i) {
       return std::make_tuple(points[i].x(), points[i].y(), points[i].z(), i);
     };
-    std::sort(order.begin(), order.end(), [&](int32_t a, int32_t b) { return key(a) < key(b); });
+    ParallelSort(order.begin(), order.end(), [&](int32_t a, int32_t b) { return key(a) < key(b); });
     group_of.resize(points.size());
     members.reserve(points.size());
     for (std::size_t k = 0; k < order.size(); ++k) {
@@ -376,9 +376,10 @@ bool OrientNormalsMst(const std::vector<Eigen::Vector3f>& points, int k,
   return unoriented == items.end();
 }
 
-double MedianSpacing(const std::vector<Eigen::Vector3f>& points, size_t sample) {
-  if (points.size() < 2) return 0.0;
-  IndexedTree tree(points);
+namespace {
+
+double MedianSpacingOn(const IndexedTree& tree, const std::vector<Eigen::Vector3f>& points,
+                       size_t sample) {
   size_t stride = std::max<size_t>(1, points.size() / std::max<size_t>(1, sample));
   std::vector<double> d;
   std::vector<std::size_t> nb;
@@ -396,6 +397,18 @@ double MedianSpacing(const std::vector<Eigen::Vector3f>& points, size_t sample) 
   if (d.empty()) return 0.0;
   std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
   return d[d.size() / 2];
+}
+
+}  // namespace
+
+double MedianSpacing(const std::vector<Eigen::Vector3f>& points, size_t sample) {
+  if (points.size() < 2) return 0.0;
+  return MedianSpacingOn(IndexedTree(points), points, sample);
+}
+
+double NeighbourTable::MedianSpacing(size_t sample) const {
+  if (points_.size() < 2) return 0.0;
+  return MedianSpacingOn(*tree_, points_, sample);
 }
 
 }  // namespace scan2bim::stages::internal

@@ -37,4 +37,26 @@ void ParallelFor(size_t n, F&& f) {
   for (auto& th : pool) th.join();
 }
 
+// std::sort on the cores: contiguous parts sorted at once, then merged. The
+// result is std::sort's whenever `less` is a strict total order (no two
+// elements equivalent), as in every caller.
+template <class It, class Less>
+void ParallelSort(It first, It last, Less less) {
+  const size_t n = static_cast<size_t>(last - first), parts = WorkerThreads();
+  if (n < 100000 || parts == 1) {
+    std::sort(first, last, less);
+    return;
+  }
+  std::vector<size_t> cut(parts + 1);
+  for (size_t t = 0; t <= parts; ++t) cut[t] = n * t / parts;
+  std::vector<std::thread> pool;
+  for (size_t t = 0; t < parts; ++t)
+    pool.emplace_back([&, t] { std::sort(first + cut[t], first + cut[t + 1], less); });
+  for (auto& th : pool) th.join();
+  for (size_t w = 1; w < parts; w *= 2)
+    for (size_t t = 0; t + w < parts; t += 2 * w)
+      std::inplace_merge(first + cut[t], first + cut[t + w],
+                         first + cut[std::min(parts, t + 2 * w)], less);
+}
+
 }  // namespace scan2bim::stages::internal

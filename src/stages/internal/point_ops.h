@@ -40,6 +40,8 @@ class NeighbourTable {
   // Mean distance of each point to its k nearest neighbours (itself
   // excluded); k + 1 must not exceed the table's k.
   std::vector<float> MeanDistance(int k) const;
+  // MedianSpacing (below) on the table's tree, before PcaNormals removes points.
+  double MedianSpacing(size_t sample) const;
   // PcaNormals (below) of the points with keep[i] (all when empty), over the
   // kept points only, in their order; neighbours are kept-point indices.
   // Once: the table's rows become the neighbour lists.
