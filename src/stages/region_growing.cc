@@ -9,6 +9,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "internal/parallel_for.h"
+
 namespace scan2bim::stages::internal {
 namespace {
 
@@ -107,8 +109,9 @@ std::vector<std::vector<int32_t>> GrowPlaneRegions(const std::vector<Eigen::Vect
   // Seeds: flattest first; ties by index keep the order deterministic.
   std::vector<std::size_t> seeds(points.size());
   std::iota(seeds.begin(), seeds.end(), 0);
-  std::stable_sort(seeds.begin(), seeds.end(),
-                   [&](std::size_t a, std::size_t b) { return curvature[a] < curvature[b]; });
+  ParallelSort(seeds.begin(), seeds.end(), [&](std::size_t a, std::size_t b) {
+    return curvature[a] < curvature[b] || (curvature[a] == curvature[b] && a < b);
+  });
 
   using Range = std::vector<Eigen::Vector3f>;
   using SeedMap = CGAL::Pointer_property_map<std::size_t>::type;

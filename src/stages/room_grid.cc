@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "internal/parallel_for.h"
 #include "internal/rooms_grid.h"
 
 namespace scan2bim::stages::internal::rooms {
@@ -23,13 +24,15 @@ Voxel* VoxelGrid::Find(int i, int j, int k) {
 }
 
 Voxel* VoxelGrid::Find(int i, int j, int k, Cursor* c) {
-  Key bk = Pack(i >> 3, j >> 3, k >> 3);
-  if (bk != c->key) {  // an absent block is remembered too
-    auto it = index_.find(bk);
-    c->key = bk;
-    c->block = it == index_.end() ? nullptr : blocks_[it->second].get();
+  const int bi = i >> 3, bj = j >> 3, bk = k >> 3;
+  const Key bk_key = Pack(bi, bj, bk);
+  const int s = (bi & 1) + 2 * (bj & 1) + 4 * (bk & 1);
+  if (c->key[s] != bk_key) {  // an absent block is remembered too
+    auto it = index_.find(bk_key);
+    c->key[s] = bk_key;
+    c->block[s] = it == index_.end() ? nullptr : blocks_[it->second].get();
   }
-  return c->block ? &(*static_cast<Block*>(c->block))[Local(i, j, k)] : nullptr;
+  return c->block[s] ? &(*static_cast<Block*>(c->block[s]))[Local(i, j, k)] : nullptr;
 }
 
 Voxel& VoxelGrid::At(int i, int j, int k) {
@@ -139,13 +142,14 @@ void Grow(VoxelGrid* g, const std::vector<Key>& voxels, uint8_t allowed, int con
   }
 }
 
-int VoteLabel(const VoxelGrid& g, int i, int j, int k) {
+// VoteLabel with the caller's cursor (from several threads) or the grid's cache.
+static int Vote(const VoxelGrid& g, int i, int j, int k, VoxelGrid::Cursor* c) {
   int best = -1, best_n = 0;
   int labels[26], counts[26], n = 0;
   for (int dk = -1; dk <= 1; ++dk)
     for (int dj = -1; dj <= 1; ++dj)
       for (int di = -1; di <= 1; ++di) {
-        const Voxel* w = g.Find(i + di, j + dj, k + dk);
+        const Voxel* w = c ? g.Find(i + di, j + dj, k + dk, c) : g.Find(i + di, j + dj, k + dk);
         if (!w || w->state != kEmpty || w->label < 0) continue;
         int s = 0;
         while (s < n && labels[s] != w->label) ++s;
@@ -163,14 +167,16 @@ int VoteLabel(const VoxelGrid& g, int i, int j, int k) {
   return best;
 }
 
+int VoteLabel(const VoxelGrid& g, int i, int j, int k) { return Vote(g, i, j, k, nullptr); }
+
 // First labelled voxel along the ray p + t dir, t in (0, probe]: its label,
 // -2 when the ray leaves the building first, -1 when it finds nothing.
 static int Probe(const VoxelGrid& g, const Eigen::Vector3d& p, const Eigen::Vector3d& dir, double v,
-                 double probe_m) {
+                 double probe_m, VoxelGrid::Cursor* c) {
   for (double t = 0.5 * v; t <= probe_m + 1e-9; t += 0.5 * v) {
     Eigen::Vector3d q = p + t * dir;
-    const Voxel* w =
-        g.Find(int(std::floor(q.x() / v)), int(std::floor(q.y() / v)), int(std::floor(q.z() / v)));
+    const Voxel* w = g.Find(int(std::floor(q.x() / v)), int(std::floor(q.y() / v)),
+                            int(std::floor(q.z() / v)), c);
     if (!w || w->state == kOutside) return -2;
     if (w->state == kEmpty && w->label >= 0) return w->label;
   }
@@ -183,20 +189,24 @@ std::vector<int32_t> LabelPoints(const WorkingCloud& cloud, const VoxelGrid& g, 
                                  double probe_m, std::vector<char>* by_probe) {
   std::vector<int32_t> out(cloud.size(), -1);
   by_probe->assign(cloud.size(), 0);
-  for (size_t i = 0; i < cloud.size(); ++i) {
-    Eigen::Vector3d p = cloud.points[i].cast<double>();
-    int l = -1;
-    if (!cloud.normals.empty()) {
-      Eigen::Vector3d n = cloud.normals[i].cast<double>();
-      l = Probe(g, p, n, v, probe_m);
-      if (l < 0) l = Probe(g, p, -n, v, probe_m);
+  // Points are independent and the grid is only read: on all cores.
+  ParallelFor(cloud.size(), [&](size_t b, size_t e) {
+    VoxelGrid::Cursor cursor;
+    for (size_t i = b; i < e; ++i) {
+      Eigen::Vector3d p = cloud.points[i].cast<double>();
+      int l = -1;
+      if (!cloud.normals.empty()) {
+        Eigen::Vector3d n = cloud.normals[i].cast<double>();
+        l = Probe(g, p, n, v, probe_m, &cursor);
+        if (l < 0) l = Probe(g, p, -n, v, probe_m, &cursor);
+      }
+      (*by_probe)[i] = l >= 0;
+      if (l < 0)
+        l = Vote(g, int(std::floor(p.x() / v)), int(std::floor(p.y() / v)),
+                 int(std::floor(p.z() / v)), &cursor);
+      out[i] = l;
     }
-    (*by_probe)[i] = l >= 0;
-    if (l < 0)
-      l = VoteLabel(g, int(std::floor(p.x() / v)), int(std::floor(p.y() / v)),
-                    int(std::floor(p.z() / v)));
-    out[i] = l;
-  }
+  });
   return out;
 }
 

@@ -54,14 +54,20 @@ class VoxelGrid {
     return const_cast<VoxelGrid*>(this)->Find(i, j, k);
   }
   Voxel& At(int i, int j, int k);  // allocates the block when needed
-  // The caller's last block, so that concurrent readers share no state.
+  // The caller's recent blocks (absent ones too), so that concurrent readers
+  // share no state: direct-mapped by the blocks' low coordinate bits, so a
+  // 2x2x2 block neighbourhood never evicts itself.
   struct Cursor {
-    Key key = -1;
-    void* block = nullptr;
+    static constexpr int kSlots = 8;
+    Key key[kSlots] = {-1, -1, -1, -1, -1, -1, -1, -1};
+    void* block[kSlots] = {};
   };
   // Find with the caller's cursor: safe from several threads while no
   // block is added.
   Voxel* Find(int i, int j, int k, Cursor* c);
+  const Voxel* Find(int i, int j, int k, Cursor* c) const {
+    return const_cast<VoxelGrid*>(this)->Find(i, j, k, c);
+  }
   size_t blocks() const { return blocks_.size(); }
   size_t bytes() const { return blocks_.size() * (sizeof(Block) + 32); }
 
