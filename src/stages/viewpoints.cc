@@ -179,11 +179,15 @@ void AssignPoints(const VoxelOccupancy& g, const std::vector<Eigen::Vector3f>& p
                   Viewpoints* vp) {
   const size_t n = points.size();
   std::vector<size_t> cell(n);
-  for (size_t i = 0; i < n; ++i) cell[i] = g.CellOf(points[i]);
+  stages::internal::ParallelFor(n, [&](size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i) cell[i] = g.CellOf(points[i]);
+  });
   std::vector<uint32_t> order(n);
   std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](uint32_t a, uint32_t b) { return cell[a] < cell[b]; });
+  // By cell, then index: the order of a stable sort by cell.
+  stages::internal::ParallelSort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+    return cell[a] < cell[b] || (cell[a] == cell[b] && a < b);
+  });
   std::vector<size_t> first;  // runs of one cell in `order`
   for (size_t r = 0; r < n; ++r)
     if (r == 0 || cell[order[r]] != cell[order[r - 1]]) first.push_back(r);

@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+
+#include "internal/parallel_for.h"
 
 namespace scan2bim::stages::internal {
 namespace {
@@ -14,6 +17,8 @@ constexpr double kMarginM = 0.5;
 // Near the target, a cell whose points' mean lies this many cells off the
 // target's tangent plane is another surface (a wall's far face, furniture).
 constexpr double kOffPlaneCells = 0.3;
+// Dilated's lines per pass below which one thread does them all.
+constexpr size_t kMinParallelLines = 512;
 
 }  // namespace
 
@@ -49,7 +54,7 @@ VoxelOccupancy::VoxelOccupancy(const std::vector<Eigen::Vector3f>& points, doubl
     occ_[Index(i, j, k)] = 1;
     cell_point.emplace_back(Index(i, j, k), uint32_t(m));
   }
-  std::sort(cell_point.begin(), cell_point.end());
+  ParallelSort(cell_point.begin(), cell_point.end(), std::less<>());  // the pairs are distinct
   for (size_t a = 0; a < cell_point.size();) {
     size_t b = a;
     Eigen::Vector3f sum = Eigen::Vector3f::Zero();
@@ -81,17 +86,24 @@ std::vector<uint8_t> VoxelOccupancy::Dilated(int r) const {
     const int len = n[a];
     const int b = (a + 1) % 3, c = (a + 2) % 3;
     const size_t s = strides[a];
-    for (int y = 0; y < n[c]; ++y)
-      for (int x = 0; x < n[b]; ++x) {
-        const size_t base = size_t(x) * strides[b] + size_t(y) * strides[c];
-        int count = 0;
-        for (int t = 0; t < std::min(r, len); ++t) count += cur[base + t * s];
-        for (int t = 0; t < len; ++t) {
-          if (t + r < len) count += cur[base + (t + r) * s];
-          if (t - r - 1 >= 0) count -= cur[base + (t - r - 1) * s];
-          next[base + t * s] = count > 0;
-        }
-      }
+    // The lines along the axis are independent: on all cores (a line is
+    // hundreds of cells, so a few hundred lines are worth a thread).
+    ParallelFor(
+        size_t(n[b]) * n[c],
+        [&](size_t l0, size_t l1) {
+          for (size_t l = l0; l < l1; ++l) {
+            const int x = int(l % size_t(n[b])), y = int(l / size_t(n[b]));
+            const size_t base = size_t(x) * strides[b] + size_t(y) * strides[c];
+            int count = 0;
+            for (int t = 0; t < std::min(r, len); ++t) count += cur[base + t * s];
+            for (int t = 0; t < len; ++t) {
+              if (t + r < len) count += cur[base + (t + r) * s];
+              if (t - r - 1 >= 0) count -= cur[base + (t - r - 1) * s];
+              next[base + t * s] = count > 0;
+            }
+          }
+        },
+        kMinParallelLines);
     cur.swap(next);
   }
   return cur;

@@ -20,11 +20,12 @@ inline size_t WorkerThreads() {
   return n;
 }
 
-// Runs f(begin, end) over [0, n) on the machine's cores in contiguous chunks.
+// Runs f(begin, end) over [0, n) on the machine's cores in contiguous chunks
+// (on the caller's thread when n < min_n: threads cost more than short work).
 template <class F>
-void ParallelFor(size_t n, F&& f) {
+void ParallelFor(size_t n, F&& f, size_t min_n = 20000) {
   const size_t threads = WorkerThreads();
-  if (n < 20000 || threads == 1) {
+  if (n < min_n || threads == 1) {
     f(size_t(0), n);
     return;
   }
