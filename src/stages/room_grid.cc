@@ -125,14 +125,20 @@ void Grow(VoxelGrid* g, const std::vector<Key>& voxels, uint8_t allowed, int con
     Unpack(key, &i, &j, &k);
     if (g->Find(i, j, k)->label >= 0) front.push_back(key);
   }
+  // Inside a block the neighbours are at fixed offsets: no lookup.
+  std::vector<int> offset;
+  for (const auto& d : nb) offset.push_back(VoxelGrid::NeighbourOffset(d[0], d[1], d[2]));
   for (int step = 0; !front.empty() && (steps < 0 || step < steps); ++step) {
     next.clear();
     for (Key key : front) {
       int i, j, k;
       Unpack(key, &i, &j, &k);
-      const int label = g->Find(i, j, k)->label;
-      for (const auto& d : nb) {
-        Voxel* w = g->Find(i + d[0], j + d[1], k + d[2]);
+      Voxel* self = g->Find(i, j, k);
+      const int label = self->label;
+      const bool interior = VoxelGrid::InBlockInterior(i, j, k);
+      for (size_t m = 0; m < nb.size(); ++m) {
+        const auto& d = nb[m];
+        Voxel* w = interior ? self + offset[m] : g->Find(i + d[0], j + d[1], k + d[2]);
         if (!w || !(w->mask & allowed) || (w->mask & forbidden) || w->label >= 0) continue;
         w->label = label;
         next.push_back(Pack(i + d[0], j + d[1], k + d[2]));

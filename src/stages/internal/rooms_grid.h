@@ -68,6 +68,13 @@ class VoxelGrid {
   const Voxel* Find(int i, int j, int k, Cursor* c) const {
     return const_cast<VoxelGrid*>(this)->Find(i, j, k, c);
   }
+  // Whether all 26 neighbours of (i, j, k) lie in its own block; then the
+  // neighbour (di, dj, dk) of its voxel v is v + NeighbourOffset(di, dj, dk).
+  static bool InBlockInterior(int i, int j, int k) {
+    auto inner = [](int c) { return unsigned((c & (kB - 1)) - 1) < unsigned(kB - 2); };
+    return inner(i) && inner(j) && inner(k);
+  }
+  static int NeighbourOffset(int di, int dj, int dk) { return di + kB * dj + kB * kB * dk; }
   size_t blocks() const { return blocks_.size(); }
   size_t bytes() const { return blocks_.size() * (sizeof(Block) + 32); }
 
