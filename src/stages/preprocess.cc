@@ -33,8 +33,9 @@ inline uint64_t Mix(uint64_t x) {
   return x ^ (x >> 31);
 }
 
-// Input points per parallel block of the voxel grid (32 bytes of scratch each).
-constexpr size_t kVoxelBlock = size_t(1) << 18;
+// Input points per parallel block of the voxel grid (32 bytes of scratch each,
+// 2 MB: the voxel grid is the peak of memory on small clouds).
+constexpr size_t kVoxelBlock = size_t(1) << 16;
 // Hash slots are looked up this many points ahead (their cache line fetched).
 constexpr size_t kPrefetchAhead = 16;
 
