@@ -12,141 +12,11 @@ namespace scan2bim::eval {
 
 using nlohmann::json;
 
+void EvaluateOptions::Check() const { CheckOptionRanges("evaluate", *this); }
+
 namespace {
 
 json Opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
-
-std::string IdString(const json& e, size_t index) {
-  auto it = e.find("id");
-  if (it == e.end() || it->is_null()) return "#" + std::to_string(index);
-  return it->is_string() ? it->get<std::string>() : it->dump();
-}
-
-// Reads a JSON number, with a clear error naming the element.
-double Number(const json& e, const char* key, const std::string& source, const std::string& what) {
-  auto it = e.find(key);
-  if (it == e.end() || !it->is_number())
-    throw Error("evaluate", source, what + ": missing or non-numeric '" + key + "'");
-  return it->get<double>();
-}
-
-std::optional<double> OptNumber(const json& e, const char* key) {
-  auto it = e.find(key);
-  if (it == e.end() || !it->is_number()) return std::nullopt;
-  return it->get<double>();
-}
-
-Eigen::VectorXd Vec(const json& e, const char* key, int min_size, const std::string& source,
-                    const std::string& what) {
-  auto it = e.find(key);
-  if (it == e.end() || !it->is_array() || static_cast<int>(it->size()) < min_size)
-    throw Error(
-        "evaluate", source,
-        what + ": '" + key + "' must be an array of " + std::to_string(min_size) + " numbers");
-  Eigen::VectorXd v(it->size());
-  for (size_t i = 0; i < it->size(); ++i) {
-    if (!(*it)[i].is_number())
-      throw Error("evaluate", source, what + ": '" + key + "' holds a non-number");
-    v[static_cast<Eigen::Index>(i)] = (*it)[i].get<double>();
-  }
-  return v;
-}
-
-}  // namespace
-
-void EvaluateOptions::Check() const { CheckOptionRanges("evaluate", *this); }
-
-ModelElements ElementsFromJson(const json& j, const std::string& source) {
-  ModelElements m;
-  m.source = source;
-  if (!j.is_object()) throw Error("evaluate", source, "not a JSON object");
-  auto it = j.find("elements");
-  if (it == j.end() || it->is_null()) return m;
-  if (!it->is_array()) throw Error("evaluate", source, "'elements' is not an array");
-  m.has_elements = true;
-  struct PendingOpening {
-    Opening o;
-    std::string host;
-    bool door;
-  };
-  std::vector<PendingOpening> openings;
-  std::map<std::string, Eigen::Vector2d> wall_axis, wall_index_axis;
-  for (size_t i = 0; i < it->size(); ++i) {
-    const json& e = (*it)[i];
-    if (!e.is_object())
-      throw Error("evaluate", source, "element " + std::to_string(i) + " is not an object");
-    auto c = e.find("class");
-    if (c == e.end() || !c->is_string()) continue;
-    const std::string cls = c->get<std::string>();
-    const std::string id = IdString(e, i);
-    const std::string what = "element " + std::to_string(i) + " (" + cls + " " + id + ")";
-    if (cls == "wall") {
-      Wall w;
-      w.id = id;
-      w.start = Vec(e, "start", 2, source, what).head<2>();
-      w.end = Vec(e, "end", 2, source, what).head<2>();
-      auto bottom = OptNumber(e, "bottom_z");
-      auto top = OptNumber(e, "top_z");
-      auto height = OptNumber(e, "height");
-      w.bottom_z = bottom.value_or(0.0);
-      if (top)
-        w.top_z = *top;
-      else if (height)
-        w.top_z = w.bottom_z + *height;
-      else
-        w.top_z = w.bottom_z;  // unknown height
-      w.thickness = OptNumber(e, "thickness");
-      w.face_length = OptNumber(e, "face_length");
-      Eigen::Vector2d d = w.end - w.start;
-      if (d.norm() > 0) {
-        wall_axis[id] = d.normalized();
-        // The simulator's openings name their host by element "index".
-        auto idx = e.find("index");
-        if (idx != e.end() && idx->is_number_integer())
-          wall_index_axis[idx->dump()] = d.normalized();
-      }
-      m.walls.push_back(w);
-    } else if (cls == "door" || cls == "window") {
-      PendingOpening p;
-      p.door = cls == "door";
-      p.o.id = id;
-      p.o.width = Number(e, "width", source, what);
-      p.o.height = Number(e, "height", source, what);
-      Eigen::VectorXd center = Vec(e, "center", 2, source, what);
-      p.o.center.head<2>() = center.head<2>();
-      if (center.size() >= 3) {
-        p.o.center.z() = center[2];
-      } else {
-        p.o.center.z() = Number(e, "bottom", source, what) + p.o.height / 2;
-      }
-      auto h = e.find("host");
-      if (h != e.end() && !h->is_null())
-        p.host = h->is_string() ? h->get<std::string>() : h->dump();
-      openings.push_back(p);
-    } else if (cls == "room") {
-      ModelElements::Room r;
-      r.id = id;
-      auto n = e.find("name");
-      if (n != e.end() && n->is_string()) r.name = n->get<std::string>();
-      r.area = OptNumber(e, "area");
-      r.volume = OptNumber(e, "volume");
-      r.height = OptNumber(e, "height");
-      m.rooms.push_back(r);
-    }
-  }
-  for (PendingOpening& p : openings) {
-    auto a = wall_axis.find(p.host);
-    if (a != wall_axis.end()) {
-      p.o.axis = a->second;
-    } else if ((a = wall_index_axis.find(p.host)) != wall_index_axis.end()) {
-      p.o.axis = a->second;
-    }
-    (p.door ? m.doors : m.windows).push_back(p.o);
-  }
-  return m;
-}
-
-namespace {
 
 json ClassificationJson(const ClassificationScores& s) {
   const int n = s.confusion.num_classes;
@@ -267,61 +137,55 @@ std::optional<double> RoomArea(const ModelElements* m, int32_t label) {
   return m->rooms[label].area;
 }
 
-// observed_area: per truth label, the plan area the scan observed (empty
-// when the truth cloud has no coordinates).
-json RoomsJson(const RoomScores& s, const std::vector<int32_t>& pred_room,
-               const ModelElements* truth_model, const ModelElements* result_model,
-               const std::map<int32_t, double>& observed_area) {
-  const size_t nt = s.truth_ids.size(), np = s.pred_ids.size();
-  auto name_of = [&](size_t t) {
-    int32_t label = s.truth_ids[t];
-    // Truth PLY room labels index the truth JSON's rooms in file order.
-    if (truth_model && label >= 0 && static_cast<size_t>(label) < truth_model->rooms.size()) {
-      const auto& r = truth_model->rooms[label];
-      if (!r.name.empty()) return r.name;
-      return r.id;
-    }
-    return "room" + std::to_string(label);
-  };
+// Truth PLY room labels index the truth JSON's rooms in file order.
+std::string TruthRoomName(const RoomScores& s, const ModelElements* truth_model, size_t t) {
+  const int32_t label = s.truth_ids[t];
+  if (truth_model && label >= 0 && static_cast<size_t>(label) < truth_model->rooms.size()) {
+    const auto& r = truth_model->rooms[label];
+    if (!r.name.empty()) return r.name;
+    return r.id;
+  }
+  return "room" + std::to_string(label);
+}
+
+// Truth room t: its points, primary segment and that segment's area against
+// the truth area and the observed area (found rooms' errors appended).
+json TruthRoomJson(const RoomScores& s, size_t t, const ModelElements* truth_model,
+                   const ModelElements* result_model,
+                   const std::map<int32_t, double>& observed_area, std::vector<double>* area_err,
+                   std::vector<double>* area_err_obs) {
+  const std::optional<double> ta = RoomArea(truth_model, s.truth_ids[t]);
+  const std::optional<double> pa =
+      s.primary[t] >= 0 ? RoomArea(result_model, s.pred_ids[s.primary[t]]) : std::nullopt;
+  std::optional<double> rel, rel_obs, obs;
+  if (ta && pa && *ta > 0) rel = (*pa - *ta) / *ta;
+  if (rel && s.found[t]) area_err->push_back(std::abs(*rel));
+  // The observed part of the room, at most its truth area (the closing
+  // rounds a cell or two over the wall line).
+  auto it = observed_area.find(s.truth_ids[t]);
+  if (it != observed_area.end()) obs = ta ? std::min(*ta, it->second) : it->second;
+  if (obs && pa && *obs > 0) rel_obs = (*pa - *obs) / *obs;
+  if (rel_obs && s.found[t]) area_err_obs->push_back(std::abs(*rel_obs));
+  return {{"label", s.truth_ids[t]},
+          {"name", TruthRoomName(s, truth_model, t)},
+          {"points", s.row_totals[t]},
+          {"primary_pred", s.primary[t] >= 0 ? json(s.pred_ids[s.primary[t]]) : json(nullptr)},
+          {"found", bool(s.found[t])},
+          {"area_m2", Opt(ta)},
+          {"primary_area_m2", Opt(pa)},
+          {"area_rel_error", Opt(rel)},
+          {"observed_area_m2", Opt(obs)},
+          {"area_rel_error_observed", Opt(rel_obs)}};
+}
+
+// Each predicted segment: its points, majority truth room and whether it is
+// that room's primary segment.
+json PredRoomsJson(const RoomScores& s, const std::vector<int32_t>& pred_room) {
   std::map<int32_t, int64_t> pred_points;
   for (int32_t p : pred_room)
     if (p >= 0) ++pred_points[p];
-  json truth_rooms = json::array(), pred_rooms = json::array(), columns = json::array(),
-       matrix = json::array(), counts = json::array(), found = json::array();
-  std::vector<double> area_err;      // found rooms: |predicted - truth| / truth area
-  std::vector<double> area_err_obs;  // the same against the observed area
-  for (size_t t = 0; t < nt; ++t) {
-    const std::optional<double> ta = RoomArea(truth_model, s.truth_ids[t]);
-    const std::optional<double> pa =
-        s.primary[t] >= 0 ? RoomArea(result_model, s.pred_ids[s.primary[t]]) : std::nullopt;
-    std::optional<double> rel, rel_obs, obs;
-    if (ta && pa && *ta > 0) rel = (*pa - *ta) / *ta;
-    if (rel && s.found[t]) area_err.push_back(std::abs(*rel));
-    // The observed part of the room, at most its truth area (the closing
-    // rounds a cell or two over the wall line).
-    auto it = observed_area.find(s.truth_ids[t]);
-    if (it != observed_area.end()) obs = ta ? std::min(*ta, it->second) : it->second;
-    if (obs && pa && *obs > 0) rel_obs = (*pa - *obs) / *obs;
-    if (rel_obs && s.found[t]) area_err_obs.push_back(std::abs(*rel_obs));
-    truth_rooms.push_back(
-        {{"label", s.truth_ids[t]},
-         {"name", name_of(t)},
-         {"points", s.row_totals[t]},
-         {"primary_pred", s.primary[t] >= 0 ? json(s.pred_ids[s.primary[t]]) : json(nullptr)},
-         {"found", bool(s.found[t])},
-         {"area_m2", Opt(ta)},
-         {"primary_area_m2", Opt(pa)},
-         {"area_rel_error", Opt(rel)},
-         {"observed_area_m2", Opt(obs)},
-         {"area_rel_error_observed", Opt(rel_obs)}});
-    columns.push_back(name_of(t));
-    matrix.push_back(s.matrix[t]);
-    counts.push_back(s.counts[t]);
-    if (s.found[t]) found.push_back(s.truth_ids[t]);
-  }
-  columns.push_back("over_segmentation");
-  columns.push_back("unlabelled");
-  for (size_t p = 0; p < np; ++p) {
+  json pred_rooms = json::array();
+  for (size_t p = 0; p < s.pred_ids.size(); ++p) {
     int maj = s.pred_majority[p];
     bool primary = maj >= 0 && s.primary[maj] == static_cast<int>(p);
     pred_rooms.push_back({{"label", s.pred_ids[p]},
@@ -329,6 +193,30 @@ json RoomsJson(const RoomScores& s, const std::vector<int32_t>& pred_room,
                           {"majority_truth", maj >= 0 ? json(s.truth_ids[maj]) : json(nullptr)},
                           {"primary", primary}});
   }
+  return pred_rooms;
+}
+
+// observed_area: per truth label, the plan area the scan observed (empty
+// when the truth cloud has no coordinates).
+json RoomsJson(const RoomScores& s, const std::vector<int32_t>& pred_room,
+               const ModelElements* truth_model, const ModelElements* result_model,
+               const std::map<int32_t, double>& observed_area) {
+  const size_t nt = s.truth_ids.size(), np = s.pred_ids.size();
+  json truth_rooms = json::array(), columns = json::array(), matrix = json::array(),
+       counts = json::array(), found = json::array();
+  std::vector<double> area_err;      // found rooms: |predicted - truth| / truth area
+  std::vector<double> area_err_obs;  // the same against the observed area
+  for (size_t t = 0; t < nt; ++t) {
+    truth_rooms.push_back(
+        TruthRoomJson(s, t, truth_model, result_model, observed_area, &area_err, &area_err_obs));
+    columns.push_back(TruthRoomName(s, truth_model, t));
+    matrix.push_back(s.matrix[t]);
+    counts.push_back(s.counts[t]);
+    if (s.found[t]) found.push_back(s.truth_ids[t]);
+  }
+  columns.push_back("over_segmentation");
+  columns.push_back("unlabelled");
+  const json pred_rooms = PredRoomsJson(s, pred_room);
   return {
       {"truth_count", nt},
       {"pred_count", np},

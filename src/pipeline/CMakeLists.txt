@@ -9,6 +9,8 @@ add_library(scan2bim_pipeline STATIC
   refine_align.cc
   refine_axes.cc
   refine_jambs.cc
+  refine_frame.cc
+  refine_depth.cc
   refine_openings.cc
   refine_run.cc
   report.cc

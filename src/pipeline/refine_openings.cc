@@ -27,12 +27,9 @@ using Eigen::Vector3f;
 using pipeline::internal::LocalFrame;
 using pipeline::internal::Quantile;
 using pipeline::internal::Rect;
-using pipeline::internal::Take;
 // Robust extents of a plane's inliers: this share is trimmed at either end
 // (noise and stray points at a face's edges).
 constexpr double kExtentTrim = 0.02;
-// Glass pane thickness of the rebuilt window (not observed: glass returns no points).
-constexpr double kGlassM = 0.006;
 
 struct Crop {
   std::vector<Vector3d> local;  // dense points in the local frame
@@ -137,6 +134,59 @@ std::vector<FramePlane> SnappedPlanes(const Crop& c, const LocalFrame& f, const 
   return out;
 }
 
+// Fewest dense points around an opening that count as covering it.
+constexpr size_t kMinDensePoints = 1000;
+// Local ICP of a crop onto the TLS around the opening: a robust kernel and
+// overlap distance at Kinect v2 noise (a few mm), iterations enough from 1-2
+// cm off (the coarse search's fine cell), fewest TLS points to align to.
+constexpr double kIcpRobustM = 0.005, kIcpOverlapM = 0.02;
+constexpr int kIcpIterations = 40;
+constexpr size_t kMinTlsPoints = 100;
+
+// ICP of the crop onto the TLS points around the opening (res: the motion and
+// its residual); the crop taken again after it.
+void RegisterCrop(const std::vector<Vector3f>& tls, const std::vector<PointCloud>& dense,
+                  const LocalFrame& f, const Rect& rect, double wall_t, const Opening& op,
+                  const RefineOptions& o, Crop* crop, OpeningRefinement* res) {
+  std::vector<Vector3f> tgt;
+  for (const Vector3f& p : tls) {
+    const Vector3d l = f.ToLocal(p.cast<double>());
+    if (l.x() > -o.margin_m && l.x() < op.width_m + o.margin_m && l.y() > -o.margin_m &&
+        l.y() < op.height_m + o.margin_m && l.z() < o.front_m && l.z() > -wall_t - o.back_m)
+      tgt.push_back(p);
+  }
+  if (tgt.size() < kMinTlsPoints) return;
+  RegistrationOptions ro;
+  ro.icp_start_dist_m = o.icp_start_dist_m;
+  ro.icp_min_dist_m = o.icp_min_dist_m;
+  ro.robust_k_m = kIcpRobustM;
+  ro.overlap_dist_m = kIcpOverlapM;
+  ro.icp_max_iterations = kIcpIterations;
+  const LocalAlignment a = AlignLocal(crop->cloud.points, tgt, Matrix4d::Identity(), ro);
+  res->registration = a.T;
+  res->reg_rms_m = a.rms_m;
+  res->reg_overlap = a.overlap;
+  res->reg_iterations = a.iterations;
+  res->reg_shift_m = a.T.topRightCorner<3, 1>().norm();
+  res->reg_angle_deg =
+      Degrees(Eigen::AngleAxisd(Eigen::Matrix3d(a.T.topLeftCorner<3, 3>())).angle());
+  *crop = CropDense(dense, f, rect, wall_t, o, a.T);
+}
+
+// The roles and dimensions of a door's jambs or a window's frame (for a
+// window also the frame's back edge from every point on its side faces).
+bool MeasureOpening(bool door, const Crop& crop, const Rect& rect, const RefineOptions& o,
+                    OpeningRefinement* res) {
+  if (door) return pipeline::internal::MeasureJamb(&res->planes, crop.local, rect, o, res);
+  if (!pipeline::internal::MeasureFrame(&res->planes, rect, o, res)) return false;
+  std::vector<const FramePlane*> sides;
+  for (const FramePlane& p : res->planes)
+    if (p.role.rfind("frame_", 0) == 0 && p.role != "frame_face") sides.push_back(&p);
+  res->frame_depth_m = -res->frame_offset_m -
+                       pipeline::internal::DeepestBack(crop.local, sides, -res->frame_offset_m, o);
+  return true;
+}
+
 }  // namespace
 
 void RefineOptions::Check() const {
@@ -162,33 +212,8 @@ std::vector<OpeningRefinement> RefineOpenings(BuildingModel* model,
     res.opening = static_cast<int>(k);
     Crop crop = CropDense(dense, f, rect, wall_t, o, Matrix4d::Identity());
     res.dense_points = crop.local.size();
-    if (crop.local.size() < 1000) continue;  // not covered by a dense cloud
-    if (o.icp) {
-      std::vector<Vector3f> tgt;
-      for (const Vector3f& p : tls) {
-        const Vector3d l = f.ToLocal(p.cast<double>());
-        if (l.x() > -o.margin_m && l.x() < op.width_m + o.margin_m && l.y() > -o.margin_m &&
-            l.y() < op.height_m + o.margin_m && l.z() < o.front_m && l.z() > -wall_t - o.back_m)
-          tgt.push_back(p);
-      }
-      RegistrationOptions ro;
-      ro.icp_start_dist_m = o.icp_start_dist_m;
-      ro.icp_min_dist_m = o.icp_min_dist_m;
-      ro.robust_k_m = 0.005;
-      ro.overlap_dist_m = 0.02;
-      ro.icp_max_iterations = 40;
-      if (tgt.size() >= 100) {
-        const LocalAlignment a = AlignLocal(crop.cloud.points, tgt, Matrix4d::Identity(), ro);
-        res.registration = a.T;
-        res.reg_rms_m = a.rms_m;
-        res.reg_overlap = a.overlap;
-        res.reg_iterations = a.iterations;
-        res.reg_shift_m = a.T.topRightCorner<3, 1>().norm();
-        res.reg_angle_deg =
-            Degrees(Eigen::AngleAxisd(Eigen::Matrix3d(a.T.topLeftCorner<3, 3>())).angle());
-        crop = CropDense(dense, f, rect, wall_t, o, a.T);
-      }
-    }
+    if (crop.local.size() < kMinDensePoints) continue;  // not covered by a dense cloud
+    if (o.icp) RegisterCrop(tls, dense, f, rect, wall_t, op, o, &crop, &res);
     FitWallFace(crop, rect, o.face_tol_m, &f);
     for (size_t i = 0; i < crop.local.size(); ++i)
       crop.local[i] = f.ToLocal(crop.cloud.points[i].cast<double>());
@@ -197,17 +222,7 @@ std::vector<OpeningRefinement> RefineOpenings(BuildingModel* model,
     res.n = f.n;
     res.reveal_depth_m = wall_t;
     res.planes = SnappedPlanes(crop, f, o);
-    const bool measured =
-        door ? pipeline::internal::MeasureJamb(&res.planes, crop.local, rect, o, &res)
-             : pipeline::internal::MeasureFrame(&res.planes, rect, o, &res);
-    if (measured && !door) {  // the frame's back edge from every point on its side faces
-      std::vector<const FramePlane*> sides;
-      for (const FramePlane& p : res.planes)
-        if (p.role.rfind("frame_", 0) == 0 && p.role != "frame_face") sides.push_back(&p);
-      res.frame_depth_m = -res.frame_offset_m - pipeline::internal::DeepestBack(
-                                                    crop.local, sides, -res.frame_offset_m, o);
-    }
-    if (!measured) {
+    if (!MeasureOpening(door, crop, rect, o, &res)) {
       LogInfo("refine-openings: opening " + std::to_string(k) + " not refined: " + res.reason);
       results.push_back(res);
       continue;
@@ -224,6 +239,18 @@ std::vector<OpeningRefinement> RefineOpenings(BuildingModel* model,
 
 namespace pipeline::internal {
 
+void MeasureFit(const LocalFrame& f, const std::vector<Vector3d>& local, const TriMesh& s,
+                double fit_max_m, OpeningRefinement* out) {
+  std::vector<Vector3d> world;
+  world.reserve(local.size());
+  for (const Vector3d& l : local) world.push_back(f.ToWorld(l.x(), l.y(), l.z()));
+  const MeshDistance d = CloudToMesh(world, s, fit_max_m);
+  out->mean_m = d.mean_m;
+  out->rms_m = d.rms_m;
+  out->fit_points = d.points;
+  out->outliers = d.outliers;
+}
+
 bool OpeningFrame(const BuildingModel& model, size_t k, LocalFrame* f, Rect* r, double* wall_t) {
   const Opening& op = model.openings[k];
   const Plane* host = nullptr;
@@ -239,194 +266,6 @@ bool OpeningFrame(const BuildingModel& model, size_t k, LocalFrame* f, Rect* r, 
   f->origin = on_face - 0.5 * op.width_m * f->u - Vector3d(0, 0, 0.5 * op.height_m);
   *r = Rect{0, op.width_m, 0, op.height_m};
   return true;
-}
-
-// Roles (paper 001 5.3: reveal, sill, lintel, frame faces) and the frame's dimensions.
-bool MeasureFrame(std::vector<FramePlane>* planes, const Rect& r, const RefineOptions& o,
-                  OpeningRefinement* out) {
-  const double tol = o.face_tol_m;
-  const double mid_s = 0.5 * (r.s0 + r.s1), mid_z = 0.5 * (r.z0 + r.z1);
-  planes->reserve(planes->size() + 4);  // room for the TLS stand-ins below
-  // Reveal-side planes reach the wall face and run behind it (not an open leaf).
-  auto touches_face = [&](const FramePlane& p) { return p.hi[2] > -tol && p.lo[2] < -tol; };
-  Take(planes, 2, 1, "wall_face", [&](const FramePlane& p) { return std::abs(p.offset_m) < tol; });
-  FramePlane* ff = Take(planes, 2, 1, "frame_face", [&](const FramePlane& p) {
-    return p.offset_m < -tol && p.lo[0] > r.s0 - tol && p.hi[0] < r.s1 + tol;
-  });
-  FramePlane* rl = Take(planes, 0, 1, "reveal_left",
-                        [&](const FramePlane& p) { return p.offset_m < mid_s && touches_face(p); });
-  FramePlane* rr = Take(planes, 0, -1, "reveal_right",
-                        [&](const FramePlane& p) { return p.offset_m > mid_s && touches_face(p); });
-  FramePlane* sl = Take(planes, 1, 1, "sill",
-                        [&](const FramePlane& p) { return p.offset_m < mid_z && touches_face(p); });
-  FramePlane* li = Take(planes, 1, -1, "lintel",
-                        [&](const FramePlane& p) { return p.offset_m > mid_z && touches_face(p); });
-  if (!ff) {
-    out->reason = "planes not found: frame_face";
-    return false;
-  }
-  // A partial view (one corner, paper 001 4.2.1): the sides not seen take the
-  // TLS opening's edge, the profile measured on the seen sides holds for all
-  // (the paper's constant-geometry assumption).
-  std::string from_tls;
-  auto fallback = [&](FramePlane* p, int axis, int sign, const char* role, double offset) {
-    if (p) return p;
-    FramePlane f;
-    f.role = role;
-    f.axis = axis;
-    f.sign = sign;
-    f.offset_m = offset;
-    f.from_tls = true;
-    f.lo[0] = r.s0, f.hi[0] = r.s1, f.lo[1] = r.z0, f.hi[1] = r.z1;
-    f.lo[2] = ff->offset_m, f.hi[2] = 0;
-    f.lo[axis] = f.hi[axis] = offset;
-    planes->push_back(f);  // capacity reserved: earlier pointers stay valid
-    from_tls += std::string(" ") + role;
-    return &planes->back();
-  };
-  const int seen = (rl != nullptr) + (rr != nullptr) + (sl != nullptr) + (li != nullptr);
-  if (seen < 2) {
-    out->reason = "fewer than two of the reveals, sill and lintel seen";
-    return false;
-  }
-  rl = fallback(rl, 0, 1, "reveal_left", r.s0);
-  rr = fallback(rr, 0, -1, "reveal_right", r.s1);
-  sl = fallback(sl, 1, 1, "sill", r.z0);
-  li = fallback(li, 1, -1, "lintel", r.z1);
-  if (!from_tls.empty()) out->reason = "partial view; from the TLS opening:" + from_tls;
-  const double step = o.min_step_m;
-  auto behind = [&](const FramePlane& p) { return p.hi[2] < ff->offset_m + tol; };
-  FramePlane* fl = Take(planes, 0, 1, "frame_left", [&](const FramePlane& p) {
-    return p.offset_m > rl->offset_m + step && p.offset_m < mid_s && behind(p);
-  });
-  FramePlane* fr = Take(planes, 0, -1, "frame_right", [&](const FramePlane& p) {
-    return p.offset_m < rr->offset_m - step && p.offset_m > mid_s && behind(p);
-  });
-  FramePlane* fb = Take(planes, 1, 1, "frame_bottom", [&](const FramePlane& p) {
-    return p.offset_m > sl->offset_m + step && p.offset_m < mid_z && behind(p);
-  });
-  FramePlane* ft = Take(planes, 1, -1, "frame_top", [&](const FramePlane& p) {
-    return p.offset_m < li->offset_m - step && p.offset_m > mid_z && behind(p);
-  });
-  const bool board = sl->hi[2] > tol;  // the sill surface reaches into the room
-  FramePlane* sf = board ? Take(planes, 2, 1, "sill_front",
-                                [&](const FramePlane& p) {
-                                  return p.offset_m > tol && p.hi[1] < sl->offset_m + tol;
-                                })
-                         : nullptr;
-  for (FramePlane& p : *planes)
-    if (p.role.empty()) p.role = "other";
-  out->width_m = rr->offset_m - rl->offset_m;
-  out->height_m = li->offset_m - sl->offset_m;
-  out->frame_offset_m = -ff->offset_m;
-  out->sill_depth_m = sf ? sf->offset_m : 0.0;
-  std::vector<double> bars, backs;
-  if (fl) bars.push_back(fl->offset_m - rl->offset_m);
-  if (fr) bars.push_back(rr->offset_m - fr->offset_m);
-  if (ft) bars.push_back(li->offset_m - ft->offset_m);
-  if (fb && !board) bars.push_back(fb->offset_m - sl->offset_m);
-  for (const FramePlane* p : {fl, fr, fb, ft})
-    if (p) backs.push_back(p->lo[2]);
-  if (bars.empty() || backs.empty()) {
-    out->reason = "no frame side face found";
-    return false;
-  }
-  out->frame_bar_m = Quantile(bars, 0.5);
-  out->frame_depth_m = ff->offset_m - Quantile(backs, 0.5);
-  if (!(out->frame_depth_m > 0)) {
-    out->reason = "frame depth not positive";
-    return false;
-  }
-  out->ok = true;
-  return true;
-}
-
-// The back edge (lowest q) of a frame side face: region growing loses the
-// points whose normals blur over the edge, so every crop point within the
-// plane's distance band over its extent counts. Depth noise smears the edge
-// symmetrically; for a face a few centimetres deep the share of points that
-// fall beyond it is about sigma * 0.4 / depth, near 1%.
-double FrameBack(const std::vector<Vector3d>& local, const FramePlane& side, double q_face,
-                 const RefineOptions& o, size_t* count) {
-  constexpr double kBackQuantile = 0.01;
-  const int a = side.axis, b = 1 - side.axis;  // side faces: axis s or z, in-plane s/z and q
-  std::vector<double> q;
-  for (const Vector3d& l : local)
-    if (std::abs(l[a] - side.offset_m) < o.plane_distance_m && l[b] > side.lo[b] &&
-        l[b] < side.hi[b] && l.z() < q_face - o.plane_distance_m && l.z() > q_face - 0.5)
-      q.push_back(l.z());
-  *count = q.size();
-  return q.size() < 20 ? side.lo[2] : Quantile(q, kBackQuantile);
-}
-
-double DeepestBack(const std::vector<Vector3d>& local, const std::vector<const FramePlane*>& sides,
-                   double q_face, const RefineOptions& o) {
-  // A face seen frontally enough to sample its depth: a few hundred points.
-  constexpr size_t kMinBandPoints = 150;
-  std::vector<double> all;
-  double deepest = 0;
-  bool any = false;
-  for (const FramePlane* p : sides) {
-    size_t n = 0;
-    const double b = FrameBack(local, *p, q_face, o, &n);
-    all.push_back(b);
-    if (n >= kMinBandPoints && (!any || b < deepest)) deepest = b;
-    any = any || n >= kMinBandPoints;
-  }
-  return any ? deepest : Quantile(all, 0.5);
-}
-
-// The frame ring (reveal to frame sides, frame face back by its depth), the
-// sill board and the glass; the accuracy surfaces add the reveals, sill,
-// lintel and the wall face around the opening.
-void BuildFrameMesh(const LocalFrame& f, const std::vector<Vector3d>& local, const RefineOptions& o,
-                    OpeningRefinement* out) {
-  auto get = [&](const char* role) -> const FramePlane* {
-    for (const FramePlane& p : out->planes)
-      if (p.role == role) return &p;
-    return nullptr;
-  };
-  const FramePlane *rl = get("reveal_left"), *rr = get("reveal_right"), *sl = get("sill"),
-                   *li = get("lintel"), *sf = get("sill_front");
-  const double bar = out->frame_bar_m;
-  auto side = [&](const char* role, double fallback) {
-    const FramePlane* p = get(role);
-    return p ? p->offset_m : fallback;
-  };
-  const double qf = -out->frame_offset_m, qb = qf - out->frame_depth_m;
-  const double board_bottom = sf ? std::min(sf->lo[1], sl->offset_m - 0.005) : sl->offset_m;
-  const Rect outer{rl->offset_m, rr->offset_m, board_bottom, li->offset_m};
-  const Rect inner{side("frame_left", outer.s0 + bar), side("frame_right", outer.s1 - bar),
-                   side("frame_bottom", outer.z0 + bar), side("frame_top", outer.z1 - bar)};
-  TriMesh m = RingMesh(f, outer, inner, qb, qf);
-  if (sf)
-    m.Append(
-        LocalBoxMesh(f, Rect{outer.s0, outer.s1, board_bottom, sl->offset_m}, qf, sf->offset_m));
-  out->surfaces = m;
-  const double qg = 0.5 * (qf + qb);
-  m.Append(LocalBoxMesh(f, inner, qg - 0.5 * kGlassM, qg + 0.5 * kGlassM));
-  out->mesh = m;
-  // Reveal faces between the wall face and the frame face, and the wall face ring.
-  TriMesh& s = out->surfaces;
-  const double z0 = sl->offset_m, z1 = li->offset_m;
-  s.Append(LocalQuad(f, 0, 1, outer.s0, z0, z1, qf, 0));  // axis s: (z, q)
-  s.Append(LocalQuad(f, 0, -1, outer.s1, z0, z1, qf, 0));
-  s.Append(LocalQuad(f, 1, -1, z1, qf, 0, outer.s0, outer.s1));  // axis z: (q, s)
-  if (!sf) s.Append(LocalQuad(f, 1, 1, z0, qf, 0, outer.s0, outer.s1));
-  const double M = o.margin_m;
-  const Rect wall{outer.s0 - M, outer.s1 + M, z0 - M, z1 + M};
-  s.Append(LocalQuad(f, 2, 1, 0, wall.s0, outer.s0, wall.z0, wall.z1));  // axis q: (s, z)
-  s.Append(LocalQuad(f, 2, 1, 0, outer.s1, wall.s1, wall.z0, wall.z1));
-  s.Append(LocalQuad(f, 2, 1, 0, outer.s0, outer.s1, wall.z0, sf ? board_bottom : z0));
-  s.Append(LocalQuad(f, 2, 1, 0, outer.s0, outer.s1, z1, wall.z1));
-  std::vector<Vector3d> world;
-  world.reserve(local.size());
-  for (const Vector3d& l : local) world.push_back(f.ToWorld(l.x(), l.y(), l.z()));
-  const MeshDistance d = CloudToMesh(world, s, o.fit_max_m);
-  out->mean_m = d.mean_m;
-  out->rms_m = d.rms_m;
-  out->fit_points = d.points;
-  out->outliers = d.outliers;
 }
 
 }  // namespace pipeline::internal

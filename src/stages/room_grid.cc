@@ -2,42 +2,49 @@
 #include <algorithm>
 #include <cmath>
 
+#include "internal/parallel_for.h"
 #include "internal/rooms_grid.h"
 
 namespace scan2bim::stages::internal::rooms {
 
-Voxel* VoxelGrid::Find(int i, int j, int k) {
-  Key bk = Pack(i >> 3, j >> 3, k >> 3);
-  if (bk != last_key_) {
-    auto it = index_.find(bk);
-    if (it == index_.end()) return nullptr;
-    last_key_ = bk;
-    last_ = blocks_[it->second].get();
+VoxelGrid::Block* VoxelGrid::FindBlock(int bi, int bj, int bk) {
+  const Key bk_key = Pack(bi, bj, bk);
+  CacheSlot& slot = cache_[CacheSlotOf(bi, bj, bk)];
+  if (slot.key != bk_key) {
+    auto it = index_.find(bk_key);
+    slot.key = bk_key;
+    slot.block = it == index_.end() ? nullptr : blocks_[it->second].get();
   }
-  return &(*last_)[Local(i, j, k)];
+  return slot.block;
+}
+
+Voxel* VoxelGrid::Find(int i, int j, int k) {
+  Block* b = FindBlock(i >> 3, j >> 3, k >> 3);
+  return b ? &(*b)[Local(i, j, k)] : nullptr;
 }
 
 Voxel* VoxelGrid::Find(int i, int j, int k, Cursor* c) {
-  Key bk = Pack(i >> 3, j >> 3, k >> 3);
-  if (bk != c->key) {
-    auto it = index_.find(bk);
-    if (it == index_.end()) return nullptr;
-    c->key = bk;
-    c->block = blocks_[it->second].get();
+  const int bi = i >> 3, bj = j >> 3, bk = k >> 3;
+  const Key bk_key = Pack(bi, bj, bk);
+  const int s = (bi & 1) + 2 * (bj & 1) + 4 * (bk & 1);
+  if (c->key[s] != bk_key) {  // an absent block is remembered too
+    auto it = index_.find(bk_key);
+    c->key[s] = bk_key;
+    c->block[s] = it == index_.end() ? nullptr : blocks_[it->second].get();
   }
-  return &(*static_cast<Block*>(c->block))[Local(i, j, k)];
+  return c->block[s] ? &(*static_cast<Block*>(c->block[s]))[Local(i, j, k)] : nullptr;
 }
 
 Voxel& VoxelGrid::At(int i, int j, int k) {
-  Key bk = Pack(i >> 3, j >> 3, k >> 3);
-  auto it = index_.find(bk);
-  if (it == index_.end()) {
-    it = index_.emplace(bk, int32_t(blocks_.size())).first;
+  Block* b = FindBlock(i >> 3, j >> 3, k >> 3);
+  if (!b) {
+    const Key bk = Pack(i >> 3, j >> 3, k >> 3);
+    index_.emplace(bk, int32_t(blocks_.size()));
     blocks_.push_back(std::make_unique<Block>());
+    b = blocks_.back().get();
+    cache_[CacheSlotOf(i >> 3, j >> 3, k >> 3)].block = b;  // FindBlock left its key there
   }
-  last_key_ = bk;
-  last_ = blocks_[it->second].get();
-  return (*last_)[Local(i, j, k)];
+  return (*b)[Local(i, j, k)];
 }
 
 std::vector<std::array<int, 3>> Neighbourhood(int connectivity) {
@@ -118,14 +125,20 @@ void Grow(VoxelGrid* g, const std::vector<Key>& voxels, uint8_t allowed, int con
     Unpack(key, &i, &j, &k);
     if (g->Find(i, j, k)->label >= 0) front.push_back(key);
   }
+  // Inside a block the neighbours are at fixed offsets: no lookup.
+  std::vector<int> offset;
+  for (const auto& d : nb) offset.push_back(VoxelGrid::NeighbourOffset(d[0], d[1], d[2]));
   for (int step = 0; !front.empty() && (steps < 0 || step < steps); ++step) {
     next.clear();
     for (Key key : front) {
       int i, j, k;
       Unpack(key, &i, &j, &k);
-      const int label = g->Find(i, j, k)->label;
-      for (const auto& d : nb) {
-        Voxel* w = g->Find(i + d[0], j + d[1], k + d[2]);
+      Voxel* self = g->Find(i, j, k);
+      const int label = self->label;
+      const bool interior = VoxelGrid::InBlockInterior(i, j, k);
+      for (size_t m = 0; m < nb.size(); ++m) {
+        const auto& d = nb[m];
+        Voxel* w = interior ? self + offset[m] : g->Find(i + d[0], j + d[1], k + d[2]);
         if (!w || !(w->mask & allowed) || (w->mask & forbidden) || w->label >= 0) continue;
         w->label = label;
         next.push_back(Pack(i + d[0], j + d[1], k + d[2]));
@@ -135,13 +148,14 @@ void Grow(VoxelGrid* g, const std::vector<Key>& voxels, uint8_t allowed, int con
   }
 }
 
-int VoteLabel(const VoxelGrid& g, int i, int j, int k) {
+// VoteLabel with the caller's cursor (from several threads) or the grid's cache.
+static int Vote(const VoxelGrid& g, int i, int j, int k, VoxelGrid::Cursor* c) {
   int best = -1, best_n = 0;
   int labels[26], counts[26], n = 0;
   for (int dk = -1; dk <= 1; ++dk)
     for (int dj = -1; dj <= 1; ++dj)
       for (int di = -1; di <= 1; ++di) {
-        const Voxel* w = g.Find(i + di, j + dj, k + dk);
+        const Voxel* w = c ? g.Find(i + di, j + dj, k + dk, c) : g.Find(i + di, j + dj, k + dk);
         if (!w || w->state != kEmpty || w->label < 0) continue;
         int s = 0;
         while (s < n && labels[s] != w->label) ++s;
@@ -159,40 +173,76 @@ int VoteLabel(const VoxelGrid& g, int i, int j, int k) {
   return best;
 }
 
-// First labelled voxel along the ray p + t dir, t in (0, probe]: its label,
-// -2 when the ray leaves the building first, -1 when it finds nothing.
-static int Probe(const VoxelGrid& g, const Eigen::Vector3d& p, const Eigen::Vector3d& dir, double v,
-                 double probe_m) {
+int VoteLabel(const VoxelGrid& g, int i, int j, int k) { return Vote(g, i, j, k, nullptr); }
+
+// With virtual viewpoints, a normal is overruled only when the room on its
+// other side fills at least this much more of the probe (metres): a wall
+// between two rooms costs the far side its thickness, but the near side may
+// lose the point's own voxel, and the core of a wall whose far face no ray
+// reached reads as the far room's space.
+constexpr double kOverruleNormalM = 0.15;
+
+// What a probe from a point finds along one direction.
+struct ProbeHit {
+  int label = -1;  // first labelled voxel's; -2: left the building first; -1: nothing
+  int steps = 0;   // half-voxel steps within the probe in voxels of that label
+};
+
+// Along the ray p + t dir, t in (0, probe]: the first labelled voxel's label
+// and how much of the probe lies in that label's voxels (lookups through the
+// caller's cursor).
+static ProbeHit Probe(const VoxelGrid& g, const Eigen::Vector3d& p, const Eigen::Vector3d& dir,
+                      double v, double probe_m, VoxelGrid::Cursor* c) {
+  ProbeHit hit;
   for (double t = 0.5 * v; t <= probe_m + 1e-9; t += 0.5 * v) {
     Eigen::Vector3d q = p + t * dir;
-    const Voxel* w =
-        g.Find(int(std::floor(q.x() / v)), int(std::floor(q.y() / v)), int(std::floor(q.z() / v)));
-    if (!w || w->state == kOutside) return -2;
-    if (w->state == kEmpty && w->label >= 0) return w->label;
+    const Voxel* w = g.Find(int(std::floor(q.x() / v)), int(std::floor(q.y() / v)),
+                            int(std::floor(q.z() / v)), c);
+    if (!w || w->state == kOutside) {
+      if (hit.label < 0) hit.label = -2;
+      return hit;
+    }
+    if (w->state != kEmpty || w->label < 0) continue;
+    if (hit.label < 0) hit.label = w->label;
+    hit.steps += w->label == hit.label;
   }
-  return -1;
+  return hit;
 }
 
-// Room label of every working point: along its normal (the side it was seen
-// from), then against it, else the vote of its voxel's neighbours.
+// Room label of every working point: of the room on the side of the surface
+// it lies on, probed along its normal, then against it. Normals turned to
+// virtual viewpoints may point the wrong way (a viewpoint that saw a wall
+// through its unscanned far face): then the other side wins when its room
+// fills kOverruleNormalM more of the probe. Normals turned to measured
+// origins point to the side seen. Else the vote of the voxel's neighbours.
 std::vector<int32_t> LabelPoints(const WorkingCloud& cloud, const VoxelGrid& g, double v,
                                  double probe_m, std::vector<char>* by_probe) {
   std::vector<int32_t> out(cloud.size(), -1);
   by_probe->assign(cloud.size(), 0);
-  for (size_t i = 0; i < cloud.size(); ++i) {
-    Eigen::Vector3d p = cloud.points[i].cast<double>();
-    int l = -1;
-    if (!cloud.normals.empty()) {
-      Eigen::Vector3d n = cloud.normals[i].cast<double>();
-      l = Probe(g, p, n, v, probe_m);
-      if (l < 0) l = Probe(g, p, -n, v, probe_m);
+  const bool virtual_views = !cloud.view_offsets.empty();
+  const int overrule_steps = int(std::lround(kOverruleNormalM / (0.5 * v)));
+  // Points are independent and the grid is only read: on all cores.
+  ParallelFor(cloud.size(), [&](size_t b, size_t e) {
+    VoxelGrid::Cursor cursor;
+    for (size_t i = b; i < e; ++i) {
+      Eigen::Vector3d p = cloud.points[i].cast<double>();
+      int l = -1;
+      if (!cloud.normals.empty()) {
+        Eigen::Vector3d n = cloud.normals[i].cast<double>();
+        const ProbeHit ahead = Probe(g, p, n, v, probe_m, &cursor),
+                       behind = Probe(g, p, -n, v, probe_m, &cursor);
+        const bool weigh = virtual_views && behind.label >= 0;
+        l = ahead.label >= 0 && (!weigh || ahead.steps + overrule_steps > behind.steps)
+                ? ahead.label
+                : behind.label;
+      }
+      (*by_probe)[i] = l >= 0;
+      if (l < 0)
+        l = Vote(g, int(std::floor(p.x() / v)), int(std::floor(p.y() / v)),
+                 int(std::floor(p.z() / v)), &cursor);
+      out[i] = l;
     }
-    (*by_probe)[i] = l >= 0;
-    if (l < 0)
-      l = VoteLabel(g, int(std::floor(p.x() / v)), int(std::floor(p.y() / v)),
-                    int(std::floor(p.z() / v)));
-    out[i] = l;
-  }
+  });
   return out;
 }
 

@@ -214,12 +214,15 @@ void FillFromNearest(const stages::internal::rooms::WallTest& walls, const std::
 // Merges the fragments touching over a wide interface that is not a
 // doorway, relabelling the voxels by group; returns the number of groups.
 int MergeTouching(const stages::internal::rooms::WallTest& walls, const std::vector<Key>& inside,
-                  const CoreLabels& labels, const RoomOptions& o, VoxelGrid* g) {
+                  const std::vector<Storey>& storeys, const CoreLabels& labels,
+                  const RoomOptions& o, VoxelGrid* g) {
   const double v = o.room_voxel_m;
   auto interfaces = stages::internal::rooms::FindInterfaces(*g, inside, v, walls);
   std::vector<int> merged = stages::internal::rooms::MergeFragments(
-      labels.count, interfaces, v, o.room_merge_min_interface_m2, o.room_merge_max_wall_ratio,
-      o.room_merge_free_area_m2);
+      labels.first_pass, labels.count, interfaces,
+      stages::internal::rooms::LabelsThroughWalls(*g, inside, storeys, walls, labels.first_pass,
+                                                  labels.count, o),
+      v, o.room_merge_min_interface_m2, o.room_merge_max_wall_ratio, o.room_merge_free_area_m2);
   for (const auto& f : interfaces)
     LogVerbose("rooms: labels " + std::to_string(f.a) + "-" + std::to_string(f.b) + ": " +
                std::to_string(f.faces) + " faces, " + std::to_string(f.wall_faces) +
@@ -445,7 +448,7 @@ RoomResult SegmentRooms(const WorkingCloud& cloud, const std::vector<Plane>& pla
   const CoreLabels labels = LabelCores(inside, storeys, r, r2, o, &g);
   const stages::internal::rooms::WallTest walls = WallLines(planes, o);
   FillFromNearest(walls, inside, o, &g);
-  const int groups = MergeTouching(walls, inside, labels, o, &g);
+  const int groups = MergeTouching(walls, inside, storeys, labels, o, &g);
 
   // Unseen space joins the room next to it only now, so that it neither
   // erodes nor links rooms through unobserved wall segments. It joins all

@@ -54,14 +54,27 @@ class VoxelGrid {
     return const_cast<VoxelGrid*>(this)->Find(i, j, k);
   }
   Voxel& At(int i, int j, int k);  // allocates the block when needed
-  // The caller's last block, so that concurrent readers share no state.
+  // The caller's recent blocks (absent ones too), so that concurrent readers
+  // share no state: direct-mapped by the blocks' low coordinate bits, so a
+  // 2x2x2 block neighbourhood never evicts itself.
   struct Cursor {
-    Key key = -1;
-    void* block = nullptr;
+    static constexpr int kSlots = 8;
+    Key key[kSlots] = {-1, -1, -1, -1, -1, -1, -1, -1};
+    void* block[kSlots] = {};
   };
   // Find with the caller's cursor: safe from several threads while no
   // block is added.
   Voxel* Find(int i, int j, int k, Cursor* c);
+  const Voxel* Find(int i, int j, int k, Cursor* c) const {
+    return const_cast<VoxelGrid*>(this)->Find(i, j, k, c);
+  }
+  // Whether all 26 neighbours of (i, j, k) lie in its own block; then the
+  // neighbour (di, dj, dk) of its voxel v is v + NeighbourOffset(di, dj, dk).
+  static bool InBlockInterior(int i, int j, int k) {
+    auto inner = [](int c) { return unsigned((c & (kB - 1)) - 1) < unsigned(kB - 2); };
+    return inner(i) && inner(j) && inner(k);
+  }
+  static int NeighbourOffset(int di, int dj, int dk) { return di + kB * dj + kB * kB * dk; }
   size_t blocks() const { return blocks_.size(); }
   size_t bytes() const { return blocks_.size() * (sizeof(Block) + 32); }
 
@@ -71,10 +84,19 @@ class VoxelGrid {
   static int Local(int i, int j, int k) {
     return (i & (kB - 1)) + kB * (j & (kB - 1)) + kB * kB * (k & (kB - 1));
   }
+  // Recently looked-up blocks, absent ones too (nullptr): the morphology's
+  // neighbour lookups alternate between a few adjacent blocks, and the
+  // hash map's lookup was most of their cost. At() keeps it current.
+  struct CacheSlot {
+    Key key = -1;
+    Block* block = nullptr;
+  };
+  static constexpr int kCacheSlots = 64;
+  static int CacheSlotOf(int bi, int bj, int bk) { return (bi & 3) + 4 * (bj & 3) + 16 * (bk & 3); }
+  Block* FindBlock(int bi, int bj, int bk);
   std::unordered_map<Key, int32_t> index_;
   std::vector<std::unique_ptr<Block>> blocks_;
-  Key last_key_ = -1;
-  Block* last_ = nullptr;
+  std::array<CacheSlot, kCacheSlots> cache_;
 };
 
 // Neighbour offsets of a 6, 18 or 26 connectivity.
@@ -99,8 +121,9 @@ void Grow(VoxelGrid* g, const std::vector<Key>& voxels, uint8_t allowed, int con
 int VoteLabel(const VoxelGrid& g, int i, int j, int k);
 
 // Room label of every working point: the first labelled voxel within probe_m
-// along its normal, then against it, else the vote of its voxel's
-// neighbours; by_probe marks the points labelled along their normal.
+// along its normal, then against it (with virtual viewpoints: the other side
+// when its label fills clearly more of the probe), else the vote of its
+// voxel's neighbours; by_probe marks the points labelled by a probe.
 std::vector<int32_t> LabelPoints(const WorkingCloud& cloud, const VoxelGrid& g, double voxel_m,
                                  double probe_m, std::vector<char>* by_probe);
 
