@@ -93,5 +93,34 @@ TEST(OpeningsWalls, DoorsBesideATJunction) {
   }
 }
 
+// A 5 x 4 room with a 1.4 x 1.1 m window (sill 0.9 m) in its far wall and a
+// curtain hanging 10 cm in front of the wall over the window's left 57%: the
+// right part is seen through, the curtain stands on the face within the
+// wall's depth like a mounted panel, but what is left uncovered is window
+// sized. Real rooms have curtains and blinds (pcl_room_scans/room_scan1).
+TEST(OpeningsWalls, WindowHalfBehindACurtainIsAWindow) {
+  sim::Scene s;
+  s.rooms = {Room({{0, 0}, {5, 0}, {5, 4}, {0, 4}})};
+  sim::SceneWindow win;
+  win.at = {2.5, 4.0};
+  win.width_m = 1.4, win.height_m = 1.1, win.sill_m = 0.9;
+  s.windows = {win};
+  sim::SceneBox curtain;
+  curtain.min = {1.6, 3.88, 0.7};
+  curtain.max = {2.6, 3.90, 2.3};
+  s.boxes = {curtain};
+  s.doors = {Door(1.0, 0.0)};
+  sim::SceneStation st;
+  st.position = {2.5, 1.5, 1.4};
+  s.stations = {st};
+  const std::vector<Opening> found = Openings(s);
+  const Opening* window = nullptr;
+  for (const Opening& o : found)
+    if (o.cls == PointClass::kWindow) window = &o;
+  ASSERT_NE(window, nullptr);
+  EXPECT_NEAR(window->center.x() + 0.5 * window->width_m, 3.2, 0.05);  // the seen jamb
+  EXPECT_NEAR(window->center.z() + 0.5 * window->height_m, 2.0, 0.05);
+}
+
 }  // namespace
 }  // namespace scan2bim
