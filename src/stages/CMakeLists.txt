@@ -21,10 +21,12 @@ add_library(scan2bim_stages STATIC
   slab_raster.cc
   detect_openings.cc
   opening_raster.cc
+  opening_corners.cc
   opening_point_index.cc
   opening_rules.cc
   opening_trim.cc
   opening_shapes.cc
+  opening_windows.cc
   segment_rooms.cc
   sensor_origins.cc
   room_grid.cc

@@ -5,6 +5,7 @@
 #include <limits>
 #include <optional>
 
+#include "internal/openings_corners.h"
 #include "internal/openings_raster.h"
 #include "internal/openings_shapes.h"
 #include "scan2bim/core/math.h"
@@ -16,6 +17,12 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Furniture that could hide a wall stands within this of it (its depth).
 constexpr double kNearM = 1.0;
+
+// The body of a wall reaching the ceiling begins this close behind its face
+// (the thinnest, a stud partition, is 7-10 cm thick): ceiling points this
+// close to the face on both sides pass over the wall, so it stops short of
+// the ceiling (both: the side of virtual viewpoints may be wrong).
+constexpr double kWallBodyM = 0.05;
 
 // Auto range noise of depth cameras, the planes stage's value (Kinect v1 disparity steps).
 constexpr double kDepthCameraNoisePerM2 = 0.003;
@@ -60,29 +67,6 @@ void StoreyOf(const Plane& w, const std::vector<Plane>& planes, double margin, d
   const Levels any = NearestLevels(planes, mid, [](const Plane&) { return true; });
   *floor_z = over.floor_z ? *over.floor_z : any.floor_z.value_or(w.min.z());
   *ceiling_z = over.ceiling_z ? *over.ceiling_z : any.ceiling_z.value_or(w.max.z());
-}
-
-// Extends [u0, u1] to the corners with the walls that reach this wall's line
-// (paper 000 §4.1: doors on the border of a wall segment).
-void ExtendToCorners(const WorkingCloud& cloud, const Plane& w, const std::vector<Plane>& planes,
-                     const OpeningOptions& o, WallRaster* r, double* u1) {
-  for (const Plane& q : planes) {
-    if (q.cls != PointClass::kWall || q.id == w.id) continue;
-    Eigen::Vector2d nq(q.normal.x(), q.normal.y());
-    nq.normalize();
-    if (std::abs(nq.dot(r->n)) > std::cos(o.opening_parallel_tol_deg * kDeg)) continue;
-    // q must end at this wall's line from the room side (a corner), not cross it.
-    double lo = kInf;
-    for (int32_t i : q.inliers) {
-      Eigen::Vector2d xy(cloud.points[i].x(), cloud.points[i].y());
-      lo = std::min(lo, r->n.dot(xy) - r->offset_h);
-    }
-    if (std::abs(lo) > o.opening_corner_contact_m) continue;
-    const double oq = nq.dot(Eigen::Vector2d(q.centroid.x(), q.centroid.y()));
-    const double uc = (oq - r->offset_h * nq.dot(r->n)) / nq.dot(r->t);
-    if (uc < r->u0 && r->u0 - uc <= o.opening_corner_reach_m) r->u0 = uc;
-    if (uc > *u1 && uc - *u1 <= o.opening_corner_reach_m) *u1 = uc;
-  }
 }
 
 // Leaves merged into the wall plane (a closed door recessed by a few cm is
@@ -192,11 +176,13 @@ WallRaster EmptyRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
     r.u0 = std::min(r.u0, u);
     u1 = std::max(u1, u);
   }
-  ExtendToCorners(cloud, w, planes, o, &r, &u1);
+  r.meeting = MeetingWalls(cloud, w, planes, o, r);
+  ExtendToCorners(r.meeting, o, &r, &u1);
   r.nu = std::max(1, static_cast<int>(std::ceil((u1 - r.u0) / r.cell)));
   r.nv = std::max(1, static_cast<int>(std::ceil((r.ceiling_z - r.floor_z) / r.cell)));
   const size_t cells = static_cast<size_t>(r.nu) * r.nv;
-  for (auto* v : {&r.wall, &r.edge, &r.face, &r.through, &r.shadow, &r.leaf, &r.frame, &r.near})
+  for (auto* v :
+       {&r.wall, &r.edge, &r.face, &r.through, &r.shadow, &r.leaf, &r.frame, &r.near, &r.cover})
     v->assign(cells, 0);
   r.through_by.assign(cells, 0);
   r.shadow_by.assign(cells, 0);
@@ -360,6 +346,14 @@ void ScanPoints(const WorkingCloud& cloud, const Plane& w, const std::vector<Pla
       ++r->face[r->Index(iu, iv)];
       if (plane_of[i] < 0 && dp <= 0.25 * face_band) r->edge_uv.push_back(uv);
     }
+    const int k = plane_of[i];
+    if (k >= 0 && planes[k].cls == PointClass::kCeiling && std::abs(dp) >= face_band &&
+        std::abs(dp) <= kWallBodyM && uv.x() >= r->u0 && uv.x() <= r->U(r->nu))
+      (dp > 0 ? r->ceiling_front_uv : r->ceiling_behind_uv).push_back(uv);
+    // Something mounted on the face (a panel, a dispenser, a blind) hides it.
+    if (dp >= face_band && dp <= o.opening_depth_max_m && !slab(i) && plane_of[i] != own &&
+        r->Cell(uv.x(), uv.y(), &iu, &iv))
+      ++r->cover[r->Index(iu, iv)];
     if (oi >= 0) vote(i, p, oi, dp, d_o, range2);
   }
 }
@@ -438,6 +432,7 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const RasterPointIndex& index,
                                   o.opening_alpha_radius_m * o.opening_alpha_radius_m,
                                   Eigen::Vector2d(r.u0, v_lo), Eigen::Vector2d(r.U(r.nu), v_hi));
   RasterizeGaps(rings, v_lo, v_hi, &r);
+  CloseJunctions(&r);
   return r;
 }
 

@@ -14,6 +14,12 @@
 
 namespace scan2bim::stages::internal {
 
+// A wall meeting another's face line (corner or T junction): where along
+// it (u) and over which heights.
+struct MeetingWall {
+  double u, z0, z1;
+};
+
 struct WallRaster {
   // Frame: u = t . xy, the face at n . xy = offset_h (horizontal unit normal).
   Eigen::Vector2d n = Eigen::Vector2d::UnitX(), t = Eigen::Vector2d::UnitY();
@@ -30,6 +36,7 @@ struct WallRaster {
     for (double z : ceilings)
       if (z >= vt - contact_m && z > *floor) *ceiling = std::min(*ceiling, z);
   }
+  std::vector<MeetingWall> meeting;  // walls ending at the face line
   double u0 = 0, cell = 0.05;
   int nu = 0, nv = 0;
   // Per cell (index iv * nu + iu):
@@ -42,11 +49,15 @@ struct WallRaster {
   std::vector<int32_t> leaf;                    // points a leaf offset from the face (closed door)
   std::vector<int32_t> frame;                   // points behind the face within the wall depth
   std::vector<int32_t>
-      near;               // points off any slab or this wall 5 cm-1 m from the face (either side)
-  std::vector<char> gap;  // outside the wall's alpha shape
+      near;  // points off any slab or this wall 5 cm-1 m from the face (either side)
+  std::vector<int32_t> cover;  // points standing just in front of the face, within the wall depth
+  std::vector<char> gap;       // outside the wall's alpha shape
   std::vector<Eigen::Vector2d> wall_uv;     // kept wall inliers in (u, v)
   std::vector<Eigen::Vector2d> edge_uv;     // unassigned points on the face (edges of openings)
   std::vector<Eigen::Vector2d> through_uv;  // where rays seen through crossed the face
+  // Ceiling points within kWallBodyM of the face (opening_raster.cc), in front
+  // of it and behind it: both where the ceiling passes over the wall's line.
+  std::vector<Eigen::Vector2d> ceiling_front_uv, ceiling_behind_uv;
 
   int Index(int iu, int iv) const { return iv * nu + iu; }
   bool Cell(double u, double v, int* iu, int* iv) const {
