@@ -200,7 +200,8 @@ with open(md, "w") as out:
 print(open(md).read())
 EOF
 echo "(doors / windows P: precision, with matched / truth count; R obs: recall over the openings the scan"
-echo " observed (>= 100 truth points per m2 on their surround, see evaluate), with matched / observed count; rooms found: truth rooms with >= 50% of their"
+echo " observed (both jambs, or a jamb with the head and sill, seen on the host wall at >= 100 truth points per m2, see eval/observed.h),"
+echo " with matched / observed count; rooms found: truth rooms with >= 50% of their"
 echo " points in one predicted room / truth rooms seen; mean rooms found = mean share; room area err: median"
 echo " |area - truth| / truth over the rooms found, obs: against the observed part (truth floor/ceiling"
 echo " points' cells, closed over 0.8 m gaps); wall compl. obs: completeness over the truth wall pieces"

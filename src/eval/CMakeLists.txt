@@ -1,7 +1,8 @@
 # Evaluation against ground truth: pure measures (measures.cc; walls in
 # measure_walls.cc), Evaluate() on plain data (evaluate.cc; the report's
 # elements read by model_elements.cc), its text summary
-# (summary.cc), observed openings (observed.cc) and the file loader of
+# (summary.cc), observed openings (observed_openings.cc), walls and rooms
+# (observed.cc) and the file loader of
 # `scan2bim evaluate` (load.cc).
 add_library(scan2bim_eval STATIC
   evaluate.cc
@@ -11,5 +12,6 @@ add_library(scan2bim_eval STATIC
   measures.cc
   measure_walls.cc
   observed.cc
+  observed_openings.cc
 )
 target_link_libraries(scan2bim_eval PUBLIC scan2bim_core PRIVATE scan2bim_formats)

@@ -54,6 +54,20 @@ json ClassificationJson(const ClassificationScores& s) {
           {"mean_iou_classes", miou}};
 }
 
+// Per truth opening: the cover of each side strip (null: absent) and the verdict.
+json ObservationJson(const std::vector<OpeningObservation>& obs,
+                     const std::vector<Opening>& truth) {
+  json out = json::array();
+  for (size_t i = 0; i < obs.size() && i < truth.size(); ++i) {
+    json o = {{"truth", truth[i].id}, {"observed", obs[i].Observed()}};
+    const char* names[4] = {"left", "right", "head", "sill"};
+    for (int k = 0; k < 4; ++k)
+      o[names[k]] = obs[i].known && obs[i].cover[k] >= 0 ? json(obs[i].cover[k]) : json(nullptr);
+    out.push_back(o);
+  }
+  return out;
+}
+
 json OpeningsJson(const OpeningScores& s, const std::vector<Opening>& truth,
                   const std::vector<Opening>& pred) {
   json matches = json::array(), missed = json::array(), fps = json::array();
@@ -297,24 +311,30 @@ std::string MissingModel(const ModelElements* rm, const ModelElements* tm) {
 }
 
 // Doors and windows matched, with recall over the openings the scan observed
-// when the truth cloud is there to measure each opening's ring density.
+// when the truth cloud is there to see each opening's surround.
 json EvaluateOpenings(const ModelElements& tm, const ModelElements& rm, const PointLabels* tp,
                       const EvaluateOptions& options) {
-  // Ring densities of doors then windows, in one pass over the truth points.
-  std::vector<double> density;
+  // Doors then windows together: a door beside a window limits its strips.
+  std::vector<OpeningObservation> seen;
   if (tp && !tp->xyz.empty()) {
     std::vector<Opening> all = tm.doors;
     all.insert(all.end(), tm.windows.begin(), tm.windows.end());
-    density = OpeningRingDensity(all, tp->xyz, tp->cls);
+    OpeningObservedOptions oo;
+    oo.min_density_per_m2 = options.opening_observed_min_density_per_m2;
+    oo.min_side_cover = options.opening_observed_min_side_cover;
+    seen = ObserveOpenings(all, tm.walls, tp->xyz, tp->cls, tp->element, oo);
   }
   auto score = [&](const std::vector<Opening>& truth, const std::vector<Opening>& pred,
                    size_t first) {
     OpeningScores s =
         MatchOpenings(truth, pred, options.opening_min_iou, options.opening_max_center_dist_m);
-    if (!density.empty())
-      ScoreObserved({density.begin() + first, density.begin() + first + truth.size()},
-                    options.opening_observed_min_density_per_m2, &s);
-    return OpeningsJson(s, truth, pred);
+    if (seen.empty()) return OpeningsJson(s, truth, pred);
+    const std::vector<OpeningObservation> part(seen.begin() + first,
+                                               seen.begin() + first + truth.size());
+    ScoreObserved(part, &s);
+    json j = OpeningsJson(s, truth, pred);
+    j["observation"] = ObservationJson(part, truth);
+    return j;
   };
   json op = json::object();
   op["door"] = score(tm.doors, rm.doors, 0);

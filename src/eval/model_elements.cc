@@ -79,6 +79,8 @@ Wall WallFromJson(const json& e, const std::string& id, const std::string& sourc
     w.top_z = w.bottom_z;  // unknown height
   w.thickness = OptNumber(e, "thickness");
   w.face_length = OptNumber(e, "face_length");
+  auto index = e.find("index");
+  if (index != e.end() && index->is_number_integer()) w.element = index->get<int>();
   const Eigen::Vector2d d = w.end - w.start;
   if (d.norm() > 0) {
     axes->by_id[id] = d.normalized();
@@ -104,6 +106,15 @@ PendingOpening OpeningFromJson(const json& e, bool door, const std::string& id,
   }
   auto h = e.find("host");
   if (h != e.end() && !h->is_null()) p.host = h->is_string() ? h->get<std::string>() : h->dump();
+  auto index = e.find("index");
+  if (index != e.end() && index->is_number_integer()) p.o.element = index->get<int>();
+  // The simulator's truth: the wall faces the opening cuts, host first.
+  auto cuts = e.find("cuts");
+  if (cuts != e.end() && cuts->is_array())
+    for (const json& c : *cuts)
+      if (c.is_number_integer()) p.o.host_faces.push_back(c.get<int>());
+  if (p.o.host_faces.empty() && h != e.end() && h->is_number_integer())
+    p.o.host_faces.push_back(h->get<int>());
   return p;
 }
 

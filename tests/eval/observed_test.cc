@@ -1,23 +1,38 @@
-// Observed openings: the ring density around a truth opening decides whether
-// its recall counts in recall_observed.
+// Observed openings: the sides of a truth opening's surround seen on its host
+// wall decide whether its recall counts in recall_observed; observed walls
+// and rooms.
 #include "scan2bim/eval/observed.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 namespace scan2bim::eval {
 namespace {
 
-// A 6 x 2.5 m wall in the plane y = 0 sampled every `step` metres, with a
-// 1 x 2 m hole centred at x = 0 (a doorway from the floor).
-void AddWall(double step, std::vector<Eigen::Vector3d>* pts, std::vector<int32_t>* cls) {
+// A 6 x 2.5 m wall face (element 10) in the plane y = 0 sampled every `step`
+// metres, with a 1 x 2 m hole centred at x = 0 (a doorway from the floor).
+void AddWall(double step, std::vector<Eigen::Vector3d>* pts, std::vector<int32_t>* cls,
+             std::vector<int32_t>* element, double y = 0.0, int32_t id = 10) {
   for (double x = -3; x <= 3; x += step)
     for (double z = 0; z <= 2.5; z += step) {
       if (std::abs(x) < 0.5 && z < 2.0) continue;
-      pts->emplace_back(x, 0.0, z);
+      pts->emplace_back(x, y, z);
       cls->push_back(3);
+      element->push_back(id);
     }
+}
+
+Wall Face(int32_t id, double y) {
+  Wall w;
+  w.id = "w" + std::to_string(id);
+  w.element = id;
+  w.start = {-3, y};
+  w.end = {3, y};
+  w.bottom_z = 0;
+  w.top_z = 2.5;
+  return w;
 }
 
 Opening Door(double x) {
@@ -27,33 +42,111 @@ Opening Door(double x) {
   o.width = 1.0;
   o.height = 2.0;
   o.axis = Eigen::Vector2d::UnitX();
+  o.element = 20;
+  o.host_faces = {10};
   return o;
 }
 
-TEST(ObservedOpenings, RingDensityFollowsSampling) {
+using Obs = OpeningObservation;
+
+// Sampled every 5 cm (400 per m2) each side of the doorway is seen; every
+// 20 cm (25 per m2) none is. The floor (no wall) ends it below.
+TEST(ObservedOpenings, SidesFollowSampling) {
   for (double step : {0.05, 0.2}) {
     std::vector<Eigen::Vector3d> pts;
-    std::vector<int32_t> cls;
-    AddWall(step, &pts, &cls);
-    // Floor points in front of the wall are not frame: they must not count.
-    for (double x = -3; x <= 3; x += 0.02) {
+    std::vector<int32_t> cls, element;
+    AddWall(step, &pts, &cls, &element);
+    // Floor points in front of the wall are not its surround.
+    for (double x = -3; x <= 3; x += 0.01) {
       pts.emplace_back(x, 0.1, 0.0);
       cls.push_back(1);
+      element.push_back(1);
     }
-    std::vector<double> d = OpeningRingDensity({Door(0)}, pts, cls);
-    ASSERT_EQ(d.size(), 1u);
-    EXPECT_NEAR(d[0], 1 / (step * step), 0.25 / (step * step)) << "step " << step;
+    const std::vector<Obs> o = ObserveOpenings({Door(0)}, {Face(10, 0)}, pts, cls, element);
+    ASSERT_EQ(o.size(), 1u);
+    ASSERT_TRUE(o[0].known);
+    EXPECT_EQ(o[0].cover[Obs::kSill], -1) << "step " << step;
+    for (int s : {Obs::kLeft, Obs::kRight, Obs::kHead})
+      EXPECT_EQ(o[0].cover[s], step < 0.1 ? 1.0 : 0.0) << "step " << step << " side " << s;
+    EXPECT_EQ(o[0].Observed(), step < 0.1) << "step " << step;
   }
+}
+
+// Only the host face's own points count: another wall 12 cm behind it, seen
+// densely, does not make the doorway observed (the face itself unseen), nor
+// does any other truth element; without element labels it would.
+TEST(ObservedOpenings, OnlyTheHostFaceCounts) {
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<int32_t> cls, element;
+  AddWall(0.05, &pts, &cls, &element, -0.12, 11);
+  const std::vector<Wall> walls = {Face(10, 0), Face(11, -0.12)};
+  const std::vector<Obs> o = ObserveOpenings({Door(0)}, walls, pts, cls, element);
+  EXPECT_EQ(o[0].cover[Obs::kLeft], 0.0);
+  EXPECT_FALSE(o[0].Observed());
+  EXPECT_TRUE(ObserveOpenings({Door(0)}, walls, pts, cls, {})[0].Observed());
+}
+
+// One dense jamb is not enough (the data stops at a range limit in the
+// middle of the opening); one jamb with the head and sill is (the other
+// jamb hidden); a jamb at the end of its face (a corner) needs the head.
+TEST(ObservedOpenings, SidesNeeded) {
+  auto verdict = [](double l, double r, double h, double s) {
+    Obs o;
+    o.known = true;
+    o.cover[Obs::kLeft] = l, o.cover[Obs::kRight] = r, o.cover[Obs::kHead] = h;
+    o.cover[Obs::kSill] = s;
+    return o.Observed();
+  };
+  EXPECT_FALSE(verdict(0, 1, 0.2, 0));   // SampleHouse Kinect window_002's case
+  EXPECT_FALSE(verdict(0, 1, 1, -1));    // a door with one jamb and its head
+  EXPECT_TRUE(verdict(1, 1, 0, -1));     // both jambs
+  EXPECT_TRUE(verdict(0.2, 1, 1, 0.8));  // one jamb, head and sill
+  EXPECT_TRUE(verdict(-1, 1, 1, -1));    // a corner, a jamb and the head
+  EXPECT_FALSE(verdict(-1, 1, 0, -1));   // a corner and a jamb only
+  EXPECT_TRUE(verdict(-1, -1, 0.6, 0));  // the middle of a ribbon: head seen
+  EXPECT_TRUE(Obs().Observed());         // unknown: counted as observed
+}
+
+// Three windows in a row sharing 9 cm bars (a ribbon): the middle one's
+// jambs are its neighbours (absent), its head and sill seen: observed.
+TEST(ObservedOpenings, RibbonNeighboursEndTheJambs) {
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<int32_t> cls, element;
+  std::vector<Opening> w(3);
+  for (int k = 0; k < 3; ++k) {
+    w[k].id = "w" + std::to_string(k);
+    w[k].center = Eigen::Vector3d(1.59 * (k - 1), 0, 1.5);
+    w[k].width = 1.5, w[k].height = 1.0;
+    w[k].axis = Eigen::Vector2d::UnitX();
+    w[k].element = 20 + k;
+    w[k].host_faces = {10};
+  }
+  for (double x = -3; x <= 3; x += 0.05)
+    for (double z = 0; z <= 2.5; z += 0.05) {
+      const bool in_ribbon = std::abs(x) < 2.34 && z > 1.0 && z < 2.0;
+      const bool bar = in_ribbon && std::abs(std::abs(x) - 0.795) < 0.045;
+      if (in_ribbon && !bar) continue;
+      pts.emplace_back(x, 0, z);
+      cls.push_back(bar ? 5 : 3);
+      element.push_back(bar ? (x < 0 ? 20 : 21) : 10);
+    }
+  const std::vector<Obs> o = ObserveOpenings(w, {Face(10, 0)}, pts, cls, element);
+  EXPECT_EQ(o[1].cover[Obs::kLeft], -1);
+  EXPECT_EQ(o[1].cover[Obs::kRight], -1);
+  EXPECT_EQ(o[1].cover[Obs::kHead], 1.0);
+  EXPECT_TRUE(o[1].Observed());
+  EXPECT_EQ(o[0].cover[Obs::kLeft], 1.0);  // the ends' outer jambs are wall
+  EXPECT_TRUE(o[0].Observed() && o[2].Observed());
 }
 
 TEST(ObservedOpenings, RecallOverObservedOnly) {
   std::vector<Eigen::Vector3d> pts;
-  std::vector<int32_t> cls;
-  AddWall(0.05, &pts, &cls);
+  std::vector<int32_t> cls, element;
+  AddWall(0.05, &pts, &cls, &element);
   // Truth: the seen doorway and one 20 m away with no points around it.
   std::vector<Opening> truth = {Door(0), Door(20)};
   OpeningScores s = MatchOpenings(truth, {Door(0.02)}, 0.3, 0.5);
-  ScoreObserved(OpeningRingDensity(truth, pts, cls), 100, &s);
+  ScoreObserved(ObserveOpenings(truth, {Face(10, 0)}, pts, cls, element), &s);
   EXPECT_EQ(s.tp, 1);
   EXPECT_NEAR(*s.recall, 0.5, 1e-12);
   EXPECT_EQ(s.observed_count, 1);
@@ -61,10 +154,12 @@ TEST(ObservedOpenings, RecallOverObservedOnly) {
   EXPECT_NEAR(*s.recall_observed, 1.0, 1e-12);
   ASSERT_EQ(s.unobserved.size(), 1u);
   EXPECT_EQ(s.unobserved[0], 1);
-  // Without an axis the density is unknown and the opening counts as observed.
+  // Without an axis the surround is unknown and the opening counts as observed.
   Opening no_axis = Door(20);
   no_axis.axis = Eigen::Vector2d::Zero();
-  EXPECT_LT(OpeningRingDensity({no_axis}, pts, cls)[0], 0);
+  const Obs u = ObserveOpenings({no_axis}, {}, pts, cls, element)[0];
+  EXPECT_FALSE(u.known);
+  EXPECT_TRUE(u.Observed());
 }
 
 // A 10 m truth wall face seen only on its first 4 m (10 cm spacing); the

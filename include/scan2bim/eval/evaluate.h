@@ -23,6 +23,7 @@ struct EvaluateOptions {
   double opening_max_center_dist_m = 0.5;
   double room_found_min_share = 0.5;
   double opening_observed_min_density_per_m2 = 100;
+  double opening_observed_min_side_cover = 0.5;
   double wall_observed_min_density_per_m2 = 25;
   template <class V>
   void Visit(V& v) {
@@ -42,8 +43,11 @@ struct EvaluateOptions {
       "doors/windows: largest centre distance to match (metres)");
     v("opening_observed_min_density_per_m2", opening_observed_min_density_per_m2,
       Ge(0).Lt(kInfinity),
-      "doors/windows: truth points per m2 on an opening's surround for it to count as observed "
-      "(100: 10 cm spacing)");
+      "doors/windows: host-wall (or own) truth points per m2 for a 25 cm bin of a strip beside, "
+      "above or below an opening to count as seen (100: 10 cm spacing; see eval/observed.h)");
+    v("opening_observed_min_side_cover", opening_observed_min_side_cover, Ge(0).Le(1),
+      "doors/windows: share of a side strip's bins seen for that side to count as seen (an "
+      "opening is observed with both jambs, or one and the head and sill, seen)");
     v("wall_observed_min_density_per_m2", wall_observed_min_density_per_m2, Ge(0).Lt(kInfinity),
       "walls: truth wall points per m2 for a 25 cm piece of a truth wall to count as observed "
       "(25: 20 cm spacing)");

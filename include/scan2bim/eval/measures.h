@@ -67,6 +67,7 @@ struct Wall {
   // The room-side face length when the model gives it (axis lengths run
   // junction to junction, a wall thickness longer than the faces truth lists).
   std::optional<double> face_length;
+  int element = -1;  // the truth's element "index" (its points' element label), -1 unknown
   double Length() const { return (end - start).norm(); }
   double FaceLength() const { return face_length.value_or(Length()); }
   double Height() const { return top_z - bottom_z; }
@@ -154,6 +155,8 @@ struct Opening {
   double width = 0.0;
   double height = 0.0;
   Eigen::Vector2d axis = Eigen::Vector2d::Zero();
+  int element = -1;             // the truth's element "index" (its own points' label), -1 unknown
+  std::vector<int> host_faces;  // truth wall elements it cuts ("cuts", else "host"), host first
 };
 
 // Axis-aligned rectangle in wall-plane coordinates (u along the wall, z up).

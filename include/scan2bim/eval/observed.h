@@ -2,7 +2,8 @@
 // A simulated storey scanned from one station per room leaves many openings
 // occluded or sampled at decimetres (1 deg at 10 m is 17 cm); recall over
 // every truth opening then measures the scan, not the detector. Both recalls
-// are reported: over all truth openings and over the observed ones.
+// are reported: over all truth openings and over the observed ones. Doors and
+// windows: observed_openings.cc; walls and rooms: observed.cc.
 #pragma once
 
 #include <Eigen/Core>
@@ -14,19 +15,55 @@
 
 namespace scan2bim::eval {
 
-// Density (points per m2) of truth wall/door/window points on the frame
-// around each opening: the strips `ring_m` wide beside and above its
-// rectangle, within `depth_m` of its wall plane (either face). Openings
-// without a wall axis get -1 (unknown: counted as observed).
-std::vector<double> OpeningRingDensity(const std::vector<Opening>& openings,
-                                       const std::vector<Eigen::Vector3d>& points,
-                                       const std::vector<int32_t>& truth_class, double ring_m = 0.5,
-                                       double depth_m = 0.4);
+// Whether the scan observed each truth door or window well enough to find
+// it. A detector finds an opening as a hole in its wall bounded by seen wall
+// (or by its own frame, reveals or leaf), so each side of the surround is
+// looked at on its own: the strips `strip_m` beside (the jambs), above (the
+// head) and below (the sill) it, each reaching `band_m` into the opening,
+// with only the opening's host wall faces' points (both faces of the wall,
+// from the truth's "cuts") and the opening's own points counting, not other
+// walls in front or behind. A side is seen when min_side_cover of its
+// `bin_m` bins hold min_density_per_m2; it is absent (nothing to see) when
+// the host face ends there (a corner, floor, ceiling) or a neighbouring
+// opening on the same wall takes its place (a ribbon's shared jamb bar).
+// Observed: both jambs seen; or a jamb with the other absent and the head or
+// sill seen; or a jamb with both head and sill seen. One dense side is not
+// enough: a Kinect sweep stops at its ~4.5 m range in the middle of a far
+// window, seeing the near jamb but neither the far one nor the wall below.
+struct OpeningObservedOptions {
+  double strip_m = 0.5;             // width of each side strip out of the opening
+  double band_m = 0.1;              // each strip reaches this far into the opening (frame, reveal)
+  double depth_m = 0.6;             // points this far from the wall plane (a 0.6 m wall's far face)
+  double bin_m = 0.25;              // bin length along each strip
+  double min_density_per_m2 = 100;  // points per m2 for a bin to be seen (10 cm spacing)
+  double min_side_cover = 0.5;      // share of a strip's bins seen for the side to be seen
+  double min_present_share = 0.3;   // a strip cut shorter than this share of strip_m is absent
+  // Throws Error("evaluate", "", ...) on a value out of range.
+  void Check() const;
+};
 
-// Recall over the openings whose ring density reaches `min_density_per_m2`
-// (unknown densities count as observed). Sets s->observed_count,
-// s->tp_observed, s->recall_observed and s->unobserved.
-void ScoreObserved(const std::vector<double>& density, double min_density_per_m2, OpeningScores* s);
+// Per truth opening: the cover of each side (share of bins seen; -1 absent).
+struct OpeningObservation {
+  enum Side { kLeft = 0, kRight = 1, kHead = 2, kSill = 3 };
+  bool known = false;  // false: no wall axis or size (counted as observed)
+  double cover[4] = {-1, -1, -1, -1};
+  double min_side_cover = 0.5;
+  bool Observed() const;
+};
+
+// `walls`: the truth walls (their `element` and extent limit the strips);
+// `truth_element`: the truth cloud's element labels (empty: any wall / door /
+// window point within depth_m counts, as for a truth without elements).
+std::vector<OpeningObservation> ObserveOpenings(const std::vector<Opening>& openings,
+                                                const std::vector<Wall>& walls,
+                                                const std::vector<Eigen::Vector3d>& points,
+                                                const std::vector<int32_t>& truth_class,
+                                                const std::vector<int32_t>& truth_element,
+                                                const OpeningObservedOptions& options = {});
+
+// Recall over the openings observed (unknown ones count as observed). Sets
+// s->observed_count, s->tp_observed, s->recall_observed and s->unobserved.
+void ScoreObserved(const std::vector<OpeningObservation>& observation, OpeningScores* s);
 
 // Per truth wall, which `bin_m` long pieces along it the scan observed: the
 // truth wall points within `depth_m` of the face line, between its bottom and
