@@ -1,4 +1,5 @@
-# Evaluation against ground truth: pure measures (measures.cc; walls in
+# Evaluation against ground truth: pure measures (measures.cc; ribbon windows
+# in match_ribbons.cc; walls in
 # measure_walls.cc), Evaluate() on plain data (evaluate.cc; the report's
 # elements read by model_elements.cc), its text summary
 # (summary.cc), observed openings (observed_openings.cc), walls and rooms
@@ -10,6 +11,7 @@ add_library(scan2bim_eval STATIC
   summary.cc
   load.cc
   measures.cc
+  match_ribbons.cc
   measure_walls.cc
   observed.cc
   observed_openings.cc

@@ -77,7 +77,8 @@ json OpeningsJson(const OpeningScores& s, const std::vector<Opening>& truth,
                        {"iou", m.iou},
                        {"center_distance_m", m.center_distance_m},
                        {"width_error_m", m.width_error_m},
-                       {"height_error_m", m.height_error_m}});
+                       {"height_error_m", m.height_error_m},
+                       {"ribbon", m.ribbon}});
   for (int i : s.missed) missed.push_back(truth[i].id);
   for (int i : s.false_positives) fps.push_back(pred[i].id);
   json unobserved = json::array();
@@ -327,7 +328,8 @@ json EvaluateOpenings(const ModelElements& tm, const ModelElements& rm, const Po
   auto score = [&](const std::vector<Opening>& truth, const std::vector<Opening>& pred,
                    size_t first) {
     OpeningScores s =
-        MatchOpenings(truth, pred, options.opening_min_iou, options.opening_max_center_dist_m);
+        MatchOpenings(truth, pred, options.opening_min_iou, options.opening_max_center_dist_m,
+                      &truth == &tm.windows ? options.window_ribbon_max_gap_m : 0.0);
     if (seen.empty()) return OpeningsJson(s, truth, pred);
     const std::vector<OpeningObservation> part(seen.begin() + first,
                                                seen.begin() + first + truth.size());

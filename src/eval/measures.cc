@@ -123,7 +123,7 @@ double OpeningIoU(const Opening& truth, const Opening& pred) {
 }
 
 OpeningScores MatchOpenings(const std::vector<Opening>& truth, const std::vector<Opening>& pred,
-                            double min_iou, double max_center_dist_m) {
+                            double min_iou, double max_center_dist_m, double ribbon_max_gap_m) {
   OpeningScores s;
   s.truth_count = static_cast<int>(truth.size());
   s.pred_count = static_cast<int>(pred.size());
@@ -146,7 +146,6 @@ OpeningScores MatchOpenings(const std::vector<Opening>& truth, const std::vector
     return std::tie(a.t, a.p) < std::tie(b.t, b.p);
   });
   std::vector<bool> tused(truth.size()), pused(pred.size());
-  std::vector<double> werr, herr, ious;
   for (const Cand& c : cands) {
     if (tused[c.t] || pused[c.p]) continue;
     tused[c.t] = pused[c.p] = true;
@@ -157,13 +156,21 @@ OpeningScores MatchOpenings(const std::vector<Opening>& truth, const std::vector
     m.center_distance_m = c.dist;
     m.width_error_m = pred[c.p].width - truth[c.t].width;
     m.height_error_m = pred[c.p].height - truth[c.t].height;
+    s.matches.push_back(m);
+  }
+  if (ribbon_max_gap_m > 0)
+    MatchRibbons(truth, pred, min_iou, max_center_dist_m, ribbon_max_gap_m, &s.matches);
+  std::sort(s.matches.begin(), s.matches.end(),
+            [](const OpeningMatch& a, const OpeningMatch& b) { return a.truth < b.truth; });
+  std::fill(tused.begin(), tused.end(), false);
+  std::fill(pused.begin(), pused.end(), false);
+  std::vector<double> werr, herr, ious;
+  for (const OpeningMatch& m : s.matches) {
+    tused[m.truth] = pused[m.pred] = true;
     werr.push_back(std::abs(m.width_error_m));
     herr.push_back(std::abs(m.height_error_m));
     ious.push_back(m.iou);
-    s.matches.push_back(m);
   }
-  std::sort(s.matches.begin(), s.matches.end(),
-            [](const OpeningMatch& a, const OpeningMatch& b) { return a.truth < b.truth; });
   for (size_t i = 0; i < truth.size(); ++i)
     if (!tused[i]) s.missed.push_back(static_cast<int>(i));
   for (size_t i = 0; i < pred.size(); ++i)
@@ -171,7 +178,9 @@ OpeningScores MatchOpenings(const std::vector<Opening>& truth, const std::vector
   s.tp = static_cast<int>(s.matches.size());
   s.fp = static_cast<int>(s.false_positives.size());
   s.fn = static_cast<int>(s.missed.size());
-  s.precision = Ratio(s.tp, s.tp + s.fp);
+  // Precision over the predictions (a ribbon's one window is one right
+  // prediction), recall over the truth; the same as tp / (tp + fp) one-to-one.
+  s.precision = Ratio(s.pred_count - s.fp, s.pred_count);
   s.recall = Ratio(s.tp, s.tp + s.fn);
   if (s.precision && s.recall) {
     double sum = *s.precision + *s.recall;

@@ -108,6 +108,8 @@ PendingOpening OpeningFromJson(const json& e, bool door, const std::string& id,
   if (h != e.end() && !h->is_null()) p.host = h->is_string() ? h->get<std::string>() : h->dump();
   auto index = e.find("index");
   if (index != e.end() && index->is_number_integer()) p.o.element = index->get<int>();
+  auto parts = e.find("parts");
+  if (parts != e.end() && parts->is_number_integer()) p.o.parts = parts->get<int>();
   // The simulator's truth: the wall faces the opening cuts, host first.
   auto cuts = e.find("cuts");
   if (cuts != e.end() && cuts->is_array())

@@ -24,6 +24,7 @@ struct EvaluateOptions {
   double room_found_min_share = 0.5;
   double opening_observed_min_density_per_m2 = 100;
   double opening_observed_min_side_cover = 0.5;
+  double window_ribbon_max_gap_m = 0.15;
   double wall_observed_min_density_per_m2 = 25;
   template <class V>
   void Visit(V& v) {
@@ -48,6 +49,9 @@ struct EvaluateOptions {
     v("opening_observed_min_side_cover", opening_observed_min_side_cover, Ge(0).Le(1),
       "doors/windows: share of a side strip's bins seen for that side to count as seen (an "
       "opening is observed with both jambs, or one and the head and sill, seen)");
+    v("window_ribbon_max_gap_m", window_ribbon_max_gap_m, Ge(0).Lt(kInfinity),
+      "windows: a model window of k parts may match k truth windows in a row, adjacent within "
+      "this gap or shared bar (metres; 0 = one-to-one only)");
     v("wall_observed_min_density_per_m2", wall_observed_min_density_per_m2, Ge(0).Lt(kInfinity),
       "walls: truth wall points per m2 for a 25 cm piece of a truth wall to count as observed "
       "(25: 20 cm spacing)");
@@ -83,10 +87,10 @@ struct ModelElements {
 };
 
 struct EvalInput {
-  std::optional<PointLabels> result_points;  // labels.ply
-  std::optional<PointLabels> truth_points;   // truth PLY
-  std::optional<ModelElements> result_model; // report.json
-  std::optional<ModelElements> truth_model;  // SCAN.truth.json
+  std::optional<PointLabels> result_points;          // labels.ply
+  std::optional<PointLabels> truth_points;           // truth PLY
+  std::optional<ModelElements> result_model;         // report.json
+  std::optional<ModelElements> truth_model;          // SCAN.truth.json
   nlohmann::json inputs = nlohmann::json::object();  // file names, echoed in the output
   std::vector<std::string> warnings;
 };

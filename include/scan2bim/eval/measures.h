@@ -30,8 +30,8 @@ struct ConfusionMatrix {
 
 // Both vectors hold class ids in [0, num_classes) and have the same length;
 // throws Error("evaluate", "", ...) otherwise.
-ConfusionMatrix PointConfusion(const std::vector<int32_t>& truth,
-                               const std::vector<int32_t>& pred, int num_classes);
+ConfusionMatrix PointConfusion(const std::vector<int32_t>& truth, const std::vector<int32_t>& pred,
+                               int num_classes);
 
 struct ClassScore {
   int64_t tp = 0, fp = 0, fn = 0, tn = 0;
@@ -62,8 +62,8 @@ struct Wall {
   Eigen::Vector2d start = Eigen::Vector2d::Zero();
   Eigen::Vector2d end = Eigen::Vector2d::Zero();
   double bottom_z = 0.0;
-  double top_z = 0.0;                // top_z <= bottom_z: height unknown
-  std::optional<double> thickness;   // metres, when known
+  double top_z = 0.0;               // top_z <= bottom_z: height unknown
+  std::optional<double> thickness;  // metres, when known
   // The room-side face length when the model gives it (axis lengths run
   // junction to junction, a wall thickness longer than the faces truth lists).
   std::optional<double> face_length;
@@ -75,9 +75,9 @@ struct Wall {
 };
 
 struct WallScoreOptions {
-  double buffer_m = 0.10;         // b: a sample is covered within this distance
-  double cutoff_m = 0.10;         // r: accuracy uses distances up to this value
-  double sample_step_m = 0.02;    // spacing of the samples along each segment
+  double buffer_m = 0.10;          // b: a sample is covered within this distance
+  double cutoff_m = 0.10;          // r: accuracy uses distances up to this value
+  double sample_step_m = 0.02;     // spacing of the samples along each segment
   double match_min_overlap = 0.5;  // share of the shorter wall that must be covered
   double match_max_angle_deg = 20.0;
   // Truth walls are the faces seen from the rooms (the simulator's truth); a
@@ -105,8 +105,10 @@ struct WallScores {
   int truth_count = 0, pred_count = 0;
   double truth_length_m = 0.0, pred_length_m = 0.0;
   // Plan (length-weighted) measures.
-  std::optional<double> completeness;  // truth length within b of some predicted wall / truth length
-  std::optional<double> correctness;   // predicted length within b of some truth wall / predicted length
+  std::optional<double>
+      completeness;  // truth length within b of some predicted wall / truth length
+  std::optional<double>
+      correctness;  // predicted length within b of some truth wall / predicted length
   // Completeness over the truth wall pieces the scan observed, and their length.
   std::optional<double> completeness_observed;
   double observed_length_m = 0.0;
@@ -130,7 +132,7 @@ struct WallScores {
 
 // Which pieces of each truth wall the scan observed (eval/observed.h).
 struct WallObservation {
-  double bin_m = 0.25;                     // piece length along the wall
+  double bin_m = 0.25;                      // piece length along the wall
   std::vector<std::vector<char>> observed;  // per truth wall, per piece
   // Truth wall points of walls the truth does not list (the simulator lists
   // the faces towards the rooms in its truth; an IFC wall facing only other
@@ -157,6 +159,7 @@ struct Opening {
   Eigen::Vector2d axis = Eigen::Vector2d::Zero();
   int element = -1;             // the truth's element "index" (its own points' label), -1 unknown
   std::vector<int> host_faces;  // truth wall elements it cuts ("cuts", else "host"), host first
+  int parts = 1;                // a window's panes ("parts": mullions + 1)
 };
 
 // Axis-aligned rectangle in wall-plane coordinates (u along the wall, z up).
@@ -175,8 +178,9 @@ struct OpeningMatch {
   int truth = -1, pred = -1;
   double iou = 0.0;
   double center_distance_m = 0.0;
-  double width_error_m = 0.0;   // predicted minus truth
+  double width_error_m = 0.0;  // predicted minus truth
   double height_error_m = 0.0;
+  int ribbon = 1;  // > 1: one of the `ribbon` truth windows a window of as many parts matched
 };
 
 struct OpeningScores {
@@ -197,9 +201,25 @@ struct OpeningScores {
 };
 
 // Greedy one-to-one matching by decreasing IoU among pairs with
-// IoU >= min_iou and centre distance <= max_center_dist_m (one class at a time).
+// IoU >= min_iou and centre distance <= max_center_dist_m (one class at a
+// time); with ribbon_max_gap_m > 0, then MatchRibbons.
 OpeningScores MatchOpenings(const std::vector<Opening>& truth, const std::vector<Opening>& pred,
-                            double min_iou, double max_center_dist_m);
+                            double min_iou, double max_center_dist_m,
+                            double ribbon_max_gap_m = 0.0);
+
+// A predicted window of k >= 2 parts (panes between mullions) matched to k
+// truth windows in a row: parallel, on its wall plane, adjacent (gaps or
+// shared bars up to max_gap_m, sills and heads within it), whose union
+// rectangle passes the single-window rule against it (IoU >= min_iou,
+// centre within max_center_dist_m). Three IfcWindows sharing their jamb bars
+// are geometrically one window with two mullions: a detector cannot tell
+// them apart, and the part count says it saw the three panes. Only exactly k
+// (a wide window of one part matches one truth window at most), among truth
+// windows unmatched or matched to that prediction, when the union's IoU
+// beats its single match. Each member gets a match with the union's errors.
+void MatchRibbons(const std::vector<Opening>& truth, const std::vector<Opening>& pred,
+                  double min_iou, double max_center_dist_m, double max_gap_m,
+                  std::vector<OpeningMatch>* matches);
 
 // ---------------------------------------------------------------- rooms
 
@@ -223,7 +243,7 @@ struct RoomScores {
   std::vector<int64_t> row_totals;
   // matrix[t]: truth_ids.size() room columns, then over-segmentation, then unlabelled.
   std::vector<std::vector<double>> matrix;
-  std::vector<bool> found;       // primary covers >= found_min_share of the row
+  std::vector<bool> found;  // primary covers >= found_min_share of the row
   int found_count = 0;
   std::optional<double> correct_share;   // points in the primary segment of their room
   std::optional<double> majority_share;  // points in any segment whose majority is their room
@@ -232,8 +252,8 @@ struct RoomScores {
 };
 
 // Throws Error("evaluate", "", ...) when the sizes differ.
-RoomScores ScoreRooms(const std::vector<int32_t>& truth_room,
-                      const std::vector<int32_t>& pred_room, double found_min_share = 0.5);
+RoomScores ScoreRooms(const std::vector<int32_t>& truth_room, const std::vector<int32_t>& pred_room,
+                      double found_min_share = 0.5);
 
 // ---------------------------------------------------------------- helpers
 
