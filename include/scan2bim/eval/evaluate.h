@@ -23,6 +23,8 @@ struct EvaluateOptions {
   double opening_max_center_dist_m = 0.5;
   double room_found_min_share = 0.5;
   double opening_observed_min_density_per_m2 = 100;
+  double opening_observed_min_side_cover = 0.5;
+  double window_ribbon_max_gap_m = 0.15;
   double wall_observed_min_density_per_m2 = 25;
   template <class V>
   void Visit(V& v) {
@@ -42,8 +44,14 @@ struct EvaluateOptions {
       "doors/windows: largest centre distance to match (metres)");
     v("opening_observed_min_density_per_m2", opening_observed_min_density_per_m2,
       Ge(0).Lt(kInfinity),
-      "doors/windows: truth points per m2 on an opening's surround for it to count as observed "
-      "(100: 10 cm spacing)");
+      "doors/windows: host-wall (or own) truth points per m2 for a 25 cm bin of a strip beside, "
+      "above or below an opening to count as seen (100: 10 cm spacing; see eval/observed.h)");
+    v("opening_observed_min_side_cover", opening_observed_min_side_cover, Ge(0).Le(1),
+      "doors/windows: share of a side strip's bins seen for that side to count as seen (an "
+      "opening is observed with both jambs, or one and the head and sill, seen)");
+    v("window_ribbon_max_gap_m", window_ribbon_max_gap_m, Ge(0).Lt(kInfinity),
+      "windows: a model window of k parts may match k truth windows in a row, adjacent within "
+      "this gap or shared bar (metres; 0 = one-to-one only)");
     v("wall_observed_min_density_per_m2", wall_observed_min_density_per_m2, Ge(0).Lt(kInfinity),
       "walls: truth wall points per m2 for a 25 cm piece of a truth wall to count as observed "
       "(25: 20 cm spacing)");
@@ -79,10 +87,10 @@ struct ModelElements {
 };
 
 struct EvalInput {
-  std::optional<PointLabels> result_points;  // labels.ply
-  std::optional<PointLabels> truth_points;   // truth PLY
-  std::optional<ModelElements> result_model; // report.json
-  std::optional<ModelElements> truth_model;  // SCAN.truth.json
+  std::optional<PointLabels> result_points;          // labels.ply
+  std::optional<PointLabels> truth_points;           // truth PLY
+  std::optional<ModelElements> result_model;         // report.json
+  std::optional<ModelElements> truth_model;          // SCAN.truth.json
   nlohmann::json inputs = nlohmann::json::object();  // file names, echoed in the output
   std::vector<std::string> warnings;
 };
