@@ -8,6 +8,7 @@
 #include <optional>
 #include <unordered_map>
 
+#include "internal/classify_floors.h"
 #include "internal/classify_walls.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
@@ -400,6 +401,7 @@ void ClassifyPlanes(const WorkingCloud& cloud, const ClassifyOptions& o,
   const std::vector<int> facing = OrientSlabs(cloud, o, &planes);
   const Columns columns = BuildColumns(cloud, planes, facing, o.column_cell_m);
   ClassifyFloors(columns, facing, o, &planes);
+  stages::internal::DemoteRaisedFloors(cloud, o, &planes);
   ClassifyCeilings(cloud, columns, facing, o, &planes);
   const Levels global = GlobalLevels(cloud, planes);
   std::vector<int> wall_ids = stages::internal::ClassifyWalls(o, global, &planes);

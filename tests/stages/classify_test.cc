@@ -74,5 +74,61 @@ TEST(Classify, ClutterPlanesSayWhichWallTestTheyFailed) {
   EXPECT_EQ(front->reason, "vertical, stops short of the ceiling");
 }
 
+// Keeps the points with lo < z < hi (a merged cloud cropped in height, as
+// the TUM office rooms are), with their truth fields.
+PointCloud CropZ(const PointCloud& c, float lo, float hi) {
+  PointCloud out = c;
+  out.points.clear();
+  out.origin_index.clear();
+  for (auto& [name, v] : out.int_fields) v.clear();
+  for (size_t i = 0; i < c.size(); ++i) {
+    if (c.points[i].z() <= lo || c.points[i].z() >= hi) continue;
+    out.points.push_back(c.points[i]);
+    if (!c.origin_index.empty()) out.origin_index.push_back(c.origin_index[i]);
+    for (auto& [name, v] : out.int_fields) v.push_back(c.int_fields.at(name)[i]);
+  }
+  return out;
+}
+
+// An office of two TLS stations merged without origins, floor and ceiling
+// cropped (kept 0.07-2.2 m of a 2.8 m room): the desk tops are the lowest
+// up-facing surfaces left, but the scan goes on below them (their sides, the
+// walls, the cabinet); they are furniture, and the walls are still walls.
+TEST(Classify, CroppedOfficeKeepsItsWallsAndNoDeskFloor) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "scan2bim_classify_cropped.json").string();
+  {
+    std::ofstream f(path);
+    f << R"({"name": "office", "wall_thickness_m": 0.2,
+      "rooms": [{"name": "office", "polygon": [[0, 0], [4.5, 0], [4.5, 6], [0, 6]],
+                 "floor_z": 0.0, "ceiling_z": 2.8}],
+      "boxes": [{"name": "desk", "min": [0.6, 5.2, 0.0], "max": [3.0, 5.9, 0.75]},
+                {"name": "monitor", "min": [1.4, 5.6, 0.75], "max": [2.0, 5.7, 1.15]},
+                {"name": "table", "min": [1.5, 2.0, 0.0], "max": [3.1, 3.0, 0.72]},
+                {"name": "cabinet", "min": [4.0, 1.0, 0.0], "max": [4.5, 2.2, 1.2]}],
+      "stations": [{"position": [1.2, 1.5, 1.5]}, {"position": [3.5, 4.2, 1.5]}]})";
+  }
+  const sim::Scene scene = sim::LoadScene(path);
+  std::filesystem::remove(path);
+  sim::SimulateOptions tls;
+  tls.tls_step_deg = 0.5;
+  const PointCloud cloud =
+      testing::Bare(CropZ(sim::Simulate(scene, tls).cloud, 0.07f, 2.2f), 0, {0, 0, 0});
+  const FrameResult fr = DetectFrame(cloud, FrameOptions());
+  const WorkingCloud wc = Preprocess(cloud, fr.frame, PreprocessOptions());
+  std::vector<Plane> planes = DetectPlanes(wc, PlaneOptions());
+  ClassifyPlanes(wc, ClassifyOptions(), &planes);
+  int walls = 0, floors = 0;
+  for (const Plane& p : planes) {
+    walls += p.cls == PointClass::kWall;
+    floors += p.cls == PointClass::kFloor;
+    if (std::abs(p.normal.z()) > 0.9 && p.area_m2 > 0.5)
+      std::printf("slab z %.2f, %.2f m2: %s\n", p.centroid.z(), p.area_m2, p.reason.c_str());
+  }
+  EXPECT_EQ(fr.frame.up_axis, "z");
+  EXPECT_EQ(floors, 0);
+  EXPECT_GE(walls, 4);
+}
+
 }  // namespace
 }  // namespace scan2bim
