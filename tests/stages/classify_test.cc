@@ -74,15 +74,16 @@ TEST(Classify, ClutterPlanesSayWhichWallTestTheyFailed) {
   EXPECT_EQ(front->reason, "vertical, stops short of the ceiling");
 }
 
-// Keeps the points with lo < z < hi (a merged cloud cropped in height, as
-// the TUM office rooms are), with their truth fields.
-PointCloud CropZ(const PointCloud& c, float lo, float hi) {
+// Keeps the points `keep` accepts, with their truth fields (a merged cloud
+// cropped, as the TUM office rooms are in height).
+template <class Keep>
+PointCloud Crop(const PointCloud& c, Keep keep) {
   PointCloud out = c;
   out.points.clear();
   out.origin_index.clear();
   for (auto& [name, v] : out.int_fields) v.clear();
   for (size_t i = 0; i < c.size(); ++i) {
-    if (c.points[i].z() <= lo || c.points[i].z() >= hi) continue;
+    if (!keep(c.points[i])) continue;
     out.points.push_back(c.points[i]);
     if (!c.origin_index.empty()) out.origin_index.push_back(c.origin_index[i]);
     for (auto& [name, v] : out.int_fields) v.push_back(c.int_fields.at(name)[i]);
@@ -90,19 +91,17 @@ PointCloud CropZ(const PointCloud& c, float lo, float hi) {
   return out;
 }
 
-// An office of two TLS stations merged without origins, floor and ceiling
-// cropped (kept 0.07-2.2 m of a 2.8 m room): the desk tops are the lowest
-// up-facing surfaces left, but the scan goes on below them (their sides, the
-// walls, the cabinet); they are furniture, and the walls are still walls.
-TEST(Classify, CroppedOfficeKeepsItsWallsAndNoDeskFloor) {
+// An office 4.5 x 6 x 2.8 m with desks, a table and a cabinet, two TLS
+// stations merged without origins.
+PointCloud Office() {
   const std::string path =
-      (std::filesystem::temp_directory_path() / "scan2bim_classify_cropped.json").string();
+      (std::filesystem::temp_directory_path() / "scan2bim_classify_office.json").string();
   {
     std::ofstream f(path);
     f << R"({"name": "office", "wall_thickness_m": 0.2,
       "rooms": [{"name": "office", "polygon": [[0, 0], [4.5, 0], [4.5, 6], [0, 6]],
                  "floor_z": 0.0, "ceiling_z": 2.8}],
-      "boxes": [{"name": "desk", "min": [0.6, 5.2, 0.0], "max": [3.0, 5.9, 0.75]},
+      "boxes": [{"name": "desk", "min": [0.6, 5.0, 0.0], "max": [3.0, 5.9, 0.75]},
                 {"name": "monitor", "min": [1.4, 5.6, 0.75], "max": [2.0, 5.7, 1.15]},
                 {"name": "table", "min": [1.5, 2.0, 0.0], "max": [3.1, 3.0, 0.72]},
                 {"name": "cabinet", "min": [4.0, 1.0, 0.0], "max": [4.5, 2.2, 1.2]}],
@@ -112,22 +111,66 @@ TEST(Classify, CroppedOfficeKeepsItsWallsAndNoDeskFloor) {
   std::filesystem::remove(path);
   sim::SimulateOptions tls;
   tls.tls_step_deg = 0.5;
-  const PointCloud cloud =
-      testing::Bare(CropZ(sim::Simulate(scene, tls).cloud, 0.07f, 2.2f), 0, {0, 0, 0});
+  return testing::Bare(sim::Simulate(scene, tls).cloud, 0, {0, 0, 0});
+}
+
+struct Slabs {
+  int walls = 0, floors = 0;
+  std::vector<double> floor_z;
+};
+
+// Frame, preprocess, planes and classify; prints the slab candidates.
+Slabs Classified(const PointCloud& cloud) {
   const FrameResult fr = DetectFrame(cloud, FrameOptions());
+  EXPECT_EQ(fr.frame.up_axis, "z");
   const WorkingCloud wc = Preprocess(cloud, fr.frame, PreprocessOptions());
   std::vector<Plane> planes = DetectPlanes(wc, PlaneOptions());
   ClassifyPlanes(wc, ClassifyOptions(), &planes);
-  int walls = 0, floors = 0;
+  Slabs r;
   for (const Plane& p : planes) {
-    walls += p.cls == PointClass::kWall;
-    floors += p.cls == PointClass::kFloor;
+    r.walls += p.cls == PointClass::kWall;
+    if (p.cls == PointClass::kFloor) r.floor_z.push_back(p.centroid.z());
     if (std::abs(p.normal.z()) > 0.9 && p.area_m2 > 0.5)
       std::printf("slab z %.2f, %.2f m2: %s\n", p.centroid.z(), p.area_m2, p.reason.c_str());
   }
-  EXPECT_EQ(fr.frame.up_axis, "z");
-  EXPECT_EQ(floors, 0);
-  EXPECT_GE(walls, 4);
+  r.floors = static_cast<int>(r.floor_z.size());
+  return r;
+}
+
+// Floor and ceiling cropped (kept 0.07-2.2 m): the desk tops are the lowest
+// up-facing surfaces left, but the scan goes on below them (their sides, the
+// walls, the cabinet); they are furniture, and the walls are still walls.
+TEST(Classify, CroppedOfficeKeepsItsWallsAndNoDeskFloor) {
+  const Slabs r = Classified(
+      Crop(Office(), [](const Eigen::Vector3f& q) { return q.z() > 0.07f && q.z() < 2.2f; }));
+  EXPECT_EQ(r.floors, 0);
+  EXPECT_GE(r.walls, 4);
+}
+
+// As a view that sees only a bit of the floor: of the floor only a 1.2 x 1.3 m
+// corner is left, the ceiling cropped. That bit is the floor, the desks are not.
+TEST(Classify, OfficeWithABitOfFloorKeepsItAndNoDeskFloor) {
+  const Slabs r = Classified(Crop(Office(), [](const Eigen::Vector3f& q) {
+    return q.z() < 2.2f && (q.z() > 0.07f || (q.x() < 1.2f && q.y() < 1.3f));
+  }));
+  ASSERT_EQ(r.floors, 1);
+  EXPECT_NEAR(r.floor_z[0], 0.0, 0.05);
+  EXPECT_GE(r.walls, 2);  // those within wall_max_slab_distance_m of that bit
+}
+
+// The upper storey's floors have the whole lower storey below them, more
+// than a storey down: they stay floors (as a mezzanine over its hall would);
+// the planes stage joins the two rooms' floors of a storey into one plane.
+TEST(Classify, UpperStoreyFloorsOverTheLowerStoreyStayFloors) {
+  sim::SimulateOptions tls;
+  tls.tls_step_deg = 0.5;
+  const PointCloud bare =
+      testing::Bare(sim::Simulate(testing::Sample("two_storey"), tls).cloud, 0, {0, 0, 0});
+  const Slabs r = Classified(bare);
+  int upper = 0;
+  for (double z : r.floor_z) upper += std::abs(z - 3.0) < 0.05;
+  EXPECT_GE(upper, 1);
+  EXPECT_GT(testing::StageIoU(bare).floor, 0.9);
 }
 
 }  // namespace
