@@ -48,5 +48,31 @@ TEST(RealDataTest, KinectOffice1IsYDownWithFloorAndWalls) {
   EXPECT_EQ(far_walls, 1);
 }
 
+// A merged cloud (its default viewpoint dropped) with floor and ceiling
+// cropped: no slab is left to find, the walls still are; the desk tops, the
+// lowest up-facing surfaces left, are not the floor (the scan goes on below
+// them).
+TEST(RealDataTest, TumRoom1CroppedHasWallsAndNoDeskFloor) {
+  std::string path = testing::RealData("tum_office_rooms/room1_gt_fine.pcd");
+  if (path.empty()) GTEST_SKIP() << "real data not present";
+  ConvertResult r = Convert(ReadPointCloud(path), ConvertOptions());
+  auto n = PlaneCounts(r);
+  EXPECT_EQ(r.model.frame.up_axis, "z");
+  EXPECT_EQ(n[1], 0);
+  EXPECT_GE(n[3], 3);
+  EXPECT_EQ(r.model.rooms.size(), 1u);
+}
+
+// The second TUM room, cropped the same way (kept 1.5-3.44 m): no floor plane
+// either (its table top faces down by the point counts), its walls found.
+TEST(RealDataTest, TumRoom2CroppedHasWallsAndNoFloorPlane) {
+  std::string path = testing::RealData("tum_office_rooms/room2_gt_fine.pcd");
+  if (path.empty()) GTEST_SKIP() << "real data not present";
+  ConvertResult r = Convert(ReadPointCloud(path), ConvertOptions());
+  auto n = PlaneCounts(r);
+  EXPECT_EQ(n[1], 0);
+  EXPECT_GE(n[3], 3);
+}
+
 }  // namespace
 }  // namespace scan2bim
