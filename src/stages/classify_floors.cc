@@ -67,9 +67,8 @@ void DemoteRaisedFloors(const WorkingCloud& cloud, const ClassifyOptions& o,
     const double depth = z - NthSmallest(&below, size_t(kDepthQuantile * double(below.size())));
     char buf[128];
     std::snprintf(buf, sizeof buf,
-                  "classify: floor plane %d: %.0f%% of the points around it below, "
-                  "%.2f m deep",
-                  p.id, 100 * share, depth);
+                  "classify: floor plane %d: %.0f%% of the points around it below, to %.2f m", p.id,
+                  100 * share, depth);
     LogVerbose(buf);
     if (depth >= o.min_room_height_m) continue;  // a storey over another
     p.cls = PointClass::kOther;
