@@ -43,6 +43,19 @@ sim::SceneDoor Door(double x, double y) {
   return d;
 }
 
+// One room with a door at (1, 0), the given boxes and one station.
+sim::Scene OneStationRoom(const std::vector<Eigen::Vector2d>& polygon,
+                          const std::vector<sim::SceneBox>& boxes, const Eigen::Vector3d& station) {
+  sim::Scene s;
+  s.rooms = {Room(polygon)};
+  s.boxes = boxes;
+  s.doors = {Door(1.0, 0.0)};
+  sim::SceneStation st;
+  st.position = station;
+  s.stations = {st};
+  return s;
+}
+
 // A 5 x 4 room with a 15 cm wall stub from its back wall down to y = 2.5 and
 // a 25 mm toilet partition (0.5-1.8 m above the floor) from the stub's end to
 // the side wall, its face in the plane of the stub's end: that face is one
@@ -50,17 +63,12 @@ sim::SceneDoor Door(double x, double y) {
 // closed by the partition below, the stub's end on one side and the ceiling
 // strip above, but it is the partition's free top, no window.
 TEST(OpeningsWalls, NoWindowAboveALowPartition) {
-  sim::Scene s;
-  s.rooms = {Room({{0, 0}, {5, 0}, {5, 4}, {2.5, 4}, {2.5, 2.5}, {2.35, 2.5}, {2.35, 4}, {0, 4}})};
   sim::SceneBox partition;
   partition.min = {2.5, 2.5, 0.5};
   partition.max = {5.0, 2.525, 1.8};
-  s.boxes = {partition};
-  s.doors = {Door(1.0, 0.0)};
-  sim::SceneStation st;
-  st.position = {1.5, 1.0, 1.5};
-  s.stations = {st};
-  const std::vector<Opening> found = Openings(s);
+  const std::vector<Opening> found = Openings(
+      OneStationRoom({{0, 0}, {5, 0}, {5, 4}, {2.5, 4}, {2.5, 2.5}, {2.35, 2.5}, {2.35, 4}, {0, 4}},
+                     {partition}, {1.5, 1.0, 1.5}));
   ASSERT_EQ(found.size(), 1u);  // the door only
   EXPECT_EQ(found[0].cls, PointClass::kDoor);
   EXPECT_NEAR(found[0].center.x(), 1.0, 0.05);
@@ -99,20 +107,14 @@ TEST(OpeningsWalls, DoorsBesideATJunction) {
 // wall's depth like a mounted panel, but what is left uncovered is window
 // sized. Real rooms have curtains and blinds (pcl_room_scans/room_scan1).
 TEST(OpeningsWalls, WindowHalfBehindACurtainIsAWindow) {
-  sim::Scene s;
-  s.rooms = {Room({{0, 0}, {5, 0}, {5, 4}, {0, 4}})};
+  sim::SceneBox curtain;
+  curtain.min = {1.6, 3.88, 0.7};
+  curtain.max = {2.6, 3.90, 2.3};
+  sim::Scene s = OneStationRoom({{0, 0}, {5, 0}, {5, 4}, {0, 4}}, {curtain}, {2.5, 1.5, 1.4});
   sim::SceneWindow win;
   win.at = {2.5, 4.0};
   win.width_m = 1.4, win.height_m = 1.1, win.sill_m = 0.9;
   s.windows = {win};
-  sim::SceneBox curtain;
-  curtain.min = {1.6, 3.88, 0.7};
-  curtain.max = {2.6, 3.90, 2.3};
-  s.boxes = {curtain};
-  s.doors = {Door(1.0, 0.0)};
-  sim::SceneStation st;
-  st.position = {2.5, 1.5, 1.4};
-  s.stations = {st};
   const std::vector<Opening> found = Openings(s);
   const Opening* window = nullptr;
   for (const Opening& o : found)
