@@ -86,7 +86,8 @@ TEST(IfcOpenings, OpenHouseRibbonWindowKeptApartFromItsNeighbour) {
   const Scan s = Simulated("IfcOpenHouse_IFC4.ifc", "0", "openhouse");
   if (s.ply.empty()) GTEST_SKIP() << "IFC scenes unavailable";
   const nlohmann::json o = Openings(s, s.ply, "ply");
-  EXPECT_GE(o["window"]["tp"].get<int>(), 2);
+  // The ribbon's one window of 3 parts matches its three IfcWindows, plus the fourth.
+  EXPECT_EQ(o["window"]["tp"].get<int>(), 4);
   EXPECT_EQ(o["window"]["fp"].get<int>(), 0);
   std::ifstream in(s.dir + "/ply/report.json");
   const nlohmann::json report = nlohmann::json::parse(in);
