@@ -29,6 +29,7 @@ add_library(scan2bim_stages STATIC
   opening_shapes.cc
   opening_windows.cc
   segment_rooms.cc
+  room_describe.cc
   sensor_origins.cc
   room_grid.cc
   room_cells.cc
