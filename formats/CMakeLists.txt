@@ -40,6 +40,7 @@ add_library(scan2bim_formats STATIC
   ptx_reader.cc
   ply_header.cc
   ply_reader.cc
+  ply_binary.cc
   ply_writer.cc
   point_stream.cc
   read_cloud.cc
