@@ -8,6 +8,7 @@
 #include <optional>
 #include <unordered_map>
 
+#include "internal/classify_cut_tops.h"
 #include "internal/classify_floors.h"
 #include "internal/classify_walls.h"
 #include "scan2bim/core/error.h"
@@ -404,7 +405,9 @@ void ClassifyPlanes(const WorkingCloud& cloud, const ClassifyOptions& o,
   stages::internal::DemoteRaisedFloors(cloud, o, &planes);
   ClassifyCeilings(cloud, columns, facing, o, &planes);
   const Levels global = GlobalLevels(cloud, planes);
-  std::vector<int> wall_ids = stages::internal::ClassifyWalls(o, global, &planes);
+  std::vector<int> cut_candidates;
+  std::vector<int> wall_ids = stages::internal::ClassifyWalls(o, global, &planes, &cut_candidates);
+  stages::internal::PromoteCutTopWalls(cloud, o, cut_candidates, &planes, &wall_ids);
   stages::internal::ExtendWallLines(cloud, o, &planes, &wall_ids);
   stages::internal::PromoteMissingWalls(cloud, o, global.floor, global.ceiling, &planes, &wall_ids);
   DemoteUnenclosedSlabs(cloud, wall_ids, &planes);

@@ -97,7 +97,7 @@ void PromoteMissingWalls(const WorkingCloud& cloud, const ClassifyOptions& o, do
 // or the ceiling and most of the storey when clutter hides their foot (door
 // leaves and cupboards stop short of the ceiling). Returns their ids.
 std::vector<int> ClassifyWalls(const ClassifyOptions& o, const Levels& global,
-                               std::vector<Plane>* planes_ptr) {
+                               std::vector<Plane>* planes_ptr, std::vector<int>* cut_candidates) {
   std::vector<Plane>& planes = *planes_ptr;
   const double sin_v = std::sin(o.vertical_tol_deg * kDeg);
   const double cos_h = std::cos(o.horizontal_tol_deg * kDeg);
@@ -152,6 +152,8 @@ std::vector<int> ClassifyWalls(const ClassifyOptions& o, const Levels& global,
       p.reason = !near_top ? "vertical, stops short of the ceiling"
                            : "vertical, not floor to ceiling and too small a share of the storey "
                              "(min_wall_height_ratio, min_wall_area_m2)";
+      // Short only of a level no ceiling plane shows: the data may end there.
+      if (!near_top && bottom && large && !ceiling_z && !eaves_z) cut_candidates->push_back(p.id);
     }
   }
   return wall_ids;

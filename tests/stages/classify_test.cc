@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "kinect_test_util.h"
+#include "scan2bim/sim/kinect_frames.h"
 
 namespace scan2bim {
 namespace {
@@ -72,6 +73,73 @@ TEST(Classify, ClutterPlanesSayWhichWallTestTheyFailed) {
   ASSERT_NE(front, nullptr);
   EXPECT_EQ(front->cls, PointClass::kOther);
   EXPECT_EQ(front->reason, "vertical, stops short of the ceiling");
+}
+
+// One Kinect frame tilted 10 deg down in a room 2.8 m high: its view stops
+// 2.1 m up on the far wall 4.2 m away, lower on the side wall 0.6 m to its
+// right (the room narrows by 0.2 m past it, so that side has a wall and the
+// missing-wall rule leaves it alone), and sees no ceiling. The side wall's
+// top is where the view ends: it is a wall. The front of a 1.5 m cabinet
+// against the far wall, standing on the floor and a large share of that
+// storey, has the far wall seen over it: it is not.
+sim::Scene FrameWithoutCeiling() {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "scan2bim_classify_frame.json").string();
+  {
+    std::ofstream f(path);
+    f << R"({"name": "frame", "wall_thickness_m": 0.2,
+      "rooms": [{"name": "office", "polygon": [[0, 0], [3, 0], [3, 2.8], [2.8, 2.8], [2.8, 4.6],
+                                               [0, 4.6]], "floor_z": 0.0, "ceiling_z": 2.8}],
+      "boxes": [{"name": "cabinet", "min": [0.6, 4.0, 0.0], "max": [1.8, 4.6, 1.5]}],
+      "stations": [{"position": [2.4, 0.4, 1.2], "yaw_deg": 90, "kinect_pan_deg": [0],
+                    "kinect_tilt_deg": [-10]}]})";
+  }
+  const sim::Scene scene = sim::LoadScene(path);
+  std::filesystem::remove(path);
+  return scene;
+}
+
+// Classifies `cloud`, frame `cam_to_scene` from its file frame to the
+// scene's; expects the side wall at x = 3 a wall, the cabinet front not.
+void ExpectSideWallButNoCabinet(const PointCloud& cloud, const Eigen::Matrix4d& cam_to_scene) {
+  const FrameResult fr = DetectFrame(cloud, FrameOptions());
+  EXPECT_EQ(fr.frame.up_axis, "-y");
+  const WorkingCloud wc = Preprocess(cloud, fr.frame, PreprocessOptions());
+  std::vector<Plane> planes = DetectPlanes(wc, PlaneOptions());
+  ClassifyPlanes(wc, ClassifyOptions(), &planes);
+  const Plane *side = nullptr, *front = nullptr;
+  const Eigen::Matrix3d r = cam_to_scene.topLeftCorner<3, 3>();
+  for (const Plane& p : planes) {
+    EXPECT_NE(p.cls, PointClass::kCeiling);
+    if (std::abs(p.normal.z()) > 0.2 || p.area_m2 < 0.5) continue;
+    const Eigen::Vector3d n = r * fr.frame.DirToFile(p.normal);
+    const Eigen::Vector3d c = r * fr.frame.FromWorking(p.centroid) + cam_to_scene.col(3).head<3>();
+    std::printf("vertical plane %d: n (%.2f %.2f), centre (%.2f %.2f), z %.2f..%.2f, %.2f m2: %s\n",
+                p.id, n.x(), n.y(), c.x(), c.y(), p.min.z(), p.max.z(), p.area_m2,
+                p.reason.c_str());
+    if (std::abs(n.x()) > 0.9 && std::abs(c.x() - 3.0) < 0.1) side = &p;
+    if (std::abs(n.y()) > 0.9 && std::abs(c.y() - 4.0) < 0.1 && c.x() < 1.9) front = &p;
+  }
+  ASSERT_NE(side, nullptr);
+  ASSERT_NE(front, nullptr);
+  EXPECT_EQ(side->cls, PointClass::kWall);
+  EXPECT_EQ(front->cls, PointClass::kOther);
+  EXPECT_EQ(front->reason, "vertical, stops short of the ceiling");
+}
+
+// The frame as a PCD file of an organized RGB-D frame gives it: camera axes
+// (y down), the viewpoint at the origin, 640 x 480 with the no-return pixels dropped.
+TEST(Classify, KinectFrameWithoutCeilingKeepsItsSideWallNotTheCabinet) {
+  sim::SimulateOptions so;
+  so.sensor = "kinect";
+  so.seed = 5;
+  const std::vector<sim::KinectFrame> frames =
+      sim::SimulateKinectFrames(FrameWithoutCeiling(), so, 0);
+  ASSERT_EQ(frames.size(), 1u);
+  PointCloud cloud = frames[0].cloud;
+  cloud.organized_width = sim::KinectIntrinsicsSim::kWidth;
+  cloud.organized_height = sim::KinectIntrinsicsSim::kHeight;
+  ExpectSideWallButNoCabinet(cloud, frames[0].camera_to_scene);
 }
 
 // Keeps the points `keep` accepts, with their truth fields (a merged cloud

@@ -18,9 +18,11 @@ struct Levels {
 
 // Walls: vertical planes near a slab that reach the local ceiling and floor,
 // or the ceiling and most of the storey. Sets cls, reason and the planes'
-// level_floor_z / level_ceiling_z; returns the wall ids.
+// level_floor_z / level_ceiling_z; returns the wall ids. Planes from the
+// floor, large, short of the fallback ceiling level with no ceiling plane
+// over them go to *cut_candidates (for PromoteCutTopWalls).
 std::vector<int> ClassifyWalls(const ClassifyOptions& o, const Levels& global,
-                               std::vector<Plane>* planes);
+                               std::vector<Plane>* planes, std::vector<int>* cut_candidates);
 
 // Vertical planes in line with a wall face and close to it along it become
 // walls too (appended to *wall_ids); chains repeat.

@@ -1,0 +1,138 @@
+// Stage "classify", cut-top rule: where no ceiling was seen over it, a wall
+// may stop where the data stops (the top of a depth camera's view, a cloud
+// cropped in height), not where the wall does. The fallback ceiling level (a
+// height quantile of the whole scan, or floor + min_room_height_m) does not
+// know that: a camera's view reaches higher on the far wall than on a side
+// wall close to it. What tells a cut top from a free one (a cabinet front, a
+// low partition, a door leaf under its lintel) is what the sensor saw just
+// over it: over a free top its rays go on to the wall behind or the room
+// beyond; over a cut top it saw nothing in that direction.
+#include "internal/classify_cut_tops.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "scan2bim/core/log.h"
+#include "scan2bim/core/math.h"
+
+namespace scan2bim::stages::internal {
+namespace {
+
+// A plane's top profile: its highest inlier in each bin of this width along it.
+constexpr double kProfileBinM = 0.25;
+// Lines of sight grouped by azimuth around their origin, in bins of this
+// width (a 2 cm voxel at 2.5 m); a top point looks in its bin and both neighbours.
+constexpr double kAzimuthBinDeg = 0.5;
+// Points over a top count when no more than this nearer to the sensor than
+// it: a lintel in front of a recessed door leaf does, a monitor between the
+// sensor and the wall does not.
+constexpr double kMaxFrontM = 1.0;
+// A plane's top is cut when at least this share of its profile points is.
+constexpr double kMinCutShare = 0.5;
+// ... and at least this many profile points have a known origin.
+constexpr size_t kMinProfilePoints = 2;
+
+struct Sight {
+  float range;  // horizontal distance from the origin (metres)
+  float slope;  // height above the origin / range
+};
+
+// Every point as seen from each of its origins (virtual origins: every view
+// that sees it), keyed by origin and azimuth bin.
+class SightIndex {
+ public:
+  explicit SightIndex(const WorkingCloud& cloud) : cloud_(cloud) {
+    bins_ = static_cast<int>(std::lround(360.0 / kAzimuthBinDeg));
+    const bool views = cloud.virtual_origins && !cloud.view_offsets.empty();
+    for (size_t i = 0; i < cloud.size(); ++i) {
+      if (views) {
+        for (uint32_t k = cloud.view_offsets[i]; k < cloud.view_offsets[i + 1]; ++k)
+          Add(cloud.views[k], cloud.points[i]);
+      } else if (cloud.origin_index[i] >= 0) {
+        Add(cloud.origin_index[i], cloud.points[i]);
+      }
+    }
+  }
+
+  // Whether origin o saw anything beyond `clear_m` over point q (at q's
+  // range; farther points by their slope, nearer ones within kMaxFrontM).
+  bool SeenOver(int o, const Eigen::Vector3f& q, double clear_m) const {
+    const Eigen::Vector3f d = q - cloud_.sensor_origins[o];
+    const double range = std::hypot(d.x(), d.y());
+    if (range < 1e-3) return true;  // straight over the sensor: no direction to judge
+    const double need = (d.z() + clear_m) / range;
+    const int b = Bin(d);
+    for (int db = -1; db <= 1; ++db) {
+      auto it = sights_.find(Key(o, (b + db + bins_) % bins_));
+      if (it == sights_.end()) continue;
+      for (const Sight& s : it->second)
+        if (s.range >= range - kMaxFrontM && s.slope > need) return true;
+    }
+    return false;
+  }
+
+ private:
+  int Bin(const Eigen::Vector3f& d) const {
+    const double a = std::atan2(d.y(), d.x()) + kPi;  // [0, 2 pi]
+    return std::min(bins_ - 1, static_cast<int>(a / (2 * kPi) * bins_));
+  }
+  int64_t Key(int o, int bin) const { return int64_t(o) * bins_ + bin; }
+  void Add(int o, const Eigen::Vector3f& q) {
+    const Eigen::Vector3f d = q - cloud_.sensor_origins[o];
+    const float range = std::hypot(d.x(), d.y());
+    if (range < 1e-3f) return;
+    sights_[Key(o, Bin(d))].push_back({range, d.z() / range});
+  }
+
+  const WorkingCloud& cloud_;
+  int bins_ = 0;
+  std::map<int64_t, std::vector<Sight>> sights_;
+};
+
+// The highest inlier of each kProfileBinM bin along the plane.
+std::vector<int32_t> TopProfile(const WorkingCloud& cloud, const Plane& p) {
+  const Eigen::Vector2d n = p.normal.head<2>().normalized();
+  const Eigen::Vector2d t(-n.y(), n.x());
+  std::map<int64_t, int32_t> top;
+  for (int32_t i : p.inliers) {
+    const Eigen::Vector3f& q = cloud.points[i];
+    const auto bin =
+        static_cast<int64_t>(std::floor(t.dot(q.head<2>().cast<double>()) / kProfileBinM));
+    auto [it, added] = top.emplace(bin, i);
+    if (!added && q.z() > cloud.points[it->second].z()) it->second = i;
+  }
+  std::vector<int32_t> out;
+  for (const auto& [bin, i] : top) out.push_back(i);
+  return out;
+}
+
+}  // namespace
+
+void PromoteCutTopWalls(const WorkingCloud& cloud, const ClassifyOptions& o,
+                        const std::vector<int>& candidates, std::vector<Plane>* planes,
+                        std::vector<int>* wall_ids) {
+  if (candidates.empty() || cloud.sensor_origins.empty()) return;
+  const SightIndex sights(cloud);
+  for (int id : candidates) {
+    Plane& p = (*planes)[id];
+    size_t known = 0, cut = 0;
+    for (int32_t i : TopProfile(cloud, p)) {
+      const int32_t origin = cloud.origin_index[i];
+      if (origin < 0) continue;
+      ++known;
+      cut += !sights.SeenOver(origin, cloud.points[i], o.contact_m);
+    }
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "classify: plane %d: nothing seen over %zu of %zu top points",
+                  id, cut, known);
+    LogVerbose(buf);
+    if (known < kMinProfilePoints || double(cut) < kMinCutShare * double(known)) continue;
+    p.cls = PointClass::kWall;
+    p.reason = "vertical, from the floor up to where the data ends (no ceiling seen over it)";
+    wall_ids->push_back(id);
+  }
+}
+
+}  // namespace scan2bim::stages::internal
