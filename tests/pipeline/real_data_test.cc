@@ -46,6 +46,12 @@ TEST(RealDataTest, KinectOffice1IsYDownWithFloorAndWalls) {
   for (const Plane& p : r.model.planes)
     far_walls += p.cls == PointClass::kWall && std::abs(p.offset) > 4.0;
   EXPECT_EQ(far_walls, 1);
+  // The side wall on the right: no ceiling seen, its top cut by the camera's
+  // view lower than the far wall's; a wall all the same.
+  int side_walls = 0;
+  for (const Plane& p : r.model.planes)
+    side_walls += p.cls == PointClass::kWall && std::abs(p.normal.x()) > 0.9;
+  EXPECT_EQ(side_walls, 1);
 }
 
 // A merged cloud (its default viewpoint dropped) with floor and ceiling
