@@ -6,7 +6,9 @@
 // wall close to it. What tells a cut top from a free one (a cabinet front, a
 // low partition, a door leaf under its lintel) is what the sensor saw just
 // over it: over a free top its rays go on to the wall behind or the room
-// beyond; over a cut top it saw nothing in that direction.
+// beyond; over a cut top it saw nothing in that direction. Without origins
+// (real or virtual) the rule stays out: the fallback's height quantile is
+// already the cloud's own top there.
 #include "internal/classify_cut_tops.h"
 
 #include <algorithm>
@@ -45,7 +47,7 @@ class SightIndex {
  public:
   explicit SightIndex(const WorkingCloud& cloud) : cloud_(cloud) {
     bins_ = static_cast<int>(std::lround(360.0 / kAzimuthBinDeg));
-    const bool views = cloud.virtual_origins && !cloud.view_offsets.empty();
+    const bool views = cloud.virtual_origins && cloud.view_offsets.size() == cloud.size() + 1;
     for (size_t i = 0; i < cloud.size(); ++i) {
       if (views) {
         for (uint32_t k = cloud.view_offsets[i]; k < cloud.view_offsets[i + 1]; ++k)
@@ -113,7 +115,7 @@ std::vector<int32_t> TopProfile(const WorkingCloud& cloud, const Plane& p) {
 void PromoteCutTopWalls(const WorkingCloud& cloud, const ClassifyOptions& o,
                         const std::vector<int>& candidates, std::vector<Plane>* planes,
                         std::vector<int>* wall_ids) {
-  if (candidates.empty() || cloud.sensor_origins.empty()) return;
+  if (candidates.empty() || cloud.origin_index.size() != cloud.size()) return;
   const SightIndex sights(cloud);
   for (int id : candidates) {
     Plane& p = (*planes)[id];
