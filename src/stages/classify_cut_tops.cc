@@ -8,7 +8,9 @@
 // over it: over a free top its rays go on to the wall behind or the room
 // beyond; over a cut top it saw nothing in that direction. Without origins
 // (real or virtual) the rule stays out: the fallback's height quantile is
-// already the cloud's own top there.
+// already the cloud's own top there. Not told apart: a surface standing on
+// the floor whose top is beyond the view too (an open door leaf, a wardrobe
+// hiding the wall behind it) is taken as a wall.
 #include "internal/classify_cut_tops.h"
 
 #include <algorithm>
