@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <numeric>
 #include <thread>
@@ -11,6 +12,7 @@
 #include "internal/openings_trim.h"
 #include "internal/parallel_for.h"
 #include "scan2bim/core/error.h"
+#include "scan2bim/core/log.h"
 #include "scan2bim/core/math.h"
 #include "scan2bim/core/options.h"
 
@@ -291,11 +293,20 @@ std::vector<Found> OpeningsOfWall(const WorkingCloud& cloud,
         op.inliers.push_back(b.index);
     found.push_back({std::move(op), support, u, r.t, sigma});
   };
+  const bool verbose = GetLogLevel() >= LogLevel::kVerbose;
   for (const CellRect& c : stages::internal::Candidates(r, options)) {
     Opening op;
     std::array<double, 4> sigma;
-    if (stages::internal::FitOpening(r, w, c, options, &op, &sigma))
-      add(std::move(op), c.support, sigma);
+    std::string why;
+    const bool ok =
+        stages::internal::FitOpening(r, w, c, options, &op, &sigma, verbose ? &why : nullptr);
+    if (verbose) {
+      char buf[120];
+      std::snprintf(buf, sizeof buf, "openings: plane %d candidate u %.2f..%.2f v %.2f..%.2f, ",
+                    w.id, r.U(c.iu0), r.U(c.iu1 + 1), r.V(c.iv0), r.V(c.iv1 + 1));
+      LogVerbose(buf + why);
+    }
+    if (ok) add(std::move(op), c.support, sigma);
   }
   for (const CellRect& c : stages::internal::BlindDoorways(r, options)) {
     Opening op;
@@ -412,7 +423,11 @@ std::vector<Opening> DetectOpenings(const WorkingCloud& cloud, const std::vector
   std::vector<Opening> out;
   std::vector<std::array<double, 4>> out_sigma;
   for (const Found* f : KeepBest(&found, options)) {
-    if (!out.empty() && JoinPane(cloud, planes, f->opening, options, &out.back())) continue;
+    if (!out.empty() && JoinPane(cloud, planes, f->opening, options, &out.back())) {
+      LogVerbose("openings: plane " + std::to_string(f->opening.host_plane) +
+                 ": pane joined, window now " + std::to_string(out.back().width_m) + " m wide");
+      continue;
+    }
     out.push_back(f->opening);
     out_sigma.push_back(f->sigma);
     std::sort(out.back().inliers.begin(), out.back().inliers.end());

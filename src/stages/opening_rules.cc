@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "internal/openings_raster.h"
@@ -301,6 +303,9 @@ std::vector<CellRect> Candidates(const WallRaster& r, const OpeningOptions& o) {
     cand[i] =
         r.gap[i] &&
         (!rays || (r.through[i] > 0 && r.through[i] >= o.opening_through_min_ratio * r.face[i]));
+  // Specks (fewer seen cells than the smallest opening's side) are noise, not parts.
+  const int min_seen = static_cast<int>(std::ceil(o.window_min_width_m / r.cell));
+  if (rays) AddDarkCells(r, gap_comp, min_seen, o, &cand);
   std::vector<CellRect> rects;
   const int reach = std::max(1, static_cast<int>(std::ceil(o.opening_alpha_radius_m / r.cell)));
   Components(r, cand, &seen_comp, &rects, reach);
@@ -333,8 +338,6 @@ std::vector<CellRect> Candidates(const WallRaster& r, const OpeningOptions& o) {
     }
     return c;
   };
-  // Specks (fewer seen cells than the smallest opening's side) are noise, not parts.
-  const int min_seen = static_cast<int>(std::ceil(o.window_min_width_m / r.cell));
   for (size_t k = rects.size(); k-- > 0;) {
     rects[k] = trim(rects[k]);
     if (count(rects[k], cand) < min_seen) {
@@ -422,7 +425,7 @@ constexpr int kWindowMinClosedSides = 2;
 // Fits the grown rectangle c and applies the rules.
 bool FitRect(const WallRaster& r, const Plane& wall, const CellRect& c,
              const std::array<bool, 4>& closed, const OpeningOptions& o, Opening* out,
-             std::array<double, 4>* sigma_m) {
+             std::array<double, 4>* sigma_m, const char** why) {
   const double cell = r.cell;
   const double grid[4] = {r.U(c.iu0), r.U(c.iu1 + 1), r.V(c.iv0), r.V(c.iv1 + 1)};
   double edge[4];
@@ -442,6 +445,7 @@ bool FitRect(const WallRaster& r, const Plane& wall, const CellRect& c,
   // Reaching its storey's floor within contact: the opening stands on it.
   if (vb <= floor_z + o.door_floor_contact_m) vb = floor_z;
   const double w = ur - ul, h = vt - vb, b = vb - floor_z;
+  *why = "empty fit";
   if (!(w > 0 && h > 0)) return false;
 
   // Cells inside the fitted rectangle.
@@ -456,6 +460,7 @@ bool FitRect(const WallRaster& r, const Plane& wall, const CellRect& c,
       ++cells;
       leafed += r.leaf[r.Index(iu, iv)] > 0;
     }
+  *why = "wall points inside";
   if (!FewWallPoints(r, iu0, iu1, iv0, iv1, o)) return false;
 
   const bool door = b <= o.door_floor_contact_m && h >= o.door_min_height_m &&
@@ -463,6 +468,7 @@ bool FitRect(const WallRaster& r, const Plane& wall, const CellRect& c,
   const double top_needed = std::min(0.5 * (ceiling_z - floor_z), o.window_min_top_m);
   const bool window = !door && b > o.door_floor_contact_m && w >= o.window_min_width_m &&
                       h >= o.window_min_height_m && vt - floor_z > top_needed;
+  *why = "size";
   if (!door && !window) return false;
   // A window is a hole in the wall: a glimpse through a doorway past what
   // hides its foot, with no wall seen beside, above or below it, is none.
@@ -472,8 +478,10 @@ bool FitRect(const WallRaster& r, const Plane& wall, const CellRect& c,
                          vt - floor_z <= o.door_max_height_m && w >= o.door_min_width_m &&
                          w <= o.door_max_width_m;
   const bool few_closed = std::count(closed.begin(), closed.end(), true) < kWindowMinClosedSides;
+  *why = "window with fewer than two closed sides";
   if (window && few_closed && !door_like) return false;
   const WindowCells win{iu0, iu1, iv0, iv1, ul, ur, vt, ceiling_z};
+  *why = "no window (covered, no lintel or open jamb)";
   if (window && NoWindow(r, win, closed, o)) return false;
   if (window && few_closed && sigma_m) (*sigma_m)[2] = std::max((*sigma_m)[2], b);
   // A sill neither wall closes nor a shadow explains (furniture below a
@@ -502,7 +510,7 @@ bool FitRect(const WallRaster& r, const Plane& wall, const CellRect& c,
 }  // namespace
 
 bool FitOpening(const WallRaster& r, const Plane& wall, CellRect c, const OpeningOptions& o,
-                Opening* out, std::array<double, 4>* sigma_m) {
+                Opening* out, std::array<double, 4>* sigma_m, std::string* why) {
   uint32_t seen_by = 0;
   for (int iv = c.iv0; iv <= c.iv1; ++iv)
     for (int iu = c.iu0; iu <= c.iu1; ++iu) seen_by |= r.through_by[r.Index(iu, iv)];
@@ -511,7 +519,16 @@ bool FitOpening(const WallRaster& r, const Plane& wall, CellRect c, const Openin
   std::array<bool, 4> closed{};
   for (int pass = 0; pass < 2; ++pass)
     for (int side = 0; side < 4; ++side) closed[side] = GrowSide(r, o, side, seen_by, &g);
-  return FitRect(r, wall, g, closed, o, out, sigma_m);
+  const char* reason = "";
+  const bool ok = FitRect(r, wall, g, closed, o, out, sigma_m, &reason);
+  if (why) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "grown u %.2f..%.2f v %.2f..%.2f closed %d%d%d%d: %s",
+                  r.U(g.iu0), r.U(g.iu1 + 1), r.V(g.iv0), r.V(g.iv1 + 1), closed[0], closed[1],
+                  closed[2], closed[3], ok ? "kept" : reason);
+    *why = buf;
+  }
+  return ok;
 }
 
 }  // namespace scan2bim::stages::internal

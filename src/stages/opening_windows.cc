@@ -55,6 +55,32 @@ int WindowPanes(const WallRaster& r, const WindowCells& w, const OpeningOptions&
   return bars + 1;
 }
 
+void AddDarkCells(const WallRaster& r, const std::vector<int>& gap_comp, int min_seen,
+                  const OpeningOptions& o, std::vector<char>* cand) {
+  int n = 0;
+  for (int c : gap_comp) n = std::max(n, c + 1);
+  std::vector<int> cells(n, 0), seen(n, 0), dark(n, 0);
+  std::vector<char> edge(n, 0);  // touches the raster's ends: no hole
+  std::vector<char> is_dark(gap_comp.size(), 0);
+  for (size_t i = 0; i < gap_comp.size(); ++i) {
+    const int c = gap_comp[i];
+    if (c < 0) continue;
+    const int iu = static_cast<int>(i) % r.nu;
+    edge[c] |= iu == 0 || iu == r.nu - 1;
+    ++cells[c];
+    seen[c] += (*cand)[i] != 0;
+    is_dark[i] = !(*cand)[i] && r.wall[i] == 0 && r.edge[i] == 0 && r.face[i] == 0 &&
+                 r.through[i] == 0 && r.shadow[i] == 0 && r.near[i] == 0 && r.cover[i] == 0;
+    dark[c] += is_dark[i];
+  }
+  for (size_t i = 0; i < gap_comp.size(); ++i) {
+    const int c = gap_comp[i];
+    if (c >= 0 && is_dark[i] && !edge[c] && seen[c] >= min_seen &&
+        seen[c] + dark[c] >= o.opening_enclosed_ratio * cells[c])
+      (*cand)[i] = 1;
+  }
+}
+
 bool NoWindow(const WallRaster& r, const WindowCells& w, const std::array<bool, 4>& closed,
               const OpeningOptions& o) {
   const int cells = (w.iu1 - w.iu0 + 1) * (w.iv1 - w.iv0 + 1);

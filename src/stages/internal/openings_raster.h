@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "openings_point_index.h"
@@ -106,8 +107,9 @@ std::vector<CellRect> BlindDoorways(const WallRaster& r, const OpeningOptions& o
 // Grows a see-through rectangle over shadowed cells up to enclosing wall
 // points (a window half hidden by furniture), then fits, tests and returns the
 // opening; false when the rules reject it. sigma_m (optional) gets how well
-// each edge (left, right, bottom, top along u and v) was seen, in metres.
+// each edge (left, right, bottom, top along u and v) was seen, in metres; why
+// (optional) the grown rectangle and the rule that decided (verbose log).
 bool FitOpening(const WallRaster& r, const Plane& wall, CellRect rect, const OpeningOptions& o,
-                Opening* out, std::array<double, 4>* sigma_m = nullptr);
+                Opening* out, std::array<double, 4>* sigma_m = nullptr, std::string* why = nullptr);
 
 }  // namespace scan2bim::stages::internal

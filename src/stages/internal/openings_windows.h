@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <vector>
 
 #include "openings_raster.h"
 
@@ -28,5 +29,16 @@ int WindowPanes(const WallRaster& r, const WindowCells& w, const OpeningOptions&
 // sides (left, right, bottom, top) the wall closed when growing.
 bool NoWindow(const WallRaster& r, const WindowCells& w, const std::array<bool, 4>& closed,
               const OpeningOptions& o);
+
+// Marks in cand the dark cells of the holes of the wall's alpha shape (gap
+// components off the raster's ends, ids in gap_comp) that hold at least
+// min_seen seen-through cells of cand: gap cells where no ray ended, crossed
+// or stopped and nothing stands within 1 m of the face. A window onto the
+// sky returns no points: the rays through it come back only from its far
+// reveal, its sill and the ground, so only a strip of it is seen through.
+// Holes mostly shadowed or with points near the face (furniture) keep only
+// their seen-through cells.
+void AddDarkCells(const WallRaster& r, const std::vector<int>& gap_comp, int min_seen,
+                  const OpeningOptions& o, std::vector<char>* cand);
 
 }  // namespace scan2bim::stages::internal
