@@ -305,13 +305,20 @@ std::vector<CellRect> Candidates(const WallRaster& r, const OpeningOptions& o) {
         (!rays || (r.through[i] > 0 && r.through[i] >= o.opening_through_min_ratio * r.face[i]));
   // Specks (fewer seen cells than the smallest opening's side) are noise, not parts.
   const int min_seen = static_cast<int>(std::ceil(o.window_min_width_m / r.cell));
-  if (rays) AddDarkCells(r, gap_comp, min_seen, o, &cand);
-  std::vector<CellRect> rects;
+  if (rays) AddDarkCells(r, gap_comp, min_seen, &cand);
+  std::vector<CellRect> comp_rects;
   const int reach = std::max(1, static_cast<int>(std::ceil(o.opening_alpha_radius_m / r.cell)));
-  Components(r, cand, &seen_comp, &rects, reach);
-  std::vector<int> host(rects.size(), -1);
+  Components(r, cand, &seen_comp, &comp_rects, reach);
+  std::vector<int> comp_host(comp_rects.size(), -1);
   for (size_t i = 0; i < cand.size(); ++i)
-    if (seen_comp[i] >= 0) host[seen_comp[i]] = gap_comp[i];
+    if (seen_comp[i] >= 0) comp_host[seen_comp[i]] = gap_comp[i];
+  std::vector<CellRect> rects;
+  std::vector<int> host;
+  for (size_t k = 0; k < comp_rects.size(); ++k)
+    for (const CellRect& p : SplitAtFace(r, comp_rects[k], o)) {
+      rects.push_back(p);
+      host.push_back(comp_host[k]);
+    }
   auto count = [&](const CellRect& c, const std::vector<char>& set) {
     int n = 0;
     for (int iv = c.iv0; iv <= c.iv1; ++iv)

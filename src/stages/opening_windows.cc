@@ -56,29 +56,68 @@ int WindowPanes(const WallRaster& r, const WindowCells& w, const OpeningOptions&
 }
 
 void AddDarkCells(const WallRaster& r, const std::vector<int>& gap_comp, int min_seen,
-                  const OpeningOptions& o, std::vector<char>* cand) {
+                  std::vector<char>* cand) {
   int n = 0;
   for (int c : gap_comp) n = std::max(n, c + 1);
-  std::vector<int> cells(n, 0), seen(n, 0), dark(n, 0);
-  std::vector<char> edge(n, 0);  // touches the raster's ends: no hole
-  std::vector<char> is_dark(gap_comp.size(), 0);
-  for (size_t i = 0; i < gap_comp.size(); ++i) {
-    const int c = gap_comp[i];
-    if (c < 0) continue;
-    const int iu = static_cast<int>(i) % r.nu;
-    edge[c] |= iu == 0 || iu == r.nu - 1;
-    ++cells[c];
-    seen[c] += (*cand)[i] != 0;
-    is_dark[i] = !(*cand)[i] && r.wall[i] == 0 && r.edge[i] == 0 && r.face[i] == 0 &&
-                 r.through[i] == 0 && r.shadow[i] == 0 && r.near[i] == 0 && r.cover[i] == 0;
-    dark[c] += is_dark[i];
+  std::vector<int> seen(n, 0);
+  for (size_t i = 0; i < gap_comp.size(); ++i)
+    if (gap_comp[i] >= 0) seen[gap_comp[i]] += (*cand)[i] != 0;
+  const std::vector<char>& c = *cand;
+  auto dark = [&](int i) {
+    return gap_comp[i] >= 0 && !c[i] && r.wall[i] == 0 && r.edge[i] == 0 && r.face[i] == 0 &&
+           r.through[i] == 0 && r.shadow[i] == 0 && r.near[i] == 0 && r.cover[i] == 0;
+  };
+  auto face = [&](int i) { return !r.gap[i] || r.wall[i] > 0 || r.edge[i] > 0; };
+  auto through = [&](int i) { return c[i] && gap_comp[i] >= 0 && seen[gap_comp[i]] >= min_seen; };
+  std::vector<char> add(c.size(), 0);
+  // Runs of dark cells along a row (col false) or column, cell k at index(k).
+  auto runs = [&](int len, auto index) {
+    for (int k = 0; k < len;) {
+      if (!dark(index(k))) {
+        ++k;
+        continue;
+      }
+      int e = k;
+      while (e + 1 < len && dark(index(e + 1))) ++e;
+      if (k > 0 && e + 1 < len) {
+        const int lo = index(k - 1), hi = index(e + 1);
+        if ((through(lo) && (face(hi) || through(hi))) || (face(lo) && through(hi)))
+          for (int j = k; j <= e; ++j) add[index(j)] = 1;
+      }
+      k = e + 1;
+    }
+  };
+  for (int iv = 0; iv < r.nv; ++iv) runs(r.nu, [&](int k) { return r.Index(k, iv); });
+  for (int iu = 0; iu < r.nu; ++iu) runs(r.nv, [&](int k) { return r.Index(iu, k); });
+  for (size_t i = 0; i < add.size(); ++i) (*cand)[i] |= add[i];
+}
+
+std::vector<CellRect> SplitAtFace(const WallRaster& r, const CellRect& c, const OpeningOptions& o) {
+  std::vector<CellRect> out;
+  const int rows = c.iv1 - c.iv0 + 1;
+  int start = -1;  // first column of the current piece
+  for (int iu = c.iu0; iu <= c.iu1 + 1; ++iu) {
+    bool face = iu > c.iu1;
+    if (!face) {
+      int n = 0;
+      for (int iv = c.iv0; iv <= c.iv1; ++iv) {
+        const int i = r.Index(iu, iv);
+        n += !r.gap[i] || r.wall[i] > 0;
+      }
+      face = n >= o.opening_enclosed_ratio * rows;
+    }
+    if (!face && start < 0) start = iu;
+    if (face && start >= 0) {
+      CellRect p = c;
+      p.iu0 = start, p.iu1 = iu - 1;
+      p.support = 0;
+      for (int iv = c.iv0; iv <= c.iv1; ++iv)
+        for (int ju = p.iu0; ju <= p.iu1; ++ju) p.support += r.through[r.Index(ju, iv)];
+      out.push_back(p);
+      start = -1;
+    }
   }
-  for (size_t i = 0; i < gap_comp.size(); ++i) {
-    const int c = gap_comp[i];
-    if (c >= 0 && is_dark[i] && !edge[c] && seen[c] >= min_seen &&
-        seen[c] + dark[c] >= o.opening_enclosed_ratio * cells[c])
-      (*cand)[i] = 1;
-  }
+  return out;
 }
 
 bool NoWindow(const WallRaster& r, const WindowCells& w, const std::array<bool, 4>& closed,

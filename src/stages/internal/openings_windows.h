@@ -30,15 +30,21 @@ int WindowPanes(const WallRaster& r, const WindowCells& w, const OpeningOptions&
 bool NoWindow(const WallRaster& r, const WindowCells& w, const std::array<bool, 4>& closed,
               const OpeningOptions& o);
 
-// Marks in cand the dark cells of the holes of the wall's alpha shape (gap
-// components off the raster's ends, ids in gap_comp) that hold at least
-// min_seen seen-through cells of cand: gap cells where no ray ended, crossed
-// or stopped and nothing stands within 1 m of the face. A window onto the
-// sky returns no points: the rays through it come back only from its far
-// reveal, its sill and the ground, so only a strip of it is seen through.
-// Holes mostly shadowed or with points near the face (furniture) keep only
-// their seen-through cells.
+// Marks in cand the dark cells of the wall's gaps (ids in gap_comp) between
+// the face and a seen-through cell of cand, along a row or a column: gap
+// cells where no ray ended, crossed or stopped and nothing stands within 1 m
+// of the face. A window onto the sky returns no points: rays through it come
+// back only from its far reveal, its sill and the ground, so only strips of it
+// are seen through, and between them and the near jamb (or the lintel) the
+// rays went out. A run that ends at a shadow or the raster's end stays
+// unknown. Seen-through cells count in gaps with at least min_seen of them.
 void AddDarkCells(const WallRaster& r, const std::vector<int>& gap_comp, int min_seen,
-                  const OpeningOptions& o, std::vector<char>* cand);
+                  std::vector<char>* cand);
+
+// The parts of candidate c between the columns of wall face inside it (a
+// column of cells mostly covered by the alpha shape or holding wall points):
+// a pier between two windows, which seen-through and dark cells bridge where
+// the pier's sparse samples leave a gap cell. None when c is all face.
+std::vector<CellRect> SplitAtFace(const WallRaster& r, const CellRect& c, const OpeningOptions& o);
 
 }  // namespace scan2bim::stages::internal
