@@ -276,6 +276,7 @@ struct RayVoter {
     if (!r->Cell(r->t.dot(x.head<2>()), x.z(), &iu, &iv)) return;
     ++(behind ? r->through : r->shadow)[r->Index(iu, iv)];
     (behind ? r->through_by : r->shadow_by)[r->Index(iu, iv)] |= 1u << (oi % 32);
+    r->station_uv[oi % 32] = {r->t.dot(org.head<2>()), org.z()};
     if (behind) r->through_uv.emplace_back(r->t.dot(x.head<2>()), x.z());
   }
 };

@@ -253,9 +253,10 @@ SideFit FitSide(const WallRaster& r, const double grid[4], int side) {
 }
 
 // Wall face between two parts of a gap side by side (or one above the
-// other): a column (row) of the cells between them mostly covered by the
-// wall's alpha shape. A sparsely sampled wall between two windows is as
-// free of points as a frame bar, but its alpha shape covers it.
+// other): a column (row) of the cells between them mostly wall face (covered
+// by the wall's alpha shape, or with points on the face). A sparsely sampled
+// wall between two windows is as free of points as a frame bar, but its
+// alpha shape covers it or its samples lie on the face.
 bool FaceBetween(const WallRaster& r, const CellRect& a, const CellRect& b,
                  const OpeningOptions& o) {
   const CellRect& l = a.iu1 < b.iu0 ? a : b;
@@ -264,7 +265,7 @@ bool FaceBetween(const WallRaster& r, const CellRect& a, const CellRect& b,
   if (l.iu1 < h.iu0 && v0 <= v1)
     for (int iu = l.iu1 + 1; iu < h.iu0; ++iu) {
       int face = 0;
-      for (int iv = v0; iv <= v1; ++iv) face += !r.gap[r.Index(iu, iv)];
+      for (int iv = v0; iv <= v1; ++iv) face += r.OnFace(r.Index(iu, iv));
       if (face >= o.opening_enclosed_ratio * (v1 - v0 + 1)) return true;
     }
   const CellRect& lo = a.iv1 < b.iv0 ? a : b;
@@ -273,7 +274,7 @@ bool FaceBetween(const WallRaster& r, const CellRect& a, const CellRect& b,
   if (lo.iv1 < hi.iv0 && u0 <= u1)
     for (int iv = lo.iv1 + 1; iv < hi.iv0; ++iv) {
       int face = 0;
-      for (int iu = u0; iu <= u1; ++iu) face += !r.gap[r.Index(iu, iv)];
+      for (int iu = u0; iu <= u1; ++iu) face += r.OnFace(r.Index(iu, iv));
       if (face >= o.opening_enclosed_ratio * (u1 - u0 + 1)) return true;
     }
   return false;

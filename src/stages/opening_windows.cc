@@ -67,11 +67,22 @@ void AddDarkCells(const WallRaster& r, const std::vector<int>& gap_comp, int min
     return gap_comp[i] >= 0 && !c[i] && r.wall[i] == 0 && r.edge[i] == 0 && r.face[i] == 0 &&
            r.through[i] == 0 && r.shadow[i] == 0 && r.near[i] == 0 && r.cover[i] == 0;
   };
-  auto face = [&](int i) { return !r.gap[i] || r.wall[i] > 0 || r.edge[i] > 0; };
+  auto face = [&](int i) { return r.OnFace(i); };
   auto through = [&](int i) { return c[i] && gap_comp[i] >= 0 && seen[gap_comp[i]] >= min_seen; };
+  // The station that saw through cell t lies on the side of t towards cell
+  // f (along the row or column): t is the far reveal or sill seen past f.
+  auto beyond = [&](int t, int f, bool row) {
+    const double at = row ? r.U(t % r.nu) : r.V(t / r.nu), to = row ? r.U(f % r.nu) : r.V(f / r.nu);
+    for (int b = 0; b < 32; ++b) {
+      if (!(r.through_by[t] >> b & 1)) continue;
+      const double s = row ? r.station_uv[b].x() : r.station_uv[b].y();
+      if ((s - at) * (to - at) > 0) return true;
+    }
+    return false;
+  };
   std::vector<char> add(c.size(), 0);
-  // Runs of dark cells along a row (col false) or column, cell k at index(k).
-  auto runs = [&](int len, auto index) {
+  // Runs of dark cells along a row or column, cell k at index(k).
+  auto runs = [&](int len, bool row, auto index) {
     for (int k = 0; k < len;) {
       if (!dark(index(k))) {
         ++k;
@@ -81,14 +92,15 @@ void AddDarkCells(const WallRaster& r, const std::vector<int>& gap_comp, int min
       while (e + 1 < len && dark(index(e + 1))) ++e;
       if (k > 0 && e + 1 < len) {
         const int lo = index(k - 1), hi = index(e + 1);
-        if ((through(lo) && (face(hi) || through(hi))) || (face(lo) && through(hi)))
+        if ((through(lo) && through(hi)) || (through(lo) && face(hi) && beyond(lo, hi, row)) ||
+            (face(lo) && through(hi) && beyond(hi, lo, row)))
           for (int j = k; j <= e; ++j) add[index(j)] = 1;
       }
       k = e + 1;
     }
   };
-  for (int iv = 0; iv < r.nv; ++iv) runs(r.nu, [&](int k) { return r.Index(k, iv); });
-  for (int iu = 0; iu < r.nu; ++iu) runs(r.nv, [&](int k) { return r.Index(iu, k); });
+  for (int iv = 0; iv < r.nv; ++iv) runs(r.nu, true, [&](int k) { return r.Index(k, iv); });
+  for (int iu = 0; iu < r.nu; ++iu) runs(r.nv, false, [&](int k) { return r.Index(iu, k); });
   for (size_t i = 0; i < add.size(); ++i) (*cand)[i] |= add[i];
 }
 
@@ -100,10 +112,7 @@ std::vector<CellRect> SplitAtFace(const WallRaster& r, const CellRect& c, const 
     bool face = iu > c.iu1;
     if (!face) {
       int n = 0;
-      for (int iv = c.iv0; iv <= c.iv1; ++iv) {
-        const int i = r.Index(iu, iv);
-        n += !r.gap[i] || r.wall[i] > 0;
-      }
+      for (int iv = c.iv0; iv <= c.iv1; ++iv) n += r.OnFace(r.Index(iu, iv));
       face = n >= o.opening_enclosed_ratio * rows;
     }
     if (!face && start < 0) start = iu;

@@ -4,6 +4,7 @@
 // two doors beside a T junction stay two doors of their own width.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "pipeline/pipeline_test_util.h"
@@ -15,8 +16,9 @@
 namespace scan2bim {
 namespace {
 
-std::vector<Opening> Openings(const sim::Scene& scene) {
-  const sim::SimulateResult sr = sim::Simulate(scene, sim::SimulateOptions());
+std::vector<Opening> Openings(const sim::Scene& scene,
+                              const sim::SimulateOptions& so = sim::SimulateOptions()) {
+  const sim::SimulateResult sr = sim::Simulate(scene, so);
   WorkingCloud cloud = Preprocess(sr.cloud, Frame(), PreprocessOptions());
   std::vector<Plane> planes = DetectPlanes(cloud, PlaneOptions());
   ClassifyPlanes(cloud, ClassifyOptions(), &planes);
@@ -120,6 +122,68 @@ TEST(OpeningsWalls, WindowHalfBehindACurtainIsAWindow) {
   ASSERT_NE(window, nullptr);
   EXPECT_NEAR(window->center.x() + 0.5 * window->width_m, 3.2, 0.05);  // the seen jamb
   EXPECT_NEAR(window->center.z() + 0.5 * window->height_m, 2.0, 0.05);
+}
+
+// The windows of a scene found with their widths: each truth window (centre
+// x along a wall y = const) has one window within 10 cm of its centre and 5
+// cm of its width.
+void ExpectWindows(const std::vector<Opening>& found, const std::vector<sim::SceneWindow>& truth) {
+  for (const sim::SceneWindow& t : truth) {
+    const Opening* w = nullptr;
+    for (const Opening& o : found)
+      if (o.cls == PointClass::kWindow && std::abs(o.center.x() - t.at.x()) < 0.1) w = &o;
+    ASSERT_NE(w, nullptr) << "window at x = " << t.at.x();
+    EXPECT_NEAR(w->width_m, t.width_m, 0.05) << "window at x = " << t.at.x();
+    EXPECT_NEAR(w->height_m, t.height_m, 0.05) << "window at x = " << t.at.x();
+  }
+}
+
+// A row of five 1.0 x 2.3 m windows with 0.2 m piers in the long wall of a
+// 12 x 6 m room (IFC tested_sample_project), seen from one station at the
+// room's far end at 0.5 degrees: nothing lies behind the windows (the sky),
+// so only the far reveals and sills return points and each pier is a column
+// or two of samples. Each window is found on its own, not merged with its
+// neighbours.
+TEST(OpeningsWalls, RibbonWindowsWithNarrowPiersOntoTheSky) {
+  sim::Scene s;
+  s.wall_thickness_m = 0.25;
+  s.rooms = {Room({{0, 0}, {12, 0}, {12, 6}, {0, 6}})};
+  s.rooms[0].ceiling_z = 3.0;
+  for (int k = 0; k < 5; ++k) {
+    sim::SceneWindow w;
+    w.at = {5.0 + 1.2 * k, 6.0};
+    w.width_m = 1.0, w.height_m = 2.3, w.sill_m = 0.25;
+    s.windows.push_back(w);
+  }
+  s.doors = {Door(1.0, 0.0)};
+  sim::SceneStation st;
+  st.position = {1.0, 1.8, 1.5};
+  s.stations = {st};
+  sim::SimulateOptions so;
+  so.tls_step_deg = 0.35;
+  ExpectWindows(Openings(s, so), s.windows);
+}
+
+// Two 1.2 x 1.5 m windows whose tops are 9 cm under the ceiling, seen
+// square-on from 4 m (Office_A level 2): the rays through them return nothing
+// above the sill; the lintel is a few samples high.
+TEST(OpeningsWalls, WindowsJustUnderTheCeiling) {
+  sim::Scene s;
+  s.rooms = {Room({{0, 0}, {6, 0}, {6, 5}, {0, 5}})};
+  s.rooms[0].ceiling_z = 2.5;
+  for (const double x : {2.0, 4.2}) {
+    sim::SceneWindow w;
+    w.at = {x, 5.0};
+    w.width_m = 1.2, w.height_m = 1.5, w.sill_m = 0.91;
+    s.windows.push_back(w);
+  }
+  s.doors = {Door(1.0, 0.0)};
+  sim::SceneStation st;
+  st.position = {3.0, 1.0, 1.5};
+  s.stations = {st};
+  sim::SimulateOptions so;
+  so.tls_step_deg = 0.5;
+  ExpectWindows(Openings(s, so), s.windows);
 }
 
 }  // namespace

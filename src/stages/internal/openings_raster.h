@@ -46,9 +46,10 @@ struct WallRaster {
   std::vector<int32_t> face;     // rays ending on the face (any plane or none)
   std::vector<int32_t> through;  // rays that crossed the face here (points behind it)
   std::vector<int32_t> shadow;   // rays stopped by an occluder in front of the face
-  std::vector<uint32_t> through_by, shadow_by;  // ... from which stations (bit: index % 32)
-  std::vector<int32_t> leaf;                    // points a leaf offset from the face (closed door)
-  std::vector<int32_t> frame;                   // points behind the face within the wall depth
+  std::vector<uint32_t> through_by, shadow_by;   // ... from which stations (bit: index % 32)
+  std::array<Eigen::Vector2d, 32> station_uv{};  // a station of each bit, in (u, v)
+  std::vector<int32_t> leaf;                     // points a leaf offset from the face (closed door)
+  std::vector<int32_t> frame;                    // points behind the face within the wall depth
   std::vector<int32_t>
       near;  // points off any slab or this wall 5 cm-1 m from the face (either side)
   std::vector<int32_t> cover;  // points standing just in front of the face, within the wall depth
@@ -61,6 +62,9 @@ struct WallRaster {
   std::vector<Eigen::Vector2d> ceiling_front_uv, ceiling_behind_uv;
 
   int Index(int iu, int iv) const { return iv * nu + iu; }
+  // Cell i is wall face: covered by the alpha shape or holding points on the
+  // face (a pier sampled a column at a time is no frame bar, set back).
+  bool OnFace(int i) const { return !gap[i] || wall[i] > 0 || edge[i] > 0; }
   bool Cell(double u, double v, int* iu, int* iv) const {
     *iu = static_cast<int>(std::floor((u - u0) / cell));
     *iv = static_cast<int>(std::floor((v - floor_z) / cell));

@@ -34,10 +34,13 @@ bool NoWindow(const WallRaster& r, const WindowCells& w, const std::array<bool, 
 // the face and a seen-through cell of cand, along a row or a column: gap
 // cells where no ray ended, crossed or stopped and nothing stands within 1 m
 // of the face. A window onto the sky returns no points: rays through it come
-// back only from its far reveal, its sill and the ground, so only strips of it
-// are seen through, and between them and the near jamb (or the lintel) the
-// rays went out. A run that ends at a shadow or the raster's end stays
-// unknown. Seen-through cells count in gaps with at least min_seen of them.
+// back only from its far reveal, its sill or head and the ground, so only
+// strips of it are seen through, and between them and the near jamb (or the
+// near one of lintel and sill) the rays went out. The seen-through cell must
+// lie beyond the dark run from its station (between the face and the
+// station the run would be a sparse wall's gap past the far reveal: the pier
+// to the next window, the lintel); a run ending at a shadow or the raster's
+// end stays unknown. Seen-through cells count in gaps with min_seen of them.
 void AddDarkCells(const WallRaster& r, const std::vector<int>& gap_comp, int min_seen,
                   std::vector<char>* cand);
 
