@@ -306,17 +306,23 @@ std::vector<CellRect> Candidates(const WallRaster& r, const OpeningOptions& o) {
         (!rays || (r.through[i] > 0 && r.through[i] >= o.opening_through_min_ratio * r.face[i]));
   // Specks (fewer seen cells than the smallest opening's side) are noise, not parts.
   const int min_seen = static_cast<int>(std::ceil(o.window_min_width_m / r.cell));
-  if (rays) AddDarkCells(r, gap_comp, min_seen, &cand);
+  std::vector<char> dark(cand.size(), 0);
+  if (rays) AddDarkCells(r, gap_comp, min_seen, &cand, &dark);
   std::vector<CellRect> comp_rects;
   const int reach = std::max(1, static_cast<int>(std::ceil(o.opening_alpha_radius_m / r.cell)));
   Components(r, cand, &seen_comp, &comp_rects, reach);
   std::vector<int> comp_host(comp_rects.size(), -1);
   for (size_t i = 0; i < cand.size(); ++i)
     if (seen_comp[i] >= 0) comp_host[seen_comp[i]] = gap_comp[i];
+  // Only parts grown over dark cells may span piers.
+  std::vector<char> grown(comp_rects.size(), 0);
+  for (size_t i = 0; i < cand.size(); ++i)
+    if (seen_comp[i] >= 0 && dark[i]) grown[seen_comp[i]] = 1;
   std::vector<CellRect> rects;
   std::vector<int> host;
   for (size_t k = 0; k < comp_rects.size(); ++k)
-    for (const CellRect& p : SplitAtFace(r, comp_rects[k], o)) {
+    for (const CellRect& p :
+         grown[k] ? SplitAtFace(r, comp_rects[k], o) : std::vector<CellRect>{comp_rects[k]}) {
       rects.push_back(p);
       host.push_back(comp_host[k]);
     }

@@ -1,6 +1,7 @@
 // Window panes and the rules that tell a window-like hole from no window.
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "internal/openings_windows.h"
@@ -56,7 +57,7 @@ int WindowPanes(const WallRaster& r, const WindowCells& w, const OpeningOptions&
 }
 
 void AddDarkCells(const WallRaster& r, const std::vector<int>& gap_comp, int min_seen,
-                  std::vector<char>* cand) {
+                  std::vector<char>* cand, std::vector<char>* added) {
   int n = 0;
   for (int c : gap_comp) n = std::max(n, c + 1);
   std::vector<int> seen(n, 0);
@@ -102,6 +103,7 @@ void AddDarkCells(const WallRaster& r, const std::vector<int>& gap_comp, int min
   for (int iv = 0; iv < r.nv; ++iv) runs(r.nu, true, [&](int k) { return r.Index(k, iv); });
   for (int iu = 0; iu < r.nu; ++iu) runs(r.nv, false, [&](int k) { return r.Index(iu, k); });
   for (size_t i = 0; i < add.size(); ++i) (*cand)[i] |= add[i];
+  *added = std::move(add);
 }
 
 std::vector<CellRect> SplitAtFace(const WallRaster& r, const CellRect& c, const OpeningOptions& o) {

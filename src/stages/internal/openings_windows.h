@@ -41,8 +41,9 @@ bool NoWindow(const WallRaster& r, const WindowCells& w, const std::array<bool, 
 // station the run would be a sparse wall's gap past the far reveal: the pier
 // to the next window, the lintel); a run ending at a shadow or the raster's
 // end stays unknown. Seen-through cells count in gaps with min_seen of them.
+// added: the cells marked.
 void AddDarkCells(const WallRaster& r, const std::vector<int>& gap_comp, int min_seen,
-                  std::vector<char>* cand);
+                  std::vector<char>* cand, std::vector<char>* added);
 
 // The parts of candidate c between the columns of wall face inside it (a
 // column of cells mostly covered by the alpha shape or holding wall points):
