@@ -13,6 +13,10 @@
 namespace scan2bim::stages::internal {
 namespace {
 
+// A scanner with returns this far is no depth camera (those end at 4-5 m, and
+// their frames' edges anywhere): where its rays returned nothing, they went out.
+constexpr double kSkyMinRangeM = 8.0;
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Furniture that could hide a wall stands within this of it (its depth).
@@ -407,6 +411,8 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const RasterPointIndex& index,
                        const std::vector<Plane>& planes, const std::vector<int>& plane_of,
                        const OpeningOptions& o, std::vector<BandPoint>* band) {
   WallRaster r = EmptyRaster(cloud, w, planes, o);
+  r.sky_rays = !cloud.virtual_origins && !cloud.depth_camera &&
+               index.max_range2() >= kSkyMinRangeM * kSkyMinRangeM;
   AddWallPoints(cloud, w, MergedLeafPoints(cloud, w, r, o), o, &r);
   const double noise = o.opening_range_noise_per_m2 >= 0 ? o.opening_range_noise_per_m2
                        : cloud.depth_camera              ? kDepthCameraNoisePerM2

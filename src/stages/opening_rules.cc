@@ -253,29 +253,34 @@ SideFit FitSide(const WallRaster& r, const double grid[4], int side) {
 }
 
 // Wall face between two parts of a gap side by side (or one above the
-// other): a column (row) of the cells between them mostly wall face (covered
-// by the wall's alpha shape, or with points on the face). A sparsely sampled
-// wall between two windows is as free of points as a frame bar, but its
-// alpha shape covers it or its samples lie on the face.
-bool FaceBetween(const WallRaster& r, const CellRect& a, const CellRect& b,
-                 const OpeningOptions& o) {
+// other): a column (row) of the cells between them mostly covered by the
+// wall's alpha shape (samples: or holding wall points, for parts grown over
+// dark cells, where a pier may be sampled a column at a time). A sparsely
+// sampled wall between two windows is as free of points as a frame bar, but
+// its alpha shape covers it.
+bool FaceBetween(const WallRaster& r, const CellRect& a, const CellRect& b, const OpeningOptions& o,
+                 bool samples) {
+  auto face = [&](int iu, int iv) {
+    const int i = r.Index(iu, iv);
+    return samples ? r.OnFace(i) : !r.gap[i];
+  };
   const CellRect& l = a.iu1 < b.iu0 ? a : b;
   const CellRect& h = a.iu1 < b.iu0 ? b : a;
   const int v0 = std::max(a.iv0, b.iv0), v1 = std::min(a.iv1, b.iv1);
   if (l.iu1 < h.iu0 && v0 <= v1)
     for (int iu = l.iu1 + 1; iu < h.iu0; ++iu) {
-      int face = 0;
-      for (int iv = v0; iv <= v1; ++iv) face += r.OnFace(r.Index(iu, iv));
-      if (face >= o.opening_enclosed_ratio * (v1 - v0 + 1)) return true;
+      int n = 0;
+      for (int iv = v0; iv <= v1; ++iv) n += face(iu, iv);
+      if (n >= o.opening_enclosed_ratio * (v1 - v0 + 1)) return true;
     }
   const CellRect& lo = a.iv1 < b.iv0 ? a : b;
   const CellRect& hi = a.iv1 < b.iv0 ? b : a;
   const int u0 = std::max(a.iu0, b.iu0), u1 = std::min(a.iu1, b.iu1);
   if (lo.iv1 < hi.iv0 && u0 <= u1)
     for (int iv = lo.iv1 + 1; iv < hi.iv0; ++iv) {
-      int face = 0;
-      for (int iu = u0; iu <= u1; ++iu) face += r.OnFace(r.Index(iu, iv));
-      if (face >= o.opening_enclosed_ratio * (u1 - u0 + 1)) return true;
+      int n = 0;
+      for (int iu = u0; iu <= u1; ++iu) n += face(iu, iv);
+      if (n >= o.opening_enclosed_ratio * (u1 - u0 + 1)) return true;
     }
   return false;
 }
@@ -307,7 +312,7 @@ std::vector<CellRect> Candidates(const WallRaster& r, const OpeningOptions& o) {
   // Specks (fewer seen cells than the smallest opening's side) are noise, not parts.
   const int min_seen = static_cast<int>(std::ceil(o.window_min_width_m / r.cell));
   std::vector<char> dark(cand.size(), 0);
-  if (rays) AddDarkCells(r, gap_comp, min_seen, &cand, &dark);
+  if (rays && r.sky_rays) AddDarkCells(r, gap_comp, min_seen, &cand, &dark);
   std::vector<CellRect> comp_rects;
   const int reach = std::max(1, static_cast<int>(std::ceil(o.opening_alpha_radius_m / r.cell)));
   Components(r, cand, &seen_comp, &comp_rects, reach);
@@ -320,11 +325,13 @@ std::vector<CellRect> Candidates(const WallRaster& r, const OpeningOptions& o) {
     if (seen_comp[i] >= 0 && dark[i]) grown[seen_comp[i]] = 1;
   std::vector<CellRect> rects;
   std::vector<int> host;
+  std::vector<char> sky;  // per rect: grown over dark cells
   for (size_t k = 0; k < comp_rects.size(); ++k)
     for (const CellRect& p :
          grown[k] ? SplitAtFace(r, comp_rects[k], o) : std::vector<CellRect>{comp_rects[k]}) {
       rects.push_back(p);
       host.push_back(comp_host[k]);
+      sky.push_back(grown[k]);
     }
   auto count = [&](const CellRect& c, const std::vector<char>& set) {
     int n = 0;
@@ -357,21 +364,26 @@ std::vector<CellRect> Candidates(const WallRaster& r, const OpeningOptions& o) {
     if (count(rects[k], cand) < min_seen) {
       rects.erase(rects.begin() + k);
       host.erase(host.begin() + k);
+      sky.erase(sky.begin() + k);
     }
   }
   for (bool changed = true; changed;) {
     changed = false;
     for (size_t a = 0; a < rects.size() && !changed; ++a)
       for (size_t b = a + 1; b < rects.size() && !changed; ++b) {
-        if (host[a] != host[b] || host[a] < 0 || FaceBetween(r, rects[a], rects[b], o)) continue;
+        if (host[a] != host[b] || host[a] < 0 ||
+            FaceBetween(r, rects[a], rects[b], o, sky[a] || sky[b]))
+          continue;
         CellRect u{std::min(rects[a].iu0, rects[b].iu0), std::max(rects[a].iu1, rects[b].iu1),
                    std::min(rects[a].iv0, rects[b].iv0), std::max(rects[a].iv1, rects[b].iv1),
                    rects[a].support + rects[b].support};
         u = trim(u);
         if (!walled(u) || count(u, cand) < o.opening_min_seen_ratio * cells(u)) continue;
         rects[a] = u;
+        sky[a] = sky[a] || sky[b];
         rects.erase(rects.begin() + b);
         host.erase(host.begin() + b);
+        sky.erase(sky.begin() + b);
         changed = true;
       }
   }

@@ -47,9 +47,14 @@ struct WallRaster {
   std::vector<int32_t> through;  // rays that crossed the face here (points behind it)
   std::vector<int32_t> shadow;   // rays stopped by an occluder in front of the face
   std::vector<uint32_t> through_by, shadow_by;   // ... from which stations (bit: index % 32)
+  std::vector<uint32_t> face_by;                 // stations of the rays ending on the face
   std::array<Eigen::Vector2d, 32> station_uv{};  // a station of each bit, in (u, v)
-  std::vector<int32_t> leaf;                     // points a leaf offset from the face (closed door)
-  std::vector<int32_t> frame;                    // points behind the face within the wall depth
+  // A missing return is a ray that went out (the sky through a window): the
+  // origins are a long-range scanner's, not virtual viewpoints (which scanned
+  // nothing) nor a depth camera's (its frustum and range end).
+  bool sky_rays = false;
+  std::vector<int32_t> leaf;   // points a leaf offset from the face (closed door)
+  std::vector<int32_t> frame;  // points behind the face within the wall depth
   std::vector<int32_t>
       near;  // points off any slab or this wall 5 cm-1 m from the face (either side)
   std::vector<int32_t> cover;  // points standing just in front of the face, within the wall depth
