@@ -127,15 +127,22 @@ std::vector<int> ClassifyWalls(const ClassifyOptions& o, const Levels& global,
       p.reason = "vertical, narrower than min_wall_length_m";
       continue;
     }
-    if (!NearSlab(p, planes, o.wall_max_slab_distance_m)) {
-      p.reason = "vertical, beyond wall_max_slab_distance_m of every floor and ceiling";
-      continue;
-    }
     // The top of a wall is often thinly sampled (grazing rays near the
     // ceiling), so a tall wall may stop up to twice the contact short of it.
     const bool top = p.max.z() >= p.level_ceiling_z - o.contact_m;
     const bool near_top = p.max.z() >= p.level_ceiling_z - 2 * o.contact_m;
     const bool bottom = p.min.z() <= p.level_floor_z + o.contact_m;
+    // Far from the slab planes only a plane from the storey's floor level to
+    // its ceiling level within contact: a far room's floor and ceiling, seen
+    // at grazing incidence from a station metres away, may be too sparse to
+    // form planes (Office_A level 2: 35 points/m2, its end wall 4 m beyond
+    // them), while a surface seen through an opening is cut off by it.
+    if (!NearSlab(p, planes, o.wall_max_slab_distance_m) &&
+        !(top && bottom && p.max.z() <= p.level_ceiling_z + o.contact_m &&
+          p.min.z() >= p.level_floor_z - o.contact_m)) {
+      p.reason = "vertical, beyond wall_max_slab_distance_m of every floor and ceiling";
+      continue;
+    }
     const bool large =
         height >= o.min_wall_height_ratio * storey && p.area_m2 >= o.min_wall_area_m2;
     // Under a roof the ceiling over a gable wall rises to the ridge, which a
