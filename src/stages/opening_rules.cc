@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "internal/openings_raster.h"
@@ -252,27 +254,33 @@ SideFit FitSide(const WallRaster& r, const double grid[4], int side) {
 
 // Wall face between two parts of a gap side by side (or one above the
 // other): a column (row) of the cells between them mostly covered by the
-// wall's alpha shape. A sparsely sampled wall between two windows is as
-// free of points as a frame bar, but its alpha shape covers it.
-bool FaceBetween(const WallRaster& r, const CellRect& a, const CellRect& b,
-                 const OpeningOptions& o) {
+// wall's alpha shape (samples: or holding wall points, for parts grown over
+// dark cells, where a pier may be sampled a column at a time). A sparsely
+// sampled wall between two windows is as free of points as a frame bar, but
+// its alpha shape covers it.
+bool FaceBetween(const WallRaster& r, const CellRect& a, const CellRect& b, const OpeningOptions& o,
+                 bool samples) {
+  auto face = [&](int iu, int iv) {
+    const int i = r.Index(iu, iv);
+    return samples ? r.OnFace(i) : !r.gap[i];
+  };
   const CellRect& l = a.iu1 < b.iu0 ? a : b;
   const CellRect& h = a.iu1 < b.iu0 ? b : a;
   const int v0 = std::max(a.iv0, b.iv0), v1 = std::min(a.iv1, b.iv1);
   if (l.iu1 < h.iu0 && v0 <= v1)
     for (int iu = l.iu1 + 1; iu < h.iu0; ++iu) {
-      int face = 0;
-      for (int iv = v0; iv <= v1; ++iv) face += !r.gap[r.Index(iu, iv)];
-      if (face >= o.opening_enclosed_ratio * (v1 - v0 + 1)) return true;
+      int n = 0;
+      for (int iv = v0; iv <= v1; ++iv) n += face(iu, iv);
+      if (n >= o.opening_enclosed_ratio * (v1 - v0 + 1)) return true;
     }
   const CellRect& lo = a.iv1 < b.iv0 ? a : b;
   const CellRect& hi = a.iv1 < b.iv0 ? b : a;
   const int u0 = std::max(a.iu0, b.iu0), u1 = std::min(a.iu1, b.iu1);
   if (lo.iv1 < hi.iv0 && u0 <= u1)
     for (int iv = lo.iv1 + 1; iv < hi.iv0; ++iv) {
-      int face = 0;
-      for (int iu = u0; iu <= u1; ++iu) face += !r.gap[r.Index(iu, iv)];
-      if (face >= o.opening_enclosed_ratio * (u1 - u0 + 1)) return true;
+      int n = 0;
+      for (int iu = u0; iu <= u1; ++iu) n += face(iu, iv);
+      if (n >= o.opening_enclosed_ratio * (u1 - u0 + 1)) return true;
     }
   return false;
 }
@@ -301,12 +309,30 @@ std::vector<CellRect> Candidates(const WallRaster& r, const OpeningOptions& o) {
     cand[i] =
         r.gap[i] &&
         (!rays || (r.through[i] > 0 && r.through[i] >= o.opening_through_min_ratio * r.face[i]));
-  std::vector<CellRect> rects;
+  // Specks (fewer seen cells than the smallest opening's side) are noise, not parts.
+  const int min_seen = static_cast<int>(std::ceil(o.window_min_width_m / r.cell));
+  std::vector<char> dark(cand.size(), 0);
+  if (rays && r.sky_rays) AddDarkCells(r, gap_comp, min_seen, &cand, &dark);
+  std::vector<CellRect> comp_rects;
   const int reach = std::max(1, static_cast<int>(std::ceil(o.opening_alpha_radius_m / r.cell)));
-  Components(r, cand, &seen_comp, &rects, reach);
-  std::vector<int> host(rects.size(), -1);
+  Components(r, cand, &seen_comp, &comp_rects, reach);
+  std::vector<int> comp_host(comp_rects.size(), -1);
   for (size_t i = 0; i < cand.size(); ++i)
-    if (seen_comp[i] >= 0) host[seen_comp[i]] = gap_comp[i];
+    if (seen_comp[i] >= 0) comp_host[seen_comp[i]] = gap_comp[i];
+  // Only parts grown over dark cells may span piers.
+  std::vector<char> grown(comp_rects.size(), 0);
+  for (size_t i = 0; i < cand.size(); ++i)
+    if (seen_comp[i] >= 0 && dark[i]) grown[seen_comp[i]] = 1;
+  std::vector<CellRect> rects;
+  std::vector<int> host;
+  std::vector<char> sky;  // per rect: grown over dark cells
+  for (size_t k = 0; k < comp_rects.size(); ++k)
+    for (const CellRect& p :
+         grown[k] ? SplitAtFace(r, comp_rects[k], o) : std::vector<CellRect>{comp_rects[k]}) {
+      rects.push_back(p);
+      host.push_back(comp_host[k]);
+      sky.push_back(grown[k]);
+    }
   auto count = [&](const CellRect& c, const std::vector<char>& set) {
     int n = 0;
     for (int iv = c.iv0; iv <= c.iv1; ++iv)
@@ -333,28 +359,31 @@ std::vector<CellRect> Candidates(const WallRaster& r, const OpeningOptions& o) {
     }
     return c;
   };
-  // Specks (fewer seen cells than the smallest opening's side) are noise, not parts.
-  const int min_seen = static_cast<int>(std::ceil(o.window_min_width_m / r.cell));
   for (size_t k = rects.size(); k-- > 0;) {
     rects[k] = trim(rects[k]);
     if (count(rects[k], cand) < min_seen) {
       rects.erase(rects.begin() + k);
       host.erase(host.begin() + k);
+      sky.erase(sky.begin() + k);
     }
   }
   for (bool changed = true; changed;) {
     changed = false;
     for (size_t a = 0; a < rects.size() && !changed; ++a)
       for (size_t b = a + 1; b < rects.size() && !changed; ++b) {
-        if (host[a] != host[b] || host[a] < 0 || FaceBetween(r, rects[a], rects[b], o)) continue;
+        if (host[a] != host[b] || host[a] < 0 ||
+            FaceBetween(r, rects[a], rects[b], o, sky[a] || sky[b]))
+          continue;
         CellRect u{std::min(rects[a].iu0, rects[b].iu0), std::max(rects[a].iu1, rects[b].iu1),
                    std::min(rects[a].iv0, rects[b].iv0), std::max(rects[a].iv1, rects[b].iv1),
                    rects[a].support + rects[b].support};
         u = trim(u);
         if (!walled(u) || count(u, cand) < o.opening_min_seen_ratio * cells(u)) continue;
         rects[a] = u;
+        sky[a] = sky[a] || sky[b];
         rects.erase(rects.begin() + b);
         host.erase(host.begin() + b);
+        sky.erase(sky.begin() + b);
         changed = true;
       }
   }
@@ -422,7 +451,7 @@ constexpr int kWindowMinClosedSides = 2;
 // Fits the grown rectangle c and applies the rules.
 bool FitRect(const WallRaster& r, const Plane& wall, const CellRect& c,
              const std::array<bool, 4>& closed, const OpeningOptions& o, Opening* out,
-             std::array<double, 4>* sigma_m) {
+             std::array<double, 4>* sigma_m, const char** why) {
   const double cell = r.cell;
   const double grid[4] = {r.U(c.iu0), r.U(c.iu1 + 1), r.V(c.iv0), r.V(c.iv1 + 1)};
   double edge[4];
@@ -442,6 +471,7 @@ bool FitRect(const WallRaster& r, const Plane& wall, const CellRect& c,
   // Reaching its storey's floor within contact: the opening stands on it.
   if (vb <= floor_z + o.door_floor_contact_m) vb = floor_z;
   const double w = ur - ul, h = vt - vb, b = vb - floor_z;
+  *why = "empty fit";
   if (!(w > 0 && h > 0)) return false;
 
   // Cells inside the fitted rectangle.
@@ -456,6 +486,7 @@ bool FitRect(const WallRaster& r, const Plane& wall, const CellRect& c,
       ++cells;
       leafed += r.leaf[r.Index(iu, iv)] > 0;
     }
+  *why = "wall points inside";
   if (!FewWallPoints(r, iu0, iu1, iv0, iv1, o)) return false;
 
   const bool door = b <= o.door_floor_contact_m && h >= o.door_min_height_m &&
@@ -463,6 +494,7 @@ bool FitRect(const WallRaster& r, const Plane& wall, const CellRect& c,
   const double top_needed = std::min(0.5 * (ceiling_z - floor_z), o.window_min_top_m);
   const bool window = !door && b > o.door_floor_contact_m && w >= o.window_min_width_m &&
                       h >= o.window_min_height_m && vt - floor_z > top_needed;
+  *why = "size";
   if (!door && !window) return false;
   // A window is a hole in the wall: a glimpse through a doorway past what
   // hides its foot, with no wall seen beside, above or below it, is none.
@@ -472,8 +504,10 @@ bool FitRect(const WallRaster& r, const Plane& wall, const CellRect& c,
                          vt - floor_z <= o.door_max_height_m && w >= o.door_min_width_m &&
                          w <= o.door_max_width_m;
   const bool few_closed = std::count(closed.begin(), closed.end(), true) < kWindowMinClosedSides;
+  *why = "window with fewer than two closed sides";
   if (window && few_closed && !door_like) return false;
   const WindowCells win{iu0, iu1, iv0, iv1, ul, ur, vt, ceiling_z};
+  *why = "no window (covered, no lintel or open jamb)";
   if (window && NoWindow(r, win, closed, o)) return false;
   if (window && few_closed && sigma_m) (*sigma_m)[2] = std::max((*sigma_m)[2], b);
   // A sill neither wall closes nor a shadow explains (furniture below a
@@ -502,7 +536,7 @@ bool FitRect(const WallRaster& r, const Plane& wall, const CellRect& c,
 }  // namespace
 
 bool FitOpening(const WallRaster& r, const Plane& wall, CellRect c, const OpeningOptions& o,
-                Opening* out, std::array<double, 4>* sigma_m) {
+                Opening* out, std::array<double, 4>* sigma_m, std::string* why) {
   uint32_t seen_by = 0;
   for (int iv = c.iv0; iv <= c.iv1; ++iv)
     for (int iu = c.iu0; iu <= c.iu1; ++iu) seen_by |= r.through_by[r.Index(iu, iv)];
@@ -511,7 +545,16 @@ bool FitOpening(const WallRaster& r, const Plane& wall, CellRect c, const Openin
   std::array<bool, 4> closed{};
   for (int pass = 0; pass < 2; ++pass)
     for (int side = 0; side < 4; ++side) closed[side] = GrowSide(r, o, side, seen_by, &g);
-  return FitRect(r, wall, g, closed, o, out, sigma_m);
+  const char* reason = "";
+  const bool ok = FitRect(r, wall, g, closed, o, out, sigma_m, &reason);
+  if (why) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "grown u %.2f..%.2f v %.2f..%.2f closed %d%d%d%d: %s",
+                  r.U(g.iu0), r.U(g.iu1 + 1), r.V(g.iv0), r.V(g.iv1 + 1), closed[0], closed[1],
+                  closed[2], closed[3], ok ? "kept" : reason);
+    *why = buf;
+  }
+  return ok;
 }
 
 }  // namespace scan2bim::stages::internal

@@ -1,6 +1,7 @@
 // Window panes and the rules that tell a window-like hole from no window.
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "internal/openings_windows.h"
@@ -53,6 +54,81 @@ int WindowPanes(const WallRaster& r, const WindowCells& w, const OpeningOptions&
     last_bar = k;
   }
   return bars + 1;
+}
+
+void AddDarkCells(const WallRaster& r, const std::vector<int>& gap_comp, int min_seen,
+                  std::vector<char>* cand, std::vector<char>* added) {
+  int n = 0;
+  for (int c : gap_comp) n = std::max(n, c + 1);
+  std::vector<int> seen(n, 0);
+  for (size_t i = 0; i < gap_comp.size(); ++i)
+    if (gap_comp[i] >= 0) seen[gap_comp[i]] += (*cand)[i] != 0;
+  const std::vector<char>& c = *cand;
+  auto dark = [&](int i) {
+    return gap_comp[i] >= 0 && !c[i] && r.wall[i] == 0 && r.edge[i] == 0 && r.face[i] == 0 &&
+           r.through[i] == 0 && r.shadow[i] == 0 && r.near[i] == 0 && r.cover[i] == 0;
+  };
+  auto face = [&](int i) { return r.OnFace(i); };
+  auto through = [&](int i) { return c[i] && gap_comp[i] >= 0 && seen[gap_comp[i]] >= min_seen; };
+  // The station that saw through cell t lies on the side of t towards cell
+  // f (along the row or column): t is the far reveal or sill seen past f.
+  auto beyond = [&](int t, int f, bool row) {
+    const double at = row ? r.U(t % r.nu) : r.V(t / r.nu), to = row ? r.U(f % r.nu) : r.V(f / r.nu);
+    for (int b = 0; b < 32; ++b) {
+      if (!(r.through_by[t] >> b & 1)) continue;
+      const double s = row ? r.station_uv[b].x() : r.station_uv[b].y();
+      if ((s - at) * (to - at) > 0) return true;
+    }
+    return false;
+  };
+  std::vector<char> add(c.size(), 0);
+  // Runs of dark cells along a row or column, cell k at index(k).
+  auto runs = [&](int len, bool row, auto index) {
+    for (int k = 0; k < len;) {
+      if (!dark(index(k))) {
+        ++k;
+        continue;
+      }
+      int e = k;
+      while (e + 1 < len && dark(index(e + 1))) ++e;
+      if (k > 0 && e + 1 < len) {
+        const int lo = index(k - 1), hi = index(e + 1);
+        if ((through(lo) && through(hi)) || (through(lo) && face(hi) && beyond(lo, hi, row)) ||
+            (face(lo) && through(hi) && beyond(hi, lo, row)))
+          for (int j = k; j <= e; ++j) add[index(j)] = 1;
+      }
+      k = e + 1;
+    }
+  };
+  for (int iv = 0; iv < r.nv; ++iv) runs(r.nu, true, [&](int k) { return r.Index(k, iv); });
+  for (int iu = 0; iu < r.nu; ++iu) runs(r.nv, false, [&](int k) { return r.Index(iu, k); });
+  for (size_t i = 0; i < add.size(); ++i) (*cand)[i] |= add[i];
+  *added = std::move(add);
+}
+
+std::vector<CellRect> SplitAtFace(const WallRaster& r, const CellRect& c, const OpeningOptions& o) {
+  std::vector<CellRect> out;
+  const int rows = c.iv1 - c.iv0 + 1;
+  int start = -1;  // first column of the current piece
+  for (int iu = c.iu0; iu <= c.iu1 + 1; ++iu) {
+    bool face = iu > c.iu1;
+    if (!face) {
+      int n = 0;
+      for (int iv = c.iv0; iv <= c.iv1; ++iv) n += r.OnFace(r.Index(iu, iv));
+      face = n >= o.opening_enclosed_ratio * rows;
+    }
+    if (!face && start < 0) start = iu;
+    if (face && start >= 0) {
+      CellRect p = c;
+      p.iu0 = start, p.iu1 = iu - 1;
+      p.support = 0;
+      for (int iv = c.iv0; iv <= c.iv1; ++iv)
+        for (int ju = p.iu0; ju <= p.iu1; ++ju) p.support += r.through[r.Index(ju, iv)];
+      out.push_back(p);
+      start = -1;
+    }
+  }
+  return out;
 }
 
 bool NoWindow(const WallRaster& r, const WindowCells& w, const std::array<bool, 4>& closed,

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "openings_point_index.h"
@@ -45,9 +46,15 @@ struct WallRaster {
   std::vector<int32_t> face;     // rays ending on the face (any plane or none)
   std::vector<int32_t> through;  // rays that crossed the face here (points behind it)
   std::vector<int32_t> shadow;   // rays stopped by an occluder in front of the face
-  std::vector<uint32_t> through_by, shadow_by;  // ... from which stations (bit: index % 32)
-  std::vector<int32_t> leaf;                    // points a leaf offset from the face (closed door)
-  std::vector<int32_t> frame;                   // points behind the face within the wall depth
+  std::vector<uint32_t> through_by, shadow_by;   // ... from which stations (bit: index % 32)
+  std::vector<uint32_t> face_by;                 // stations of the rays ending on the face
+  std::array<Eigen::Vector2d, 32> station_uv{};  // a station of each bit, in (u, v)
+  // A missing return is a ray that went out (the sky through a window): the
+  // origins are a long-range scanner's, not virtual viewpoints (which scanned
+  // nothing) nor a depth camera's (its frustum and range end).
+  bool sky_rays = false;
+  std::vector<int32_t> leaf;   // points a leaf offset from the face (closed door)
+  std::vector<int32_t> frame;  // points behind the face within the wall depth
   std::vector<int32_t>
       near;  // points off any slab or this wall 5 cm-1 m from the face (either side)
   std::vector<int32_t> cover;  // points standing just in front of the face, within the wall depth
@@ -60,6 +67,9 @@ struct WallRaster {
   std::vector<Eigen::Vector2d> ceiling_front_uv, ceiling_behind_uv;
 
   int Index(int iu, int iv) const { return iv * nu + iu; }
+  // Cell i is wall face: covered by the alpha shape or holding points on the
+  // face (a pier sampled a column at a time is no frame bar, set back).
+  bool OnFace(int i) const { return !gap[i] || wall[i] > 0 || edge[i] > 0; }
   bool Cell(double u, double v, int* iu, int* iv) const {
     *iu = static_cast<int>(std::floor((u - u0) / cell));
     *iv = static_cast<int>(std::floor((v - floor_z) / cell));
@@ -106,8 +116,9 @@ std::vector<CellRect> BlindDoorways(const WallRaster& r, const OpeningOptions& o
 // Grows a see-through rectangle over shadowed cells up to enclosing wall
 // points (a window half hidden by furniture), then fits, tests and returns the
 // opening; false when the rules reject it. sigma_m (optional) gets how well
-// each edge (left, right, bottom, top along u and v) was seen, in metres.
+// each edge (left, right, bottom, top along u and v) was seen, in metres; why
+// (optional) the grown rectangle and the rule that decided (verbose log).
 bool FitOpening(const WallRaster& r, const Plane& wall, CellRect rect, const OpeningOptions& o,
-                Opening* out, std::array<double, 4>* sigma_m = nullptr);
+                Opening* out, std::array<double, 4>* sigma_m = nullptr, std::string* why = nullptr);
 
 }  // namespace scan2bim::stages::internal
