@@ -147,9 +147,8 @@ void ExpectWindows(const std::vector<Opening>& found, const std::vector<sim::Sce
 // or two of samples. Each window is found on its own, not merged with its
 // neighbours.
 TEST(OpeningsWalls, RibbonWindowsWithNarrowPiersOntoTheSky) {
-  sim::Scene s;
+  sim::Scene s = OneStationRoom({{0, 0}, {12, 0}, {12, 6}, {0, 6}}, {}, {1.0, 1.8, 1.5});
   s.wall_thickness_m = 0.25;
-  s.rooms = {Room({{0, 0}, {12, 0}, {12, 6}, {0, 6}})};
   s.rooms[0].ceiling_z = 3.0;
   for (int k = 0; k < 5; ++k) {
     sim::SceneWindow w;
@@ -157,10 +156,6 @@ TEST(OpeningsWalls, RibbonWindowsWithNarrowPiersOntoTheSky) {
     w.width_m = 1.0, w.height_m = 2.3, w.sill_m = 0.25;
     s.windows.push_back(w);
   }
-  s.doors = {Door(1.0, 0.0)};
-  sim::SceneStation st;
-  st.position = {1.0, 1.8, 1.5};
-  s.stations = {st};
   sim::SimulateOptions so;
   so.tls_step_deg = 0.35;
   ExpectWindows(Openings(s, so), s.windows);
@@ -170,8 +165,7 @@ TEST(OpeningsWalls, RibbonWindowsWithNarrowPiersOntoTheSky) {
 // square-on from 4 m (Office_A level 2): the rays through them return nothing
 // above the sill; the lintel is a few samples high.
 TEST(OpeningsWalls, WindowsJustUnderTheCeiling) {
-  sim::Scene s;
-  s.rooms = {Room({{0, 0}, {6, 0}, {6, 5}, {0, 5}})};
+  sim::Scene s = OneStationRoom({{0, 0}, {6, 0}, {6, 5}, {0, 5}}, {}, {3.0, 1.0, 1.5});
   s.rooms[0].ceiling_z = 2.5;
   for (const double x : {2.0, 4.2}) {
     sim::SceneWindow w;
@@ -179,10 +173,6 @@ TEST(OpeningsWalls, WindowsJustUnderTheCeiling) {
     w.width_m = 1.2, w.height_m = 1.5, w.sill_m = 0.91;
     s.windows.push_back(w);
   }
-  s.doors = {Door(1.0, 0.0)};
-  sim::SceneStation st;
-  st.position = {3.0, 1.0, 1.5};
-  s.stations = {st};
   sim::SimulateOptions so;
   so.tls_step_deg = 0.5;
   ExpectWindows(Openings(s, so), s.windows);
