@@ -1,8 +1,10 @@
 // An interrupted `split` or `merge` publishes all its outputs or none: SIGTERM
 // while split writes its parts' records or their files, SIGKILL at its last
 // file (parts.json), and SIGTERM/SIGKILL while merge writes report.json, after
-// its model files. A SIGKILL leaves only temporaries (`*.tmp.<pid>.<n>`), which
-// the next run of the command into the same directory removes. The kills are
+// its model files. A SIGKILL leaves temporaries (`*.tmp.<pid>.<n>`), which the
+// next run of the command into the same directory removes, and, when it lands
+// between the publishing renames, some outputs but never the completion mark
+// (parts.json, report.json), renamed last. The kills are
 // triggered by a temporary appearing, never by a sleep; either outcome of a
 // race is checked.
 #include <gtest/gtest.h>
@@ -49,10 +51,16 @@ bool ExpectAllOrNone(pid_t pid, int sig, const std::string& out, size_t expected
     return false;
   }
   EXPECT_EQ(WTERMSIG(status), sig);
-  EXPECT_TRUE(files.empty() || files.size() == expected)
-      << "partial result in " << out << ": " << files.size() << " files";
   if (sig != SIGKILL) {
+    EXPECT_TRUE(files.empty() || files.size() == expected)
+        << "partial result in " << out << ": " << files.size() << " files";
     EXPECT_FALSE(testing::HasTemporary(out)) << "temporary left in " << out;
+  } else {
+    // SIGKILL cannot be held back: a kill between the publishing renames
+    // leaves some of them done, but parts.json, the completion mark, is
+    // renamed last, so it is never there without every part.
+    EXPECT_TRUE(!fs::exists(out + "/parts.json") || files.size() == expected)
+        << "parts.json published without all parts in " << out << ": " << files.size();
   }
   return true;
 }
@@ -139,8 +147,16 @@ TEST(pipeline_interrupt_merge, StopAtTheReportPublishesNothing) {
     const bool all = files.size() >= kMergeOutputs && fs::exists(out + "/report.json");
     if (WIFSIGNALED(status)) {
       ++stopped;
-      // None, or all when the signal came during the (signal-blocked) renames.
-      EXPECT_TRUE(files.empty() || all) << "partial result in " << out << ": " << files.size();
+      if (sig == SIGTERM) {
+        // None, or all when the signal came during the (signal-blocked) renames.
+        EXPECT_TRUE(files.empty() || all) << "partial result in " << out << ": " << files.size();
+      } else {
+        // SIGKILL cannot be blocked: a kill between the renames leaves some
+        // model files published, but report.json (the completion mark batch
+        // runs and merge read) goes last, so it is never there alone.
+        EXPECT_TRUE(!fs::exists(out + "/report.json") || all)
+            << "report.json published without the model in " << out << ": " << files.size();
+      }
       if (files.empty()) {
         EXPECT_EQ(testing::HasTemporary(out), sig == SIGKILL) << out;
       }
