@@ -131,6 +131,8 @@ nlohmann::json RefineModelDir(const std::string& model_dir, const std::vector<st
   const std::vector<std::string> ids = OpeningElementIds(result.model);
   for (auto& pj : poses)
     if (pj.contains("opening")) pj["opening_id"] = ids[pj["opening"].get<int>()];
+  // The model files and refine.json are published together.
+  AtomicFileGroup outputs;
   WriteOutputs(out_dir, input, result, co);
   nlohmann::json doc = {{"model_dir", model_dir},
                         {"input", input_path},
@@ -147,6 +149,7 @@ nlohmann::json RefineModelDir(const std::string& model_dir, const std::vector<st
   doc["refined"] = ok;
   WriteFileAtomically((std::filesystem::path(out_dir) / "refine.json").string(), "refine-openings",
                       [&](std::ostream& os) { os << doc.dump(1) << "\n"; });
+  outputs.Commit();
   LogInfo("refine-openings: " + std::to_string(ok) + " of " + std::to_string(refined.size()) +
           " covered openings refined");
   return doc;
