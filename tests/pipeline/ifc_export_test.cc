@@ -15,6 +15,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "model_check_util.h"
 #include "scan2bim/pipeline/convert.h"
 #include "scan2bim/sim/scene.h"
 #include "scan2bim/sim/simulate.h"
@@ -26,24 +27,10 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string WebIfcDir() {
-  const char* env = std::getenv("WEB_IFC_DIR");
-  std::string d = env ? env : std::string(SCAN2BIM_SOURCE_DIR) + "/tools/node/node_modules/web-ifc";
-  return fs::exists(d + "/web-ifc-api-node.js") ? d : std::string();
-}
+using testing::CheckIfc;
+using testing::WebIfcOrWhy;
 
-json ReadJson(const std::string& path) {
-  std::ifstream in(path);
-  return json::parse(in);
-}
-
-// The web-ifc directory, or "" with *why when node or web-ifc is missing.
-std::string WebIfcOrWhy(std::string* why) {
-  if (std::system("node --version > /dev/null 2>&1") != 0) return *why = "node not installed", "";
-  const std::string d = WebIfcDir();
-  if (d.empty()) *why = "web-ifc not installed (scripts/install-deps.sh)";
-  return d;
-}
+json ReadJson(const std::string& path) { return testing::ReadJsonFile(path); }
 
 // Scans a scene (TLS, 0.4 degrees) and writes model.ifc and report.json of
 // its conversion into dir.
@@ -56,15 +43,6 @@ void ConvertScene(const std::string& scene, const std::string& dir) {
   ConvertResult r = Convert(cloud, options);
   r.input_checksum = "fnv1a64:" + scene;
   WriteOutputs(dir, cloud, r, options);
-}
-
-// scripts/check_ifc.mjs on dir/model.ifc: its JSON (dir/check.json), *rc its exit code.
-json CheckIfc(const std::string& web_ifc, const std::string& dir, int* rc) {
-  const std::string cmd = "WEB_IFC_DIR=" + web_ifc + " node " + SCAN2BIM_SOURCE_DIR +
-                          "/scripts/check_ifc.mjs " + dir + "/model.ifc > " + dir +
-                          "/check.json 2> " + dir + "/check.log";
-  *rc = std::system(cmd.c_str());
-  return ReadJson(dir + "/check.json");
 }
 
 // The check's entity counts are the report's element counts.

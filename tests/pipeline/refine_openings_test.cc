@@ -1,7 +1,8 @@
 // refine-openings on the simulated frames scene: a TLS scan converted, a
 // Kinect v2 capture of each window and of the door given 1 cm / 0.3 degrees
 // off its pose, frames and jambs rebuilt within a few millimetres of the truth (paper 001
-// section 6: mean cloud-to-mesh deformation -1 mm), the model still valid glTF.
+// section 6: mean cloud-to-mesh deformation -1 mm); the refined model read by
+// glTF-Validator, assimp and web-ifc.
 #include "scan2bim/pipeline/refine_openings.h"
 
 #include <gtest/gtest.h>
@@ -10,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "model_check_util.h"
 #include "refine_test_util.h"
 #include "scan2bim/formats/write_ply.h"
 #include "scan2bim/pipeline/convert.h"
@@ -79,13 +81,72 @@ TEST(pipeline_refine_openings, WindowFramesAndDoorJambsWithinMillimetres) {
   EXPECT_NEAR(o["frame_bar_m"].get<double>(), 0.06, 0.004);
   EXPECT_NEAR(o["frame_depth_m"].get<double>(), 0.07, 0.006);
   EXPECT_NEAR(o["frame_offset_m"].get<double>(), 0.10, 0.004);
+}
+
+// The refined model read by independent clients: glTF-Validator (glTF and
+// GLB), assimp (OBJ and GLB: one mesh per element, the rebuilt frames
+// included) and web-ifc (every check of scripts/check_ifc.mjs, one IfcWindow
+// / IfcDoor per opening). Skipped when a tool is not installed.
+TEST(pipeline_refine_openings, RefinedModelPassesTheValidatorAssimpAndWebIfc) {
+  const std::string dir = testing::TempDir("refine_clients");
+  const sim::Scene scene =
+      sim::LoadScene(std::string(SCAN2BIM_SOURCE_DIR) + "/samples/frames.json");
+  sim::SimulateOptions tls;
+  tls.tls_step_deg = 0.5;
+  tls.stations = "0";
+  WritePointCloudPly(dir + "/tls.ply", sim::Simulate(scene, tls).cloud);
+  sim::SimulateOptions k2;
+  k2.sensor = "kinect2";
+  k2.stations = "1";
+  k2.seed = 5;
+  WritePointCloudPly(dir + "/k2.ply", sim::Simulate(scene, k2).cloud);
+  ConvertOptions co;
+  co.output.formats = "obj,gltf,glb,ifc,json";
+  ConvertFile(dir + "/tls.ply", dir + "/model", co);
+  const json doc = RefineModelDir(dir + "/model", {dir + "/k2.ply"}, dir + "/out", RefineOptions());
+  ASSERT_GE(doc["refined"].get<int>(), 1) << doc.dump(1);
+  const json report = testing::ReadJsonFile(dir + "/out/report.json");
+  const json& counts = report["element_counts"];
+  const int elements = [&] {
+    int n = 0;
+    for (const auto& [cls, c] : counts.items()) n += c.get<int>();
+    return n;
+  }();
+  int checked = 0;
   const std::string validator =
       std::string(SCAN2BIM_SOURCE_DIR) + "/tools/node/node_modules/gltf-validator";
-  if (!std::filesystem::exists(validator)) GTEST_SKIP() << "gltf-validator not installed";
-  const std::string cmd = "node " + std::string(SCAN2BIM_SOURCE_DIR) +
-                          "/tests/formats/validate_gltf.js " + validator + " " + dir +
-                          "/out/model.gltf";
-  EXPECT_EQ(std::system(cmd.c_str()), 0) << "glTF-Validator reported errors";
+  if (std::filesystem::exists(validator)) {
+    for (const char* f : {"/out/model.gltf", "/out/model.glb"}) {
+      const std::string cmd = "node " + std::string(SCAN2BIM_SOURCE_DIR) +
+                              "/tests/formats/validate_gltf.js " + validator + " " + dir + f;
+      EXPECT_EQ(std::system(cmd.c_str()), 0) << "glTF-Validator reported errors in " << f;
+    }
+    ++checked;
+  }
+  std::string why;
+  for (const char* f : {"/out/model.obj", "/out/model.glb"}) {
+    why.clear();
+    const std::string info = testing::AssimpInfo(dir + f, &why);
+    if (why == "assimp not installed") break;
+    ASSERT_TRUE(why.empty()) << why;
+    const std::string key = "Meshes:";
+    const size_t at = info.find(key);
+    ASSERT_NE(at, std::string::npos) << info;
+    EXPECT_GE(std::stoi(info.substr(at + key.size())), elements) << f << "\n" << info;
+    ++checked;
+  }
+  why.clear();
+  const std::string web_ifc = testing::WebIfcOrWhy(&why);
+  if (!web_ifc.empty()) {
+    int rc = 0;
+    const json check = testing::CheckIfc(web_ifc, dir + "/out", &rc);
+    EXPECT_EQ(rc, 0) << check["errors"].dump(1);
+    EXPECT_TRUE(check["errors"].empty()) << check["errors"].dump(1);
+    EXPECT_EQ(check["counts"]["IFCWINDOW"], counts.value("window", 0));
+    EXPECT_EQ(check["counts"]["IFCDOOR"], counts.value("door", 0));
+    ++checked;
+  }
+  if (!checked) GTEST_SKIP() << "no validator, assimp or web-ifc installed";
 }
 
 }  // namespace
