@@ -9,7 +9,8 @@
 # OUT/bench.json. Usage: scripts/bench_frames.sh [RUNS=100] [OUT=/tmp/bench_frames] [TOL_MM=5]
 # Environment: POSE_ERROR_M / POSE_ERROR_DEG (default 0) write each capture
 # off its pose by a seeded motion of that size (simulate --pose-error-*),
-# ALIGN (default given) is --refine-align, STATIONS (default "1 2 3") the captures;
+# ALIGN (default given) is --refine-align, STATIONS (default "1 2 3") the captures,
+# REFINE_ARGS more refine-openings options (e.g. "--refine-planes mlesac");
 # the pose methods and the residual of
 # the final pose at each opening (mm, degrees) are reported too.
 set -euo pipefail
@@ -37,7 +38,7 @@ for ((i = 1; i <= RUNS; i++)); do
     clouds+=("$OUT/k2_${st}_$i.ply")
   done
   "$BIN" refine-openings -q "$OUT/model" "${clouds[@]}" -o "$OUT/run$i" --refine-align ${ALIGN:-given} \
-    2>"$OUT/run$i/stderr.txt" || true
+    ${REFINE_ARGS:-} 2>"$OUT/run$i/stderr.txt" || true
   rm -f "$OUT"/k2_*_"$i".ply "$OUT"/k2_*_"$i".truth.json
 done
 python3 - "$OUT" "$RUNS" "$TOL" "${STATIONS:-1 2 3}" <<'PY'

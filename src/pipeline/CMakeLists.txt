@@ -9,6 +9,7 @@ add_library(scan2bim_pipeline STATIC
   refine_align.cc
   refine_axes.cc
   refine_jambs.cc
+  refine_mlesac.cc
   refine_frame.cc
   refine_depth.cc
   refine_openings.cc

@@ -88,7 +88,8 @@ void FitWallFace(const Crop& c, const Rect& r, double tol, LocalFrame* f) {
   f->origin = o;
 }
 
-// Region-growing planes of the crop (the planes stage), snapped to the local axes.
+// Planes of the crop on the local axes: region growing (the planes stage)
+// snapped onto them, or MLESAC constrained to them (refine_planes).
 std::vector<FramePlane> SnappedPlanes(const Crop& c, const LocalFrame& f, const RefineOptions& o) {
   PreprocessOptions pre;
   pre.voxel_size_m = o.voxel_m;
@@ -104,30 +105,26 @@ std::vector<FramePlane> SnappedPlanes(const Crop& c, const LocalFrame& f, const 
   po.label_k_sigma = 0;
   po.merge_k_sigma = 0;
   po.noise_min_sigma_m = 0.0005;
-  const std::vector<Plane> planes = DetectPlanes(wc, po);
-  const double cos_snap = std::cos(Radians(o.snap_deg));
+  std::vector<Vector3d> local, normals;
+  for (size_t i = 0; i < wc.size(); ++i) {
+    local.push_back(f.ToLocal(wc.points[i].cast<double>()));
+    const Vector3d n = wc.normals[i].cast<double>();
+    normals.emplace_back(n.dot(f.u), n.z(), n.dot(f.n));
+  }
   std::vector<FramePlane> out;
-  for (const Plane& p : planes) {
-    const Vector3d nl(p.normal.dot(f.u), p.normal.z(), p.normal.dot(f.n));
-    int axis = 0;
-    for (int k = 1; k < 3; ++k)
-      if (std::abs(nl[k]) > std::abs(nl[axis])) axis = k;
-    if (std::abs(nl[axis]) < cos_snap) continue;
-    FramePlane fp;
-    fp.axis = axis;
-    fp.sign = nl[axis] > 0 ? 1 : -1;
-    fp.points = p.inliers.size();
-    std::vector<double> coord[3];
-    for (int32_t i : p.inliers) {
-      const Vector3d l = f.ToLocal(wc.points[i].cast<double>());
-      for (int k = 0; k < 3; ++k) coord[k].push_back(l[k]);
+  if (o.planes == "mlesac") {
+    out = pipeline::internal::MlesacPlanes(local, normals, o, kExtentTrim);
+  } else {
+    const double cos_snap = std::cos(Radians(o.snap_deg));
+    for (const Plane& p : DetectPlanes(wc, po)) {
+      const Vector3d nl(p.normal.dot(f.u), p.normal.z(), p.normal.dot(f.n));
+      int axis = 0;
+      for (int k = 1; k < 3; ++k)
+        if (std::abs(nl[k]) > std::abs(nl[axis])) axis = k;
+      if (std::abs(nl[axis]) < cos_snap) continue;
+      out.push_back(pipeline::internal::AxisPlane(local, p.inliers, axis, nl[axis] > 0 ? 1 : -1,
+                                                  kExtentTrim));
     }
-    fp.offset_m = Quantile(coord[axis], 0.5);
-    for (int k = 0; k < 3; ++k) {
-      fp.lo[k] = Quantile(coord[k], kExtentTrim);
-      fp.hi[k] = Quantile(coord[k], 1 - kExtentTrim);
-    }
-    out.push_back(fp);
   }
   std::sort(out.begin(), out.end(),
             [](const FramePlane& a, const FramePlane& b) { return a.points > b.points; });

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include "model_check_util.h"
 #include "refine_test_util.h"
@@ -81,6 +82,50 @@ TEST(pipeline_refine_openings, WindowFramesAndDoorJambsWithinMillimetres) {
   EXPECT_NEAR(o["frame_bar_m"].get<double>(), 0.06, 0.004);
   EXPECT_NEAR(o["frame_depth_m"].get<double>(), 0.07, 0.006);
   EXPECT_NEAR(o["frame_offset_m"].get<double>(), 0.10, 0.004);
+}
+
+// Region growing and MLESAC under the orthogonality constraint (paper 001
+// 5.2) on captures with 3% flying pixels (depths moved along their rays,
+// seeded): either way every opening within the same millimetres of the
+// truth.
+TEST(pipeline_refine_openings, RegionAndMlesacPlanesWithFlyingPixels) {
+  const std::string dir = testing::TempDir("refine_flying");
+  const sim::Scene scene =
+      sim::LoadScene(std::string(SCAN2BIM_SOURCE_DIR) + "/samples/frames.json");
+  sim::SimulateOptions tls;
+  tls.tls_step_deg = 0.5;
+  tls.stations = "0";
+  const sim::SimulateResult scan = sim::Simulate(scene, tls);
+  WritePointCloudPly(dir + "/tls.ply", scan.cloud);
+  std::vector<std::string> dense;
+  std::mt19937 rng(7);
+  for (const char* station : {"1", "2", "3"}) {
+    sim::SimulateOptions k2;
+    k2.sensor = "kinect2";
+    k2.stations = station;
+    k2.seed = 11;
+    sim::SimulateResult r = sim::Simulate(scene, k2);
+    // Flying pixels: 3% of the depths moved along their ray by up to +-50%.
+    std::uniform_real_distribution<float> scale(0.5f, 1.5f);
+    std::uniform_int_distribution<size_t> pick(0, r.cloud.size() - 1);
+    for (size_t k = 0; k < r.cloud.size() * 3 / 100; ++k) {
+      const size_t i = pick(rng);
+      const Eigen::Vector3f* o = r.cloud.OriginOf(i);
+      ASSERT_NE(o, nullptr);
+      r.cloud.points[i] = *o + scale(rng) * (r.cloud.points[i] - *o);
+    }
+    dense.push_back(dir + "/k2_" + station + ".ply");
+    WritePointCloudPly(dense.back(), r.cloud);
+  }
+  ConvertOptions co;
+  co.output.formats = "json";
+  ConvertFile(dir + "/tls.ply", dir + "/model", co);
+  for (const char* planes : {"region", "mlesac"}) {
+    RefineOptions ro;
+    ro.planes = planes;
+    const json doc = RefineModelDir(dir + "/model", dense, dir + "/out_" + planes, ro);
+    EXPECT_EQ(testing::CheckRefined(doc, testing::WindowTruth(scan.truth)), 3) << planes;
+  }
 }
 
 // The refined model read by independent clients: glTF-Validator (glTF and

@@ -30,6 +30,7 @@ struct RefineOptions {
   double plane_angle_deg = 15.0;
   int plane_min_points = 40;
   double snap_deg = 15.0;
+  std::string planes = "region";
   double face_tol_m = 0.015;
   double min_step_m = 0.008;
   double fit_max_m = 0.02;
@@ -60,6 +61,9 @@ struct RefineOptions {
       "smallest plane kept (points; a 2 cm face at 4 mm voxels)");
     v("refine_snap_deg", snap_deg, Gt(0).Lt(45),
       "planes within this of a local axis are snapped onto it (degrees)");
+    v("refine_planes", planes, OneOf({"region", "mlesac"}),
+      "frame planes by region growing snapped onto the local axes, or by MLESAC with each normal "
+      "on a local axis (paper 001 5.2)");
     v("refine_face_tol_m", face_tol_m, Gt(0),
       "a plane this close to the wall face touches it (metres)");
     v("refine_min_step_m", min_step_m, Gt(0),

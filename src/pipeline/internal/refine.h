@@ -18,6 +18,17 @@ inline double Quantile(std::vector<double> v, double q) {
   return v[k];
 }
 
+// A plane on local `axis` facing `sign` from the local points `pts`: the
+// median offset and the extents trimmed by extent_trim at either end.
+FramePlane AxisPlane(const std::vector<Eigen::Vector3d>& local, const std::vector<int>& pts,
+                     int axis, int sign, double extent_trim);
+
+// Paper 001 5.2: planes by MLESAC with each normal constrained to a local
+// axis (points and normals in the local frame; refine_mlesac.cc).
+std::vector<FramePlane> MlesacPlanes(const std::vector<Eigen::Vector3d>& local,
+                                     const std::vector<Eigen::Vector3d>& normals,
+                                     const RefineOptions& o, double extent_trim);
+
 // The local frame of opening k (origin on its host wall's face at the
 // bottom-left corner, n into the room), its rectangle and the host wall's
 // thickness; false when the opening has no host plane.
