@@ -8,6 +8,7 @@ add_library(scan2bim_stages STATIC
   classify_floors.cc
   classify_walls.cc
   detect_frame.cc
+  scan_pattern.cc
   frame_directions.cc
   detect_planes.cc
   mesh_check.cc
