@@ -171,6 +171,32 @@ std::vector<Slab> BuildSlabs(const WorkingCloud& cloud, const BuildingModel& m,
   return slabs;
 }
 
+// A closed leaf flush with the wall face (closer than the leaf offset the
+// openings stage looks for) stays among the host plane's points: inside the
+// door's rectangle they are the door's all the same.
+void ClaimFlushLeaves(const WorkingCloud& cloud, BuildingModel* model) {
+  for (Opening& op : model->openings) {
+    if (op.cls != PointClass::kDoor || op.state != "closed" || op.host_wall < 0) continue;
+    const auto host = std::find_if(model->planes.begin(), model->planes.end(),
+                                   [&](const Plane& p) { return p.id == op.host_plane; });
+    if (host == model->planes.end()) continue;
+    const Wall& w = model->walls[op.host_wall];
+    const Eigen::Vector2d u = (w.end - w.start).normalized();
+    const double uc = (op.center.head<2>() - w.start).dot(u), z0 = w.bottom_z + op.bottom_m;
+    const size_t before = op.inliers.size();
+    for (const auto* set : {&host->inliers, &host->band})
+      for (int32_t i : *set) {
+        const Eigen::Vector3d p = cloud.points[i].cast<double>();
+        if (std::abs((p.head<2>() - w.start).dot(u) - uc) <= 0.5 * op.width_m && p.z() >= z0 &&
+            p.z() <= z0 + op.height_m)
+          op.inliers.push_back(i);
+      }
+    if (op.inliers.size() == before) continue;
+    std::sort(op.inliers.begin(), op.inliers.end());
+    op.inliers.erase(std::unique(op.inliers.begin(), op.inliers.end()), op.inliers.end());
+  }
+}
+
 }  // namespace
 
 void BuildModel(const WorkingCloud& cloud, const ModelOptions& options, BuildingModel* model) {
@@ -179,6 +205,7 @@ void BuildModel(const WorkingCloud& cloud, const ModelOptions& options, Building
   model->slabs = BuildSlabs(cloud, *model, options);
   AssignWallRooms(model);
   BuildMeshes(options, model);
+  ClaimFlushLeaves(cloud, model);
 }
 
 void BuildMeshes(const ModelOptions& options, BuildingModel* model) {

@@ -35,11 +35,14 @@ Scan Simulated(const std::string& ifc, const std::string& storey, const std::str
   return testing::SimulateIfc(ifc, so, "ifc_openings_" + tag);
 }
 
-// The openings part of the evaluation of converting `input` into s.dir/out.
-nlohmann::json Openings(const Scan& s, const std::string& input, const std::string& out) {
+// The openings part of the evaluation of converting `input` into s.dir/out
+// (*points: its point labels' part).
+nlohmann::json Openings(const Scan& s, const std::string& input, const std::string& out,
+                        nlohmann::json* points = nullptr) {
   ConvertFile(input, s.dir + "/" + out, ConvertOptions());
   const nlohmann::json ev =
       eval::EvaluateFiles(s.dir + "/" + out, {s.ply}, eval::EvaluateOptions());
+  if (points) *points = ev["points"];
   for (const char* c : {"door", "window"}) {
     const auto& o = ev["openings"][c];
     std::printf("%s %s: %d found, %d true of %d (%d observed), %d false\n", out.c_str(), c,
@@ -109,10 +112,20 @@ TEST(IfcOpenings, OpenHouseRibbonWindowKeptApartFromItsNeighbour) {
 // both (before: no door). door_000's 8 cm lining, proud in three 5 cm
 // columns, is a jamb too (before session 9: counted five columns wide with
 // the neighbours its pairs add, wider than a trim; 1 of the 2 observed doors).
+// The flush leaves' points inside a found closed door are the door's, though
+// they lie on the wall's plane (before session 12: 3% of the truth door
+// points labelled door, 90% wall).
 TEST(IfcOpenings, OfficeClosedFlushDoorByItsTrim) {
   const Scan s = Simulated("Office_A_20110811.ifc", "1", "office2_closed", "closed");
   if (s.ply.empty()) GTEST_SKIP() << "IFC scenes unavailable";
-  const nlohmann::json o = Openings(s, s.ply, "ply");
+  nlohmann::json points;
+  const nlohmann::json o = Openings(s, s.ply, "ply", &points);
+  // Confusion rows are the truth classes: other, floor, ceiling, wall, door, window.
+  const nlohmann::json& door_row = points["confusion"][4];
+  double total = 0;
+  for (const auto& v : door_row) total += v.get<double>();
+  ASSERT_GT(total, 0);
+  EXPECT_GE(door_row[4].get<double>() / total, 0.5) << door_row.dump();
   EXPECT_GE(o["door"]["tp"].get<int>(), 2);
   EXPECT_EQ(o["door"]["tp_observed"].get<int>(), o["door"]["observed_count"].get<int>());
   EXPECT_EQ(o["door"]["fp"].get<int>(), 0);
