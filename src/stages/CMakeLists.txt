@@ -1,5 +1,5 @@
 # Stages: frame, preprocess, planes, classify, openings, rooms. CGAL stays in a
-# few translation units (point_ops.cc, region_growing.cc and the shape units).
+# few translation units (orient_mst.cc, region_growing.cc and the shape units).
 add_library(scan2bim_stages STATIC
   build_model.cc
   build_walls.cc
@@ -13,6 +13,7 @@ add_library(scan2bim_stages STATIC
   detect_planes.cc
   mesh_check.cc
   point_ops.cc
+  orient_mst.cc
   preprocess.cc
   plane_noise.cc
   up_evidence.cc

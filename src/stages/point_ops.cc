@@ -1,9 +1,5 @@
-// The neighbour searches of the point stages (nanoflann's kd-tree) and CGAL MST orientation.
+// The neighbour searches of the point stages (nanoflann's kd-tree) and PCA normals.
 #include "internal/point_ops.h"
-
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/mst_orient_normals.h>
-#include <CGAL/property_map.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -16,10 +12,6 @@
 #include "scan2bim/core/log.h"
 
 namespace scan2bim::stages::internal {
-
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Point3 = Kernel::Point_3;
-using Vector3 = Kernel::Vector_3;
 
 // nanoflann's view of the distinct positions (float32, int32 indices).
 struct PositionCloud {
@@ -353,27 +345,6 @@ void PcaNormals(const std::vector<Eigen::Vector3f>& points, int k,
     return;
   }
   NeighbourTable(points, k).PcaNormals({}, k, normals, curvature, offsets, neighbors);
-}
-
-bool OrientNormalsMst(const std::vector<Eigen::Vector3f>& points, int k,
-                      std::vector<Eigen::Vector3f>* normals) {
-  // mst_orient_normals reorders its input: carry the original index along.
-  using Item = std::tuple<Point3, Vector3, std::size_t>;
-  std::vector<Item> items(points.size());
-  for (size_t i = 0; i < points.size(); ++i) {
-    const auto& p = points[i];
-    const auto& n = (*normals)[i];
-    items[i] = Item(Point3(p.x(), p.y(), p.z()), Vector3(n.x(), n.y(), n.z()), i);
-  }
-  auto unoriented = CGAL::mst_orient_normals(
-      items, static_cast<unsigned>(k),
-      CGAL::parameters::point_map(CGAL::Nth_of_tuple_property_map<0, Item>())
-          .normal_map(CGAL::Nth_of_tuple_property_map<1, Item>()));
-  for (const Item& it : items) {
-    const Vector3& n = std::get<1>(it);
-    (*normals)[std::get<2>(it)] = Eigen::Vector3f(n.x(), n.y(), n.z());
-  }
-  return unoriented == items.end();
 }
 
 namespace {
