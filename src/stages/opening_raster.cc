@@ -190,6 +190,7 @@ WallRaster EmptyRaster(const WorkingCloud& cloud, const Plane& w, const std::vec
     v->assign(cells, 0);
   r.through_by.assign(cells, 0);
   r.shadow_by.assign(cells, 0);
+  r.through_from.assign(cells, 0);
   r.gap.assign(cells, 0);
   return r;
 }
@@ -280,8 +281,12 @@ struct RayVoter {
     if (!r->Cell(r->t.dot(x.head<2>()), x.z(), &iu, &iv)) return;
     ++(behind ? r->through : r->shadow)[r->Index(iu, iv)];
     (behind ? r->through_by : r->shadow_by)[r->Index(iu, iv)] |= 1u << (oi % 32);
-    r->station_uv[oi % 32] = {r->t.dot(org.head<2>()), org.z()};
-    if (behind) r->through_uv.emplace_back(r->t.dot(x.head<2>()), x.z());
+    if (!behind) return;
+    r->through_uv.emplace_back(r->t.dot(x.head<2>()), x.z());
+    const double su = r->t.dot(org.head<2>()) - r->U(iu), sv = org.z() - r->V(iv);
+    r->through_from[r->Index(iu, iv)] |=
+        (su < 0 ? WallRaster::kFromLeft : 0) | (su > 0 ? WallRaster::kFromRight : 0) |
+        (sv < 0 ? WallRaster::kFromBelow : 0) | (sv > 0 ? WallRaster::kFromAbove : 0);
   }
 };
 

@@ -73,13 +73,10 @@ void AddDarkCells(const WallRaster& r, const std::vector<int>& gap_comp, int min
   // The station that saw through cell t lies on the side of t towards cell
   // f (along the row or column): t is the far reveal or sill seen past f.
   auto beyond = [&](int t, int f, bool row) {
-    const double at = row ? r.U(t % r.nu) : r.V(t / r.nu), to = row ? r.U(f % r.nu) : r.V(f / r.nu);
-    for (int b = 0; b < 32; ++b) {
-      if (!(r.through_by[t] >> b & 1)) continue;
-      const double s = row ? r.station_uv[b].x() : r.station_uv[b].y();
-      if ((s - at) * (to - at) > 0) return true;
-    }
-    return false;
+    const bool up = row ? f % r.nu > t % r.nu : f / r.nu > t / r.nu;
+    const uint8_t side = row ? (up ? WallRaster::kFromRight : WallRaster::kFromLeft)
+                             : (up ? WallRaster::kFromAbove : WallRaster::kFromBelow);
+    return (r.through_from[t] & side) != 0;
   };
   std::vector<char> add(c.size(), 0);
   // Runs of dark cells along a row or column, cell k at index(k).

@@ -46,9 +46,13 @@ struct WallRaster {
   std::vector<int32_t> face;     // rays ending on the face (any plane or none)
   std::vector<int32_t> through;  // rays that crossed the face here (points behind it)
   std::vector<int32_t> shadow;   // rays stopped by an occluder in front of the face
-  std::vector<uint32_t> through_by, shadow_by;   // ... from which stations (bit: index % 32)
-  std::vector<uint32_t> face_by;                 // stations of the rays ending on the face
-  std::array<Eigen::Vector2d, 32> station_uv{};  // a station of each bit, in (u, v)
+  std::vector<uint32_t> through_by, shadow_by;  // ... from which stations (bit: index % 32)
+  std::vector<uint32_t> face_by;                // stations of the rays ending on the face
+  // Where the stations of the rays seen through a cell stood, relative to its
+  // lower left corner (bits kFromLeft .. kFromAbove): a bit per station would
+  // alias beyond 32 of them.
+  std::vector<uint8_t> through_from;
+  static constexpr uint8_t kFromLeft = 1, kFromRight = 2, kFromBelow = 4, kFromAbove = 8;
   // A missing return is a ray that went out (the sky through a window): the
   // origins are a long-range scanner's, not virtual viewpoints (which scanned
   // nothing) nor a depth camera's (its frustum and range end).
