@@ -286,7 +286,8 @@ struct RayVoter {
     const double su = r->t.dot(org.head<2>()) - r->U(iu), sv = org.z() - r->V(iv);
     r->through_from[r->Index(iu, iv)] |=
         (su < 0 ? WallRaster::kFromLeft : 0) | (su > 0 ? WallRaster::kFromRight : 0) |
-        (sv < 0 ? WallRaster::kFromBelow : 0) | (sv > 0 ? WallRaster::kFromAbove : 0);
+        (sv < 0 ? WallRaster::kFromBelow : 0) | (sv > 0 ? WallRaster::kFromAbove : 0) |
+        (dp >= -o.opening_depth_max_m ? WallRaster::kReveal : 0);
   }
 };
 
@@ -416,8 +417,8 @@ WallRaster BuildRaster(const WorkingCloud& cloud, const RasterPointIndex& index,
                        const std::vector<Plane>& planes, const std::vector<int>& plane_of,
                        const OpeningOptions& o, std::vector<BandPoint>* band) {
   WallRaster r = EmptyRaster(cloud, w, planes, o);
-  r.sky_rays = !cloud.virtual_origins && !cloud.depth_camera &&
-               index.max_range2() >= kSkyMinRangeM * kSkyMinRangeM;
+  r.sky_rays = !cloud.depth_camera && index.max_range2() >= kSkyMinRangeM * kSkyMinRangeM;
+  r.virtual_views = cloud.virtual_origins;
   AddWallPoints(cloud, w, MergedLeafPoints(cloud, w, r, o), o, &r);
   const double noise = o.opening_range_noise_per_m2 >= 0 ? o.opening_range_noise_per_m2
                        : cloud.depth_camera              ? kDepthCameraNoisePerM2

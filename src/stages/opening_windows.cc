@@ -69,7 +69,13 @@ void AddDarkCells(const WallRaster& r, const std::vector<int>& gap_comp, int min
            r.through[i] == 0 && r.shadow[i] == 0 && r.near[i] == 0 && r.cover[i] == 0;
   };
   auto face = [&](int i) { return r.OnFace(i); };
-  auto through = [&](int i) { return c[i] && gap_comp[i] >= 0 && seen[gap_comp[i]] >= min_seen; };
+  // A virtual viewpoint's line of sight to a point far behind the face is a
+  // guess (the point may have been seen from the other side); one to a
+  // reveal, within the wall's depth, can only have passed the opening.
+  auto through = [&](int i) {
+    return c[i] && gap_comp[i] >= 0 && seen[gap_comp[i]] >= min_seen &&
+           (!r.virtual_views || (r.through_from[i] & WallRaster::kReveal));
+  };
   // The station that saw through cell t lies on the side of t towards cell
   // f (along the row or column): t is the far reveal or sill seen past f.
   auto beyond = [&](int t, int f, bool row) {

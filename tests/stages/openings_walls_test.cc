@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numeric>
 
 #include "pipeline/pipeline_test_util.h"
 #include "scan2bim/stages/classify.h"
@@ -176,6 +177,34 @@ TEST(OpeningsWalls, WindowsJustUnderTheCeiling) {
   sim::SimulateOptions so;
   so.tls_step_deg = 0.5;
   ExpectWindows(Openings(s, so), s.windows);
+}
+
+// The ribbon of windows onto the sky above, read as a bare x y z export
+// whose virtual viewpoint stands where the station stood: the lines of
+// sight to the far reveals and sills are the seen-through cells, and the
+// dark cells between them and the face count as seen through as with the
+// measured station (Office_A level 2 TLS xyz found none of its windows onto
+// the sky, the same scan with its origins 3 of 4).
+TEST(OpeningsWalls, RibbonWindowsOntoTheSkyFromAVirtualViewpoint) {
+  sim::Scene s = OneStationRoom({{0, 0}, {12, 0}, {12, 6}, {0, 6}}, {}, {1.0, 1.8, 1.5});
+  s.wall_thickness_m = 0.25;
+  s.rooms[0].ceiling_z = 3.0;
+  for (int k = 0; k < 5; ++k) {
+    sim::SceneWindow w;
+    w.at = {5.0 + 1.2 * k, 6.0};
+    w.width_m = 1.0, w.height_m = 2.3, w.sill_m = 0.25;
+    s.windows.push_back(w);
+  }
+  sim::SimulateOptions so;
+  so.tls_step_deg = 0.35;
+  WorkingCloud cloud = Preprocess(sim::Simulate(s, so).cloud, Frame(), PreprocessOptions());
+  cloud.virtual_origins = true;
+  cloud.view_offsets.resize(cloud.size() + 1);
+  std::iota(cloud.view_offsets.begin(), cloud.view_offsets.end(), 0u);
+  cloud.views = cloud.origin_index;  // each point seen from that viewpoint only
+  std::vector<Plane> planes = DetectPlanes(cloud, PlaneOptions());
+  ClassifyPlanes(cloud, ClassifyOptions(), &planes);
+  ExpectWindows(DetectOpenings(cloud, planes, OpeningOptions()), s.windows);
 }
 
 }  // namespace

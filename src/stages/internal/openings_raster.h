@@ -49,14 +49,19 @@ struct WallRaster {
   std::vector<uint32_t> through_by, shadow_by;  // ... from which stations (bit: index % 32)
   std::vector<uint32_t> face_by;                // stations of the rays ending on the face
   // Where the stations of the rays seen through a cell stood, relative to its
-  // lower left corner (bits kFromLeft .. kFromAbove): a bit per station would
-  // alias beyond 32 of them.
+  // lower left corner (bits kFromLeft .. kFromAbove: a bit per station would
+  // alias beyond 32 of them), and kReveal: one of those rays ended within the
+  // wall's depth behind the face (a reveal).
   std::vector<uint8_t> through_from;
-  static constexpr uint8_t kFromLeft = 1, kFromRight = 2, kFromBelow = 4, kFromAbove = 8;
-  // A missing return is a ray that went out (the sky through a window): the
-  // origins are a long-range scanner's, not virtual viewpoints (which scanned
-  // nothing) nor a depth camera's (its frustum and range end).
+  static constexpr uint8_t kFromLeft = 1, kFromRight = 2, kFromBelow = 4, kFromAbove = 8,
+                           kReveal = 16;
+  // A missing return is a ray that went out (the sky through a window): a
+  // long-range scanner's points, not a depth camera frame's (its frustum and
+  // range end anywhere). Virtual viewpoints stand in for unknown stations.
   bool sky_rays = false;
+  // The origins are virtual viewpoints: their lines of sight are plausible,
+  // not measured, so only those to a reveal prove a window (AddDarkCells).
+  bool virtual_views = false;
   std::vector<int32_t> leaf;   // points a leaf offset from the face (closed door)
   std::vector<int32_t> frame;  // points behind the face within the wall depth
   std::vector<int32_t>
