@@ -25,8 +25,10 @@ add_library(scan2bim_stages STATIC
   slab_raster.cc
   detect_openings.cc
   opening_raster.cc
+  opening_candidates.cc
   opening_corners.cc
   opening_point_index.cc
+  opening_fit.cc
   opening_rules.cc
   opening_trim.cc
   opening_shapes.cc
