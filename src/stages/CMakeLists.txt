@@ -5,6 +5,7 @@ add_library(scan2bim_stages STATIC
   build_walls.cc
   classify.cc
   classify_cut_tops.cc
+  classify_enclosure.cc
   classify_floors.cc
   classify_walls.cc
   detect_frame.cc

@@ -3,12 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
-#include <limits>
-#include <map>
 #include <optional>
 #include <unordered_map>
 
 #include "internal/classify_cut_tops.h"
+#include "internal/classify_enclosure.h"
 #include "internal/classify_floors.h"
 #include "internal/classify_walls.h"
 #include "scan2bim/core/error.h"
@@ -28,29 +27,19 @@ void ClassifyOptions::Check() const {
 
 namespace {
 
-// Inliers sampled per plane by the facing, origin-over and enclosure tests:
-// enough for a vote, bounded cost on million-point planes.
+// Inliers sampled per plane by the facing test: enough for a vote, bounded
+// cost on million-point planes.
 constexpr size_t kFacingSamples = 500;
-constexpr size_t kOriginSamples = 400;
-constexpr size_t kEnclosureSamples = 200;
 // Without origins a slab is seen from the side holding more points between
 // these heights from it: beyond furniture-top noise, within a storey.
 constexpr double kFacingMinDzM = 0.2;
 constexpr double kFacingMaxDzM = 1.5;
-// A side has a wall when a wall normal has a cosine above this with it
-// (about 26 deg; the missing-wall rule in classify_walls.cc uses 20 deg).
-constexpr double kEnclosureSideCos = 0.9;
-// A ray hits a wall segment extended by this share at both ends (corners
-// where two segments do not quite meet).
-constexpr double kRaySegmentSlack = 0.05;
 // Height quantiles that ignore stray points: the lowest point for sloped
 // ceilings (0.5%), the storey levels when no floor/ceiling plane (1%, 99%).
 constexpr double kLowestQuantile = 0.005;
 constexpr double kLevelQuantile = 0.01;
 // Slab planes smaller than this leave no mark in the columns (lamps, sills).
 constexpr double kMinColumnAreaM2 = 0.05;
-// An origin this close in plan to a slab's inliers stands over the slab.
-constexpr double kOriginOverSlabM = 0.5;
 // Surfaces closer than this in z count as one level in a column.
 constexpr double kLevelStepM = 0.1;
 // A furniture top lies within a larger floor's bounding box grown by this.
@@ -130,99 +119,6 @@ int FacingOf(const Plane& p, const WorkingCloud& cloud) {
   return above >= below ? 1 : -1;
 }
 
-struct Surface {
-  int plane;
-  double z;
-  int facing;  // +1 up-facing, -1 down-facing
-};
-
-// A slab with a sensor origin (real or virtual) standing over it, on its
-// seen side, was scanned from inside its room, not through an opening: a
-// short-range camera in a large hall sees no walls around the floor it stands on.
-bool HasOriginOver(const WorkingCloud& cloud, const Plane& p) {
-  const size_t step = std::max<size_t>(1, p.inliers.size() / kOriginSamples);
-  for (const Eigen::Vector3f& o : cloud.sensor_origins) {
-    if ((o.z() - p.centroid.z()) * p.normal.z() <= 0) continue;
-    if (o.x() < p.min.x() || o.x() > p.max.x() || o.y() < p.min.y() || o.y() > p.max.y()) continue;
-    for (size_t k = 0; k < p.inliers.size(); k += step) {
-      const Eigen::Vector3f& q = cloud.points[p.inliers[k]];
-      if ((q.head<2>() - o.head<2>()).squaredNorm() < kOriginOverSlabM * kOriginOverSlabM)
-        return true;
-    }
-  }
-  return false;
-}
-
-// A slab seen through a doorway or window (the ground outside, a floor
-// beyond the scan) is not enclosed by the walls found: from most of its cells,
-// rays along the wall directions meet fewer walls than the scan has sides.
-void DemoteUnenclosedSlabs(const WorkingCloud& cloud, const std::vector<int>& walls,
-                           std::vector<Plane>* planes) {
-  if (walls.empty()) return;
-  struct Segment {
-    Eigen::Vector2d a, b;
-  };
-  std::vector<Segment> segs;
-  for (int id : walls) {
-    const Plane& w = (*planes)[id];
-    Eigen::Vector2d n(w.normal.x(), w.normal.y());
-    n.normalize();
-    Eigen::Vector2d t(-n.y(), n.x());
-    const auto [lo, hi] = stages::internal::Span(cloud, w, t);
-    Eigen::Vector2d c = n * (n.dot(Eigen::Vector2d(w.centroid.x(), w.centroid.y())));
-    segs.push_back({c + t * lo, c + t * hi});
-  }
-  // Ray directions: the four sides of the largest wall's frame.
-  const Plane* largest = &(*planes)[walls[0]];
-  for (int id : walls)
-    if ((*planes)[id].area_m2 > largest->area_m2) largest = &(*planes)[id];
-  Eigen::Vector2d a(largest->normal.x(), largest->normal.y());
-  a.normalize();
-  const Eigen::Vector2d dirs[4] = {a, -a, {-a.y(), a.x()}, {a.y(), -a.x()}};
-  auto hits = [&](const Eigen::Vector2d& p, const Eigen::Vector2d& d) {
-    for (const Segment& s : segs) {
-      Eigen::Vector2d e = s.b - s.a;
-      double den = d.x() * e.y() - d.y() * e.x();
-      if (std::abs(den) < 1e-9) continue;
-      Eigen::Vector2d w = s.a - p;
-      double t = (w.x() * e.y() - w.y() * e.x()) / den;  // along the ray
-      double u = (w.x() * d.y() - w.y() * d.x()) / den;  // along the segment
-      if (t > 0 && u >= -kRaySegmentSlack && u <= 1 + kRaySegmentSlack) return true;
-    }
-    return false;
-  };
-  // How many sides the scan has walls on, seen from the whole scene.
-  int sides = 0;
-  for (const auto& d : dirs) {
-    bool any = false;
-    for (int id : walls)
-      any |= Eigen::Vector2d((*planes)[id].normal.x(), (*planes)[id].normal.y()).dot(d) >
-             kEnclosureSideCos;
-    sides += any;
-  }
-  // Conservative: only slabs almost nowhere between two walls are outside;
-  // real scans miss wall parts, so "enclosed" asks for two sides at most.
-  const int needed = std::min(2, sides);
-  for (Plane& p : *planes) {
-    if (p.cls != PointClass::kFloor && p.cls != PointClass::kCeiling) continue;
-    if (HasOriginOver(cloud, p)) continue;
-    size_t step = std::max<size_t>(1, p.inliers.size() / kEnclosureSamples), tested = 0,
-           enclosed = 0;
-    for (size_t k = 0; k < p.inliers.size(); k += step) {
-      const auto& q = cloud.points[p.inliers[k]];
-      Eigen::Vector2d xy(q.x(), q.y());
-      int h = 0;
-      for (const auto& d : dirs) h += hits(xy, d);
-      ++tested;
-      enclosed += h >= needed;
-    }
-    if (enclosed * 4 < tested) {
-      p.cls = PointClass::kOther;
-      p.reason = "horizontal, but not enclosed by the walls (seen through an opening)";
-    }
-  }
-}
-
 // Slab candidates face their viewer: horizontal planes get +1 (seen from
 // above) or -1 (from below), their normal turned towards that side; sloped
 // planes (roofs) only when seen from below. 0 for the others.
@@ -258,6 +154,13 @@ std::vector<int> OrientSlabs(const WorkingCloud& cloud, const ClassifyOptions& o
   }
   return facing;
 }
+
+// A slab candidate over a column cell.
+struct Surface {
+  int plane;
+  double z;
+  int facing;  // +1 up-facing, -1 down-facing
+};
 
 // Vertical columns: which slab candidates lie above each xy cell.
 struct Columns {
@@ -410,7 +313,7 @@ void ClassifyPlanes(const WorkingCloud& cloud, const ClassifyOptions& o,
   stages::internal::PromoteCutTopWalls(cloud, o, cut_candidates, &planes, &wall_ids);
   stages::internal::ExtendWallLines(cloud, o, &planes, &wall_ids);
   stages::internal::PromoteMissingWalls(cloud, o, global.floor, global.ceiling, &planes, &wall_ids);
-  DemoteUnenclosedSlabs(cloud, wall_ids, &planes);
+  stages::internal::DemoteUnenclosedSlabs(cloud, wall_ids, &planes);
   LogVerbose("classify: " + std::to_string(wall_ids.size()) + " wall planes");
 }
 
