@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <unordered_set>
 
+#include "internal/plan_cell.h"
 #include "scan2bim/core/log.h"
 #include "scan2bim/core/math.h"
 
@@ -29,20 +30,15 @@ constexpr double kMinBelowShare = 0.05;
 // deep stray returns do not make a storey).
 constexpr double kDepthQuantile = 0.1;
 
-int64_t CellKey(const Eigen::Vector3f& q, double cell) {
-  const int64_t i = static_cast<int64_t>(std::floor(q.x() / cell));
-  const int64_t j = static_cast<int64_t>(std::floor(q.y() / cell));
-  return i * (int64_t(1) << 32) + j;  // |i|, |j| < 2^31 for any indoor scan
-}
-
 // The plan cells within `reach` cells of the plane's inliers.
 std::unordered_set<int64_t> CellsAround(const WorkingCloud& cloud, const Plane& p, double cell,
                                         int reach) {
   std::unordered_set<int64_t> own, around;
-  for (int32_t k : p.inliers) own.insert(CellKey(cloud.points[k], cell));
+  for (int32_t k : p.inliers) own.insert(PlanCellKey(cloud.points[k], cell));
   for (int64_t c : own)
     for (int di = -reach; di <= reach; ++di)
-      for (int dj = -reach; dj <= reach; ++dj) around.insert(c + di * (int64_t(1) << 32) + dj);
+      for (int dj = -reach; dj <= reach; ++dj)
+        around.insert(PlanCellKey(PlanCellI(c) + di, PlanCellJ(c) + dj));
   return around;
 }
 
@@ -58,7 +54,7 @@ void DemoteRaisedFloors(const WorkingCloud& cloud, const ClassifyOptions& o,
     size_t around = 0;
     std::vector<float> below;
     for (const auto& q : cloud.points) {
-      if (!cells.count(CellKey(q, o.column_cell_m))) continue;
+      if (!cells.count(PlanCellKey(q, o.column_cell_m))) continue;
       ++around;
       if (q.z() < z - o.max_floor_step_m) below.push_back(q.z());
     }

@@ -25,9 +25,7 @@ constexpr double kEndMargin = 0.3;
 PointGrid2::PointGrid2(const WorkingCloud& cloud, double cell_m) : cell_(cell_m) {
   sorted_.reserve(cloud.size());
   for (size_t i = 0; i < cloud.size(); ++i) {
-    const auto& p = cloud.points[i];
-    sorted_.emplace_back(Key(int(std::floor(p.x() / cell_)), int(std::floor(p.y() / cell_))),
-                         int32_t(i));
+    sorted_.emplace_back(PlanCellKey(cloud.points[i], cell_), int32_t(i));
   }
   std::sort(sorted_.begin(), sorted_.end());
 }

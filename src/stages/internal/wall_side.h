@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "plan_cell.h"
 #include "scan2bim/stages/build_model.h"
 #include "scan2bim/stages/working_cloud.h"
 
@@ -25,10 +26,6 @@ class PointGrid2 {
   void ForEachIn(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, F&& f) const;
 
  private:
-  // Shifted as unsigned: a negative i has no left shift before C++20.
-  int64_t Key(int i, int j) const {
-    return static_cast<int64_t>(static_cast<uint64_t>(int64_t(i)) << 32) ^ uint32_t(j);
-  }
   double cell_;
   std::vector<std::pair<int64_t, int32_t>> sorted_;  // (cell key, point), by key
 };
@@ -62,7 +59,7 @@ void PointGrid2::ForEachIn(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi,
   const int j0 = int(std::floor(lo.y() / cell_)), j1 = int(std::floor(hi.y() / cell_));
   for (int i = i0; i <= i1; ++i)
     for (int j = j0; j <= j1; ++j) {
-      const int64_t k = Key(i, j);
+      const int64_t k = PlanCellKey(i, j);
       auto it = std::lower_bound(sorted_.begin(), sorted_.end(), std::make_pair(k, int32_t(-1)));
       for (; it != sorted_.end() && it->first == k; ++it) f(it->second);
     }
