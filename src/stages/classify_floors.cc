@@ -8,7 +8,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <unordered_map>
 #include <unordered_set>
+#include <utility>
+#include <vector>
 
 #include "internal/plan_cell.h"
 #include "scan2bim/core/log.h"
@@ -30,16 +33,59 @@ constexpr double kMinBelowShare = 0.05;
 // deep stray returns do not make a storey).
 constexpr double kDepthQuantile = 0.1;
 
-// The plan cells within `reach` cells of the plane's inliers.
-std::unordered_set<int64_t> CellsAround(const WorkingCloud& cloud, const Plane& p, double cell,
-                                        int reach) {
-  std::unordered_set<int64_t> own, around;
-  for (int32_t k : p.inliers) own.insert(PlanCellKey(cloud.points[k], cell));
-  for (int64_t c : own)
-    for (int di = -reach; di <= reach; ++di)
-      for (int dj = -reach; dj <= reach; ++dj)
-        around.insert(PlanCellKey(PlanCellI(c) + di, PlanCellJ(c) + dj));
-  return around;
+// Which floors' surroundings (the plan cells within `reach` cells of their
+// inliers' cells) hold each cell: the cell's first link, each link a floor
+// and the cell's next link (-1: none), so that one pass over the cloud serves
+// every floor.
+struct CellFloors {
+  std::unordered_map<int64_t, int32_t> first;
+  std::vector<std::pair<int32_t, int32_t>> links;
+};
+
+CellFloors CellsAroundFloors(const WorkingCloud& cloud, const std::vector<Plane*>& floors,
+                             double cell, int reach) {
+  CellFloors m;
+  // Every point of the cloud is looked up: short bucket chains pay.
+  m.first.max_load_factor(0.25);
+  for (size_t f = 0; f < floors.size(); ++f) {
+    std::unordered_set<int64_t> own;
+    for (int32_t k : floors[f]->inliers) own.insert(PlanCellKey(cloud.points[k], cell));
+    for (int64_t c : own)
+      for (int di = -reach; di <= reach; ++di)
+        for (int dj = -reach; dj <= reach; ++dj) {
+          const int64_t key = PlanCellKey(PlanCellI(c) + di, PlanCellJ(c) + dj);
+          auto [it, added] = m.first.emplace(key, -1);
+          // Floors come in turn: a cell that has floor f has it first.
+          if (it->second >= 0 && m.links[it->second].first == static_cast<int32_t>(f)) continue;
+          m.links.emplace_back(static_cast<int32_t>(f), it->second);
+          it->second = static_cast<int32_t>(m.links.size() - 1);
+        }
+  }
+  return m;
+}
+
+// A floor's surroundings: how many points they hold and the heights of those
+// more than max_floor_step_m below the floor.
+struct Around {
+  size_t points = 0;
+  std::vector<float> below;
+};
+
+std::vector<Around> PointsAround(const WorkingCloud& cloud, const std::vector<Plane*>& floors,
+                                 const CellFloors& m, const ClassifyOptions& o) {
+  std::vector<double> low(floors.size());
+  for (size_t f = 0; f < floors.size(); ++f) low[f] = floors[f]->centroid.z() - o.max_floor_step_m;
+  std::vector<Around> a(floors.size());
+  for (const auto& q : cloud.points) {
+    const auto it = m.first.find(PlanCellKey(q, o.column_cell_m));
+    if (it == m.first.end()) continue;
+    for (int32_t l = it->second; l >= 0; l = m.links[l].second) {
+      const int32_t f = m.links[l].first;
+      ++a[f].points;
+      if (q.z() < low[f]) a[f].below.push_back(q.z());
+    }
+  }
+  return a;
 }
 
 }  // namespace
@@ -47,18 +93,17 @@ std::unordered_set<int64_t> CellsAround(const WorkingCloud& cloud, const Plane& 
 void DemoteRaisedFloors(const WorkingCloud& cloud, const ClassifyOptions& o,
                         std::vector<Plane>* planes) {
   const int reach = std::max(1, static_cast<int>(std::lround(kAroundM / o.column_cell_m)));
-  for (Plane& p : *planes) {
-    if (p.cls != PointClass::kFloor) continue;
-    const std::unordered_set<int64_t> cells = CellsAround(cloud, p, o.column_cell_m, reach);
+  std::vector<Plane*> floors;
+  for (Plane& p : *planes)
+    if (p.cls == PointClass::kFloor) floors.push_back(&p);
+  if (floors.empty()) return;
+  std::vector<Around> around =
+      PointsAround(cloud, floors, CellsAroundFloors(cloud, floors, o.column_cell_m, reach), o);
+  for (size_t f = 0; f < floors.size(); ++f) {
+    Plane& p = *floors[f];
     const double z = p.centroid.z();
-    size_t around = 0;
-    std::vector<float> below;
-    for (const auto& q : cloud.points) {
-      if (!cells.count(PlanCellKey(q, o.column_cell_m))) continue;
-      ++around;
-      if (q.z() < z - o.max_floor_step_m) below.push_back(q.z());
-    }
-    const double share = double(below.size()) / double(std::max<size_t>(1, around));
+    std::vector<float>& below = around[f].below;
+    const double share = double(below.size()) / double(std::max<size_t>(1, around[f].points));
     if (below.empty() || share < kMinBelowShare) continue;
     const double depth = z - NthSmallest(&below, size_t(kDepthQuantile * double(below.size())));
     char buf[128];
