@@ -44,56 +44,89 @@ struct Sight {
 };
 
 // Every point as seen from each of its origins (virtual origins: every view
-// that sees it), keyed by origin and azimuth bin.
+// that sees it), grouped by origin and azimuth bin: each origin's sights in
+// one run of a flat vector, sorted by bin.
 class SightIndex {
  public:
-  explicit SightIndex(const WorkingCloud& cloud) : cloud_(cloud) {
-    bins_ = static_cast<int>(std::lround(360.0 / kAzimuthBinDeg));
-    const bool views = cloud.virtual_origins && cloud.view_offsets.size() == cloud.size() + 1;
-    for (size_t i = 0; i < cloud.size(); ++i) {
-      if (views) {
-        for (uint32_t k = cloud.view_offsets[i]; k < cloud.view_offsets[i + 1]; ++k)
-          Add(cloud.views[k], cloud.points[i]);
-      } else if (cloud.origin_index[i] >= 0) {
-        Add(cloud.origin_index[i], cloud.points[i]);
-      }
-    }
-  }
-
+  explicit SightIndex(const WorkingCloud& cloud);
   // Whether origin o saw anything beyond `clear_m` over point q (at q's
   // range; farther points by their slope, nearer ones within kMaxFrontM).
-  bool SeenOver(int o, const Eigen::Vector3f& q, double clear_m) const {
-    const Eigen::Vector3f d = q - cloud_.sensor_origins[o];
-    const double range = std::hypot(d.x(), d.y());
-    if (range < 1e-3) return true;  // straight over the sensor: no direction to judge
-    const double need = (d.z() + clear_m) / range;
-    const int b = Bin(d);
-    for (int db = -1; db <= 1; ++db) {
-      auto it = sights_.find(Key(o, (b + db + bins_) % bins_));
-      if (it == sights_.end()) continue;
-      for (const Sight& s : it->second)
-        if (s.range >= range - kMaxFrontM && s.slope > need) return true;
-    }
-    return false;
-  }
+  bool SeenOver(int o, const Eigen::Vector3f& q, double clear_m) const;
 
  private:
+  struct Entry {
+    Sight sight;
+    int32_t bin;
+  };
+  static bool ByBin(const Entry& a, const Entry& b) { return a.bin < b.bin; }
+
   int Bin(const Eigen::Vector3f& d) const {
     const double a = std::atan2(d.y(), d.x()) + kPi;  // [0, 2 pi]
     return std::min(bins_ - 1, static_cast<int>(a / (2 * kPi) * bins_));
   }
-  int64_t Key(int o, int bin) const { return int64_t(o) * bins_ + bin; }
-  void Add(int o, const Eigen::Vector3f& q) {
-    const Eigen::Vector3f d = q - cloud_.sensor_origins[o];
-    const float range = std::hypot(d.x(), d.y());
-    if (range < 1e-3f) return;
-    sights_[Key(o, Bin(d))].push_back({range, d.z() / range});
-  }
+  // Calls f(origin, point - origin, horizontal range) for every point seen
+  // from an origin, but those straight over it.
+  template <class F>
+  void ForEachSight(F&& f) const;
 
   const WorkingCloud& cloud_;
-  int bins_ = 0;
-  std::map<int64_t, std::vector<Sight>> sights_;
+  int bins_;
+  std::vector<size_t> start_;  // origin o's sights: entries_[start_[o], start_[o + 1])
+  std::vector<Entry> entries_;
 };
+
+template <class F>
+void SightIndex::ForEachSight(F&& f) const {
+  const WorkingCloud& cloud = cloud_;
+  const bool views = cloud.virtual_origins && cloud.view_offsets.size() == cloud.size() + 1;
+  auto add = [&](int o, const Eigen::Vector3f& q) {
+    const Eigen::Vector3f d = q - cloud.sensor_origins[o];
+    const float range = std::hypot(d.x(), d.y());
+    if (range < 1e-3f) return;
+    f(o, d, range);
+  };
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    if (views) {
+      for (uint32_t k = cloud.view_offsets[i]; k < cloud.view_offsets[i + 1]; ++k)
+        add(cloud.views[k], cloud.points[i]);
+    } else if (cloud.origin_index[i] >= 0) {
+      add(cloud.origin_index[i], cloud.points[i]);
+    }
+  }
+}
+
+SightIndex::SightIndex(const WorkingCloud& cloud)
+    : cloud_(cloud),
+      bins_(static_cast<int>(std::lround(360.0 / kAzimuthBinDeg))),
+      start_(cloud.sensor_origins.size() + 1, 0) {
+  // Two passes, counting then filling: each origin's run is laid out once,
+  // without growing per-key containers.
+  ForEachSight([&](int o, const Eigen::Vector3f&, float) { ++start_[o + 1]; });
+  for (size_t o = 1; o < start_.size(); ++o) start_[o] += start_[o - 1];
+  entries_.resize(start_.back());
+  std::vector<size_t> next(start_.begin(), start_.end() - 1);
+  ForEachSight([&](int o, const Eigen::Vector3f& d, float range) {
+    entries_[next[o]++] = {{range, d.z() / range}, Bin(d)};
+  });
+  for (size_t o = 0; o + 1 < start_.size(); ++o)
+    std::sort(entries_.begin() + start_[o], entries_.begin() + start_[o + 1], ByBin);
+}
+
+bool SightIndex::SeenOver(int o, const Eigen::Vector3f& q, double clear_m) const {
+  const Eigen::Vector3f d = q - cloud_.sensor_origins[o];
+  const double range = std::hypot(d.x(), d.y());
+  if (range < 1e-3) return true;  // straight over the sensor: no direction to judge
+  const double need = (d.z() + clear_m) / range;
+  const int b = Bin(d);
+  const auto first = entries_.begin() + start_[o], last = entries_.begin() + start_[o + 1];
+  for (int db = -1; db <= 1; ++db) {
+    const Entry key{{}, (b + db + bins_) % bins_};
+    const auto [lo, hi] = std::equal_range(first, last, key, ByBin);
+    for (auto it = lo; it != hi; ++it)
+      if (it->sight.range >= range - kMaxFrontM && it->sight.slope > need) return true;
+  }
+  return false;
+}
 
 // The highest inlier of each kProfileBinM bin along the plane.
 std::vector<int32_t> TopProfile(const WorkingCloud& cloud, const Plane& p) {
