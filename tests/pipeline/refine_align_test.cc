@@ -43,14 +43,9 @@ class RefineAlign : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new std::string(testing::TempDir("refine_align"));
-    scene_ =
-        new sim::Scene(sim::LoadScene(std::string(SCAN2BIM_SOURCE_DIR) + "/samples/frames.json"));
-    sim::SimulateOptions tls;
-    tls.tls_step_deg = 0.5;
-    tls.stations = "0";
-    const sim::SimulateResult scan = sim::Simulate(*scene_, tls);
+    scene_ = new sim::Scene(testing::FramesScene());
+    const sim::SimulateResult scan = testing::ScanFramesTls(*scene_, *dir_ + "/tls.ply");
     truth_ = new std::vector<testing::FrameTruth>(testing::WindowTruth(scan.truth));
-    WritePointCloudPly(*dir_ + "/tls.ply", scan.cloud);
     ConvertOptions co;
     co.output.formats = "json";
     ConvertFile(*dir_ + "/tls.ply", *dir_ + "/model", co);
@@ -64,13 +59,8 @@ class RefineAlign : public ::testing::Test {
   // shift and angle (seeded), *error = the motion applied.
   static std::string Capture(const sim::Scene& scene, int station, double m, double deg,
                              uint64_t seed, Matrix4d* error) {
-    sim::SimulateOptions k2;
-    k2.sensor = "kinect2";
-    k2.stations = std::to_string(station);
-    k2.seed = seed;
-    k2.pose_error_m = m;
-    k2.pose_error_deg = deg;
-    const sim::SimulateResult r = sim::Simulate(scene, k2);
+    const sim::SimulateResult r =
+        testing::CaptureKinect2(scene, std::to_string(station), seed, m, deg);
     *error = r.truth.contains("pose_error") ? FromRows(r.truth["pose_error"]["transform"])
                                             : Matrix4d::Identity();
     const std::string path =

@@ -27,20 +27,11 @@ using nlohmann::json;
 
 TEST(pipeline_refine_openings, WindowFramesAndDoorJambsWithinMillimetres) {
   const std::string dir = testing::TempDir("refine_openings");
-  const sim::Scene scene =
-      sim::LoadScene(std::string(SCAN2BIM_SOURCE_DIR) + "/samples/frames.json");
-  sim::SimulateOptions tls;
-  tls.tls_step_deg = 0.5;
-  tls.stations = "0";
-  const sim::SimulateResult scan = sim::Simulate(scene, tls);
-  WritePointCloudPly(dir + "/tls.ply", scan.cloud);
+  const sim::Scene scene = testing::FramesScene();
+  const sim::SimulateResult scan = testing::ScanFramesTls(scene, dir + "/tls.ply");
   std::vector<std::string> dense;
   for (const char* station : {"1", "2", "3"}) {
-    sim::SimulateOptions k2;
-    k2.sensor = "kinect2";
-    k2.stations = station;
-    k2.seed = 5;
-    sim::SimulateResult r = sim::Simulate(scene, k2);
+    sim::SimulateResult r = testing::CaptureKinect2(scene, station, 5);
     // The given pose is off by 1 cm and 0.3 degrees: ICP brings it back.
     const Eigen::Affine3f off(
         Eigen::Translation3f(0.006, -0.005, 0.006) *
@@ -69,10 +60,9 @@ TEST(pipeline_refine_openings, WindowFramesAndDoorJambsWithinMillimetres) {
   st.yaw_deg = -110;
   st.kinect_tilt_deg = {-15};
   corner.stations.push_back(st);
-  sim::SimulateOptions k2;
-  k2.sensor = "kinect2";
-  k2.stations = std::to_string(corner.stations.size() - 1);
-  WritePointCloudPly(dir + "/corner.ply", sim::Simulate(corner, k2).cloud);
+  WritePointCloudPly(
+      dir + "/corner.ply",
+      testing::CaptureKinect2(corner, std::to_string(corner.stations.size() - 1), 1).cloud);
   const json part = RefineModelDir(dir + "/model", {dir + "/corner.ply"}, dir + "/out_corner", ro);
   ASSERT_EQ(part["openings"].size(), 1u);
   const json& o = part["openings"][0];
@@ -90,21 +80,12 @@ TEST(pipeline_refine_openings, WindowFramesAndDoorJambsWithinMillimetres) {
 // truth.
 TEST(pipeline_refine_openings, RegionAndMlesacPlanesWithFlyingPixels) {
   const std::string dir = testing::TempDir("refine_flying");
-  const sim::Scene scene =
-      sim::LoadScene(std::string(SCAN2BIM_SOURCE_DIR) + "/samples/frames.json");
-  sim::SimulateOptions tls;
-  tls.tls_step_deg = 0.5;
-  tls.stations = "0";
-  const sim::SimulateResult scan = sim::Simulate(scene, tls);
-  WritePointCloudPly(dir + "/tls.ply", scan.cloud);
+  const sim::Scene scene = testing::FramesScene();
+  const sim::SimulateResult scan = testing::ScanFramesTls(scene, dir + "/tls.ply");
   std::vector<std::string> dense;
   std::mt19937 rng(7);
   for (const char* station : {"1", "2", "3"}) {
-    sim::SimulateOptions k2;
-    k2.sensor = "kinect2";
-    k2.stations = station;
-    k2.seed = 11;
-    sim::SimulateResult r = sim::Simulate(scene, k2);
+    sim::SimulateResult r = testing::CaptureKinect2(scene, station, 11);
     // Flying pixels: 3% of the depths moved along their ray by up to +-50%.
     std::uniform_real_distribution<float> scale(0.5f, 1.5f);
     std::uniform_int_distribution<size_t> pick(0, r.cloud.size() - 1);
@@ -134,17 +115,9 @@ TEST(pipeline_refine_openings, RegionAndMlesacPlanesWithFlyingPixels) {
 // / IfcDoor per opening). Skipped when a tool is not installed.
 TEST(pipeline_refine_openings, RefinedModelPassesTheValidatorAssimpAndWebIfc) {
   const std::string dir = testing::TempDir("refine_clients");
-  const sim::Scene scene =
-      sim::LoadScene(std::string(SCAN2BIM_SOURCE_DIR) + "/samples/frames.json");
-  sim::SimulateOptions tls;
-  tls.tls_step_deg = 0.5;
-  tls.stations = "0";
-  WritePointCloudPly(dir + "/tls.ply", sim::Simulate(scene, tls).cloud);
-  sim::SimulateOptions k2;
-  k2.sensor = "kinect2";
-  k2.stations = "1";
-  k2.seed = 5;
-  WritePointCloudPly(dir + "/k2.ply", sim::Simulate(scene, k2).cloud);
+  const sim::Scene scene = testing::FramesScene();
+  testing::ScanFramesTls(scene, dir + "/tls.ply");
+  WritePointCloudPly(dir + "/k2.ply", testing::CaptureKinect2(scene, "1", 5).cloud);
   ConvertOptions co;
   co.output.formats = "obj,gltf,glb,ifc,json";
   ConvertFile(dir + "/tls.ply", dir + "/model", co);

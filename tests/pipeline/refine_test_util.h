@@ -1,14 +1,47 @@
-// Shared by the refine-openings tests: the simulated frames scene's window
-// truth and the accuracy checks of a refine.json document against it.
+// Shared by the refine-openings tests: the simulated frames scene, its TLS
+// scan and Kinect v2 captures, its window truth and the accuracy checks of a
+// refine.json document against it.
 #pragma once
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
+#include "scan2bim/formats/write_ply.h"
+#include "scan2bim/sim/scene.h"
+#include "scan2bim/sim/simulate.h"
+
 namespace scan2bim::testing {
+
+inline sim::Scene FramesScene() {
+  return sim::LoadScene(std::string(SCAN2BIM_SOURCE_DIR) + "/samples/frames.json");
+}
+
+// The frames scene's TLS scan (station 0 at 0.5 degrees), written to `ply`.
+inline sim::SimulateResult ScanFramesTls(const sim::Scene& scene, const std::string& ply) {
+  sim::SimulateOptions tls;
+  tls.tls_step_deg = 0.5;
+  tls.stations = "0";
+  sim::SimulateResult scan = sim::Simulate(scene, tls);
+  WritePointCloudPly(ply, scan.cloud);
+  return scan;
+}
+
+// A Kinect v2 capture from `station` with noise seed `seed`, written off its
+// pose by a seeded motion of m metres and deg degrees (truth "pose_error").
+inline sim::SimulateResult CaptureKinect2(const sim::Scene& scene, const std::string& station,
+                                          uint64_t seed, double m = 0, double deg = 0) {
+  sim::SimulateOptions k2;
+  k2.sensor = "kinect2";
+  k2.stations = station;
+  k2.seed = seed;
+  k2.pose_error_m = m;
+  k2.pose_error_deg = deg;
+  return sim::Simulate(scene, k2);
+}
 
 struct FrameTruth {
   Eigen::Vector3d center;

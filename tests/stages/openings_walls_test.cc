@@ -17,10 +17,8 @@
 namespace scan2bim {
 namespace {
 
-std::vector<Opening> Openings(const sim::Scene& scene,
-                              const sim::SimulateOptions& so = sim::SimulateOptions()) {
-  const sim::SimulateResult sr = sim::Simulate(scene, so);
-  WorkingCloud cloud = Preprocess(sr.cloud, Frame(), PreprocessOptions());
+// Planes, classes and openings of a working cloud, printed.
+std::vector<Opening> OpeningsOf(const WorkingCloud& cloud) {
   std::vector<Plane> planes = DetectPlanes(cloud, PlaneOptions());
   ClassifyPlanes(cloud, ClassifyOptions(), &planes);
   std::vector<Opening> found = DetectOpenings(cloud, planes, OpeningOptions());
@@ -29,6 +27,11 @@ std::vector<Opening> Openings(const sim::Scene& scene,
                 o.cls == PointClass::kDoor ? "door  " : "window", o.center.x(), o.center.y(),
                 o.center.z(), o.width_m, o.height_m, o.bottom_m);
   return found;
+}
+
+std::vector<Opening> Openings(const sim::Scene& scene,
+                              const sim::SimulateOptions& so = sim::SimulateOptions()) {
+  return OpeningsOf(Preprocess(sim::Simulate(scene, so).cloud, Frame(), PreprocessOptions()));
 }
 
 sim::SceneRoom Room(const std::vector<Eigen::Vector2d>& polygon) {
@@ -142,12 +145,8 @@ void ExpectWindows(const std::vector<Opening>& found, const std::vector<sim::Sce
 }
 
 // A row of five 1.0 x 2.3 m windows with 0.2 m piers in the long wall of a
-// 12 x 6 m room (IFC tested_sample_project), seen from one station at the
-// room's far end at 0.5 degrees: nothing lies behind the windows (the sky),
-// so only the far reveals and sills return points and each pier is a column
-// or two of samples. Each window is found on its own, not merged with its
-// neighbours.
-TEST(OpeningsWalls, RibbonWindowsWithNarrowPiersOntoTheSky) {
+// 12 x 6 m room (IFC tested_sample_project), one station at the room's far end.
+sim::Scene RibbonRoom() {
   sim::Scene s = OneStationRoom({{0, 0}, {12, 0}, {12, 6}, {0, 6}}, {}, {1.0, 1.8, 1.5});
   s.wall_thickness_m = 0.25;
   s.rooms[0].ceiling_z = 3.0;
@@ -157,6 +156,15 @@ TEST(OpeningsWalls, RibbonWindowsWithNarrowPiersOntoTheSky) {
     w.width_m = 1.0, w.height_m = 2.3, w.sill_m = 0.25;
     s.windows.push_back(w);
   }
+  return s;
+}
+
+// The ribbon room at 0.35 degrees: nothing lies behind the windows (the sky),
+// so only the far reveals and sills return points and each pier is a column
+// or two of samples. Each window is found on its own, not merged with its
+// neighbours.
+TEST(OpeningsWalls, RibbonWindowsWithNarrowPiersOntoTheSky) {
+  const sim::Scene s = RibbonRoom();
   sim::SimulateOptions so;
   so.tls_step_deg = 0.35;
   ExpectWindows(Openings(s, so), s.windows);
@@ -186,15 +194,7 @@ TEST(OpeningsWalls, WindowsJustUnderTheCeiling) {
 // measured station (Office_A level 2 TLS xyz found none of its windows onto
 // the sky, the same scan with its origins 3 of 4).
 TEST(OpeningsWalls, RibbonWindowsOntoTheSkyFromAVirtualViewpoint) {
-  sim::Scene s = OneStationRoom({{0, 0}, {12, 0}, {12, 6}, {0, 6}}, {}, {1.0, 1.8, 1.5});
-  s.wall_thickness_m = 0.25;
-  s.rooms[0].ceiling_z = 3.0;
-  for (int k = 0; k < 5; ++k) {
-    sim::SceneWindow w;
-    w.at = {5.0 + 1.2 * k, 6.0};
-    w.width_m = 1.0, w.height_m = 2.3, w.sill_m = 0.25;
-    s.windows.push_back(w);
-  }
+  const sim::Scene s = RibbonRoom();
   sim::SimulateOptions so;
   so.tls_step_deg = 0.35;
   WorkingCloud cloud = Preprocess(sim::Simulate(s, so).cloud, Frame(), PreprocessOptions());
@@ -202,9 +202,7 @@ TEST(OpeningsWalls, RibbonWindowsOntoTheSkyFromAVirtualViewpoint) {
   cloud.view_offsets.resize(cloud.size() + 1);
   std::iota(cloud.view_offsets.begin(), cloud.view_offsets.end(), 0u);
   cloud.views = cloud.origin_index;  // each point seen from that viewpoint only
-  std::vector<Plane> planes = DetectPlanes(cloud, PlaneOptions());
-  ClassifyPlanes(cloud, ClassifyOptions(), &planes);
-  ExpectWindows(DetectOpenings(cloud, planes, OpeningOptions()), s.windows);
+  ExpectWindows(OpeningsOf(cloud), s.windows);
 }
 
 }  // namespace
