@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "internal/model_walls.h"
+#include "internal/plane_lookup.h"
 #include "internal/slab_outline.h"
 #include "internal/wall_mesh.h"
 #include "scan2bim/core/error.h"
@@ -177,9 +178,8 @@ std::vector<Slab> BuildSlabs(const WorkingCloud& cloud, const BuildingModel& m,
 void ClaimFlushLeaves(const WorkingCloud& cloud, BuildingModel* model) {
   for (Opening& op : model->openings) {
     if (op.cls != PointClass::kDoor || op.state != "closed" || op.host_wall < 0) continue;
-    const auto host = std::find_if(model->planes.begin(), model->planes.end(),
-                                   [&](const Plane& p) { return p.id == op.host_plane; });
-    if (host == model->planes.end()) continue;
+    const Plane* host = stages::internal::PlaneWithId(model->planes, op.host_plane);
+    if (!host) continue;
     const Wall& w = model->walls[op.host_wall];
     const Eigen::Vector2d u = (w.end - w.start).normalized();
     const double uc = (op.center.head<2>() - w.start).dot(u), z0 = w.bottom_z + op.bottom_m;

@@ -11,6 +11,7 @@
 #include "internal/openings_raster.h"
 #include "internal/openings_trim.h"
 #include "internal/parallel_for.h"
+#include "internal/plane_lookup.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
 #include "scan2bim/core/math.h"
@@ -35,6 +36,7 @@ namespace {
 
 using stages::internal::BandPoint;
 using stages::internal::CellRect;
+using stages::internal::PlaneWithId;
 using stages::internal::WallRaster;
 
 constexpr double kDeg = M_PI / 180.0;
@@ -100,14 +102,6 @@ void MergeFaces(const Found& f, Found* g) {
   a.height_m = top - bot;
   a.bottom_m = bot - floor_z;
   AddInliers(b.inliers, &a);
-}
-
-// The plane with this id (the last one, as the lookups it replaces), or null.
-const Plane* PlaneWithId(const std::vector<Plane>& planes, int id) {
-  const Plane* found = nullptr;
-  for (const Plane& p : planes)
-    if (p.id == id) found = &p;
-  return found;
 }
 
 // Wall face between two windows side by side (a pier, in line with the wall)
