@@ -50,7 +50,7 @@ double MixtureCost(const std::vector<double>& c, double h, double sigma, double 
   return cost;
 }
 
-// The best offset of the coordinates `c` of group points `idx` (axis k).
+// The best offset for the coordinates `c` along one axis.
 double BestOffset(const std::vector<double>& c, double sigma, std::mt19937* rng) {
   const size_t step = std::max<size_t>(1, c.size() / kScorePoints);
   std::vector<double> sample;

@@ -95,26 +95,27 @@ std::vector<FramePlane> SnappedPlanes(const Crop& c, const LocalFrame& f, const 
   pre.voxel_size_m = o.voxel_m;
   pre.viewpoints.virtual_viewpoints = false;
   const WorkingCloud wc = Preprocess(c.cloud, Frame(), pre);
-  PlaneOptions po;
-  po.max_distance_m = o.plane_distance_m;
-  po.max_angle_deg = o.plane_angle_deg;
-  po.min_points = o.plane_min_points;
-  po.merge_distance_m = 0.5 * o.min_step_m;
-  po.merge_gap_m = 0.1;
-  po.range_noise_per_m2 = 0;
-  po.label_k_sigma = 0;
-  po.merge_k_sigma = 0;
-  po.noise_min_sigma_m = 0.0005;
-  std::vector<Vector3d> local, normals;
-  for (size_t i = 0; i < wc.size(); ++i) {
-    local.push_back(f.ToLocal(wc.points[i].cast<double>()));
-    const Vector3d n = wc.normals[i].cast<double>();
-    normals.emplace_back(n.dot(f.u), n.z(), n.dot(f.n));
-  }
+  std::vector<Vector3d> local;
+  for (const Vector3f& p : wc.points) local.push_back(f.ToLocal(p.cast<double>()));
   std::vector<FramePlane> out;
   if (o.planes == "mlesac") {
+    std::vector<Vector3d> normals;
+    for (const Vector3f& nf : wc.normals) {
+      const Vector3d n = nf.cast<double>();
+      normals.emplace_back(n.dot(f.u), n.z(), n.dot(f.n));
+    }
     out = pipeline::internal::MlesacPlanes(local, normals, o, kExtentTrim);
   } else {
+    PlaneOptions po;
+    po.max_distance_m = o.plane_distance_m;
+    po.max_angle_deg = o.plane_angle_deg;
+    po.min_points = o.plane_min_points;
+    po.merge_distance_m = 0.5 * o.min_step_m;
+    po.merge_gap_m = 0.1;
+    po.range_noise_per_m2 = 0;
+    po.label_k_sigma = 0;
+    po.merge_k_sigma = 0;
+    po.noise_min_sigma_m = 0.0005;
     const double cos_snap = std::cos(Radians(o.snap_deg));
     for (const Plane& p : DetectPlanes(wc, po)) {
       const Vector3d nl(p.normal.dot(f.u), p.normal.z(), p.normal.dot(f.n));
