@@ -30,6 +30,7 @@ add_library(scan2bim_stages STATIC
   opening_corners.cc
   opening_point_index.cc
   opening_fit.cc
+  opening_merge.cc
   opening_rules.cc
   opening_trim.cc
   opening_shapes.cc

@@ -132,6 +132,27 @@ TEST(IfcOpenings, OfficeClosedFlushDoorByItsTrim) {
   EXPECT_EQ(o["window"]["fp"].get<int>(), 0);
 }
 
+// Ifc4_SampleHouse with origins: each inner door is found on both faces of
+// its wall and the two merged, each edge from the face that saw it better.
+// The face seeing an edge worse fits a wider rectangle, so its band reaches
+// the other face's points beside the opening; those stay wall. Before, all of
+// the twin's band joined the door: door point precision 0.42 (580 wall
+// points labelled door), now 0.55, wall IoU 0.957 -> 0.962.
+TEST(IfcOpenings, SampleHouseDoorKeepsTheOtherFaceBesideIt) {
+  const Scan s = Simulated("Ifc4_SampleHouse.ifc", "0", "samplehouse_faces");
+  if (s.ply.empty()) GTEST_SKIP() << "IFC scenes unavailable";
+  nlohmann::json points;
+  const nlohmann::json o = Openings(s, s.ply, "ply", &points);
+  EXPECT_EQ(o["door"]["tp"].get<int>(), 3);
+  const nlohmann::json& door = points["per_class"]["door"];
+  std::printf("door points: precision %.3f recall %.3f; wall IoU %.4f\n",
+              door["precision"].get<double>(), door["recall"].get<double>(),
+              points["per_class"]["wall"]["iou"].get<double>());
+  EXPECT_GE(door["precision"].get<double>(), 0.5);
+  EXPECT_GE(door["recall"].get<double>(), 0.35);
+  EXPECT_GT(points["per_class"]["wall"]["iou"].get<double>(), 0.96);
+}
+
 // Ifc4_SampleHouse's Kinect sweeps without origins, doors closed: the leaves
 // are flush inside a 2 cm lining, under 3 sigma of the depth noise. The
 // lining's noisy strips grow into small tilted planes of their own, which the
