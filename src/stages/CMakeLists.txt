@@ -26,6 +26,7 @@ add_library(scan2bim_stages STATIC
   slab_raster.cc
   detect_openings.cc
   opening_raster.cc
+  opening_raster_face.cc
   opening_candidates.cc
   opening_corners.cc
   opening_point_index.cc
