@@ -55,6 +55,12 @@ int32_t NearestPlaneAround(const WorkingCloud& cloud, const std::vector<Plane>& 
 // the point itself lies close to that plane (a corner voxel mixes surfaces);
 // door and window points and rooms come from their stages. A noisy plane
 // (depth camera) widens the tolerance to k of its residual sigmas plus a voxel.
+// A point whose voxel the outlier removal dropped is labelled as if in the
+// kept voxel its neighbours lead to (WorkingCloud::near_of_removed), within
+// the same distance to that voxel's planes: the far floor and ceiling of a
+// depth camera's sweep are sampled too sparsely for the outlier test, not off
+// their surface (0.9-4.4% of the floor and ceiling points of the quick IFC
+// bench's Kinect sweeps were `other` so).
 void LabelInputPoints(const PointCloud& input, const WorkingCloud& cloud,
                       const BuildingModel& model, const std::vector<int32_t>& working_room,
                       double tolerance, double k_sigma, ConvertResult* r) {
@@ -83,6 +89,7 @@ void LabelInputPoints(const PointCloud& input, const WorkingCloud& cloud,
   r->point_room.assign(n, -1);
   for (size_t i = 0; i < n; ++i) {
     int32_t w = cloud.of_input[i];
+    if (w < 0 && !cloud.near_of_removed.empty()) w = cloud.near_of_removed[i];
     if (w < 0) continue;
     if (!working_room.empty()) r->point_room[i] = working_room[w];
     if (opening_of[w] >= 0) {

@@ -203,6 +203,37 @@ std::vector<float> NeighbourTable::MeanDistance(int k) const {
   return mean;
 }
 
+std::vector<int32_t> NeighbourTable::KeptReached(const std::vector<uint8_t>& keep,
+                                                 double max_dist_m) const {
+  const size_t n = points_.size();
+  std::vector<int32_t> root(n, -1);
+  std::vector<size_t> open;
+  for (size_t i = 0; i < n; ++i)
+    if (!keep[i]) open.push_back(i);
+  // Each pass links the points with a kept or already linked neighbour.
+  for (bool changed = true; changed && !open.empty();) {
+    changed = false;
+    std::vector<size_t> left;
+    for (size_t i : open) {
+      double best_d = max_dist_m;
+      for (size_t m = 0; m < size_t(k_); ++m) {
+        const int32_t j = table_[i * k_ + m];
+        if (j < 0 || size_t(j) == i || (!keep[size_t(j)] && root[size_t(j)] < 0)) continue;
+        const double d = (points_[j] - points_[i]).norm();
+        if (d > best_d) continue;
+        best_d = d;
+        root[i] = keep[size_t(j)] ? j : root[size_t(j)];
+      }
+      if (root[i] >= 0)
+        changed = true;
+      else
+        left.push_back(i);
+    }
+    open.swap(left);
+  }
+  return root;
+}
+
 // The k nearest kept points of point i (i first), from its table row when
 // that holds k of them (the kept points keep their order), else queried.
 bool NeighbourTable::KeptNearest(size_t i, int k, std::vector<std::size_t>* nb) const {

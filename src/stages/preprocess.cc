@@ -121,9 +121,10 @@ void VoxelGrid(const PointCloud& in, const Frame& frame, double voxel, WorkingCl
 }
 
 // Statistical outlier removal on the voxel centroids (paper 000 §3.1): the
-// points whose mean distance to their k nearest lies above mean + ratio sigma.
-std::vector<uint8_t> Inliers(const stages::internal::NeighbourTable& table, int k,
-                             double std_ratio) {
+// points whose mean distance to their k nearest lies above mean + ratio sigma
+// (that limit in *limit_m).
+std::vector<uint8_t> Inliers(const stages::internal::NeighbourTable& table, int k, double std_ratio,
+                             double* limit_m) {
   const std::vector<float> mean = table.MeanDistance(k);
   double s = 0, ss = 0;
   for (float m : mean) {
@@ -133,13 +134,16 @@ std::vector<uint8_t> Inliers(const stages::internal::NeighbourTable& table, int 
   double n = static_cast<double>(mean.size());
   double mu = s / n, sigma = std::sqrt(std::max(0.0, ss / n - mu * mu));
   double limit = mu + std_ratio * sigma;
+  *limit_m = limit;
   std::vector<uint8_t> keep(mean.size());
   for (size_t i = 0; i < mean.size(); ++i) keep[i] = mean[i] <= limit;
   return keep;
 }
 
-// Drops the points without keep[i] (their input points map to none).
-void Compact(const std::vector<uint8_t>& keep, WorkingCloud* cloud) {
+// Drops the points without keep[i] (their input points map to none; those
+// with a kept voxel near[i] >= 0 get it in near_of_removed).
+void Compact(const std::vector<uint8_t>& keep, const std::vector<int32_t>& near,
+             WorkingCloud* cloud) {
   std::vector<int32_t> remap(cloud->size(), -1);
   size_t kept = 0;
   for (size_t i = 0; i < cloud->size(); ++i) {
@@ -152,8 +156,13 @@ void Compact(const std::vector<uint8_t>& keep, WorkingCloud* cloud) {
   LogVerbose("preprocess: removed " + std::to_string(cloud->size() - kept) + " outliers");
   cloud->points.resize(kept);
   cloud->origin_index.resize(kept);
-  for (int32_t& v : cloud->of_input)
-    if (v >= 0) v = remap[v];
+  if (kept < keep.size()) cloud->near_of_removed.assign(cloud->of_input.size(), -1);
+  for (size_t i = 0; i < cloud->of_input.size(); ++i) {
+    int32_t& v = cloud->of_input[i];
+    if (v < 0) continue;
+    if (!keep[v] && near[v] >= 0) cloud->near_of_removed[i] = remap[near[v]];
+    v = remap[v];
+  }
 }
 
 // Outlier removal and PCA normals on one kd-tree and one query per point.
@@ -161,22 +170,29 @@ void OutliersAndNormals(const PreprocessOptions& o, const std::string& path, Wor
   const int k = o.outlier_k;
   const bool remove = k > 0 && out->size() > static_cast<size_t>(k) + 1;
   std::vector<uint8_t> keep;
+  std::vector<int32_t> near;
   std::vector<Eigen::Vector3f> normals;
   std::vector<float> curvature;
   std::vector<uint32_t> offsets;
   std::vector<int32_t> neighbors;
   {
     stages::internal::NeighbourTable table(out->points, std::max(remove ? k + 1 : 0, o.normal_k));
-    if (remove) keep = Inliers(table, k, o.outlier_std_ratio);
+    double limit_m = 0;
+    if (remove) keep = Inliers(table, k, o.outlier_std_ratio, &limit_m);
     const size_t kept = remove ? size_t(std::count(keep.begin(), keep.end(), 1)) : out->size();
     if (kept < 3)
       throw Error("preprocess", path,
                   std::to_string(kept) + " voxels of " + std::to_string(o.voxel_size_m) +
                       " m left after the voxel grid and outlier removal, at least 3 needed (is "
                       "the cloud smaller than a few voxels, or in other units than detected?)");
+    // A dropped voxel that reaches a kept one through neighbours each nearer
+    // than the limit lies on a surface sampled sparsely (far from a depth
+    // camera, at grazing angles) rather than in mid-air: its points take
+    // that surface's label later (the planes and normals stay without it).
+    if (remove) near = table.KeptReached(keep, limit_m);
     table.PcaNormals(keep, o.normal_k, &normals, &curvature, &offsets, &neighbors);
   }
-  if (remove) Compact(keep, out);
+  if (remove) Compact(keep, near, out);
   out->normals = std::move(normals);
   out->curvature = std::move(curvature);
   out->neighbor_offsets = std::move(offsets);

@@ -1,4 +1,6 @@
 scan2bim_add_test(pipeline_convert_test convert_test.cc LIBS scan2bim_pipeline scan2bim_sim)
+scan2bim_add_test(pipeline_kinect_labels_test kinect_labels_test.cc
+  LIBS scan2bim_pipeline scan2bim_sim)
 scan2bim_add_test(pipeline_options_test options_test.cc LIBS scan2bim_pipeline)
 scan2bim_add_test(pipeline_real_data_test real_data_test.cc LIBS scan2bim_pipeline)
 scan2bim_add_test(pipeline_end_to_end_test end_to_end_test.cc

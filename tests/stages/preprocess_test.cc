@@ -262,3 +262,57 @@ TEST(Preprocess, ThinWallSeenFromBothSidesKeepsItsNormals) {
 
 }  // namespace
 }  // namespace scan2bim
+
+namespace scan2bim {
+namespace {
+
+// A Kinect sweep of a 9 x 6 m hall samples its far floor and ceiling 5-10 cm
+// apart at the 4.5 m range limit, and the outlier removal drops some of those
+// voxels: their points are linked to a kept voxel of the same surface (for
+// the labels), while points in the room's air are linked to none.
+TEST(Preprocess, SparseFarSurfacePointsLinkToTheirSurface) {
+  const sim::Scene hall = sim::SceneFromJson(nlohmann::json::parse(R"({
+    "name": "hall", "wall_thickness_m": 0.2,
+    "rooms": [{"name": "hall", "polygon": [[0, 0], [9, 0], [9, 6], [0, 6]],
+               "floor_z": 0.0, "ceiling_z": 2.7}],
+    "stations": [{"position": [3.0, 3.0, 1.4]}]})"));
+  PointCloud c = testing::Bare(testing::KinectSweeps(hall, 4, 8), 0, Eigen::Vector3d::Zero());
+  c.organized_width = c.organized_height = 0;  // merged frames, as a bare x y z file
+  const size_t surface = c.size();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> x(0.5, 8.5), y(0.5, 5.5), z(0.9, 2.0);
+  const size_t air = 50;
+  for (size_t i = 0; i < air; ++i) c.points.emplace_back(x(rng), y(rng), z(rng));
+  for (auto& [name, v] : c.int_fields) v.resize(c.size(), -1);
+  const WorkingCloud wc = Preprocess(c, Frame(), PreprocessOptions());
+  ASSERT_EQ(wc.near_of_removed.size(), c.size());
+  const auto& truth = c.int_fields.at("class");
+  size_t dropped = 0, linked = 0, on_surface = 0, air_dropped = 0, air_linked = 0;
+  for (size_t i = 0; i < c.size(); ++i) {
+    if (wc.of_input[i] >= 0) continue;
+    const int32_t k = wc.near_of_removed[i];
+    if (i >= surface) {
+      ++air_dropped;
+      air_linked += k >= 0;
+      continue;
+    }
+    const bool floor = truth[i] == static_cast<int32_t>(PointClass::kFloor);
+    if (!floor && truth[i] != static_cast<int32_t>(PointClass::kCeiling)) continue;
+    ++dropped;
+    if (k < 0) continue;
+    ++linked;
+    on_surface += std::abs(wc.points[k].z() - (floor ? 0.0 : 2.7)) < 0.1;
+  }
+  std::printf(
+      "floor/ceiling points dropped %zu, linked %zu (%zu to their surface); air points dropped "
+      "%zu, linked %zu\n",
+      dropped, linked, on_surface, air_dropped, air_linked);
+  ASSERT_GT(dropped, 100u);
+  EXPECT_EQ(air_dropped, air);
+  EXPECT_GT(linked, 0.8 * dropped);
+  EXPECT_GT(on_surface, 0.98 * linked);
+  EXPECT_EQ(air_linked, 0u);
+}
+
+}  // namespace
+}  // namespace scan2bim

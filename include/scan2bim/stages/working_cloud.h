@@ -27,6 +27,11 @@ struct WorkingCloud {
   std::vector<int32_t> views;
   // For every input point: the working point it was merged into, -1 if removed.
   std::vector<int32_t> of_input;
+  // For every input point of a voxel the outlier removal dropped: the kept point
+  // it reaches through outlier-test neighbours each within the outlier limit of
+  // the next (a sparsely sampled surface, e.g. far from a depth camera, not
+  // mid-air), else -1; for the labels only. Empty when no voxel was dropped.
+  std::vector<int32_t> near_of_removed;
   double voxel_size_m = 0.0;
   bool depth_camera = false;  // organized RGB-D frame: depth noise grows with range squared
   size_t size() const { return points.size(); }

@@ -40,6 +40,11 @@ class NeighbourTable {
   // Mean distance of each point to its k nearest neighbours (itself
   // excluded); k + 1 must not exceed the table's k.
   std::vector<float> MeanDistance(int k) const;
+  // For each point without keep[i]: a kept point it reaches through a chain
+  // of table neighbours each within max_dist_m of the next (the nearest
+  // linked neighbour's, pass by pass), -1 if none or for kept points. Before
+  // PcaNormals (which turns the rows into neighbour lists).
+  std::vector<int32_t> KeptReached(const std::vector<uint8_t>& keep, double max_dist_m) const;
   // MedianSpacing (below) on the table's tree, before PcaNormals removes points.
   double MedianSpacing(size_t sample) const;
   // PcaNormals (below) of the points with keep[i] (all when empty), over the
