@@ -1,6 +1,8 @@
-// Stage "classify", enclosure rule: a floor or ceiling is inside the walls
-// found. One seen through a doorway or window (the ground outside, a floor
-// beyond the scan) has walls on fewer sides than the scan has.
+// Stage "classify", enclosure rule: a floor is inside the walls found. One
+// seen through a doorway or window (the ground outside, a floor beyond the
+// scan) has walls on fewer sides than the scan has. Ceilings stay: nothing
+// outside faces down a room height above the floor but the building itself
+// (eaves, a canopy, a ceiling beyond a doorway).
 #include "internal/classify_enclosure.h"
 
 #include <Eigen/Core>
@@ -130,7 +132,9 @@ void DemoteUnenclosedSlabs(const WorkingCloud& cloud, const std::vector<int>& wa
   // real scans miss wall parts, so "enclosed" asks for two sides at most.
   const int needed = std::min(2, WalledSides(walls, *planes, dirs));
   for (Plane& p : *planes) {
-    if (p.cls != PointClass::kFloor && p.cls != PointClass::kCeiling) continue;
+    // Ceilings were demoted too before: the IFC SampleHouse's eaves, seen
+    // through its north windows, were 4% of its Kinect sweep's ceiling points.
+    if (p.cls != PointClass::kFloor) continue;
     if (HasOriginOver(cloud, p)) continue;
     if (!Enclosed(cloud, p, segs, dirs, needed)) {
       p.cls = PointClass::kOther;

@@ -2,7 +2,8 @@
 // with and without sensor origins: the sloped roof of IfcOpenHouse is
 // ceiling, the structural frame's walls between columns are walls, every
 // scanned room of an Office_A storey and of the Revit house is
-// found, and the house's closed doors. Skipped without node, web-ifc or ../shared/data/ifc.
+// found, the house's far floor, ceiling and eaves in Kinect sweeps are floor
+// and ceiling, and the house's closed doors. Skipped without node, web-ifc or ../shared/data/ifc.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -130,6 +131,22 @@ TEST(IfcBuildings, RevitHouseRoomsFound) {
     EXPECT_GE(rooms["correct_share"].get<double>(), 0.93) << input;
     EXPECT_GT(Iou(ev, "ceiling"), 0.95) << input;
   }
+}
+
+// Kinect sweeps of the house's two rooms without origins: the far floor and
+// ceiling 4-5 m away, too sparse for the outlier removal, and the eaves seen
+// through the north windows (a roof underside, 41 deg, outside the walls) are
+// floor and ceiling. Measured: floor 0.963 -> 0.988 and ceiling 0.940 ->
+// 0.952 (outlier-dropped points labelled) -> 0.994 (eaves kept as ceiling).
+TEST(IfcBuildings, RevitHouseKinectFarSlabsAndEaves) {
+  const Scan s = Simulated("Ifc4_SampleHouse.ifc", "0", 2, "house_kinect", "kinect");
+  if (s.ply.empty()) GTEST_SKIP() << "IFC scenes unavailable";
+  const nlohmann::json ev = ConvertAndEvaluate(s, s.xyz, "xyz");
+  std::printf("kinect xyz: IoU floor %.3f ceiling %.3f wall %.3f\n", Iou(ev, "floor"),
+              Iou(ev, "ceiling"), Iou(ev, "wall"));
+  EXPECT_GT(Iou(ev, "floor"), 0.975);
+  EXPECT_GT(Iou(ev, "ceiling"), 0.975);
+  EXPECT_GT(Iou(ev, "wall"), 0.95);
 }
 
 // The same house with every door closed: the exterior double door's leaf is

@@ -9,11 +9,12 @@
 
 namespace scan2bim::stages::internal {
 
-// A slab seen through a doorway or window (the ground outside, a floor
+// A floor seen through a doorway or window (the ground outside, a floor
 // beyond the scan) is not enclosed by the walls found: from most of its
 // cells, rays along the wall directions meet fewer walls than the scan has
-// sides. Such floors and ceilings become clutter, unless a sensor origin
-// stands over them. walls: the wall plane ids.
+// sides. Such floors become clutter, unless a sensor origin stands over
+// them; ceilings (down-facing, a room height up: eaves, canopies) stay.
+// walls: the wall plane ids.
 void DemoteUnenclosedSlabs(const WorkingCloud& cloud, const std::vector<int>& walls,
                            std::vector<Plane>* planes);
 
