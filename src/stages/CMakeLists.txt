@@ -16,6 +16,7 @@ add_library(scan2bim_stages STATIC
   point_ops.cc
   orient_mst.cc
   preprocess.cc
+  surface_noise.cc
   plane_noise.cc
   up_evidence.cc
   region_growing.cc

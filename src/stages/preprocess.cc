@@ -1,9 +1,11 @@
 #include "scan2bim/stages/preprocess.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
 #include "internal/point_ops.h"
+#include "internal/surface_noise.h"
 #include "scan2bim/core/error.h"
 #include "scan2bim/core/log.h"
 #include "scan2bim/core/math.h"
@@ -24,6 +26,10 @@ constexpr size_t kMinRefitPoints = 6;
 // face: walls are 5 cm thick or more, the voxel 2 cm).
 constexpr double kMinPlaneMiddleShare = 0.02;
 constexpr double kMinSheetGapVoxels = 3.0;
+// The most surface noise (SurfaceNoiseM) at which virtual lines of sight
+// stop at thin layers (2.5 cm, in viewpoints.cc): the quick IFC bench's TLS
+// scans measure 1.9-2.2 mm, its Kinect sweeps 4.0-8.8 mm.
+constexpr double kThinLayerMaxNoiseM = 0.003;
 
 constexpr uint64_t kNoKey = ~uint64_t(0);  // keys use 63 bits
 // A 64-bit finaliser (splitmix64): neighbouring voxels' keys differ in few bits.
@@ -206,15 +212,65 @@ bool OthersOffFace(const WorkingCloud& c, const std::vector<std::size_t>& own,
   return NthSmallest(&d, d.size() / 2) >= kMinSheetGapVoxels * c.voxel_size_m;
 }
 
+// A thin wall's two faces in one neighbourhood told apart by geometry
+// alone (virtual viewpoints see through such a wall, so the split by sensor
+// finds one side only): for each principal axis of point i's neighbourhood
+// taken as the normal, the neighbours within half the sheet gap of the plane
+// through i. The split with the most such points, flatter than before
+// and with the rest a second sheet off it, gives the normal.
+bool SplitBySheets(const WorkingCloud& c, size_t i, const PreprocessOptions& o,
+                   Eigen::Vector3f* normal, float* curvature) {
+  const uint32_t e0 = c.neighbor_offsets[i], e1 = c.neighbor_offsets[i + 1];
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  size_t count = 0;
+  for (uint32_t k = e0; k < e1; ++k)
+    if (c.neighbors[k] >= 0) mean += c.points[size_t(c.neighbors[k])].cast<double>(), ++count;
+  if (count < kMinRefitPoints) return false;
+  mean /= double(count);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (uint32_t k = e0; k < e1; ++k)
+    if (c.neighbors[k] >= 0) {
+      const Eigen::Vector3d d = c.points[size_t(c.neighbors[k])].cast<double>() - mean;
+      cov += d * d.transpose();
+    }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  const double half_gap = 0.5 * kMinSheetGapVoxels * c.voxel_size_m;
+  size_t best = 0;
+  std::vector<std::size_t> own, others;
+  for (int axis = 0; axis < 3; ++axis) {
+    const Eigen::Vector3f d = es.eigenvectors().col(axis).cast<float>();
+    own.assign(1, i);
+    others.clear();
+    for (uint32_t k = e0; k < e1; ++k) {
+      const int32_t j = c.neighbors[k];
+      if (j < 0 || size_t(j) == i) continue;
+      (std::abs(d.dot(c.points[size_t(j)] - c.points[i])) <= half_gap ? own : others)
+          .push_back(size_t(j));
+    }
+    if (own.size() < kMinRefitPoints || own.size() <= best || others.empty()) continue;
+    Eigen::Vector3f n;
+    float curv;
+    double middle;
+    stages::internal::Pca(c.points, own, &n, &curv, &middle);
+    if (middle < kMinPlaneMiddleShare || curv > o.refit_max_ratio * c.curvature[i]) continue;
+    if (!OthersOffFace(c, own, others, n)) continue;
+    best = own.size();
+    *normal = n;
+    *curvature = curv;
+  }
+  return best > 0;
+}
+
 // A thin wall scanned from both sides at coarse spacing (far range, fast
 // scans): the k nearest neighbours reach its other face, 7-12 cm away, the
 // PCA normal tilts into the wall and region growing loses both faces. Such a
 // curved estimate is refit over the neighbours seen from the point's own
 // sensor, one face only, and kept when clearly flatter. The neighbourhood
 // graph is kept: region growing's distance test separates the faces.
-// Virtual viewpoints see through such a wall more often (their visibility
-// test follows the normals), so without origins this helps less.
-void RefitTwoFacedNormals(const PreprocessOptions& o, WorkingCloud* cloud) {
+// Virtual viewpoints see through such a wall more often, so with by_sheets
+// (no origins, low noise) a point whose split by sensor fails is split by
+// sheets (SplitBySheets).
+void RefitTwoFacedNormals(const PreprocessOptions& o, bool by_sheets, WorkingCloud* cloud) {
   const size_t n = cloud->size();
   // Depth-camera frames are dense at their short range; their noise, not a
   // second face, makes their normals curved.
@@ -235,17 +291,20 @@ void RefitTwoFacedNormals(const PreprocessOptions& o, WorkingCloud* cloud) {
         const bool same = cloud->origin_index[j] >= 0 && SeenFromSameSide(*cloud, i, j);
         (same ? own : others).push_back(size_t(j));
       }
-      // Too few of its own, or all of them: nothing to separate.
-      if (own.size() < kMinRefitPoints || own.size() + 1 >= e1 - e0) continue;
       Eigen::Vector3f normal;
       float curvature;
-      double middle;
-      stages::internal::Pca(cloud->points, own, &normal, &curvature, &middle);
-      if (middle < kMinPlaneMiddleShare || curvature > o.refit_max_ratio * cloud->curvature[i])
-        continue;
-      // The others must form a second sheet off this face (a depth camera's
-      // overlapping frames of one surface are within its noise of it).
-      if (!OthersOffFace(*cloud, own, others, normal)) continue;
+      double middle = 0;
+      // Too few of its own, or all of them: nothing to separate.
+      bool split = own.size() >= kMinRefitPoints && own.size() + 1 < e1 - e0;
+      if (split) {
+        stages::internal::Pca(cloud->points, own, &normal, &curvature, &middle);
+        // The others must form a second sheet off this face (a depth camera's
+        // overlapping frames of one surface are within its noise of it).
+        split = middle >= kMinPlaneMiddleShare &&
+                curvature <= o.refit_max_ratio * cloud->curvature[i] &&
+                OthersOffFace(*cloud, own, others, normal);
+      }
+      if (!split && !(by_sheets && SplitBySheets(*cloud, i, o, &normal, &curvature))) continue;
       cloud->normals[i] = normal;
       cloud->curvature[i] = curvature;
       refit[i] = 1;
@@ -298,8 +357,18 @@ WorkingCloud Preprocess(const PointCloud& cloud, const Frame& frame,
 
   const bool any_origin = std::any_of(out.origin_index.begin(), out.origin_index.end(),
                                       [](int32_t o) { return o >= 0; });
+  // Without origins, thin walls are told by geometry (lines of sight that
+  // stop at thin layers, two-faced normals split by sheets) only where the
+  // scan's noise is well under the layer gap: laser scans, not depth-camera
+  // sweeps saved as bare points, whose walls their noise cuts into layers
+  // (the example's Kinect wall IoU 0.94 -> 0.88 with either).
+  bool thin_layers = false;
   if (!any_origin && options.viewpoints.virtual_viewpoints) {
-    Viewpoints vp = PlaceViewpoints(out.points, out.normals, options.viewpoints);
+    const double noise = stages::internal::SurfaceNoiseM(out);
+    thin_layers = !out.depth_camera && noise <= kThinLayerMaxNoiseM;
+    LogVerbose("preprocess: surface noise " + std::to_string(noise * 1000) + " mm, thin layers " +
+               (thin_layers ? "on" : "off"));
+    Viewpoints vp = PlaceViewpoints(out.points, out.normals, options.viewpoints, thin_layers);
     if (!vp.positions.empty()) {
       out.sensor_origins = std::move(vp.positions);
       out.origin_index = std::move(vp.of_point);
@@ -309,7 +378,7 @@ WorkingCloud Preprocess(const PointCloud& cloud, const Frame& frame,
     }
   }
   if (any_origin || out.virtual_origins) {
-    RefitTwoFacedNormals(options, &out);
+    RefitTwoFacedNormals(options, out.virtual_origins && thin_layers, &out);
     OrientTowardsOrigins(&out);
   } else if (!stages::internal::OrientNormalsMst(out.points, options.normal_k, &out.normals)) {
     LogVerbose("preprocess: some normals could not be oriented consistently");

@@ -41,6 +41,9 @@ constexpr float kMinCoverCos = 0.1f;
 // Candidates in a viewpoint's line of sight and this close are its own open
 // space; farther ones (across a hall) are still tried.
 constexpr double kCoverRangeM = 8.0;
+// Layers of an occupancy cell seen apart in AssignPoints: half the thinnest
+// partition (5-6 cm), over one surface's noise.
+constexpr float kLayerStepM = 0.03f;
 // Openness score window: free cells within this many metres in plan.
 constexpr double kOpennessRadiusM = 1.0;
 
@@ -171,12 +174,43 @@ std::vector<Eigen::Vector3f> ChooseViewpoints(const VoxelOccupancy& g,
   return chosen;
 }
 
+// Splits each run of one cell in `order` (starting at `first`, ended by n)
+// into 3 cm layers along its first point's normal, ordered by layer: the two
+// faces of a partition thinner than a cell get their own views.
+void SplitRunsByLayer(const std::vector<Eigen::Vector3f>& points,
+                      const std::vector<Eigen::Vector3f>& normals, const std::vector<size_t>& cell,
+                      std::vector<uint32_t>* order_io, std::vector<size_t>* first_io) {
+  std::vector<uint32_t>& order = *order_io;
+  std::vector<size_t>& first = *first_io;
+  const size_t n = order.size();
+  std::vector<int32_t> layer(n, 0);
+  stages::internal::ParallelFor(first.size() - 1, [&](size_t b, size_t e) {
+    for (size_t r = b; r < e; ++r) {
+      const uint32_t i0 = order[first[r]];
+      for (size_t q = first[r]; q < first[r + 1]; ++q) {
+        const uint32_t i = order[q];
+        layer[i] = int32_t(std::lround(normals[i0].dot(points[i] - points[i0]) / kLayerStepM));
+      }
+      std::sort(order.begin() + first[r], order.begin() + first[r + 1],
+                [&](uint32_t a, uint32_t c) {
+                  return layer[a] < layer[c] || (layer[a] == layer[c] && a < c);
+                });
+    }
+  });
+  first.clear();  // runs of one cell and layer
+  for (size_t r = 0; r < n; ++r)
+    if (r == 0 || cell[order[r]] != cell[order[r - 1]] || layer[order[r]] != layer[order[r - 1]])
+      first.push_back(r);
+  first.push_back(n);
+}
+
 // Every viewpoint among the nearest few that sees each point. Points in one
-// occupancy cell share the answer of its first point: their lines of sight
-// differ by less than a cell.
+// occupancy cell and one layer of it share the answer of their first point:
+// their lines of sight differ by less than a cell, but the two faces of a
+// partition thinner than a cell are seen from opposite sides.
 void AssignPoints(const VoxelOccupancy& g, const std::vector<Eigen::Vector3f>& points,
                   const std::vector<Eigen::Vector3f>& normals, const ViewpointOptions& o,
-                  Viewpoints* vp) {
+                  bool thin_layers, Viewpoints* vp) {
   const size_t n = points.size();
   std::vector<size_t> cell(n);
   stages::internal::ParallelFor(n, [&](size_t b, size_t e) {
@@ -192,6 +226,7 @@ void AssignPoints(const VoxelOccupancy& g, const std::vector<Eigen::Vector3f>& p
   for (size_t r = 0; r < n; ++r)
     if (r == 0 || cell[order[r]] != cell[order[r - 1]]) first.push_back(r);
   first.push_back(n);
+  if (thin_layers) SplitRunsByLayer(points, normals, cell, &order, &first);
   const size_t runs = first.size() - 1;
   std::vector<uint8_t> mask(runs, 0);  // bit t: the t-th nearest viewpoint sees the run
   std::vector<std::array<int16_t, kTriedPerPoint>> nearest(runs);
@@ -205,13 +240,21 @@ void AssignPoints(const VoxelOccupancy& g, const std::vector<Eigen::Vector3f>& p
       const int tried = std::min(m, kTriedPerPoint);
       std::partial_sort(by_dist.begin(), by_dist.begin() + tried, by_dist.end());
       nearest[r].fill(-1);
+      uint8_t clear = 0, past_layer = 0;
       for (int t = 0; t < tried && by_dist[t].first < range2; ++t) {
         const Eigen::Vector3f& v = vp->positions[by_dist[t].second];
         nearest[r][t] = int16_t(by_dist[t].second);
-        if (g.LineOfSight(v, points[i], EndSkip((points[i] - v).normalized(), normals[i], g.voxel),
-                          normals[i]))
-          mask[r] |= uint8_t(1u << t);
+        const float skip = EndSkip((points[i] - v).normalized(), normals[i], g.voxel);
+        if (!g.LineOfSight(v, points[i], skip, normals[i])) continue;
+        if (g.LineOfSight(v, points[i], skip, normals[i], true))
+          clear |= uint8_t(1u << t);
+        else
+          past_layer |= uint8_t(1u << t);
       }
+      // Views past a thin layer count only when no view is clear: a point
+      // behind an open leaf was seen somehow, one on a partition's far face
+      // from the other side.
+      mask[r] = clear ? clear : past_layer;
     }
   });
   std::vector<uint8_t> count(n, 0);
@@ -252,19 +295,19 @@ void AssignPoints(const VoxelOccupancy& g, const std::vector<Eigen::Vector3f>& p
 
 Viewpoints PlaceViewpoints(const std::vector<Eigen::Vector3f>& points,
                            const std::vector<Eigen::Vector3f>& normals,
-                           const ViewpointOptions& options) {
+                           const ViewpointOptions& options, bool thin_layers) {
   options.Check();
   Viewpoints vp;
   if (points.empty()) return vp;
   Timer timer;
-  VoxelOccupancy grid(points, options.viewpoint_voxel_m);
+  VoxelOccupancy grid(points, options.viewpoint_voxel_m, thin_layers ? &normals : nullptr);
   const int r = int(std::ceil(options.viewpoint_clearance_m / grid.voxel));
   const std::vector<uint8_t> near = grid.Dilated(r);
   const std::vector<Candidate> cands = FindCandidates(grid, near, options);
   const double t_candidates = timer.Seconds();
   vp.positions = ChooseViewpoints(grid, cands, points, normals, options);
   const double t_choose = timer.Seconds();
-  AssignPoints(grid, points, normals, options, &vp);
+  AssignPoints(grid, points, normals, options, thin_layers, &vp);
   LogVerbose("preprocess: viewpoints: grid + candidates " + std::to_string(t_candidates) +
              " s, choice " + std::to_string(t_choose - t_candidates) + " s, lines of sight " +
              std::to_string(timer.Seconds() - t_choose) + " s");

@@ -6,3 +6,4 @@ foreach(t classify frame openings openings_walls planes preprocess rooms rooms_p
 endforeach()
 # The rooms stage's point labelling, on its private voxel grid.
 target_include_directories(stages_rooms_probe_test PRIVATE ${PROJECT_SOURCE_DIR}/src/stages)
+target_include_directories(stages_preprocess_test PRIVATE ${PROJECT_SOURCE_DIR}/src/stages)

@@ -10,6 +10,7 @@
 #include <map>
 #include <random>
 
+#include "internal/surface_noise.h"
 #include "kinect_test_util.h"
 #include "scan2bim/core/error.h"
 
@@ -212,8 +213,9 @@ namespace {
 // Two rooms either side of an 8 cm partition, scanned at 1 deg from a
 // station in each: the k nearest neighbours of a partition point reach the
 // other face. Share of the partition's working points whose normal lies
-// within 15 deg of the wall's normal (either sign).
-double PartitionNormalShare(bool origins, double refit_min_curvature) {
+// within 15 deg of the wall's normal (either sign); `facing` gets the share
+// of them whose normal also faces the room its face looks into.
+double PartitionNormalShare(bool origins, double refit_min_curvature, double* facing = nullptr) {
   const sim::Scene scene = sim::SceneFromJson(nlohmann::json::parse(R"({
     "name": "partition", "wall_thickness_m": 0.08,
     "rooms": [{"name": "a", "polygon": [[0, 0], [4, 0], [4, 4], [0, 4]],
@@ -232,32 +234,69 @@ double PartitionNormalShare(bool origins, double refit_min_curvature) {
   PreprocessOptions o;
   o.refit_min_curvature = refit_min_curvature;
   const WorkingCloud wc = Preprocess(c, Frame(), o);
-  size_t n = 0, good = 0;
+  size_t n = 0, good = 0, faces = 0;
   for (size_t k = 0; k < wc.size(); ++k) {
     const Eigen::Vector3f& p = wc.points[k];
     if (p.x() < 3.98 || p.x() > 4.10 || p.y() < 0.3 || p.y() > 3.7 || p.z() < 0.3 || p.z() > 2.3)
       continue;
     ++n;
-    good += std::abs(wc.normals[k].x()) > std::cos(15 * M_PI / 180);
+    const bool along = std::abs(wc.normals[k].x()) > std::cos(15 * M_PI / 180);
+    good += along;
+    faces += along && (p.x() < 4.04f ? -1.f : 1.f) * wc.normals[k].x() > 0;  // face x=4 looks to -x
   }
+  if (facing) *facing = good ? static_cast<double>(faces) / good : 0.0;
   return n ? static_cast<double>(good) / n : 0.0;
 }
 
 TEST(Preprocess, ThinWallSeenFromBothSidesKeepsItsNormals) {
   for (bool origins : {true, false}) {
     const double off = PartitionNormalShare(origins, 0.0);
-    const double on = PartitionNormalShare(origins, PreprocessOptions().refit_min_curvature);
-    std::printf("%s origins: partition normals within 15 deg: %.3f without refit, %.3f with\n",
-                origins ? "with" : "without", off, on);
-    if (origins) {
-      EXPECT_GE(on, 0.9);
-      EXPECT_GT(on, off + 0.3);
-    } else {
-      // The virtual viewpoints see both faces through the thin wall (their
-      // visibility test follows the tilted normals): no gain, and no loss.
-      EXPECT_GE(on, off - 0.02);
-    }
+    double facing = 0;
+    const double on =
+        PartitionNormalShare(origins, PreprocessOptions().refit_min_curvature, &facing);
+    std::printf(
+        "%s origins: partition normals within 15 deg: %.3f without refit, %.3f with (%.3f of "
+        "them facing their room)\n",
+        origins ? "with" : "without", off, on, facing);
+    // Without origins the split by sensor finds one side only (virtual
+    // viewpoints see through the thin wall); the split by sheets refits the
+    // rest (before it: 0.41 -> 0.41), and lines of sight stopping at the
+    // near face orient them (measured 0.95, 0.91 facing their room; 0.48
+    // when lines of sight pass the near face within its cell).
+    EXPECT_GE(on, 0.9);
+    EXPECT_GT(on, off + 0.3);
+    EXPECT_GE(facing, 0.85);
   }
+}
+
+}  // namespace
+}  // namespace scan2bim
+
+namespace scan2bim {
+namespace {
+
+// Surface noise of the apartment sample's working cloud without origins:
+// a TLS scan against Kinect sweeps read as bare points (no frames to tell the
+// sensor). Virtual lines of sight stop at thin layers only under 3 mm.
+TEST(Preprocess, SurfaceNoiseTellsLaserScansFromDepthSweeps) {
+  const sim::Scene scene = testing::Sample("apartment");
+  sim::SimulateOptions so;
+  so.tls_step_deg = 1.0;
+  so.seed = 2;
+  PointCloud tls = sim::Simulate(scene, so).cloud;
+  PointCloud kinect = testing::KinectSweeps(scene, 2, 8);
+  double noise[2];
+  int k = 0;
+  for (PointCloud* c : {&tls, &kinect}) {
+    c->sensor_origins.clear();
+    c->origin_index.clear();
+    noise[k++] = stages::internal::SurfaceNoiseM(Preprocess(*c, Frame(), PreprocessOptions()));
+  }
+  std::printf("surface noise: TLS %.2f mm, Kinect sweeps %.2f mm\n", noise[0] * 1e3,
+              noise[1] * 1e3);
+  EXPECT_GT(noise[0], 0.0);
+  EXPECT_LT(noise[0], 0.003);
+  EXPECT_GT(noise[1], 0.003);
 }
 
 }  // namespace

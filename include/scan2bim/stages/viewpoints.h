@@ -60,9 +60,12 @@ struct Viewpoints {
 // Places viewpoints in free space (z up, metres) and assigns each point the
 // nearest one that sees it. `normals` are unoriented PCA normals: they set
 // how far a grazing ray may run through the point's own surface cells.
-// Deterministic.
+// With `thin_layers`, lines of sight also stop at a layer of points thinner
+// than a cell in front of the target (a partition's near face): for clouds
+// whose noise is well under the 2.5 cm layer gap (not depth cameras, whose
+// noise at 3 m is as large). Deterministic.
 Viewpoints PlaceViewpoints(const std::vector<Eigen::Vector3f>& points,
                            const std::vector<Eigen::Vector3f>& normals,
-                           const ViewpointOptions& options);
+                           const ViewpointOptions& options, bool thin_layers = true);
 
 }  // namespace scan2bim
