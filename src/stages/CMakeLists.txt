@@ -17,6 +17,7 @@ add_library(scan2bim_stages STATIC
   orient_mst.cc
   preprocess.cc
   surface_noise.cc
+  two_faced_normals.cc
   plane_noise.cc
   up_evidence.cc
   region_growing.cc
