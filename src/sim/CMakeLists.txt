@@ -4,6 +4,7 @@
 add_library(scan2bim_sim STATIC
   polygon.cc
   scene.cc
+  scene_json.cc
   scene_mesh.cc
   scene_mesh_openings.cc
   scene_openings.cc
