@@ -2,7 +2,8 @@
 # in match_ribbons.cc; walls in
 # measure_walls.cc), Evaluate() on plain data (evaluate.cc, its rooms part in rooms_json.cc; the report's
 # elements read by model_elements.cc), its text summary
-# (summary.cc), observed openings (observed_openings.cc), walls and rooms
+# (summary.cc), observed openings (observed_openings.cc; predictions on unlisted ones in
+# unlisted_openings.cc), walls and rooms
 # (observed.cc) and the file loader of
 # `scan2bim evaluate` (load.cc).
 add_library(scan2bim_eval STATIC
@@ -16,5 +17,6 @@ add_library(scan2bim_eval STATIC
   measure_walls.cc
   observed.cc
   observed_openings.cc
+  unlisted_openings.cc
 )
 target_link_libraries(scan2bim_eval PUBLIC scan2bim_core PRIVATE scan2bim_formats)

@@ -82,6 +82,8 @@ json OpeningsJson(const OpeningScores& s, const std::vector<Opening>& truth,
                        {"ribbon", m.ribbon}});
   for (int i : s.missed) missed.push_back(truth[i].id);
   for (int i : s.false_positives) fps.push_back(pred[i].id);
+  json unlisted = json::array();
+  for (int i : s.on_unlisted) unlisted.push_back(pred[i].id);
   json unobserved = json::array();
   for (int i : s.unobserved) unobserved.push_back(truth[i].id);
   return {{"truth_count", s.truth_count},
@@ -103,7 +105,8 @@ json OpeningsJson(const OpeningScores& s, const std::vector<Opening>& truth,
           {"matches", matches},
           {"missed", missed},
           {"unobserved", unobserved},
-          {"false_positives", fps}};
+          {"false_positives", fps},
+          {"on_unlisted", unlisted}};
 }
 
 json WallsJson(const WallScores& s, const std::vector<Wall>& truth, const std::vector<Wall>& pred,
@@ -222,6 +225,9 @@ json EvaluateOpenings(const ModelElements& tm, const ModelElements& rm, const Po
     OpeningScores s =
         MatchOpenings(truth, pred, options.opening_min_iou, options.opening_max_center_dist_m,
                       &truth == &tm.windows ? options.window_ribbon_max_gap_m : 0.0);
+    if (tp && !tp->xyz.empty())
+      ScoreOnUnlisted(pred, &truth == &tm.windows ? PointClass::kWindow : PointClass::kDoor,
+                      tp->xyz, tp->cls, tp->element, options.opening_unlisted_min_points, &s);
     if (seen.empty()) return OpeningsJson(s, truth, pred);
     const std::vector<OpeningObservation> part(seen.begin() + first,
                                                seen.begin() + first + truth.size());

@@ -122,6 +122,23 @@ double OpeningIoU(const Opening& truth, const Opening& pred) {
   return RectIoU(a, b);
 }
 
+void SetOpeningRates(OpeningScores* s) {
+  s->tp = static_cast<int>(s->matches.size());
+  s->fp = static_cast<int>(s->false_positives.size());
+  s->fn = static_cast<int>(s->missed.size());
+  // Precision over the predictions (a ribbon's one window is one right
+  // prediction), recall over the truth; the same as tp / (tp + fp) one-to-one.
+  s->precision = Ratio(s->pred_count - s->fp, s->pred_count);
+  s->recall = Ratio(s->tp, s->tp + s->fn);
+  s->f1.reset();
+  if (s->precision && s->recall) {
+    double sum = *s->precision + *s->recall;
+    s->f1 = sum > 0 ? 2 * *s->precision * *s->recall / sum : 0.0;
+  } else if (s->tp + s->fp + s->fn > 0) {
+    s->f1 = 0.0;
+  }
+}
+
 OpeningScores MatchOpenings(const std::vector<Opening>& truth, const std::vector<Opening>& pred,
                             double min_iou, double max_center_dist_m, double ribbon_max_gap_m) {
   OpeningScores s;
@@ -175,19 +192,7 @@ OpeningScores MatchOpenings(const std::vector<Opening>& truth, const std::vector
     if (!tused[i]) s.missed.push_back(static_cast<int>(i));
   for (size_t i = 0; i < pred.size(); ++i)
     if (!pused[i]) s.false_positives.push_back(static_cast<int>(i));
-  s.tp = static_cast<int>(s.matches.size());
-  s.fp = static_cast<int>(s.false_positives.size());
-  s.fn = static_cast<int>(s.missed.size());
-  // Precision over the predictions (a ribbon's one window is one right
-  // prediction), recall over the truth; the same as tp / (tp + fp) one-to-one.
-  s.precision = Ratio(s.pred_count - s.fp, s.pred_count);
-  s.recall = Ratio(s.tp, s.tp + s.fn);
-  if (s.precision && s.recall) {
-    double sum = *s.precision + *s.recall;
-    s.f1 = sum > 0 ? 2 * *s.precision * *s.recall / sum : 0.0;
-  } else if (s.tp + s.fp + s.fn > 0) {
-    s.f1 = 0.0;
-  }
+  SetOpeningRates(&s);
   s.median_abs_width_error_m = Median(werr);
   s.max_abs_width_error_m = MaxAbs(werr);
   s.median_abs_height_error_m = Median(herr);

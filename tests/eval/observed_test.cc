@@ -162,6 +162,50 @@ TEST(ObservedOpenings, RecallOverObservedOnly) {
   EXPECT_TRUE(u.Observed());
 }
 
+// Predicted doors without a match: one on an unlisted truth door (its leaf's
+// points, class door without an element: a room without a station), one on
+// plain wall, one on a listed door (element 20, matched elsewhere). Only the
+// first counts as right; precision 1/3 -> 2/3.
+TEST(ObservedOpenings, PredictionOnAnUnlistedDoorIsRight) {
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<int32_t> cls, element;
+  AddWall(0.05, &pts, &cls, &element);
+  // A closed leaf 4 cm behind the face in the doorway at x = 0, no element.
+  for (double x = -0.45; x <= 0.45; x += 0.05)
+    for (double z = 0.05; z < 1.95; z += 0.05) {
+      pts.emplace_back(x, 0.04, z);
+      cls.push_back(static_cast<int32_t>(PointClass::kDoor));
+      element.push_back(-1);
+    }
+  // The same leaf's points, but of listed door element 20, 10 m away.
+  const size_t n = pts.size();
+  for (size_t i = 0; i < n; ++i)
+    if (element[i] == -1) {
+      pts.push_back(pts[i] + Eigen::Vector3d(10, 0, 0));
+      cls.push_back(cls[i]);
+      element.push_back(20);
+    }
+  Opening on_unlisted = Door(0.02), on_wall = Door(2.2), on_listed = Door(10);
+  on_unlisted.id = "a", on_wall.id = "b", on_listed.id = "c";
+  const std::vector<Opening> pred = {on_unlisted, on_wall, on_listed};
+  OpeningScores s = MatchOpenings({Door(30)}, pred, 0.3, 0.5);
+  ASSERT_EQ(s.false_positives.size(), 3u);
+  EXPECT_NEAR(*s.precision, 0.0, 1e-12);
+  ScoreOnUnlisted(pred, PointClass::kDoor, pts, cls, element, 30, &s);
+  ASSERT_EQ(s.on_unlisted.size(), 1u);
+  EXPECT_EQ(s.on_unlisted[0], 0);
+  EXPECT_EQ(s.false_positives, (std::vector<int>{1, 2}));
+  EXPECT_EQ(s.fp, 2);
+  EXPECT_NEAR(*s.precision, 1.0 / 3, 1e-12);
+  // As a window it is wrong (class mismatch); min_points 0 turns the test off.
+  OpeningScores w = MatchOpenings({Door(30)}, pred, 0.3, 0.5);
+  ScoreOnUnlisted(pred, PointClass::kWindow, pts, cls, element, 30, &w);
+  EXPECT_TRUE(w.on_unlisted.empty());
+  OpeningScores off = MatchOpenings({Door(30)}, pred, 0.3, 0.5);
+  ScoreOnUnlisted(pred, PointClass::kDoor, pts, cls, element, 0, &off);
+  EXPECT_EQ(off.fp, 3);
+}
+
 // A 10 m truth wall face seen only on its first 4 m (10 cm spacing); the
 // model found 3 m of it. Completeness 0.3 over the wall, 0.75 over what the
 // scan observed.

@@ -26,6 +26,7 @@ struct EvaluateOptions {
   double opening_observed_min_side_cover = 0.5;
   double window_ribbon_max_gap_m = 0.15;
   double wall_observed_min_density_per_m2 = 25;
+  int opening_unlisted_min_points = 30;
   template <class V>
   void Visit(V& v) {
     v("wall_buffer_m", wall_buffer_m, Gt(0).Lt(kInfinity),
@@ -55,6 +56,10 @@ struct EvaluateOptions {
     v("wall_observed_min_density_per_m2", wall_observed_min_density_per_m2, Ge(0).Lt(kInfinity),
       "walls: truth wall points per m2 for a 25 cm piece of a truth wall to count as observed "
       "(25: 20 cm spacing)");
+    v("opening_unlisted_min_points", opening_unlisted_min_points, Ge(0),
+      "doors/windows: a prediction matching no listed truth opening is right when this many "
+      "truth points of its class without an element (an opening of a room without a station) "
+      "lie in its rectangle (0 = off)");
     v("room_found_min_share", room_found_min_share, Ge(0).Le(1),
       "rooms: share of a truth room's points its segment must hold to count as found");
   }

@@ -189,7 +189,10 @@ struct OpeningScores {
   std::optional<double> precision, recall, f1;
   std::vector<OpeningMatch> matches;
   std::vector<int> missed;           // truth indices without a match
-  std::vector<int> false_positives;  // predicted indices without a match
+  std::vector<int> false_positives;  // predicted indices without a match (nor on_unlisted)
+  // Predicted indices without a match lying on a truth opening the truth does
+  // not list (counted right: see ScoreOnUnlisted in observed.h).
+  std::vector<int> on_unlisted;
   std::optional<double> median_abs_width_error_m, max_abs_width_error_m;
   std::optional<double> median_abs_height_error_m, max_abs_height_error_m;
   std::optional<double> mean_iou;  // over matches
@@ -199,6 +202,10 @@ struct OpeningScores {
   std::optional<double> recall_observed;
   std::vector<int> unobserved;  // truth indices
 };
+
+// tp, fp and fn from the matches, missed and false positives; precision over
+// the predictions (pred_count - fp), recall over the truth, and f1.
+void SetOpeningRates(OpeningScores* s);
 
 // Greedy one-to-one matching by decreasing IoU among pairs with
 // IoU >= min_iou and centre distance <= max_center_dist_m (one class at a

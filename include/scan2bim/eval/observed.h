@@ -11,6 +11,7 @@
 #include <map>
 #include <vector>
 
+#include "scan2bim/core/point_cloud.h"
 #include "scan2bim/eval/measures.h"
 
 namespace scan2bim::eval {
@@ -60,6 +61,19 @@ std::vector<OpeningObservation> ObserveOpenings(const std::vector<Opening>& open
                                                 const std::vector<int32_t>& truth_class,
                                                 const std::vector<int32_t>& truth_element,
                                                 const OpeningObservedOptions& options = {});
+
+// Predictions of class `cls` (door or window) without a match that lie on a
+// truth opening the truth does not list (one of a room without a station,
+// seen through a doorway: its points keep their class but no element): at
+// least min_points such truth points inside the prediction's rectangle on
+// its wall, within 0.3 m of its plane, and a quarter of the truth points
+// there. Like a model wall on an unlisted truth wall they are right: moved
+// from s->false_positives to s->on_unlisted, then fp, precision and f1 are
+// updated. unlisted_openings.cc.
+void ScoreOnUnlisted(const std::vector<Opening>& pred, PointClass cls,
+                     const std::vector<Eigen::Vector3d>& points,
+                     const std::vector<int32_t>& truth_class,
+                     const std::vector<int32_t>& truth_element, int min_points, OpeningScores* s);
 
 // Recall over the openings observed (unknown ones count as observed). Sets
 // s->observed_count, s->tp_observed, s->recall_observed and s->unobserved.
