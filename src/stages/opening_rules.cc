@@ -77,6 +77,9 @@ const char* NoWindowReason(const WallRaster& r, const FittedRect& f, const Windo
   return nullptr;
 }
 
+// How far below a window's lower edge furniture may explain it (below).
+constexpr double kSillEvidenceM = 0.3;
+
 // A window's sill neither wall closes nor a shadow explains (furniture below
 // it), or one of a window closed on fewer than two sides, is unknown: the
 // opening may be a doorway whose foot nobody saw (see AttachDoorLeaves), so
@@ -87,10 +90,21 @@ void WidenUnknownSill(const WallRaster& r, const CellRect& c, const FittedRect& 
   const double b = f.Bottom();
   if (FewClosed(closed)) *sigma_bottom = std::max(*sigma_bottom, b);
   if (!closed[2] && c.iv0 > 0) {
-    int shadowed = 0;
-    for (int iu = c.iu0; iu <= c.iu1; ++iu) shadowed += r.shadow[r.Index(iu, c.iv0 - 1)] > 0;
+    // A column's sill is explained by something standing before the wall
+    // just below it: a shadow cast on the face, or points within the wall's
+    // depth in front of it (the back of a couch or sideboard parallel to the
+    // wall, which casts no shadow: NoShadowPlanes), in the rows down to
+    // kSillEvidenceM below.
+    const int lo = std::max(0, c.iv0 - static_cast<int>(std::ceil(kSillEvidenceM / r.cell)));
+    int explained = 0;
+    for (int iu = c.iu0; iu <= c.iu1; ++iu)
+      for (int iv = c.iv0 - 1; iv >= lo; --iv)
+        if (r.shadow[r.Index(iu, iv)] > 0 || r.cover[r.Index(iu, iv)] > 0) {
+          ++explained;
+          break;
+        }
     // ... anywhere down to the floor.
-    if (shadowed < o.opening_enclosed_ratio * (c.iu1 - c.iu0 + 1))
+    if (explained < o.opening_enclosed_ratio * (c.iu1 - c.iu0 + 1))
       *sigma_bottom = std::max(*sigma_bottom, b);
   }
 }

@@ -153,6 +153,22 @@ TEST(IfcOpenings, SampleHouseDoorKeepsTheOtherFaceBesideIt) {
   EXPECT_GT(points["per_class"]["wall"]["iou"].get<double>(), 0.96);
 }
 
+// Ifc4_SampleHouse with origins: a couch stands against the wall under
+// window_002, its back 5-20 cm in front of the face and about as high as the
+// sill, so the wall below the window is neither seen nor shadowed (a surface
+// parallel to the wall that close casts no shadow, as a leaf would not). Its
+// points in front of the face within the wall's depth explain the sill as a
+// shadow does; before, the window counted as the top of a doorway whose foot
+// nobody saw, and with no leaf found it was dropped (3 of 4 windows).
+TEST(IfcOpenings, SampleHouseWindowAboveTheCouchKept) {
+  const Scan s = Simulated("Ifc4_SampleHouse.ifc", "0", "samplehouse_couch");
+  if (s.ply.empty()) GTEST_SKIP() << "IFC scenes unavailable";
+  const nlohmann::json o = Openings(s, s.ply, "ply");
+  EXPECT_EQ(o["window"]["tp"].get<int>(), o["window"]["truth_count"].get<int>());
+  EXPECT_EQ(o["window"]["fp"].get<int>(), 0);
+  EXPECT_EQ(o["door"]["fp"].get<int>(), 0);
+}
+
 // Ifc4_SampleHouse's Kinect sweeps without origins, doors closed: the leaves
 // are flush inside a 2 cm lining, under 3 sigma of the depth noise. The
 // lining's noisy strips grow into small tilted planes of their own, which the
