@@ -20,6 +20,14 @@ constexpr size_t kMinNeighbours = 6;
 // Laser scans' voxel centroids lie within about 2 mm of their surface, a
 // depth camera's sweep's within 4-9 mm (range noise and disparity steps),
 // even where no frame organisation tells the sensor.
+Eigen::Vector3d NeighbourMean(const WorkingCloud& c, size_t i, size_t* count) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  *count = 0;
+  for (uint32_t k = c.neighbor_offsets[i]; k < c.neighbor_offsets[i + 1]; ++k)
+    if (c.neighbors[k] >= 0) mean += c.points[size_t(c.neighbors[k])].cast<double>(), ++*count;
+  return *count ? Eigen::Vector3d(mean / double(*count)) : mean;
+}
+
 double SurfaceNoiseM(const WorkingCloud& c) {
   const size_t n = c.size();
   if (n == 0 || c.neighbor_offsets.size() != n + 1) return 0;
@@ -27,12 +35,9 @@ double SurfaceNoiseM(const WorkingCloud& c) {
   std::vector<double> rms;
   for (size_t i = 0; i < n; i += stride) {
     const uint32_t e0 = c.neighbor_offsets[i], e1 = c.neighbor_offsets[i + 1];
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     size_t count = 0;
-    for (uint32_t k = e0; k < e1; ++k)
-      if (c.neighbors[k] >= 0) mean += c.points[size_t(c.neighbors[k])].cast<double>(), ++count;
+    const Eigen::Vector3d mean = NeighbourMean(c, i, &count);
     if (count < kMinNeighbours) continue;
-    mean /= double(count);
     const Eigen::Vector3d nrm = c.normals[i].cast<double>();
     double ss = 0;
     for (uint32_t k = e0; k < e1; ++k)

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "internal/point_ops.h"
+#include "internal/surface_noise.h"
 #include "scan2bim/core/log.h"
 #include "scan2bim/core/math.h"
 
@@ -53,12 +54,9 @@ bool OthersOffFace(const WorkingCloud& c, const std::vector<std::size_t>& own,
 bool SplitBySheets(const WorkingCloud& c, size_t i, const PreprocessOptions& o,
                    Eigen::Vector3f* normal, float* curvature) {
   const uint32_t e0 = c.neighbor_offsets[i], e1 = c.neighbor_offsets[i + 1];
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   size_t count = 0;
-  for (uint32_t k = e0; k < e1; ++k)
-    if (c.neighbors[k] >= 0) mean += c.points[size_t(c.neighbors[k])].cast<double>(), ++count;
+  const Eigen::Vector3d mean = NeighbourMean(c, i, &count);
   if (count < kMinRefitPoints) return false;
-  mean /= double(count);
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (uint32_t k = e0; k < e1; ++k)
     if (c.neighbors[k] >= 0) {

@@ -2,6 +2,9 @@
 // whether virtual lines of sight may stop at thin layers (preprocess.cc).
 #pragma once
 
+#include <Eigen/Core>
+#include <cstddef>
+
 #include "scan2bim/stages/working_cloud.h"
 
 namespace scan2bim::stages::internal {
@@ -10,5 +13,10 @@ namespace scan2bim::stages::internal {
 // neighbours to their own best plane (its PCA normal through their mean);
 // 0 without neighbour lists. Deterministic.
 double SurfaceNoiseM(const WorkingCloud& cloud);
+
+// The mean of point i's neighbour list (cloud.neighbors, -1 entries left
+// out) and their count; the mean is zero when there are none. Shared by the
+// noise measure and the two-faced refit's split by sheets.
+Eigen::Vector3d NeighbourMean(const WorkingCloud& cloud, size_t i, size_t* count);
 
 }  // namespace scan2bim::stages::internal
